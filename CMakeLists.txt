@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+deal_ii_initialize_cached_variables()
+project(plydem LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+option(PLYDEM_NATIVE "Compile the deal.II-free hot kernels for the host CPU (-march=native)" ON)
+
+set(PLYDEM_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+file(GLOB_RECURSE PLYDEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*/*.cc)
+add_library(plydem_lib STATIC ${PLYDEM_SOURCES})
+target_include_directories(plydem_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(plydem_lib Eigen3::Eigen)
+target_compile_options(plydem_lib PRIVATE ${PLYDEM_WARNINGS})
+deal_ii_setup_target(plydem_lib)
+
+# The explicit-step kernels include no deal.II header, so they may be compiled for
+# the host CPU without changing the ABI of any deal.II type.
+file(GLOB PLYDEM_KERNELS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*/*_kernel.cc)
+set_source_files_properties(${PLYDEM_KERNELS} PROPERTIES COMPILE_OPTIONS "-O3;-ffast-math;-fno-finite-math-only")
+if(PLYDEM_NATIVE)
+  set_property(SOURCE ${PLYDEM_KERNELS} APPEND PROPERTY COMPILE_OPTIONS "-march=native")
+endif()
+
+add_executable(plydem source/main.cc)
+target_link_libraries(plydem plydem_lib)
+target_compile_options(plydem PRIVATE ${PLYDEM_WARNINGS})
+deal_ii_setup_target(plydem)
+
+add_executable(plydem_bench bench/bench_step.cc)
+target_link_libraries(plydem_bench plydem_lib)
+deal_ii_setup_target(plydem_bench)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,61 @@
+#pragma once
+/**
+ * @file
+ * The internal-force kernel of the explicit step: total-Lagrangian, orthotropic
+ * St Venant-Kirchhoff. Plain data and pure functions; no deal.II, so this translation
+ * unit may be compiled for the host CPU.
+ *
+ * Per quadrature point: H = sum_a u_a (x) dN_a/dX, F = I + H,
+ * E = (H + H^T + H^T H) / 2 (Green-Lagrange), S = C : E (2nd Piola-Kirchhoff),
+ * f_a += F S dN_a/dX JxW (the discrete form of paper eq. 3 in the reference
+ * configuration), W = S : E / 2 JxW.
+ */
+#include <array>
+#include <vector>
+
+namespace plydem
+{
+/**
+ * One ply's cells as the kernel sees them. Cells with the same reference geometry
+ * (same shape-function gradients and weights, e.g. every cell of a uniform or graded
+ * box mesh with equal size) share one geometry table, which keeps the tables in cache.
+ */
+struct ElementBlock
+{
+  unsigned int nodes_per_cell = 0;
+  unsigned int n_qp           = 0;
+  unsigned int n_cells        = 0;
+  /// Global node index of local node a of cell c: cell_nodes[c * nodes_per_cell + a].
+  std::vector<unsigned int> cell_nodes;
+  /// Geometry table of each cell.
+  std::vector<unsigned int> cell_geometry;
+  /// Per geometry g: dN_a/dX_j at point q, stored [g][a][j][q] (q fastest).
+  std::vector<double> gradients;
+  /// Per geometry g: JxW at point q, stored [g][q].
+  std::vector<double> jxw;
+  /// Laminate-frame stiffness, Voigt 11 22 33 23 13 12, engineering shear.
+  std::array<double, 36> C;
+};
+
+/**
+ * Adds the internal forces of cells [begin, end) to @p force (3 entries per global
+ * node) for the displacement @p u; returns their strain energy.
+ */
+double
+add_internal_forces(const ElementBlock &block,
+                    unsigned int        begin,
+                    unsigned int        end,
+                    const double       *u,
+                    double             *force);
+
+/**
+ * Volume averages over one cell of the Green-Lagrange strain and the 2nd
+ * Piola-Kirchhoff stress, tensor components 11 22 33 23 13 12, laminate frame.
+ */
+void
+cell_average_strain_stress(const ElementBlock    &block,
+                           unsigned int           cell,
+                           const double          *u,
+                           std::array<double, 6> &strain,
+                           std::array<double, 6> &stress);
+} // namespace plydem

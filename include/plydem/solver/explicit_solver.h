@@ -1,0 +1,95 @@
+#pragma once
+/**
+ * @file
+ * The explicit central-difference step (paper eq. 6 with a lumped mass):
+ *   a^n = M^-1 (f_ext - f_int + f_con)(u^n),
+ *   v^{n+1/2} = v^{n-1/2} + dt a^n   (semi-implicit mass-proportional damping),
+ *   u^{n+1} = u^n + dt v^{n+1/2},
+ * with constraints imposed on v^{n+1/2}, and the energy balance kept every step:
+ * kinetic + strain + interface + damping = initial kinetic + external work + reaction work.
+ */
+#include <plydem/solver/model.h>
+#include <plydem/solver/thread_pool.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace plydem
+{
+struct Energies
+{
+  double kinetic = 0, strain = 0, interface = 0;
+  double external_work = 0, reaction_work = 0, damping = 0, initial_kinetic = 0;
+  /// Largest of kinetic, strain + interface and input energy so far.
+  double largest = 0;
+  /// Stored + dissipated - input energy.
+  double
+  balance() const
+  {
+    return kinetic + strain + interface + damping - initial_kinetic - external_work - reaction_work;
+  }
+  /// |balance| / largest energy of the run.
+  double
+  balance_fraction() const
+  {
+    return largest > 0 ? std::abs(balance()) / largest : 0.0;
+  }
+};
+
+class ExplicitSolver
+{
+public:
+  /// @p threads 0: scene setting (0 there: all cores).
+  ExplicitSolver(const Model &model, double time_step, unsigned int threads);
+  ~ExplicitSolver();
+
+  /// One step from t to t + dt.
+  void
+  step();
+
+  const Model &model;
+  const double dt;
+  double       time    = 0;
+  unsigned long n_steps = 0;
+
+  std::vector<double> u, v; ///< displacement at t, velocity at t - dt/2 (v0 before the first step)
+  Energies            energies;
+  /// Time of the energies, forces and reactions (the step's start).
+  double energy_time = 0;
+  std::array<double, 3> applied_force{}, reaction_force{};
+
+  unsigned int
+  n_threads() const
+  {
+    return pool.size();
+  }
+
+  /// Internal minus contact minus external forces at (u, t), and the stored energies;
+  /// used by step() and by tests.
+  void
+  compute_forces(std::vector<double> &force, double &strain_energy, double &interface_energy);
+
+private:
+  struct WorkItem
+  {
+    bool         interface;
+    unsigned int index, begin, end;
+  };
+  ThreadPool                          pool;
+  std::vector<std::vector<WorkItem>>  work;          ///< per thread
+  std::vector<std::vector<double>>    buffers;       ///< force buffers of threads 1..n-1
+  std::vector<double>                 force;
+  std::vector<double>                 reaction_prev; ///< per constraint
+  std::vector<double>                 load_amplitude_prev;
+  std::vector<double>                 thread_sum;
+  void
+  partition();
+};
+
+/// Thrown on NaN/Inf or energy blow-up; says where and when.
+struct NumericalFailure : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+} // namespace plydem

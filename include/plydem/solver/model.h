@@ -1,0 +1,105 @@
+#pragma once
+/**
+ * @file
+ * The discrete model of a scene: the plies, the paired interfaces between them, the
+ * constrained degrees of freedom, the nodal loads, initial velocities and probes, in
+ * one global node numbering (ply by ply). Built once; read by the explicit solver.
+ */
+#include <plydem/interface/interface_builder.h>
+#include <plydem/scene/scene.h>
+#include <plydem/scene/time_function.h>
+#include <plydem/solver/ply.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace plydem
+{
+/// One interface between adjacent plies with its law.
+struct ModelInterface
+{
+  PairedInterface paired;
+  TiedLaw         law;
+};
+
+/// A constrained degree of freedom (global dof = 3 node + component).
+struct Constraint
+{
+  enum class Kind
+  {
+    zero,
+    displacement,
+    velocity
+  };
+  unsigned int dof;
+  Kind         kind;
+  double       value;         ///< times the time function
+  unsigned int time_function; ///< index into Model::time_functions
+};
+
+/// A load as a sparse nodal vector times an amplitude.
+struct NodalLoad
+{
+  std::vector<unsigned int> dofs;
+  std::vector<double>       values;
+  unsigned int              time_function;
+  std::array<double, 3>     total = {{0, 0, 0}}; ///< sum of the nodal forces
+  std::string               section;
+};
+
+struct Probe
+{
+  std::string           name;
+  unsigned int          node;
+  std::array<double, 3> position;
+};
+
+/// The stable time step and what limits it.
+struct StableStep
+{
+  double      element = 0;   ///< 2 / omega_max of the elements alone
+  double      interface = 0; ///< of the interface springs alone (inf if none)
+  double      combined = 0;  ///< 2 / sqrt(omega_e^2 + omega_i^2)
+  std::string limited_by;
+};
+
+class Model
+{
+public:
+  /// Builds everything; throws InputError when the scene selects nothing it must.
+  explicit Model(const Scene &scene);
+  ~Model();
+
+  const Scene                      &scene;
+  std::vector<std::unique_ptr<Ply>> plies;
+  std::vector<ModelInterface>       interfaces;
+  unsigned int                      n_nodes = 0;
+  std::vector<double>               X, mass; ///< 3 per node, 1 per node
+  std::vector<Constraint>           constraints;
+  std::vector<NodalLoad>            loads;
+  std::vector<TimeFunction>         time_functions;
+  std::vector<double>               initial_velocity; ///< 3 per node
+  std::vector<Probe>                probes;
+  StableStep                        stable_step;
+
+  unsigned int
+  n_cells() const;
+  /// Interface points over all interfaces.
+  unsigned int
+  n_interface_points() const;
+  /// Memory of the model and the solver's vectors, bytes.
+  std::size_t
+  memory_estimate(unsigned int threads) const;
+
+private:
+  void
+  build_constraints();
+  void
+  build_loads();
+  void
+  build_initial_velocity();
+  void
+  compute_stable_step();
+};
+} // namespace plydem

@@ -1,0 +1,249 @@
+#include <plydem/interface/interface_builder.h>
+#include <plydem/solver/ply.h>
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping.h>
+#include <deal.II/grid/tria.h>
+
+#include <cmath>
+
+namespace plydem
+{
+namespace
+{
+using dealii::Point;
+using dealii::Tensor;
+
+/// One face of the interface layer of a ply: its cell and corner vertices in the
+/// unit-face order (0,0) (1,0) (0,1) [(1,1)].
+struct LayerFace
+{
+  unsigned int                 cell;
+  std::vector<Point<3>>        corners;
+  double                       xmin, xmax, ymin, ymax;
+};
+
+/// Faces of the top (z_unit = 1) or bottom (z_unit = 0) cell layer of a ply.
+std::vector<LayerFace>
+layer_faces(const Ply &ply, const bool top)
+{
+  std::vector<LayerFace> faces;
+  const double           tol = 1e-9 * (ply.z1 - ply.z0);
+  for (const auto &cell : ply.triangulation().active_cell_iterators())
+    {
+      const unsigned int nv = cell->n_vertices(), nf = nv / 2;
+      const double       zf = top ? ply.z1 : ply.z0;
+      bool               on = true;
+      for (unsigned int v = 0; v < nf; ++v)
+        on = on && std::abs(cell->vertex(top ? v + nf : v)[2] - zf) < tol;
+      if (!on)
+        continue;
+      LayerFace f;
+      f.cell = cell->active_cell_index();
+      for (unsigned int v = 0; v < nf; ++v)
+        f.corners.push_back(cell->vertex(top ? v + nf : v));
+      f.xmin = f.ymin = std::numeric_limits<double>::max();
+      f.xmax = f.ymax = -std::numeric_limits<double>::max();
+      for (const auto &p : f.corners)
+        {
+          f.xmin = std::min(f.xmin, p[0]);
+          f.xmax = std::max(f.xmax, p[0]);
+          f.ymin = std::min(f.ymin, p[1]);
+          f.ymax = std::max(f.ymax, p[1]);
+        }
+      faces.push_back(f);
+    }
+  return faces;
+}
+
+/// Point on a face at unit-face coordinates (r, s): bilinear quadrilateral or linear triangle.
+Point<3>
+face_point(const LayerFace &f, const double r, const double s, Tensor<1, 3> &dr, Tensor<1, 3> &ds)
+{
+  const auto &c = f.corners;
+  if (c.size() == 3)
+    {
+      dr = c[1] - c[0];
+      ds = c[2] - c[0];
+      return c[0] + r * dr + s * ds;
+    }
+  dr = (1 - s) * (c[1] - c[0]) + s * (c[3] - c[2]);
+  ds = (1 - r) * (c[2] - c[0]) + r * (c[3] - c[1]);
+  return Point<3>((1 - r) * (1 - s) * c[0] + r * (1 - s) * c[1] + (1 - r) * s * c[2] + r * s * c[3]);
+}
+
+/// Closest point on the face to @p x (Gauss-Newton); false when it lies outside.
+bool
+project(const LayerFace &f, const Point<3> &x, double &r, double &s, double &distance)
+{
+  r = s = f.corners.size() == 3 ? 1.0 / 3 : 0.5;
+  for (unsigned int it = 0; it < 30; ++it)
+    {
+      Tensor<1, 3>       dr, ds;
+      const Tensor<1, 3> res = face_point(f, r, s, dr, ds) - x;
+      const double       a = dr * dr, b = dr * ds, d = ds * ds, det = a * d - b * b;
+      const double       gr = dr * res, gs = ds * res;
+      const double       du = -(d * gr - b * gs) / det, dv = -(-b * gr + a * gs) / det;
+      r += du;
+      s += dv;
+      if (std::abs(du) + std::abs(dv) < 1e-14)
+        break;
+    }
+  const double tol    = 1e-9;
+  const bool   inside = f.corners.size() == 3 ? (r >= -tol && s >= -tol && r + s <= 1 + tol) :
+                                                (r >= -tol && r <= 1 + tol && s >= -tol && s <= 1 + tol);
+  Tensor<1, 3> dr, ds;
+  distance = (face_point(f, r, s, dr, ds) - x).norm();
+  return inside;
+}
+
+/// Base indices of the nodes of the unit-cell face z = zf.
+std::vector<unsigned int>
+face_nodes(const dealii::FiniteElement<3, 3> &fe, const double zf)
+{
+  std::vector<unsigned int> nodes;
+  const auto                pts = fe.get_unit_support_points();
+  for (unsigned int a = 0; a < pts.size(); ++a)
+    if (std::abs(pts[a][2] - zf) < 1e-12)
+      nodes.push_back(a);
+  return nodes;
+}
+} // namespace
+
+PairedInterface
+pair_plies(const Ply &below, const Ply &above)
+{
+  using namespace dealii;
+  PairedInterface result;
+  result.below                         = below.index;
+  result.above                         = above.index;
+  const std::vector<LayerFace> top     = layer_faces(below, true);
+  const std::vector<LayerFace> bottom  = layer_faces(above, false);
+  result.slave_is_below                = top.size() >= bottom.size();
+  const Ply                    &slave  = result.slave_is_below ? below : above;
+  const Ply                    &master = result.slave_is_below ? above : below;
+  const auto                   &sfaces = result.slave_is_below ? top : bottom;
+  const auto                   &mfaces = result.slave_is_below ? bottom : top;
+  const double                  zs = result.slave_is_below ? 1.0 : 0.0, zm = 1.0 - zs;
+
+  // Bins of master faces over their in-plane bounding boxes.
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const auto &f : mfaces)
+    {
+      xmin = std::min(xmin, f.xmin);
+      xmax = std::max(xmax, f.xmax);
+      ymin = std::min(ymin, f.ymin);
+      ymax = std::max(ymax, f.ymax);
+    }
+  const unsigned int nb = std::max(1u, static_cast<unsigned int>(std::sqrt(double(mfaces.size()))));
+  const double       bx = (xmax - xmin) / nb * (1 + 1e-12), by = (ymax - ymin) / nb * (1 + 1e-12);
+  auto bin_of = [&](double v, double lo, double w) {
+    return std::min(nb - 1, static_cast<unsigned int>(std::max(0.0, (v - lo) / w)));
+  };
+  std::vector<std::vector<unsigned int>> bins(nb * nb);
+  for (unsigned int i = 0; i < mfaces.size(); ++i)
+    for (unsigned int by0 = bin_of(mfaces[i].ymin, ymin, by); by0 <= bin_of(mfaces[i].ymax, ymin, by); ++by0)
+      for (unsigned int bx0 = bin_of(mfaces[i].xmin, xmin, bx); bx0 <= bin_of(mfaces[i].xmax, xmin, bx); ++bx0)
+        bins[by0 * nb + bx0].push_back(i);
+
+  const FiniteElement<3> &fs = slave.scalar_element(), &fmst = master.scalar_element();
+  const auto              snodes = face_nodes(fs, zs), mnodes = face_nodes(fmst, zm);
+  AssertThrow(snodes.size() == mnodes.size(), ExcInternalError());
+  const unsigned int nf            = snodes.size();
+  result.points.nodes_per_side     = nf;
+
+  // Face quadrature in unit-face coordinates, lifted to the slave's unit cell.
+  const bool                 triangle = sfaces.empty() ? false : sfaces[0].corners.size() == 3;
+  const Quadrature<2>        q2 = triangle ? Quadrature<2>(QGaussSimplex<2>(slave.degree + 1)) :
+                                             Quadrature<2>(QGauss<2>(slave.degree + 1));
+  std::vector<Point<3>>      unit;
+  for (const auto &p : q2.get_points())
+    unit.emplace_back(p[0], p[1], zs);
+  FEValues<3> fv(slave.mapping(), fs, Quadrature<3>(unit), update_values | update_gradients | update_jacobians |
+                                                               update_quadrature_points);
+  auto &ip = result.points;
+  // The vertex nodes come first in FE_Q and FE_WedgeP, so a face's first nodes are its
+  // corners, in unit-face order (0,0) (1,0) (0,1) [(1,1)]; VTK wants a quad's corners
+  // in cyclic order.
+  const unsigned int n_corners = triangle ? 3 : 4;
+  const unsigned int vtk_order[4] = {0, 1, 3, 2};
+  result.corners_per_face = n_corners;
+  for (const auto &sf : sfaces)
+    {
+      const unsigned int face_index = result.face_corners.size() / n_corners;
+      for (unsigned int k = 0; k < n_corners; ++k)
+        result.face_corners.push_back(
+          slave.block.cell_nodes[sf.cell * slave.block.nodes_per_cell + snodes[triangle ? k : vtk_order[k]]]);
+      const typename Triangulation<3>::active_cell_iterator cell(&slave.triangulation(), 0, sf.cell);
+      fv.reinit(cell);
+      for (unsigned int q = 0; q < unit.size(); ++q)
+        {
+          const Point<3>      xs = fv.quadrature_point(q);
+          const DerivativeForm<1, 3, 3> J = fv.jacobian(q);
+          Tensor<1, 3> j0, j1;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              j0[d] = J[d][0];
+              j1[d] = J[d][1];
+            }
+          Tensor<1, 3> n0 = cross_product_3d(j0, j1);
+          const double area = n0.norm() * q2.weight(q);
+          n0 /= n0.norm();
+          if (!result.slave_is_below)
+            n0 = -n0; // the normal points from the slave to the master
+          const Tensor<1, 3> T1 = j0 / j0.norm();
+          const Tensor<1, 3> T2 = cross_product_3d(n0, T1);
+
+          // Partner: the closest master face point among the faces in this bin.
+          unsigned int best = numbers::invalid_unsigned_int;
+          double       br = 0, bs = 0, bd = 1e300;
+          for (const unsigned int i : bins[bin_of(xs[1], ymin, by) * nb + bin_of(xs[0], xmin, bx)])
+            {
+              double r, s, d;
+              if (project(mfaces[i], xs, r, s, d) && d < bd)
+                {
+                  best = i;
+                  br   = r;
+                  bs   = s;
+                  bd   = d;
+                }
+            }
+          if (best == numbers::invalid_unsigned_int)
+            {
+              ++result.n_unpaired;
+              continue;
+            }
+          const Point<3> pm(br, bs, zm);
+          Point<3>       xm;
+          for (unsigned int k = 0; k < nf; ++k)
+            {
+              const unsigned int a  = snodes[k];
+              const unsigned int b  = mnodes[k];
+              const unsigned int mc = mfaces[best].cell;
+              ip.slave_nodes.push_back(slave.block.cell_nodes[sf.cell * slave.block.nodes_per_cell + a]);
+              ip.slave_values.push_back(fv.shape_value(a, q));
+              ip.slave_dt1.push_back(fv.shape_grad(a, q) * T1);
+              ip.slave_dt2.push_back(fv.shape_grad(a, q) * T2);
+              const double nb_value = fmst.shape_value(b, pm);
+              ip.master_nodes.push_back(master.block.cell_nodes[mc * master.block.nodes_per_cell + b]);
+              ip.master_values.push_back(nb_value);
+              const unsigned int ln = master.local_node(mc, b);
+              for (unsigned int d = 0; d < 3; ++d)
+                xm[d] += nb_value * master.X[3 * ln + d];
+            }
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              ip.t1.push_back(T1[d]);
+              ip.t2.push_back(T2[d]);
+              ip.g0.push_back(xm[d] - xs[d]);
+            }
+          ip.weight.push_back(area);
+          result.point_face.push_back(face_index);
+          ++ip.n_points;
+        }
+    }
+  return result;
+}
+} // namespace plydem

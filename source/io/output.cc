@@ -1,0 +1,253 @@
+#include <plydem/io/output.h>
+#include <plydem/solver/explicit_solver.h>
+
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/mapping.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+
+namespace plydem
+{
+OutputWriter::OutputWriter(const Model &m, const std::string &dir)
+  : model(m)
+  , directory(dir)
+{
+  std::filesystem::create_directories(directory);
+}
+
+void
+OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_in)
+{
+  using namespace dealii;
+  const std::string tag = tag_in.empty() ? [&] {
+    std::ostringstream s;
+    s << std::setw(5) << std::setfill('0') << frames;
+    return s.str();
+  }() :
+                                           tag_in;
+  std::vector<std::string> pieces;
+  DataOut<3>               last;
+  for (const auto &ply : model.plies)
+    {
+      const auto         &b  = ply->block;
+      const unsigned int  n  = 3 * ply->n_nodes;
+      const std::size_t   o  = 3 * static_cast<std::size_t>(ply->node_offset);
+      Vector<double>      disp(n), vel(n);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          disp[i] = solver.u[o + i];
+          vel[i]  = solver.v[o + i];
+        }
+      // Cell averages of strain and stress, rotated to the ply frame.
+      const char         *names[6] = {"11", "22", "33", "23", "13", "12"};
+      std::vector<Vector<double>> strain(6, Vector<double>(b.n_cells)), stress(6, Vector<double>(b.n_cells));
+      Vector<double>              ply_id(b.n_cells);
+      for (unsigned int c = 0; c < b.n_cells; ++c)
+        {
+          std::array<double, 6> e, s;
+          cell_average_strain_stress(b, c, solver.u.data(), e, s);
+          e = to_ply_frame(e, ply->angle);
+          s = to_ply_frame(s, ply->angle);
+          for (unsigned int k = 0; k < 6; ++k)
+            {
+              strain[k][c] = e[k];
+              stress[k][c] = s[k];
+            }
+          ply_id[c] = ply->index + 1;
+        }
+      DataOut<3> out;
+      out.attach_dof_handler(ply->dof_handler());
+      const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector3(
+        3, DataComponentInterpretation::component_is_part_of_vector);
+      out.add_data_vector(disp, std::vector<std::string>(3, "displacement"), DataOut<3>::type_dof_data, vector3);
+      out.add_data_vector(vel, std::vector<std::string>(3, "velocity"), DataOut<3>::type_dof_data, vector3);
+      for (unsigned int k = 0; k < 6; ++k)
+        {
+          out.add_data_vector(strain[k], std::string("strain_") + names[k], DataOut<3>::type_cell_data);
+          out.add_data_vector(stress[k], std::string("stress_") + names[k], DataOut<3>::type_cell_data);
+        }
+      out.add_data_vector(ply_id, "ply", DataOut<3>::type_cell_data);
+      out.build_patches(ply->mapping(), ply->degree);
+      const std::string piece = "ply" + std::to_string(ply->index + 1) + "_" + tag + ".vtu";
+      std::ofstream     file(directory + "/" + piece);
+      out.write_vtu(file);
+      pieces.push_back(piece);
+      if (&ply == &model.plies.back())
+        {
+          const std::string record = "plies_" + tag + ".pvtu";
+          std::ofstream     pvtu(directory + "/" + record);
+          out.write_pvtu_record(pvtu, pieces);
+          ply_records.emplace_back(solver.time, record);
+          std::ofstream pvd(directory + "/plies.pvd");
+          DataOutBase::write_pvd_record(pvd, ply_records);
+        }
+    }
+  if (!model.interfaces.empty())
+    {
+      const std::string name = "interfaces_" + tag + ".vtu";
+      write_interfaces(solver, name);
+      interface_records.emplace_back(solver.time, name);
+      std::ofstream pvd(directory + "/interfaces.pvd");
+      DataOutBase::write_pvd_record(pvd, interface_records);
+    }
+  ++frames;
+}
+
+void
+OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &name) const
+{
+  // A plain VTU of the slave faces: points at the current corner positions, cell
+  // data averaged over each face's interface points.
+  std::ofstream out(directory + "/" + name);
+  out << std::setprecision(9);
+  std::size_t n_faces = 0, n_points = 0;
+  for (const auto &mi : model.interfaces)
+    {
+      n_faces += mi.paired.face_corners.size() / mi.paired.corners_per_face;
+      n_points += mi.paired.face_corners.size();
+    }
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << n_points << "\" NumberOfCells=\"" << n_faces << "\">\n"
+      << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto &mi : model.interfaces)
+    for (const unsigned int node : mi.paired.face_corners)
+      out << model.X[3 * node] + solver.u[3 * node] << ' ' << model.X[3 * node + 1] + solver.u[3 * node + 1] << ' '
+          << model.X[3 * node + 2] + solver.u[3 * node + 2] << '\n';
+  out << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n_points; ++i)
+    out << i << (i % 12 == 11 ? '\n' : ' ');
+  out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  std::size_t off = 0;
+  for (const auto &mi : model.interfaces)
+    for (std::size_t f = 0; f < mi.paired.face_corners.size() / mi.paired.corners_per_face; ++f)
+      out << (off += mi.paired.corners_per_face) << '\n';
+  out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (const auto &mi : model.interfaces)
+    for (std::size_t f = 0; f < mi.paired.face_corners.size() / mi.paired.corners_per_face; ++f)
+      out << (mi.paired.corners_per_face == 4 ? 9 : 5) << '\n';
+  out << "</DataArray>\n</Cells>\n<CellData>\n";
+  // Face averages: gap (normal, tangential 1, 2), traction (same frame), interface id.
+  std::vector<double> gap(3 * n_faces, 0), traction(3 * n_faces, 0), id(n_faces, 0), count(n_faces, 0);
+  std::size_t         base = 0;
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    {
+      const auto &mi = model.interfaces[k];
+      for (unsigned int p = 0; p < mi.paired.points.n_points; ++p)
+        {
+          const auto         st = interface_point_state(mi.paired.points, mi.law, p, model.X.data(), solver.u.data());
+          const std::size_t  f  = base + mi.paired.point_face[p];
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              gap[3 * f + d] += st.gap[d];
+              traction[3 * f + d] += st.traction[d];
+            }
+          count[f] += 1;
+        }
+      const std::size_t nf = mi.paired.face_corners.size() / mi.paired.corners_per_face;
+      for (std::size_t f = base; f < base + nf; ++f)
+        id[f] = k + 1;
+      base += nf;
+    }
+  auto array = [&](const char *label, const std::vector<double> &data, unsigned int comps) {
+    out << "<DataArray type=\"Float64\" Name=\"" << label << "\" NumberOfComponents=\"" << comps
+        << "\" format=\"ascii\">\n";
+    for (std::size_t f = 0; f < n_faces; ++f)
+      {
+        for (unsigned int d = 0; d < comps; ++d)
+          out << (comps == 1 ? data[f] : (count[f] > 0 ? data[comps * f + d] / count[f] : 0.0)) << ' ';
+        out << '\n';
+      }
+    out << "</DataArray>\n";
+  };
+  array("gap", gap, 3);
+  array("traction", traction, 3);
+  array("interface", id, 1);
+  out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+}
+
+HistoryWriter::HistoryWriter(const Model &m, const std::string &file)
+  : model(m)
+  , out(new std::ofstream(file))
+{
+  *out << "time,kinetic,strain,interface,damping,external_work,reaction_work,balance,balance_fraction,"
+          "applied_x,applied_y,applied_z,reaction_x,reaction_y,reaction_z";
+  for (const auto &p : model.probes)
+    *out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
+  *out << '\n' << std::setprecision(10);
+}
+
+HistoryWriter::~HistoryWriter()
+{
+  delete out;
+}
+
+void
+HistoryWriter::write_row(const ExplicitSolver &s)
+{
+  const auto &e = s.energies;
+  *out << s.energy_time << ',' << e.kinetic << ',' << e.strain << ',' << e.interface << ',' << e.damping << ','
+       << e.external_work << ',' << e.reaction_work << ',' << e.balance() << ',' << e.balance_fraction();
+  for (const double f : s.applied_force)
+    *out << ',' << f;
+  for (const double f : s.reaction_force)
+    *out << ',' << f;
+  // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
+  for (const auto &p : model.probes)
+    for (unsigned int d = 0; d < 3; ++d)
+      *out << ',' << s.u[3 * p.node + d] - (s.n_steps > 0 ? s.dt * s.v[3 * p.node + d] : 0.0);
+  *out << '\n';
+}
+
+void
+write_summary(const std::string &file, const Model &model, const ExplicitSolver &s, const RunFacts &facts)
+{
+  std::ofstream out(file);
+  out << std::setprecision(10);
+  const auto  &e     = s.energies;
+  const double cells = model.n_cells();
+  auto         quote = [](const std::string &t) {
+    std::string q = "\"";
+    for (const char c : t)
+      {
+        if (c == '"' || c == '\\')
+          q += '\\';
+        if (c == '\n')
+          {
+            q += "\\n";
+            continue;
+          }
+        q += c;
+      }
+    return q + "\"";
+  };
+  out << "{\n"
+      << "  \"status\": " << quote(facts.status) << ",\n"
+      << "  \"message\": " << quote(facts.message) << ",\n"
+      << "  \"scene\": " << quote(model.scene.file) << ",\n"
+      << "  \"steps\": " << s.n_steps << ",\n"
+      << "  \"end_time\": " << s.time << ",\n"
+      << "  \"time_step\": " << s.dt << ",\n"
+      << "  \"stable_time_step\": " << model.stable_step.combined << ",\n"
+      << "  \"time_step_limited_by\": " << quote(model.stable_step.limited_by) << ",\n"
+      << "  \"plies\": " << model.plies.size() << ",\n"
+      << "  \"cells\": " << model.n_cells() << ",\n"
+      << "  \"nodes\": " << model.n_nodes << ",\n"
+      << "  \"interface_points\": " << model.n_interface_points() << ",\n"
+      << "  \"threads\": " << s.n_threads() << ",\n"
+      << "  \"wall_seconds\": " << facts.wall_seconds << ",\n"
+      << "  \"element_steps_per_second\": "
+      << (facts.wall_seconds > 0 ? cells * s.n_steps / facts.wall_seconds : 0.0) << ",\n"
+      << "  \"energies\": {\"kinetic\": " << e.kinetic << ", \"strain\": " << e.strain
+      << ", \"interface\": " << e.interface << ", \"damping\": " << e.damping
+      << ", \"external_work\": " << e.external_work << ", \"reaction_work\": " << e.reaction_work
+      << ", \"initial_kinetic\": " << e.initial_kinetic << "},\n"
+      << "  \"balance_error\": " << e.balance_fraction() << ",\n"
+      << "  \"max_balance_error\": " << facts.max_balance_fraction << "\n"
+      << "}\n";
+}
+} // namespace plydem

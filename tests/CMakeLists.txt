@@ -1,0 +1,1 @@
+# Numerical regression tests. Each asserts numbers that can fail.
