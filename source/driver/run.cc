@@ -94,7 +94,7 @@ run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
 
   // The last state known to be good, kept every few steps for a failure report.
   std::vector<double> good_u = solver.u, good_v = solver.v;
-  double              good_time = 0, max_balance = 0;
+  double              good_time = 0, max_balance_abs = 0;
   double              next_vtu = out_spec.vtu_interval, next_history = 0;
   auto                last_progress = clock::now();
   RunFacts            facts;
@@ -105,7 +105,7 @@ run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
       while (solver.n_steps < n_total)
         {
           solver.step();
-          max_balance = std::max(max_balance, solver.energies.balance_fraction());
+          max_balance_abs = std::max(max_balance_abs, std::abs(solver.energies.balance()));
           if (solver.energy_time >= next_history - 1e-12 * dt || solver.n_steps == n_total)
             {
               history.write_row(solver);
@@ -155,6 +155,8 @@ run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
   if (code == exit_success && out_spec.write_vtu)
     writer.write_frame(solver);
   facts.wall_seconds         = std::chrono::duration<double>(clock::now() - start).count();
+  // The largest imbalance of the run against the largest energy of the run.
+  const double max_balance   = solver.energies.largest > 0 ? max_balance_abs / solver.energies.largest : 0.0;
   facts.max_balance_fraction = max_balance;
   write_summary(out_spec.directory + "/summary.json", model, solver, facts);
   if (!options.quiet)

@@ -141,6 +141,10 @@ declare_all(Declarations &d)
   d.add("Grading exponent", "1", Patterns::Double(1, 10), "",
         "p in x = x0 + L s^p (s uniform in [0,1] on each side of x0): 1 is uniform, larger values "
         "concentrate cells at x0 (the smallest cell is about (1/n)^p of the side).");
+  d.add("Random distortion", "0", Patterns::Double(0, 0.3), "",
+        "Moves every vertex by a reproducible random amount up to this fraction of the neighbouring "
+        "cell size, along the directions that keep the outer faces and the ply faces plane (for "
+        "robustness studies of distorted meshes).");
   d.leave();
 
   d.enter("Interfaces");
@@ -376,6 +380,7 @@ build_scene(ParameterHandler &prm, const std::string &file)
   const auto gp          = split(prm.get("Grading point"), ',');
   s.mesh.grading.point   = {{std::stod(gp[0]), std::stod(gp[1])}};
   s.mesh.grading.exponent = prm.get_double("Grading exponent");
+  s.mesh.distortion       = prm.get_double("Random distortion");
   prm.leave_subsection();
 
   const std::size_t n_plies = angles.size();

@@ -186,6 +186,30 @@ add_internal_forces(const ElementBlock &b, const unsigned int begin, const unsig
 }
 
 void
+point_strain_stress(const ElementBlock    &b,
+                    const unsigned int     c,
+                    const unsigned int     q,
+                    const double          *u,
+                    std::array<double, 6> &strain,
+                    std::array<double, 6> &stress)
+{
+  double H[3][3];
+  gradient_at(b, c, q, u, H);
+  double E[3][3];
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      E[i][j] = 0.5 * (H[i][j] + H[j][i] + H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j]);
+  const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
+  strain            = {{E[0][0], E[1][1], E[2][2], E[1][2], E[0][2], E[0][1]}};
+  for (unsigned int I = 0; I < 6; ++I)
+    {
+      stress[I] = 0;
+      for (unsigned int J = 0; J < 6; ++J)
+        stress[I] += b.C[6 * I + J] * e[J];
+    }
+}
+
+void
 cell_average_strain_stress(const ElementBlock    &b,
                            const unsigned int     c,
                            const double          *u,
@@ -198,21 +222,12 @@ cell_average_strain_stress(const ElementBlock    &b,
   double volume = 0;
   for (unsigned int q = 0; q < b.n_qp; ++q)
     {
-      double H[3][3];
-      gradient_at(b, c, q, u, H);
-      double E[3][3];
-      for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int j = 0; j < 3; ++j)
-          E[i][j] = 0.5 * (H[i][j] + H[j][i] + H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j]);
-      const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
-      const double t[6] = {E[0][0], E[1][1], E[2][2], E[1][2], E[0][2], E[0][1]};
+      std::array<double, 6> e, s;
+      point_strain_stress(b, c, q, u, e, s);
       for (unsigned int I = 0; I < 6; ++I)
         {
-          double s = 0;
-          for (unsigned int J = 0; J < 6; ++J)
-            s += b.C[6 * I + J] * e[J];
-          stress[I] += s * W[q];
-          strain[I] += t[I] * W[q];
+          stress[I] += s[I] * W[q];
+          strain[I] += e[I] * W[q];
         }
       volume += W[q];
     }

@@ -50,6 +50,9 @@ struct MeshSpec
   CellType     cell_type = CellType::hexahedron;
   unsigned int degree    = 1;
   GradingSpec  grading;
+  /// Random vertex displacement as a fraction of the local cell size (robustness and
+  /// patch tests); the outer box and the ply faces stay plane.
+  double distortion = 0;
 };
 
 /// Boundary condition on the nodes selected by a region expression.

@@ -49,6 +49,18 @@ add_internal_forces(const ElementBlock &block,
                     double             *force);
 
 /**
+ * Green-Lagrange strain and 2nd Piola-Kirchhoff stress at point @p q of @p cell,
+ * tensor components 11 22 33 23 13 12, laminate frame.
+ */
+void
+point_strain_stress(const ElementBlock    &block,
+                    unsigned int           cell,
+                    unsigned int           q,
+                    const double          *u,
+                    std::array<double, 6> &strain,
+                    std::array<double, 6> &stress);
+
+/**
  * Volume averages over one cell of the Green-Lagrange strain and the 2nd
  * Piola-Kirchhoff stress, tensor components 11 22 33 23 13 12, laminate frame.
  */

@@ -1,0 +1,66 @@
+#pragma once
+// Small helpers shared by the numerical tests: checks that print what they compare,
+// and scene construction from parameter-file text.
+#include <plydem/scene/parameters.h>
+#include <plydem/solver/explicit_solver.h>
+#include <plydem/solver/model.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace plydem::test
+{
+inline int failures = 0;
+
+/// Records a check; prints PASS/FAIL with the numbers.
+inline void
+check(const bool ok, const std::string &what)
+{
+  std::printf("%s: %s\n", ok ? "PASS" : "FAIL", what.c_str());
+  std::fflush(stdout);
+  if (!ok)
+    ++failures;
+}
+
+/// |value - expected| <= tolerance * |expected|.
+inline void
+check_relative(const std::string &what, const double value, const double expected, const double tolerance)
+{
+  const double err = std::abs(value - expected) / std::abs(expected);
+  char         buf[512];
+  std::snprintf(buf, sizeof buf, "%s: %.8g vs %.8g, relative error %.3g (tolerance %.3g)", what.c_str(), value,
+                expected, err, tolerance);
+  check(err <= tolerance, buf);
+}
+
+inline void
+check_below(const std::string &what, const double value, const double limit)
+{
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s: %.6g (limit %.3g)", what.c_str(), value, limit);
+  check(value <= limit, buf);
+}
+
+inline int
+finish()
+{
+  std::printf("%s: %d check(s) failed\n", failures ? "FAILED" : "OK", failures);
+  return failures ? 1 : 0;
+}
+
+inline std::string
+fmt(const char *format, double a)
+{
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a);
+  return buf;
+}
+
+/// Node's reference position.
+inline const double *
+position(const Model &m, unsigned int n)
+{
+  return &m.X[3 * n];
+}
+} // namespace plydem::test
