@@ -8,3 +8,8 @@ function(plydem_test name)
 endfunction()
 
 plydem_test(static_mechanics)
+plydem_test(wave_bar)
+add_executable(test_vibration vibration.cc)
+target_link_libraries(test_vibration plydem_lib)
+deal_ii_setup_target(test_vibration)
+add_test(NAME vibration COMMAND test_vibration ${CMAKE_SOURCE_DIR}/prm/verification/ss_beam_vibration.prm)

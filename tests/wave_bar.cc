@@ -1,0 +1,90 @@
+// 1D wave in a bar (uniaxial strain: lateral displacements held), velocity v0 imposed
+// at x = 0: the front reaches x after x / c with c = sqrt(C11 / rho), and the stress
+// behind it is rho c v0 (BENCHMARKS.md, explicit dynamics checks).
+#include "test_tools.h"
+
+#include <vector>
+
+using namespace plydem;
+using namespace plydem::test;
+
+namespace
+{
+void
+wave(const std::string &cell, unsigned int degree, unsigned int cells)
+{
+  const double L = 0.1, v0 = 1.0;
+  const std::string text =
+    "subsection Laminate\n set Length x = 0.1\n set Length y = 1e-3\n set Layup = 0\n set Ply thickness = 1e-3\nend\n"
+    "subsection Mesh\n set Cell type = " + cell + "\n set Polynomial degree = " + std::to_string(degree) +
+    "\n set Cells in x = " + std::to_string(cells) + "\n set Cells in y = 1\nend\n"
+    "subsection Boundary condition 1\n set Type = fixed\n set Region = 1\n set Components = y, z\nend\n"
+    "subsection Boundary condition 2\n set Type = velocity\n set Region = x < 1e-9\n set Components = x\n"
+    " set Value = 1, 0, 0\nend\n"
+    "subsection Time\n set End time = 1.6e-5\nend\n";
+  const Scene    scene = read_scene_from_string(text, "wave");
+  const Model    model(scene);
+  ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+  const double   rho = model.plies[0]->material.density, C11 = model.plies[0]->block.C[0];
+  const double   c = std::sqrt(C11 / rho), sigma = rho * c * v0;
+  const double   area = 1e-3 * 1e-3;
+
+  // Node at x = L/2 (any of the section's nodes).
+  unsigned int probe = 0;
+  for (unsigned int n = 0; n < model.n_nodes; ++n)
+    if (std::abs(model.X[3 * n] - L / 2) < 1e-9)
+      probe = n;
+  // Behind the front the probe moves at v0: u = v0 (t - x/c). A line fitted to u(t)
+  // once u exceeds half the rise over one cell crossing gives the arrival time as its
+  // zero; the reaction at x = 0 gives the stress until the reflection returns at 2L/c.
+  std::vector<double> ts, us;
+  double              reaction_sum = 0;
+  unsigned int        reaction_n   = 0;
+  const double        t_cross      = L / cells / c;
+  while (solver.time < 1.5 * L / c)
+    {
+      solver.step();
+      const double t = solver.energy_time;
+      const double u = solver.u[3 * probe] - solver.dt * solver.v[3 * probe];
+      if (u > 5 * v0 * t_cross)
+        {
+          ts.push_back(t);
+          us.push_back(u);
+        }
+      if (t > 0.2 * L / c && t < 1.8 * L / c)
+        {
+          // The support pushes the bar along +x: compressive stress rho c v0.
+          reaction_sum += solver.reaction_force[0];
+          ++reaction_n;
+        }
+    }
+  double st = 0, su = 0, stt = 0, stu = 0;
+  const double n = ts.size();
+  for (std::size_t i = 0; i < ts.size(); ++i)
+    {
+      st += ts[i];
+      su += us[i];
+      stt += ts[i] * ts[i];
+      stu += ts[i] * us[i];
+    }
+  const double slope = (n * stu - st * su) / (n * stt - st * st);
+  const double arrival = (st * slope - su) / (n * slope); // the fit's zero
+  const std::string what = "wave in a bar, " + cell + " degree " + std::to_string(degree) + ", " +
+                           std::to_string(cells) + " cells";
+  // 2 %: the front is smeared over a few cells by the discrete dispersion; the fitted
+  // line is insensitive to the ringing behind it.
+  check_relative(what + ": arrival time at L/2 (s)", arrival, L / 2 / c, 0.02);
+  check_relative(what + ": particle velocity behind the front (m/s)", slope, v0, 0.02);
+  // 3 %: the mean over the plateau filters the Gibbs ringing of central differences.
+  check_relative(what + ": stress behind the front (Pa)", reaction_sum / reaction_n / area, sigma, 0.03);
+}
+} // namespace
+
+int
+main()
+{
+  wave("hexahedron", 1, 100);
+  wave("hexahedron", 2, 50);
+  wave("wedge", 1, 100);
+  return finish();
+}
