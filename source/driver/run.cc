@@ -94,6 +94,7 @@ run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
 
   // The last state known to be good, kept every few steps for a failure report.
   std::vector<double> good_u = solver.u, good_v = solver.v;
+  Energies            good_energies = solver.energies;
   double              good_time = 0, max_balance_abs = 0;
   double              next_vtu = out_spec.vtu_interval, next_history = 0;
   auto                last_progress = clock::now();
@@ -116,8 +117,9 @@ run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
           if (solver.n_steps % 64 == 0)
             {
               good_u    = solver.u;
-              good_v    = solver.v;
-              good_time = solver.time;
+              good_v        = solver.v;
+              good_time     = solver.time;
+              good_energies = solver.energies;
             }
           if (out_spec.write_vtu && out_spec.vtu_interval > 0 && solver.time >= next_vtu - 1e-9 * dt &&
               solver.n_steps < n_total)
@@ -148,7 +150,8 @@ run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
           << " s) as frame 'last_good'" << std::endl;
       solver.u    = good_u;
       solver.v    = good_v;
-      solver.time = good_time;
+      solver.time     = good_time;
+      solver.energies = good_energies;
       if (out_spec.write_vtu)
         writer.write_frame(solver, "last_good");
     }

@@ -7,7 +7,9 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <fstream>
 #include <iomanip>
 
@@ -225,29 +227,39 @@ write_summary(const std::string &file, const Model &model, const ExplicitSolver 
       }
     return q + "\"";
   };
+  // JSON has no NaN or Inf: a non-finite number is written as null.
+  auto num = [](const double x) {
+    std::ostringstream o;
+    o << std::setprecision(10);
+    if (std::isfinite(x))
+      o << x;
+    else
+      o << "null";
+    return o.str();
+  };
   out << "{\n"
       << "  \"status\": " << quote(facts.status) << ",\n"
       << "  \"message\": " << quote(facts.message) << ",\n"
       << "  \"scene\": " << quote(model.scene.file) << ",\n"
       << "  \"steps\": " << s.n_steps << ",\n"
-      << "  \"end_time\": " << s.time << ",\n"
-      << "  \"time_step\": " << s.dt << ",\n"
-      << "  \"stable_time_step\": " << model.stable_step.combined << ",\n"
+      << "  \"end_time\": " << num(s.time) << ",\n"
+      << "  \"time_step\": " << num(s.dt) << ",\n"
+      << "  \"stable_time_step\": " << num(model.stable_step.combined) << ",\n"
       << "  \"time_step_limited_by\": " << quote(model.stable_step.limited_by) << ",\n"
       << "  \"plies\": " << model.plies.size() << ",\n"
       << "  \"cells\": " << model.n_cells() << ",\n"
       << "  \"nodes\": " << model.n_nodes << ",\n"
       << "  \"interface_points\": " << model.n_interface_points() << ",\n"
       << "  \"threads\": " << s.n_threads() << ",\n"
-      << "  \"wall_seconds\": " << facts.wall_seconds << ",\n"
+      << "  \"wall_seconds\": " << num(facts.wall_seconds) << ",\n"
       << "  \"element_steps_per_second\": "
-      << (facts.wall_seconds > 0 ? cells * s.n_steps / facts.wall_seconds : 0.0) << ",\n"
-      << "  \"energies\": {\"kinetic\": " << e.kinetic << ", \"strain\": " << e.strain
-      << ", \"interface\": " << e.interface << ", \"damping\": " << e.damping
-      << ", \"external_work\": " << e.external_work << ", \"reaction_work\": " << e.reaction_work
-      << ", \"initial_kinetic\": " << e.initial_kinetic << "},\n"
-      << "  \"balance_error\": " << e.balance_fraction() << ",\n"
-      << "  \"max_balance_error\": " << facts.max_balance_fraction << "\n"
+      << num(facts.wall_seconds > 0 ? cells * s.n_steps / facts.wall_seconds : 0.0) << ",\n"
+      << "  \"energies\": {\"kinetic\": " << num(e.kinetic) << ", \"strain\": " << num(e.strain)
+      << ", \"interface\": " << num(e.interface) << ", \"damping\": " << num(e.damping)
+      << ", \"external_work\": " << num(e.external_work) << ", \"reaction_work\": " << num(e.reaction_work)
+      << ", \"initial_kinetic\": " << num(e.initial_kinetic) << "},\n"
+      << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
+      << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << "\n"
       << "}\n";
 }
 } // namespace plydem

@@ -1,0 +1,5 @@
+#!/usr/bin/env bash
+# Regenerates doc/parameters.md from the parameter declarations.
+set -euo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+"$top/build/plydem" --print-parameters > "$top/doc/parameters.md"
