@@ -62,5 +62,11 @@ main()
                                         " set Cells in y = 1\nend\n",
                                         "two tied plies, non-matching", ke);
   check_relative("two tied plies, non-matching meshes (10 / 7 cells): midspan deflection (m)", nonmatching, one, 0.01);
+
+  const double gauss = deflection("set Layup = 0/0\n set Ply thickness = 1e-3\nend\n"
+                                  "subsection Mesh\n set Polynomial degree = 2\n set Ply cells in x = 10, 7\n"
+                                  " set Cells in y = 1\nend\nsubsection Interfaces\n set Quadrature = gauss\nend\n",
+                                  "two tied plies, non-matching, Gauss points", ke);
+  check_relative("two tied plies, non-matching meshes, Gauss interface points: midspan deflection (m)", gauss, one, 0.01);
   return finish();
 }

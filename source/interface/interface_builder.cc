@@ -8,6 +8,7 @@
 #include <deal.II/grid/tria.h>
 
 #include <cmath>
+#include <map>
 
 namespace plydem
 {
@@ -113,20 +114,24 @@ face_nodes(const dealii::FiniteElement<3, 3> &fe, const double zf)
 } // namespace
 
 PairedInterface
-pair_plies(const Ply &below, const Ply &above)
+pair_plies(const Ply &below, const Ply &above, const InterfaceQuadrature quadrature)
 {
   using namespace dealii;
   PairedInterface result;
-  result.below                         = below.index;
-  result.above                         = above.index;
-  const std::vector<LayerFace> top     = layer_faces(below, true);
-  const std::vector<LayerFace> bottom  = layer_faces(above, false);
-  result.slave_is_below                = top.size() >= bottom.size();
-  const Ply                    &slave  = result.slave_is_below ? below : above;
-  const Ply                    &master = result.slave_is_below ? above : below;
-  const auto                   &sfaces = result.slave_is_below ? top : bottom;
-  const auto                   &mfaces = result.slave_is_below ? bottom : top;
-  const double                  zs = result.slave_is_below ? 1.0 : 0.0, zm = 1.0 - zs;
+  result.below                        = below.index;
+  result.above                        = above.index;
+  const std::vector<LayerFace> top    = layer_faces(below, true);
+  const std::vector<LayerFace> bottom = layer_faces(above, false);
+  result.slave_is_below               = top.size() >= bottom.size();
+  const Ply   &slave  = result.slave_is_below ? below : above;
+  const Ply   &master = result.slave_is_below ? above : below;
+  const auto  &sfaces = result.slave_is_below ? top : bottom;
+  const auto  &mfaces = result.slave_is_below ? bottom : top;
+  const double zs = result.slave_is_below ? 1.0 : 0.0, zm = 1.0 - zs;
+  auto        &ip = result.points;
+  // a_r x a_s of a master face points up (+z); from slave to master only when the
+  // master is above.
+  ip.normal_sign = result.slave_is_below ? 1.0 : -1.0;
 
   // Bins of master faces over their in-plane bounding boxes.
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
@@ -138,7 +143,7 @@ pair_plies(const Ply &below, const Ply &above)
       ymax = std::max(ymax, f.ymax);
     }
   const unsigned int nb = std::max(1u, static_cast<unsigned int>(std::sqrt(double(mfaces.size()))));
-  const double       bx = (xmax - xmin) / nb * (1 + 1e-12), by = (ymax - ymin) / nb * (1 + 1e-12);
+  const double       bx = (xmax - xmin) / nb * (1 + 1e-12) + 1e-300, by = (ymax - ymin) / nb * (1 + 1e-12) + 1e-300;
   auto bin_of = [&](double v, double lo, double w) {
     return std::min(nb - 1, static_cast<unsigned int>(std::max(0.0, (v - lo) / w)));
   };
@@ -151,99 +156,165 @@ pair_plies(const Ply &below, const Ply &above)
   const FiniteElement<3> &fs = slave.scalar_element(), &fmst = master.scalar_element();
   const auto              snodes = face_nodes(fs, zs), mnodes = face_nodes(fmst, zm);
   AssertThrow(snodes.size() == mnodes.size(), ExcInternalError());
-  const unsigned int nf            = snodes.size();
-  result.points.nodes_per_side     = nf;
+  ip.master_per_point = mnodes.size();
 
-  // Face quadrature in unit-face coordinates, lifted to the slave's unit cell.
-  const bool                 triangle = sfaces.empty() ? false : sfaces[0].corners.size() == 3;
-  const Quadrature<2>        q2 = triangle ? Quadrature<2>(QGaussSimplex<2>(slave.degree + 1)) :
-                                             Quadrature<2>(QGauss<2>(slave.degree + 1));
-  std::vector<Point<3>>      unit;
-  for (const auto &p : q2.get_points())
-    unit.emplace_back(p[0], p[1], zs);
-  FEValues<3> fv(slave.mapping(), fs, Quadrature<3>(unit), update_values | update_gradients | update_jacobians |
-                                                               update_quadrature_points);
-  auto &ip = result.points;
+  // Pairs a slave point with the closest master face point; returns its index or
+  // invalid_unsigned_int when it has no partner.
+  auto pair_point = [&](const Point<3> &xs, const double weight, const std::vector<unsigned int> &nodes,
+                        const std::vector<double> &values) {
+    unsigned int best = numbers::invalid_unsigned_int;
+    double       br = 0, bs = 0, bd = 1e300;
+    for (const unsigned int i : bins[bin_of(xs[1], ymin, by) * nb + bin_of(xs[0], xmin, bx)])
+      {
+        double r, s, d;
+        if (project(mfaces[i], xs, r, s, d) && d < bd)
+          {
+            best = i;
+            br   = r;
+            bs   = s;
+            bd   = d;
+          }
+      }
+    if (best == numbers::invalid_unsigned_int)
+      {
+        ++result.n_unpaired;
+        return numbers::invalid_unsigned_int;
+      }
+    const Point<3>     pm(br, bs, zm);
+    const unsigned int mc = mfaces[best].cell;
+    Tensor<1, 3>       xm, ar, as;
+    for (const unsigned int b : mnodes)
+      {
+        const double       N  = fmst.shape_value(b, pm);
+        const auto         dN = fmst.shape_grad(b, pm); // unit-cell derivatives
+        const unsigned int ln = master.local_node(mc, b);
+        ip.master_nodes.push_back(master.block.cell_nodes[mc * master.block.nodes_per_cell + b]);
+        ip.master_values.push_back(N);
+        ip.master_dr.push_back(dN[0]);
+        ip.master_ds.push_back(dN[1]);
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            xm[d] += N * master.X[3 * ln + d];
+            ar[d] += dN[0] * master.X[3 * ln + d];
+            as[d] += dN[1] * master.X[3 * ln + d];
+          }
+      }
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        ip.tangent_r.push_back(ar[d]);
+        ip.tangent_s.push_back(as[d]);
+        ip.g0.push_back(xm[d] - xs[d]);
+      }
+    ip.slave_nodes.insert(ip.slave_nodes.end(), nodes.begin(), nodes.end());
+    ip.slave_values.insert(ip.slave_values.end(), values.begin(), values.end());
+    ip.weight.push_back(weight);
+    return ip.n_points++;
+  };
+
+  const bool         triangle  = !sfaces.empty() && sfaces[0].corners.size() == 3;
+  const bool         nodal     = quadrature == InterfaceQuadrature::nodal && !(triangle && slave.degree == 2);
+  const unsigned int n_corners = triangle ? 3 : 4;
   // The vertex nodes come first in FE_Q and FE_WedgeP, so a face's first nodes are its
   // corners, in unit-face order (0,0) (1,0) (0,1) [(1,1)]; VTK wants a quad's corners
   // in cyclic order.
-  const unsigned int n_corners = triangle ? 3 : 4;
   const unsigned int vtk_order[4] = {0, 1, 3, 2};
-  result.corners_per_face = n_corners;
+  result.corners_per_face         = n_corners;
+  auto slave_node = [&](const LayerFace &f, unsigned int a) {
+    return slave.block.cell_nodes[f.cell * slave.block.nodes_per_cell + a];
+  };
   for (const auto &sf : sfaces)
-    {
-      const unsigned int face_index = result.face_corners.size() / n_corners;
-      for (unsigned int k = 0; k < n_corners; ++k)
-        result.face_corners.push_back(
-          slave.block.cell_nodes[sf.cell * slave.block.nodes_per_cell + snodes[triangle ? k : vtk_order[k]]]);
-      const typename Triangulation<3>::active_cell_iterator cell(&slave.triangulation(), 0, sf.cell);
-      fv.reinit(cell);
-      for (unsigned int q = 0; q < unit.size(); ++q)
-        {
-          const Point<3>      xs = fv.quadrature_point(q);
-          const DerivativeForm<1, 3, 3> J = fv.jacobian(q);
-          Tensor<1, 3> j0, j1;
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              j0[d] = J[d][0];
-              j1[d] = J[d][1];
-            }
-          Tensor<1, 3> n0 = cross_product_3d(j0, j1);
-          const double area = n0.norm() * q2.weight(q);
-          n0 /= n0.norm();
-          if (!result.slave_is_below)
-            n0 = -n0; // the normal points from the slave to the master
-          const Tensor<1, 3> T1 = j0 / j0.norm();
-          const Tensor<1, 3> T2 = cross_product_3d(n0, T1);
+    for (unsigned int k = 0; k < n_corners; ++k)
+      result.face_corners.push_back(slave_node(sf, snodes[triangle ? k : vtk_order[k]]));
 
-          // Partner: the closest master face point among the faces in this bin.
-          unsigned int best = numbers::invalid_unsigned_int;
-          double       br = 0, bs = 0, bd = 1e300;
-          for (const unsigned int i : bins[bin_of(xs[1], ymin, by) * nb + bin_of(xs[0], xmin, bx)])
-            {
-              double r, s, d;
-              if (project(mfaces[i], xs, r, s, d) && d < bd)
-                {
-                  best = i;
-                  br   = r;
-                  bs   = s;
-                  bd   = d;
-                }
-            }
-          if (best == numbers::invalid_unsigned_int)
-            {
-              ++result.n_unpaired;
-              continue;
-            }
-          const Point<3> pm(br, bs, zm);
-          Point<3>       xm;
-          for (unsigned int k = 0; k < nf; ++k)
-            {
-              const unsigned int a  = snodes[k];
-              const unsigned int b  = mnodes[k];
-              const unsigned int mc = mfaces[best].cell;
-              ip.slave_nodes.push_back(slave.block.cell_nodes[sf.cell * slave.block.nodes_per_cell + a]);
-              ip.slave_values.push_back(fv.shape_value(a, q));
-              ip.slave_dt1.push_back(fv.shape_grad(a, q) * T1);
-              ip.slave_dt2.push_back(fv.shape_grad(a, q) * T2);
-              const double nb_value = fmst.shape_value(b, pm);
-              ip.master_nodes.push_back(master.block.cell_nodes[mc * master.block.nodes_per_cell + b]);
-              ip.master_values.push_back(nb_value);
-              const unsigned int ln = master.local_node(mc, b);
-              for (unsigned int d = 0; d < 3; ++d)
-                xm[d] += nb_value * master.X[3 * ln + d];
-            }
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              ip.t1.push_back(T1[d]);
-              ip.t2.push_back(T2[d]);
-              ip.g0.push_back(xm[d] - xs[d]);
-            }
-          ip.weight.push_back(area);
-          result.point_face.push_back(face_index);
-          ++ip.n_points;
+  // Quadrature points in unit-face coordinates (r, s) with weights: the face nodes
+  // with Newton-Cotes / Gauss-Lobatto weights, or Gauss points.
+  std::vector<Point<3>> unit;
+  std::vector<double>   unit_weight;
+  if (nodal)
+    {
+      const auto pts = fs.get_unit_support_points();
+      for (const unsigned int a : snodes)
+        {
+          unit.emplace_back(pts[a][0], pts[a][1], zs);
+          auto w1 = [&](double x) { return slave.degree == 1 ? 0.5 : (std::abs(x - 0.5) < 1e-12 ? 4.0 / 6 : 1.0 / 6); };
+          unit_weight.push_back(triangle ? 1.0 / 6 : w1(pts[a][0]) * w1(pts[a][1]));
         }
     }
+  else
+    {
+      const Quadrature<2> q2 = triangle ? Quadrature<2>(QGaussSimplex<2>(slave.degree + 1)) :
+                                          Quadrature<2>(QGauss<2>(slave.degree + 1));
+      for (unsigned int q = 0; q < q2.size(); ++q)
+        {
+          unit.emplace_back(q2.point(q)[0], q2.point(q)[1], zs);
+          unit_weight.push_back(q2.weight(q));
+        }
+    }
+  ip.slave_per_point = nodal ? 1 : snodes.size();
+  FEValues<3> fv(slave.mapping(), fs, Quadrature<3>(unit), update_values | update_jacobians | update_quadrature_points);
+  auto area_weight = [&](unsigned int q) {
+    const DerivativeForm<1, 3, 3> J = fv.jacobian(q);
+    Tensor<1, 3>                  j0, j1;
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        j0[d] = J[d][0];
+        j1[d] = J[d][1];
+      }
+    return cross_product_3d(j0, j1).norm() * unit_weight[q];
+  };
+
+  result.face_offsets.push_back(0);
+  if (nodal)
+    {
+      // Nodal weights summed over the faces that share a node, then one point per node.
+      std::map<unsigned int, std::pair<double, Point<3>>> node_weight;
+      std::vector<unsigned int>                           order;
+      for (const auto &sf : sfaces)
+        {
+          fv.reinit(typename Triangulation<3>::active_cell_iterator(&slave.triangulation(), 0, sf.cell));
+          for (unsigned int q = 0; q < unit.size(); ++q)
+            {
+              const unsigned int node = slave_node(sf, snodes[q]);
+              auto [it, fresh]        = node_weight.emplace(node, std::make_pair(0.0, fv.quadrature_point(q)));
+              it->second.first += area_weight(q);
+              if (fresh)
+                order.push_back(node);
+            }
+        }
+      std::map<unsigned int, unsigned int> point_of;
+      for (const unsigned int node : order)
+        {
+          const auto &[w, x] = node_weight[node];
+          const unsigned int p = pair_point(x, w, {node}, {1.0});
+          if (p != numbers::invalid_unsigned_int)
+            point_of[node] = p;
+        }
+      for (const auto &sf : sfaces)
+        {
+          for (const unsigned int a : snodes)
+            if (const auto it = point_of.find(slave_node(sf, a)); it != point_of.end())
+              result.face_points.push_back(it->second);
+          result.face_offsets.push_back(result.face_points.size());
+        }
+    }
+  else
+    for (const auto &sf : sfaces)
+      {
+        fv.reinit(typename Triangulation<3>::active_cell_iterator(&slave.triangulation(), 0, sf.cell));
+        std::vector<unsigned int> nodes;
+        for (const unsigned int a : snodes)
+          nodes.push_back(slave_node(sf, a));
+        for (unsigned int q = 0; q < unit.size(); ++q)
+          {
+            std::vector<double> values;
+            for (const unsigned int a : snodes)
+              values.push_back(fv.shape_value(a, q));
+            const unsigned int p = pair_point(fv.quadrature_point(q), area_weight(q), nodes, values);
+            if (p != numbers::invalid_unsigned_int)
+              result.face_points.push_back(p);
+          }
+        result.face_offsets.push_back(result.face_points.size());
+      }
   return result;
 }
 } // namespace plydem

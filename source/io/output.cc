@@ -139,18 +139,21 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     {
       const auto &mi = model.interfaces[k];
+      std::vector<InterfacePointState> states(mi.paired.points.n_points);
       for (unsigned int p = 0; p < mi.paired.points.n_points; ++p)
-        {
-          const auto         st = interface_point_state(mi.paired.points, mi.law, p, model.X.data(), solver.u.data());
-          const std::size_t  f  = base + mi.paired.point_face[p];
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              gap[3 * f + d] += st.gap[d];
-              traction[3 * f + d] += st.traction[d];
-            }
-          count[f] += 1;
-        }
+        states[p] = interface_point_state(mi.paired.points, mi.law, p, solver.u.data());
       const std::size_t nf = mi.paired.face_corners.size() / mi.paired.corners_per_face;
+      for (std::size_t lf = 0; lf < nf; ++lf)
+        for (unsigned int k = mi.paired.face_offsets[lf]; k < mi.paired.face_offsets[lf + 1]; ++k)
+          {
+            const auto &st = states[mi.paired.face_points[k]];
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                gap[3 * (base + lf) + d] += st.gap[d];
+                traction[3 * (base + lf) + d] += st.traction[d];
+              }
+            count[base + lf] += 1;
+          }
       for (std::size_t f = base; f < base + nf; ++f)
         id[f] = k + 1;
       base += nf;

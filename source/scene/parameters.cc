@@ -159,6 +159,11 @@ declare_all(Declarations &d)
   d.add("Penalty factor", "50", Patterns::Double(1, max_double), "",
         "alpha in K = alpha E / t (Turon et al. 2007: alpha >= 50 keeps the added compliance "
         "near 2 %).");
+  d.add("Quadrature", "nodal", Patterns::Selection("nodal|gauss"), "",
+        "Integration of the interface over the faces of the finer ply: 'nodal' (Newton-Cotes / "
+        "Gauss-Lobatto points at the face nodes, one point per node; free of the traction "
+        "oscillations of Gauss integration, Schellekens & de Borst 1993) or 'gauss'. Degree-2 "
+        "wedge faces always use Gauss points.");
   d.leave();
 
   for (unsigned int i = 1; i <= n_bc_slots; ++i)
@@ -438,6 +443,7 @@ build_scene(ParameterHandler &prm, const std::string &file)
   s.interfaces.normal_stiffness     = prm.get_double("Normal stiffness");
   s.interfaces.tangential_stiffness = prm.get_double("Tangential stiffness");
   s.interfaces.penalty_factor       = prm.get_double("Penalty factor");
+  s.interfaces.nodal_quadrature     = prm.get("Quadrature") == "nodal";
   prm.leave_subsection();
 
   for (unsigned int i = 1; i <= n_bc_slots; ++i)

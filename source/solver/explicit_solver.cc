@@ -1,5 +1,7 @@
 #include <plydem/solver/explicit_solver.h>
 
+#include <deal.II/base/exceptions.h>
+
 #include <algorithm>
 #include <cmath>
 #include <thread>
@@ -28,7 +30,16 @@ ExplicitSolver::ExplicitSolver(const Model &m, const double time_step, const uns
   load_amplitude_prev.assign(model.loads.size(), 0.0);
   thread_sum.assign(4 * pool.size(), 0.0);
   partition();
-  for (std::size_t i = 0; i < nd; ++i)
+  set_initial_velocity(model.initial_velocity);
+}
+
+void
+ExplicitSolver::set_initial_velocity(const std::vector<double> &velocity)
+{
+  Assert(n_steps == 0, dealii::ExcInternalError());
+  v                        = velocity;
+  energies.initial_kinetic = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
     energies.initial_kinetic += 0.5 * model.mass[i / 3] * v[i] * v[i];
   energies.kinetic = energies.initial_kinetic;
   energies.largest = energies.initial_kinetic;
@@ -57,7 +68,7 @@ ExplicitSolver::partition()
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     {
       const auto &ip = model.interfaces[k].paired.points;
-      ranges.push_back({true, k, ip.n_points, 6.0 * ip.nodes_per_side});
+      ranges.push_back({true, k, ip.n_points, 3.0 * (ip.slave_per_point + 3 * ip.master_per_point)});
       total += ranges.back().n * ranges.back().cost_each;
     }
   const unsigned int nt = pool.size();
@@ -98,7 +109,7 @@ ExplicitSolver::compute_forces(std::vector<double> &f, double &strain_energy, do
       if (w.interface)
         {
           const auto &mi = model.interfaces[w.index];
-          ie += add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, model.X.data(), u.data(), out);
+          ie += add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, u.data(), out);
         }
       else
         se += add_internal_forces(model.plies[w.index]->block, w.begin, w.end, u.data(), out);

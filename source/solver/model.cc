@@ -57,7 +57,8 @@ Model::Model(const Scene &s)
     for (unsigned int p = 0; p + 1 < plies.size(); ++p)
       {
         ModelInterface mi;
-        mi.paired            = pair_plies(*plies[p], *plies[p + 1]);
+        mi.paired = pair_plies(*plies[p], *plies[p + 1],
+                               scene.interfaces.nodal_quadrature ? InterfaceQuadrature::nodal : InterfaceQuadrature::gauss);
         const Ply &a = *plies[p], &b = *plies[p + 1];
         const double t       = std::min(a.z1 - a.z0, b.z1 - b.z0);
         const double alpha   = scene.interfaces.penalty_factor;
@@ -287,15 +288,16 @@ Model::compute_stable_step()
       std::fill(row.begin(), row.end(), 0.0);
       for (unsigned int p = 0; p < ip.n_points; ++p)
         {
-          const unsigned int nf  = ip.nodes_per_side;
+          const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
           double             sum = 0;
-          for (unsigned int a = 0; a < nf; ++a)
-            sum += std::abs(ip.slave_values[p * nf + a]) + std::abs(ip.master_values[p * nf + a]);
-          for (unsigned int a = 0; a < nf; ++a)
-            {
-              row[ip.slave_nodes[p * nf + a]] += kmax * ip.weight[p] * std::abs(ip.slave_values[p * nf + a]) * sum;
-              row[ip.master_nodes[p * nf + a]] += kmax * ip.weight[p] * std::abs(ip.master_values[p * nf + a]) * sum;
-            }
+          for (unsigned int a = 0; a < ns; ++a)
+            sum += std::abs(ip.slave_values[p * ns + a]);
+          for (unsigned int b = 0; b < nm; ++b)
+            sum += std::abs(ip.master_values[p * nm + b]);
+          for (unsigned int a = 0; a < ns; ++a)
+            row[ip.slave_nodes[p * ns + a]] += kmax * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
+          for (unsigned int b = 0; b < nm; ++b)
+            row[ip.master_nodes[p * nm + b]] += kmax * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
         }
       for (unsigned int n = 0; n < n_nodes; ++n)
         if (row[n] / mass[n] > omega2_i)
@@ -344,8 +346,8 @@ Model::memory_estimate(const unsigned int threads) const
   for (const auto &i : interfaces)
     {
       const auto &ip = i.paired.points;
-      bytes += ip.slave_nodes.size() * 2 * sizeof(unsigned int) + ip.slave_values.size() * 4 * sizeof(double) +
-               ip.n_points * 10 * sizeof(double);
+      bytes += (ip.slave_nodes.size() + ip.master_nodes.size()) * sizeof(unsigned int) +
+               (ip.slave_values.size() + 3 * ip.master_values.size() + 10 * ip.n_points) * sizeof(double);
     }
   // Solver: u, v, force, previous velocity for energies, and one force buffer per
   // extra thread.

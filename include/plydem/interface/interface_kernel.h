@@ -4,22 +4,25 @@
  * Face-to-face penalty interface between two plies: plain data and pure functions,
  * no deal.II (compiled for the host CPU like the element kernel).
  *
- * Each interface point is a quadrature point of a face of the "slave" ply paired with
- * its closest point on a face of the "master" ply. The gap is
- *   g = x_m - x_s - g0,   x = X + u interpolated with the face shape functions,
- * with g0 the reference gap of the pairing (zero for matching flat plies). The local
- * frame (n, t1, t2) follows the current slave face: t_k = T_k + sum_a u_a (dN_a/dX . T_k),
- * n = t1 x t2 / |t1 x t2|, so the split into normal and tangential gap is correct under
- * large rotations. The law turns the local gap into a local traction; the traction
- * times the point's area weight acts on the slave nodes (+) and the master nodes (-),
- * equal and opposite, so momentum is conserved.
+ * Each interface point is a quadrature point of the faces of the "slave" ply paired
+ * with its closest point on a face of the "master" ply. The displacement jump is
+ *   [u] = sum_b N_b u_b (master) - sum_a N_a u_a (slave),
+ * and the local frame (n, t1, t2) follows the current master face at the partner
+ * point: a_r = A_r + sum_b dN_b/dr u_b (likewise a_s), n = +-a_r x a_s / |a_r x a_s|
+ * oriented from slave to master, t1 = a_r / |a_r|, t2 = n x t1; so the split into
+ * normal and tangential gap is correct under large rotations. The law turns the local
+ * gap into a local traction; the traction times the point's area weight acts on the
+ * slave nodes (+) and the master nodes (-), equal and opposite, so momentum is
+ * conserved.
  */
 #include <array>
 #include <vector>
 
 namespace plydem
 {
-/// Linear penalty tie: t_N = k_N g_N, t_T = k_T g_T (bonded plies).
+/// Linear penalty tie: t_N = k_N g_N, t_T = k_T g_T (bonded plies). The gap is the
+/// displacement jump, so the plies are stress-free in the reference configuration
+/// whatever the pairing tolerance.
 struct TiedLaw
 {
   double normal_stiffness;     ///< N/m^3
@@ -40,14 +43,20 @@ struct TiedLaw
 /// The paired points of one interface.
 struct InterfacePoints
 {
-  unsigned int n_points       = 0;
-  unsigned int nodes_per_side = 0; ///< face nodes of one side (3, 4, 6 or 9)
-  /// [p][a]: global node, shape value, and for the slave side the tangential
-  /// derivatives dN_a/dX . T1 and . T2.
-  std::vector<unsigned int> slave_nodes, master_nodes;
-  std::vector<double>       slave_values, master_values, slave_dt1, slave_dt2;
-  /// [p][3]: reference tangents T1, T2 of the slave face and the reference gap g0.
-  std::vector<double> t1, t2, g0;
+  unsigned int n_points         = 0;
+  unsigned int slave_per_point  = 0; ///< 1 for nodal quadrature, the face's nodes for Gauss
+  unsigned int master_per_point = 0; ///< the master face's nodes (3, 4, 6 or 9)
+  /// +1 when a_r x a_s of the master face points from the slave to the master, else -1.
+  double normal_sign = 1;
+  /// [p][a]: slave nodes and shape values.
+  std::vector<unsigned int> slave_nodes;
+  std::vector<double>       slave_values;
+  /// [p][b]: master nodes, shape values and derivatives along the unit-face axes r, s.
+  std::vector<unsigned int> master_nodes;
+  std::vector<double>       master_values, master_dr, master_ds;
+  /// [p][3]: reference tangents A_r, A_s of the master face, and the reference gap
+  /// x_m - x_s of the pairing (zero for matching flat plies).
+  std::vector<double> tangent_r, tangent_s, g0;
   /// [p]: area weight (m^2).
   std::vector<double> weight;
 };
@@ -61,23 +70,18 @@ struct InterfacePointState
 
 /**
  * Subtracts the interface forces of points [begin, end) from @p force (which holds
- * internal minus contact forces); returns the stored energy. @p X are reference
- * positions and @p u displacements, 3 per global node.
+ * internal minus contact forces); returns the stored energy. @p u are displacements,
+ * 3 per global node.
  */
 double
 add_interface_forces(const InterfacePoints &points,
                      const TiedLaw         &law,
                      unsigned int           begin,
                      unsigned int           end,
-                     const double          *X,
                      const double          *u,
                      double                *force);
 
 /// The state of point @p p (output path).
 InterfacePointState
-interface_point_state(const InterfacePoints &points,
-                      const TiedLaw         &law,
-                      unsigned int           p,
-                      const double          *X,
-                      const double          *u);
+interface_point_state(const InterfacePoints &points, const TiedLaw &law, unsigned int p, const double *u);
 } // namespace plydem

@@ -112,6 +112,7 @@ struct InterfaceSpec
   double normal_stiffness     = 0;  ///< N/m^3; 0: penalty factor x E3 / t
   double tangential_stiffness = 0;  ///< N/m^3; 0: penalty factor x G13 / t
   double penalty_factor       = 50; ///< Turon et al.: alpha >= 50
+  bool   nodal_quadrature     = true; ///< false: Gauss points on the slave faces
 };
 
 struct TimeSpec

@@ -44,6 +44,10 @@ public:
   ExplicitSolver(const Model &model, double time_step, unsigned int threads);
   ~ExplicitSolver();
 
+  /// Replaces the initial velocity (before the first step).
+  void
+  set_initial_velocity(const std::vector<double> &velocity);
+
   /// One step from t to t + dt.
   void
   step();
