@@ -16,3 +16,6 @@ add_test(NAME vibration COMMAND test_vibration ${CMAKE_SOURCE_DIR}/prm/verificat
 plydem_test(tied_plies)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME command_line COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.py $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR})
+# The quick-start scene: runs, completes, and keeps its energy balance within 1 %.
+add_test(NAME quickstart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_scene_check.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR}/prm/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/quickstart 0.01)

@@ -68,7 +68,9 @@ ExplicitSolver::partition()
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     {
       const auto &ip = model.interfaces[k].paired.points;
-      ranges.push_back({true, k, ip.n_points, 3.0 * (ip.slave_per_point + 3 * ip.master_per_point)});
+      // Measured: a nodal point with a 4-node master face costs about a fifth of a
+      // degree-1 hexahedron (nodes x points = 64).
+      ranges.push_back({true, k, ip.n_points, 2.5 * (ip.slave_per_point + ip.master_per_point)});
       total += ranges.back().n * ranges.back().cost_each;
     }
   const unsigned int nt = pool.size();
