@@ -3,6 +3,8 @@
 // behind it is rho c v0 (BENCHMARKS.md, explicit dynamics checks).
 #include "test_tools.h"
 
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 using namespace plydem;
@@ -10,18 +12,14 @@ using namespace plydem::test;
 
 namespace
 {
+std::string base_text; // prm/verification/wave_bar.prm
+
 void
 wave(const std::string &cell, unsigned int degree, unsigned int cells)
 {
-  const double L = 0.1, v0 = 1.0;
-  const std::string text =
-    "subsection Laminate\n set Length x = 0.1\n set Length y = 1e-3\n set Layup = 0\n set Ply thickness = 1e-3\nend\n"
-    "subsection Mesh\n set Cell type = " + cell + "\n set Polynomial degree = " + std::to_string(degree) +
-    "\n set Cells in x = " + std::to_string(cells) + "\n set Cells in y = 1\nend\n"
-    "subsection Boundary condition 1\n set Type = fixed\n set Region = 1\n set Components = y, z\nend\n"
-    "subsection Boundary condition 2\n set Type = velocity\n set Region = x < 1e-9\n set Components = x\n"
-    " set Value = 1, 0, 0\nend\n"
-    "subsection Time\n set End time = 1.6e-5\nend\n";
+  const double      L = 0.1, v0 = 1.0;
+  const std::string text = base_text + "subsection Mesh\n set Cell type = " + cell + "\n set Polynomial degree = " +
+                           std::to_string(degree) + "\n set Cells in x = " + std::to_string(cells) + "\nend\n";
   const Scene    scene = read_scene_from_string(text, "wave");
   const Model    model(scene);
   ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
@@ -81,8 +79,17 @@ wave(const std::string &cell, unsigned int degree, unsigned int cells)
 } // namespace
 
 int
-main()
+main(int argc, char **argv)
 {
+  if (argc < 2)
+    {
+      std::printf("usage: test_wave_bar prm/verification/wave_bar.prm\n");
+      return 1;
+    }
+  std::ifstream     in(argv[1]);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  base_text = ss.str();
   wave("hexahedron", 1, 100);
   wave("hexahedron", 2, 50);
   wave("wedge", 1, 100);
