@@ -21,31 +21,34 @@ main(int argc, char **argv)
 {
   using namespace plydem;
   if (argc != 6)
-    {
-      std::fprintf(stderr, "usage: %s NX NZ STEPS THREADS free|tied\n", argv[0]);
-      return 2;
-    }
-  const unsigned int nx = std::stoul(argv[1]), nz = std::stoul(argv[2]), steps = std::stoul(argv[3]);
+  {
+    std::fprintf(stderr, "usage: %s NX NZ STEPS THREADS free|tied\n", argv[0]);
+    return 2;
+  }
+  const unsigned int nx = std::stoul(argv[1]), nz = std::stoul(argv[2]),
+                     steps = std::stoul(argv[3]);
   const unsigned int threads = std::stoul(argv[4]);
-  const std::string  law     = argv[5];
-  std::string        layup;
+  const std::string law = argv[5];
+  std::string layup;
   for (unsigned int k = 0; k < nz; ++k)
     layup += (k ? "/" : "") + std::string(k % 2 ? "90" : "0");
-  const std::string text = "subsection Laminate\n set Length x = " + std::to_string(nx * 1e-3) +
-                           "\n set Length y = " + std::to_string(nx * 1e-3) + "\n set Layup = " + layup +
-                           "\n set Ply thickness = 1.25e-4\nend\nsubsection Mesh\n set Cells in x = " +
-                           std::to_string(nx) + "\n set Cells in y = " + std::to_string(nx) +
-                           "\nend\nsubsection Interfaces\n set Law = " + law + "\nend\n";
-  const auto   t_setup = std::chrono::steady_clock::now();
-  const Scene  scene   = read_scene_from_string(text, "bench");
-  const Model  model(scene);
-  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+  const std::string text =
+      "subsection Laminate\n set Length x = " + std::to_string(nx * 1e-3) +
+      "\n set Length y = " + std::to_string(nx * 1e-3) + "\n set Layup = " + layup +
+      "\n set Ply thickness = 1.25e-4\nend\nsubsection Mesh\n set Cells in x = " +
+      std::to_string(nx) + "\n set Cells in y = " + std::to_string(nx) +
+      "\nend\nsubsection Interfaces\n set Law = " + law + "\nend\n";
+  const auto t_setup = std::chrono::steady_clock::now();
+  const Scene scene = read_scene_from_string(text, "bench");
+  const Model model(scene);
+  const double setup =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
   // The reference's time step (1e-8 s), or the stable one where the interface springs
   // need less; the cost of a step does not depend on it.
   ExplicitSolver solver(model, std::min(1e-8, 0.9 * model.stable_step.combined), threads);
-  std::mt19937                           rng(1);
+  std::mt19937 rng(1);
   std::uniform_real_distribution<double> random_velocity(-1e-3, 1e-3);
-  std::vector<double>                    v0(solver.v.size());
+  std::vector<double> v0(solver.v.size());
   for (double &x : v0)
     x = random_velocity(rng);
   solver.set_initial_velocity(v0);
@@ -54,25 +57,30 @@ main(int argc, char **argv)
   const auto start = std::chrono::steady_clock::now();
   for (unsigned int s = 0; s < steps; ++s)
     solver.step();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double cells   = model.n_cells();
-  std::printf("plydem_bench: %u cells, %u interface points, %u steps, %u thread(s), interfaces %s, setup %.2f s, "
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cells = model.n_cells();
+  std::printf("plydem_bench: %u cells, %u interface points, %u steps, %u thread(s), interfaces %s, "
+              "setup %.2f s, "
               "kinetic energy %.6e J\n",
-              model.n_cells(), model.n_interface_points(), steps, solver.n_threads(), law.c_str(), setup,
-              solver.energies.kinetic);
+              model.n_cells(), model.n_interface_points(), steps, solver.n_threads(), law.c_str(),
+              setup, solver.energies.kinetic);
   std::printf("%.4f us per element-step\n", seconds / cells / steps * 1e6);
 
   if (!model.interfaces.empty())
-    {
-      // The interface forces alone, single-threaded, against the single-threaded step.
-      std::vector<double> f(solver.u.size(), 0.0);
-      const auto          t0 = std::chrono::steady_clock::now();
-      for (unsigned int s = 0; s < steps; ++s)
-        for (const auto &mi : model.interfaces)
-          add_interface_forces(mi.paired.points, mi.law, 0, mi.paired.points.n_points, solver.u.data(), f.data());
-      const double t_if = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("interface forces: %.4f us per element-step, %.1f %% of the step (%u thread(s))\n",
-                  t_if / cells / steps * 1e6, 100 * t_if / seconds / solver.n_threads(), solver.n_threads());
-    }
+  {
+    // The interface forces alone, single-threaded, against the single-threaded step.
+    std::vector<double> f(solver.u.size(), 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (unsigned int s = 0; s < steps; ++s)
+      for (const auto &mi : model.interfaces)
+        add_interface_forces(mi.paired.points, mi.law, 0, mi.paired.points.n_points,
+                             solver.u.data(), f.data());
+    const double t_if =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("interface forces: %.4f us per element-step, %.1f %% of the step (%u thread(s))\n",
+                t_if / cells / steps * 1e6, 100 * t_if / seconds / solver.n_threads(),
+                solver.n_threads());
+  }
   return 0;
 }

@@ -12,12 +12,17 @@ void
 usage(std::ostream &out)
 {
   out << "usage: plydem [--threads N] [--quiet] SCENE.prm   run a scene\n"
-         "       plydem --check SCENE.prm                   validate it and report the model size,\n"
-         "                                                  stable time step and memory, without running\n"
-         "       plydem --print-parameters                  every parameter with its default, allowed\n"
-         "                                                  values, unit and documentation (Markdown)\n"
+         "       plydem --check SCENE.prm                   validate it and report the model "
+         "size,\n"
+         "                                                  stable time step and memory, without "
+         "running\n"
+         "       plydem --print-parameters                  every parameter with its default, "
+         "allowed\n"
+         "                                                  values, unit and documentation "
+         "(Markdown)\n"
          "       plydem --help\n"
-         "exit codes: 0 success, 2 bad input, 3 numerical failure (the last good state is written)\n";
+         "exit codes: 0 success, 2 bad input, 3 numerical failure (the last good state is "
+         "written)\n";
 }
 } // namespace
 
@@ -25,73 +30,75 @@ int
 main(int argc, char **argv)
 {
   using namespace plydem;
-  bool               check = false;
-  RunOptions         options;
-  std::string        scene_file;
+  bool check = false;
+  RunOptions options;
+  std::string scene_file;
   for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h")
     {
-      const std::string a = argv[i];
-      if (a == "--help" || a == "-h")
-        {
-          usage(std::cout);
-          return exit_success;
-        }
-      if (a == "--print-parameters")
-        {
-          print_parameters(std::cout);
-          return exit_success;
-        }
-      if (a == "--check")
-        check = true;
-      else if (a == "--quiet")
-        options.quiet = true;
-      else if (a == "--threads" && i + 1 < argc)
-        {
-          const std::string n = argv[++i];
-          if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos || std::stoul(n) > 256)
-            {
-              std::cerr << "plydem: --threads '" << n << "': allowed: an integer 0..256 (0: all cores)\n";
-              return exit_bad_input;
-            }
-          options.threads = std::stoul(n);
-        }
-      else if (!a.empty() && a[0] == '-')
-        {
-          std::cerr << "plydem: unknown option '" << a << "'\n";
-          usage(std::cerr);
-          return exit_bad_input;
-        }
-      else if (scene_file.empty())
-        scene_file = a;
-      else
-        {
-          std::cerr << "plydem: more than one scene file given ('" << scene_file << "', '" << a << "')\n";
-          return exit_bad_input;
-        }
+      usage(std::cout);
+      return exit_success;
     }
-  if (scene_file.empty())
+    if (a == "--print-parameters")
     {
+      print_parameters(std::cout);
+      return exit_success;
+    }
+    if (a == "--check")
+      check = true;
+    else if (a == "--quiet")
+      options.quiet = true;
+    else if (a == "--threads" && i + 1 < argc)
+    {
+      const std::string n = argv[++i];
+      if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos ||
+          std::stoul(n) > 256)
+      {
+        std::cerr << "plydem: --threads '" << n << "': allowed: an integer 0..256 (0: all cores)\n";
+        return exit_bad_input;
+      }
+      options.threads = std::stoul(n);
+    }
+    else if (!a.empty() && a[0] == '-')
+    {
+      std::cerr << "plydem: unknown option '" << a << "'\n";
       usage(std::cerr);
       return exit_bad_input;
     }
-  try
+    else if (scene_file.empty())
+      scene_file = a;
+    else
     {
-      const Scene scene = read_scene(scene_file);
-      if (check)
-        {
-          check_scene(scene, std::cout);
-          return exit_success;
-        }
-      return run_scene(scene, options, std::cout);
-    }
-  catch (InputError &e)
-    {
-      std::cerr << "plydem: " << e.what() << std::endl;
+      std::cerr << "plydem: more than one scene file given ('" << scene_file << "', '" << a
+                << "')\n";
       return exit_bad_input;
     }
-  catch (std::exception &e)
+  }
+  if (scene_file.empty())
+  {
+    usage(std::cerr);
+    return exit_bad_input;
+  }
+  try
+  {
+    const Scene scene = read_scene(scene_file);
+    if (check)
     {
-      std::cerr << "plydem: internal error: " << e.what() << std::endl;
-      return 1;
+      check_scene(scene, std::cout);
+      return exit_success;
     }
+    return run_scene(scene, options, std::cout);
+  }
+  catch (InputError &e)
+  {
+    std::cerr << "plydem: " << e.what() << std::endl;
+    return exit_bad_input;
+  }
+  catch (std::exception &e)
+  {
+    std::cerr << "plydem: internal error: " << e.what() << std::endl;
+    return 1;
+  }
 }

@@ -25,12 +25,15 @@ check(const bool ok, const std::string &what)
 
 /// |value - expected| <= tolerance * |expected|.
 inline void
-check_relative(const std::string &what, const double value, const double expected, const double tolerance)
+check_relative(const std::string &what,
+               const double value,
+               const double expected,
+               const double tolerance)
 {
   const double err = std::abs(value - expected) / std::abs(expected);
-  char         buf[512];
-  std::snprintf(buf, sizeof buf, "%s: %.8g vs %.8g, relative error %.3g (tolerance %.3g)", what.c_str(), value,
-                expected, err, tolerance);
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s: %.8g vs %.8g, relative error %.3g (tolerance %.3g)",
+                what.c_str(), value, expected, err, tolerance);
   check(err <= tolerance, buf);
 }
 

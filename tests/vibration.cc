@@ -21,14 +21,15 @@ timoshenko_omega(double E, double G, double rho, double L, double b, double h)
 {
   const double kappa = 5.0 / 6, A = b * h, I = b * h * h * h / 12, k = M_PI / L;
   const double a2 = rho * rho * A * I;
-  const double a1 = -(rho * A * E * I * k * k + rho * A * kappa * G * A + rho * I * kappa * G * A * k * k);
+  const double a1 =
+      -(rho * A * E * I * k * k + rho * A * kappa * G * A + rho * I * kappa * G * A * k * k);
   const double a0 = kappa * G * A * E * I * k * k * k * k;
   return std::sqrt((-a1 - std::sqrt(a1 * a1 - 4 * a2 * a0)) / (2 * a2));
 }
 
 struct Result
 {
-  double       omega, max_balance;
+  double omega, max_balance;
   unsigned int steps;
 };
 
@@ -37,26 +38,29 @@ struct Result
 Result
 run(const std::string &overrides, double omega_guess, unsigned int steps)
 {
-  const Scene    scene = read_scene_from_string(base_text + overrides, "ss_beam_vibration.prm");
-  const Model    model(scene);
+  const Scene scene = read_scene_from_string(base_text + overrides, "ss_beam_vibration.prm");
+  const Model model(scene);
   ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
   const unsigned int probe = model.probes[0].node;
-  const unsigned int n     = steps > 0 ? steps : static_cast<unsigned int>(2.2 * 2 * M_PI / omega_guess / solver.dt);
+  const unsigned int n =
+      steps > 0 ? steps : static_cast<unsigned int>(2.2 * 2 * M_PI / omega_guess / solver.dt);
   std::vector<double> crossings;
-  double              prev = 0, max_abs_balance = 0;
+  double prev = 0, max_abs_balance = 0;
   for (unsigned int s = 0; s < n; ++s)
-    {
-      solver.step();
-      max_abs_balance = std::max(max_abs_balance, std::abs(solver.energies.balance()));
-      const double w  = solver.u[3 * probe + 2] - solver.dt * solver.v[3 * probe + 2];
-      // Downward zero crossings of the displacement (it starts upwards), interpolated.
-      if (s > 0 && prev > 0 && w <= 0)
-        crossings.push_back(solver.energy_time - solver.dt * w / (w - prev));
-      prev = w;
-    }
+  {
+    solver.step();
+    max_abs_balance = std::max(max_abs_balance, std::abs(solver.energies.balance()));
+    const double w = solver.u[3 * probe + 2] - solver.dt * solver.v[3 * probe + 2];
+    // Downward zero crossings of the displacement (it starts upwards), interpolated.
+    if (s > 0 && prev > 0 && w <= 0)
+      crossings.push_back(solver.energy_time - solver.dt * w / (w - prev));
+    prev = w;
+  }
   Result r;
-  r.steps       = n;
-  r.omega       = crossings.size() >= 2 ? 2 * M_PI * (crossings.size() - 1) / (crossings.back() - crossings.front()) : 0;
+  r.steps = n;
+  r.omega = crossings.size() >= 2
+                ? 2 * M_PI * (crossings.size() - 1) / (crossings.back() - crossings.front())
+                : 0;
   r.max_balance = max_abs_balance / solver.energies.largest;
   return r;
 }
@@ -66,11 +70,11 @@ int
 main(int argc, char **argv)
 {
   if (argc < 2)
-    {
-      std::printf("usage: test_vibration prm/verification/ss_beam_vibration.prm\n");
-      return 1;
-    }
-  std::ifstream     in(argv[1]);
+  {
+    std::printf("usage: test_vibration prm/verification/ss_beam_vibration.prm\n");
+    return 1;
+  }
+  std::ifstream in(argv[1]);
   std::stringstream ss;
   ss << in.rdbuf();
   base_text = ss.str();
@@ -82,29 +86,34 @@ main(int argc, char **argv)
   // Degree 2: 2 % (Timoshenko theory's shear coefficient and the beam's Poisson
   // coupling differ from 3D elasticity by well under 1 % at L/h = 25).
   for (const char *mesh : {"10, 2", "20, 2"})
-    {
-      const std::string cx = std::string(mesh).substr(0, 2), cz = std::string(mesh).substr(4);
-      const Result r = run("subsection Mesh\n set Cells in x = " + cx + "\n set Cells per ply thickness = " + cz + "\nend\n",
-                           omega, 0);
-      check_relative("degree 2, " + cx + " x " + cz + " cells: first frequency (Hz)", r.omega / (2 * M_PI),
-                     omega / (2 * M_PI), 0.02);
-    }
+  {
+    const std::string cx = std::string(mesh).substr(0, 2), cz = std::string(mesh).substr(4);
+    const Result r = run("subsection Mesh\n set Cells in x = " + cx +
+                             "\n set Cells per ply thickness = " + cz + "\nend\n",
+                         omega, 0);
+    check_relative("degree 2, " + cx + " x " + cz + " cells: first frequency (Hz)",
+                   r.omega / (2 * M_PI), omega / (2 * M_PI), 0.02);
+  }
   // Degree 1 with full integration locks in bending: its frequency lies above the
   // analytic one and falls towards it as the mesh is refined.
   double previous = 1e300;
   for (const char *cx : {"10", "20", "40"})
-    {
-      const Result r = run(std::string("subsection Mesh\n set Polynomial degree = 1\n set Cells in x = ") + cx +
-                             "\n set Cells per ply thickness = 4\nend\n",
-                           omega, 0);
-      const double error = r.omega / omega - 1;
-      std::printf("degree 1, %s x 4 cells: f1 = %.2f Hz, %+.1f %% (shear locking)\n", cx, r.omega / (2 * M_PI), 100 * error);
-      check(error > 0 && r.omega < previous, std::string("degree 1, ") + cx + " cells: stiffer than the beam, converging from above");
-      previous = r.omega;
-    }
+  {
+    const Result r =
+        run(std::string("subsection Mesh\n set Polynomial degree = 1\n set Cells in x = ") + cx +
+                "\n set Cells per ply thickness = 4\nend\n",
+            omega, 0);
+    const double error = r.omega / omega - 1;
+    std::printf("degree 1, %s x 4 cells: f1 = %.2f Hz, %+.1f %% (shear locking)\n", cx,
+                r.omega / (2 * M_PI), 100 * error);
+    check(error > 0 && r.omega < previous,
+          std::string("degree 1, ") + cx + " cells: stiffer than the beam, converging from above");
+    previous = r.omega;
+  }
 
   // Energy balance of the undamped run over 10^4 steps: 0.1 %.
   const Result e = run("", omega, 10000);
-  check_below("undamped vibration, 10^4 steps: max |energy balance| / largest energy", e.max_balance, 1e-3);
+  check_below("undamped vibration, 10^4 steps: max |energy balance| / largest energy",
+              e.max_balance, 1e-3);
   return finish();
 }

@@ -17,15 +17,16 @@ std::string base_text; // prm/verification/wave_bar.prm
 void
 wave(const std::string &cell, unsigned int degree, unsigned int cells)
 {
-  const double      L = 0.1, v0 = 1.0;
-  const std::string text = base_text + "subsection Mesh\n set Cell type = " + cell + "\n set Polynomial degree = " +
-                           std::to_string(degree) + "\n set Cells in x = " + std::to_string(cells) + "\nend\n";
-  const Scene    scene = read_scene_from_string(text, "wave");
-  const Model    model(scene);
+  const double L = 0.1, v0 = 1.0;
+  const std::string text = base_text + "subsection Mesh\n set Cell type = " + cell +
+                           "\n set Polynomial degree = " + std::to_string(degree) +
+                           "\n set Cells in x = " + std::to_string(cells) + "\nend\n";
+  const Scene scene = read_scene_from_string(text, "wave");
+  const Model model(scene);
   ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
-  const double   rho = model.plies[0]->material.density, C11 = model.plies[0]->block.C[0];
-  const double   c = std::sqrt(C11 / rho), sigma = rho * c * v0;
-  const double   area = 1e-3 * 1e-3;
+  const double rho = model.plies[0]->material.density, C11 = model.plies[0]->block.C[0];
+  const double c = std::sqrt(C11 / rho), sigma = rho * c * v0;
+  const double area = 1e-3 * 1e-3;
 
   // Node at x = L/2 (any of the section's nodes).
   unsigned int probe = 0;
@@ -36,35 +37,35 @@ wave(const std::string &cell, unsigned int degree, unsigned int cells)
   // once u exceeds half the rise over one cell crossing gives the arrival time as its
   // zero; the reaction at x = 0 gives the stress until the reflection returns at 2L/c.
   std::vector<double> ts, us;
-  double              reaction_sum = 0;
-  unsigned int        reaction_n   = 0;
-  const double        t_cross      = L / cells / c;
+  double reaction_sum = 0;
+  unsigned int reaction_n = 0;
+  const double t_cross = L / cells / c;
   while (solver.time < 1.5 * L / c)
+  {
+    solver.step();
+    const double t = solver.energy_time;
+    const double u = solver.u[3 * probe] - solver.dt * solver.v[3 * probe];
+    if (u > 5 * v0 * t_cross)
     {
-      solver.step();
-      const double t = solver.energy_time;
-      const double u = solver.u[3 * probe] - solver.dt * solver.v[3 * probe];
-      if (u > 5 * v0 * t_cross)
-        {
-          ts.push_back(t);
-          us.push_back(u);
-        }
-      if (t > 0.2 * L / c && t < 1.8 * L / c)
-        {
-          // The support pushes the bar along +x: compressive stress rho c v0.
-          reaction_sum += solver.reaction_force[0];
-          ++reaction_n;
-        }
+      ts.push_back(t);
+      us.push_back(u);
     }
+    if (t > 0.2 * L / c && t < 1.8 * L / c)
+    {
+      // The support pushes the bar along +x: compressive stress rho c v0.
+      reaction_sum += solver.reaction_force[0];
+      ++reaction_n;
+    }
+  }
   double st = 0, su = 0, stt = 0, stu = 0;
   const double n = ts.size();
   for (std::size_t i = 0; i < ts.size(); ++i)
-    {
-      st += ts[i];
-      su += us[i];
-      stt += ts[i] * ts[i];
-      stu += ts[i] * us[i];
-    }
+  {
+    st += ts[i];
+    su += us[i];
+    stt += ts[i] * ts[i];
+    stu += ts[i] * us[i];
+  }
   const double slope = (n * stu - st * su) / (n * stt - st * st);
   const double arrival = (st * slope - su) / (n * slope); // the fit's zero
   const std::string what = "wave in a bar, " + cell + " degree " + std::to_string(degree) + ", " +
@@ -74,7 +75,8 @@ wave(const std::string &cell, unsigned int degree, unsigned int cells)
   check_relative(what + ": arrival time at L/2 (s)", arrival, L / 2 / c, 0.02);
   check_relative(what + ": particle velocity behind the front (m/s)", slope, v0, 0.02);
   // 3 %: the mean over the plateau filters the Gibbs ringing of central differences.
-  check_relative(what + ": stress behind the front (Pa)", reaction_sum / reaction_n / area, sigma, 0.03);
+  check_relative(what + ": stress behind the front (Pa)", reaction_sum / reaction_n / area, sigma,
+                 0.03);
 }
 } // namespace
 
@@ -82,11 +84,11 @@ int
 main(int argc, char **argv)
 {
   if (argc < 2)
-    {
-      std::printf("usage: test_wave_bar prm/verification/wave_bar.prm\n");
-      return 1;
-    }
-  std::ifstream     in(argv[1]);
+  {
+    std::printf("usage: test_wave_bar prm/verification/wave_bar.prm\n");
+    return 1;
+  }
+  std::ifstream in(argv[1]);
   std::stringstream ss;
   ss << in.rdbuf();
   base_text = ss.str();

@@ -21,9 +21,9 @@ using dealii::Tensor;
 /// unit-face order (0,0) (1,0) (0,1) [(1,1)].
 struct LayerFace
 {
-  unsigned int                 cell;
-  std::vector<Point<3>>        corners;
-  double                       xmin, xmax, ymin, ymax;
+  unsigned int cell;
+  std::vector<Point<3>> corners;
+  double xmin, xmax, ymin, ymax;
 };
 
 /// Faces of the top (z_unit = 1) or bottom (z_unit = 0) cell layer of a ply.
@@ -31,31 +31,31 @@ std::vector<LayerFace>
 layer_faces(const Ply &ply, const bool top)
 {
   std::vector<LayerFace> faces;
-  const double           tol = 1e-9 * (ply.z1 - ply.z0);
+  const double tol = 1e-9 * (ply.z1 - ply.z0);
   for (const auto &cell : ply.triangulation().active_cell_iterators())
+  {
+    const unsigned int nv = cell->n_vertices(), nf = nv / 2;
+    const double zf = top ? ply.z1 : ply.z0;
+    bool on = true;
+    for (unsigned int v = 0; v < nf; ++v)
+      on = on && std::abs(cell->vertex(top ? v + nf : v)[2] - zf) < tol;
+    if (!on)
+      continue;
+    LayerFace f;
+    f.cell = cell->active_cell_index();
+    for (unsigned int v = 0; v < nf; ++v)
+      f.corners.push_back(cell->vertex(top ? v + nf : v));
+    f.xmin = f.ymin = std::numeric_limits<double>::max();
+    f.xmax = f.ymax = -std::numeric_limits<double>::max();
+    for (const auto &p : f.corners)
     {
-      const unsigned int nv = cell->n_vertices(), nf = nv / 2;
-      const double       zf = top ? ply.z1 : ply.z0;
-      bool               on = true;
-      for (unsigned int v = 0; v < nf; ++v)
-        on = on && std::abs(cell->vertex(top ? v + nf : v)[2] - zf) < tol;
-      if (!on)
-        continue;
-      LayerFace f;
-      f.cell = cell->active_cell_index();
-      for (unsigned int v = 0; v < nf; ++v)
-        f.corners.push_back(cell->vertex(top ? v + nf : v));
-      f.xmin = f.ymin = std::numeric_limits<double>::max();
-      f.xmax = f.ymax = -std::numeric_limits<double>::max();
-      for (const auto &p : f.corners)
-        {
-          f.xmin = std::min(f.xmin, p[0]);
-          f.xmax = std::max(f.xmax, p[0]);
-          f.ymin = std::min(f.ymin, p[1]);
-          f.ymax = std::max(f.ymax, p[1]);
-        }
-      faces.push_back(f);
+      f.xmin = std::min(f.xmin, p[0]);
+      f.xmax = std::max(f.xmax, p[0]);
+      f.ymin = std::min(f.ymin, p[1]);
+      f.ymax = std::max(f.ymax, p[1]);
     }
+    faces.push_back(f);
+  }
   return faces;
 }
 
@@ -65,14 +65,15 @@ face_point(const LayerFace &f, const double r, const double s, Tensor<1, 3> &dr,
 {
   const auto &c = f.corners;
   if (c.size() == 3)
-    {
-      dr = c[1] - c[0];
-      ds = c[2] - c[0];
-      return c[0] + r * dr + s * ds;
-    }
+  {
+    dr = c[1] - c[0];
+    ds = c[2] - c[0];
+    return c[0] + r * dr + s * ds;
+  }
   dr = (1 - s) * (c[1] - c[0]) + s * (c[3] - c[2]);
   ds = (1 - r) * (c[2] - c[0]) + r * (c[3] - c[1]);
-  return Point<3>((1 - r) * (1 - s) * c[0] + r * (1 - s) * c[1] + (1 - r) * s * c[2] + r * s * c[3]);
+  return Point<3>((1 - r) * (1 - s) * c[0] + r * (1 - s) * c[1] + (1 - r) * s * c[2] +
+                  r * s * c[3]);
 }
 
 /// Closest point on the face to @p x (Gauss-Newton); false when it lies outside.
@@ -81,20 +82,21 @@ project(const LayerFace &f, const Point<3> &x, double &r, double &s, double &dis
 {
   r = s = f.corners.size() == 3 ? 1.0 / 3 : 0.5;
   for (unsigned int it = 0; it < 30; ++it)
-    {
-      Tensor<1, 3>       dr, ds;
-      const Tensor<1, 3> res = face_point(f, r, s, dr, ds) - x;
-      const double       a = dr * dr, b = dr * ds, d = ds * ds, det = a * d - b * b;
-      const double       gr = dr * res, gs = ds * res;
-      const double       du = -(d * gr - b * gs) / det, dv = -(-b * gr + a * gs) / det;
-      r += du;
-      s += dv;
-      if (std::abs(du) + std::abs(dv) < 1e-14)
-        break;
-    }
-  const double tol    = 1e-9;
-  const bool   inside = f.corners.size() == 3 ? (r >= -tol && s >= -tol && r + s <= 1 + tol) :
-                                                (r >= -tol && r <= 1 + tol && s >= -tol && s <= 1 + tol);
+  {
+    Tensor<1, 3> dr, ds;
+    const Tensor<1, 3> res = face_point(f, r, s, dr, ds) - x;
+    const double a = dr * dr, b = dr * ds, d = ds * ds, det = a * d - b * b;
+    const double gr = dr * res, gs = ds * res;
+    const double du = -(d * gr - b * gs) / det, dv = -(-b * gr + a * gs) / det;
+    r += du;
+    s += dv;
+    if (std::abs(du) + std::abs(dv) < 1e-14)
+      break;
+  }
+  const double tol = 1e-9;
+  const bool inside = f.corners.size() == 3
+                          ? (r >= -tol && s >= -tol && r + s <= 1 + tol)
+                          : (r >= -tol && r <= 1 + tol && s >= -tol && s <= 1 + tol);
   Tensor<1, 3> dr, ds;
   distance = (face_point(f, r, s, dr, ds) - x).norm();
   return inside;
@@ -105,7 +107,7 @@ std::vector<unsigned int>
 face_nodes(const dealii::FiniteElement<3, 3> &fe, const double zf)
 {
   std::vector<unsigned int> nodes;
-  const auto                pts = fe.get_unit_support_points();
+  const auto pts = fe.get_unit_support_points();
   for (unsigned int a = 0; a < pts.size(); ++a)
     if (std::abs(pts[a][2] - zf) < 1e-12)
       nodes.push_back(a);
@@ -118,17 +120,17 @@ pair_plies(const Ply &below, const Ply &above, const InterfaceQuadrature quadrat
 {
   using namespace dealii;
   PairedInterface result;
-  result.below                        = below.index;
-  result.above                        = above.index;
-  const std::vector<LayerFace> top    = layer_faces(below, true);
+  result.below = below.index;
+  result.above = above.index;
+  const std::vector<LayerFace> top = layer_faces(below, true);
   const std::vector<LayerFace> bottom = layer_faces(above, false);
-  result.slave_is_below               = top.size() >= bottom.size();
-  const Ply   &slave  = result.slave_is_below ? below : above;
-  const Ply   &master = result.slave_is_below ? above : below;
-  const auto  &sfaces = result.slave_is_below ? top : bottom;
-  const auto  &mfaces = result.slave_is_below ? bottom : top;
+  result.slave_is_below = top.size() >= bottom.size();
+  const Ply &slave = result.slave_is_below ? below : above;
+  const Ply &master = result.slave_is_below ? above : below;
+  const auto &sfaces = result.slave_is_below ? top : bottom;
+  const auto &mfaces = result.slave_is_below ? bottom : top;
   const double zs = result.slave_is_below ? 1.0 : 0.0, zm = 1.0 - zs;
-  auto        &ip = result.points;
+  auto &ip = result.points;
   // a_r x a_s of a master face points up (+z); from slave to master only when the
   // master is above.
   ip.normal_sign = result.slave_is_below ? 1.0 : -1.0;
@@ -136,92 +138,94 @@ pair_plies(const Ply &below, const Ply &above, const InterfaceQuadrature quadrat
   // Bins of master faces over their in-plane bounding boxes.
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (const auto &f : mfaces)
-    {
-      xmin = std::min(xmin, f.xmin);
-      xmax = std::max(xmax, f.xmax);
-      ymin = std::min(ymin, f.ymin);
-      ymax = std::max(ymax, f.ymax);
-    }
+  {
+    xmin = std::min(xmin, f.xmin);
+    xmax = std::max(xmax, f.xmax);
+    ymin = std::min(ymin, f.ymin);
+    ymax = std::max(ymax, f.ymax);
+  }
   const unsigned int nb = std::max(1u, static_cast<unsigned int>(std::sqrt(double(mfaces.size()))));
-  const double       bx = (xmax - xmin) / nb * (1 + 1e-12) + 1e-300, by = (ymax - ymin) / nb * (1 + 1e-12) + 1e-300;
-  auto bin_of = [&](double v, double lo, double w) {
-    return std::min(nb - 1, static_cast<unsigned int>(std::max(0.0, (v - lo) / w)));
-  };
+  const double bx = (xmax - xmin) / nb * (1 + 1e-12) + 1e-300,
+               by = (ymax - ymin) / nb * (1 + 1e-12) + 1e-300;
+  auto bin_of = [&](double v, double lo, double w)
+  { return std::min(nb - 1, static_cast<unsigned int>(std::max(0.0, (v - lo) / w))); };
   std::vector<std::vector<unsigned int>> bins(nb * nb);
   for (unsigned int i = 0; i < mfaces.size(); ++i)
-    for (unsigned int by0 = bin_of(mfaces[i].ymin, ymin, by); by0 <= bin_of(mfaces[i].ymax, ymin, by); ++by0)
-      for (unsigned int bx0 = bin_of(mfaces[i].xmin, xmin, bx); bx0 <= bin_of(mfaces[i].xmax, xmin, bx); ++bx0)
+    for (unsigned int by0 = bin_of(mfaces[i].ymin, ymin, by);
+         by0 <= bin_of(mfaces[i].ymax, ymin, by); ++by0)
+      for (unsigned int bx0 = bin_of(mfaces[i].xmin, xmin, bx);
+           bx0 <= bin_of(mfaces[i].xmax, xmin, bx); ++bx0)
         bins[by0 * nb + bx0].push_back(i);
 
   const FiniteElement<3> &fs = slave.scalar_element(), &fmst = master.scalar_element();
-  const auto              snodes = face_nodes(fs, zs), mnodes = face_nodes(fmst, zm);
+  const auto snodes = face_nodes(fs, zs), mnodes = face_nodes(fmst, zm);
   AssertThrow(snodes.size() == mnodes.size(), ExcInternalError());
   ip.master_per_point = mnodes.size();
 
   // Pairs a slave point with the closest master face point; returns its index or
   // invalid_unsigned_int when it has no partner.
-  auto pair_point = [&](const Point<3> &xs, const double weight, const std::vector<unsigned int> &nodes,
-                        const std::vector<double> &values) {
+  auto pair_point = [&](const Point<3> &xs, const double weight,
+                        const std::vector<unsigned int> &nodes, const std::vector<double> &values)
+  {
     unsigned int best = numbers::invalid_unsigned_int;
-    double       br = 0, bs = 0, bd = 1e300;
+    double br = 0, bs = 0, bd = 1e300;
     for (const unsigned int i : bins[bin_of(xs[1], ymin, by) * nb + bin_of(xs[0], xmin, bx)])
+    {
+      double r, s, d;
+      if (project(mfaces[i], xs, r, s, d) && d < bd)
       {
-        double r, s, d;
-        if (project(mfaces[i], xs, r, s, d) && d < bd)
-          {
-            best = i;
-            br   = r;
-            bs   = s;
-            bd   = d;
-          }
+        best = i;
+        br = r;
+        bs = s;
+        bd = d;
       }
+    }
     if (best == numbers::invalid_unsigned_int)
-      {
-        ++result.n_unpaired;
-        return numbers::invalid_unsigned_int;
-      }
-    const Point<3>     pm(br, bs, zm);
+    {
+      ++result.n_unpaired;
+      return numbers::invalid_unsigned_int;
+    }
+    const Point<3> pm(br, bs, zm);
     const unsigned int mc = mfaces[best].cell;
-    Tensor<1, 3>       xm, ar, as;
+    Tensor<1, 3> xm, ar, as;
     for (const unsigned int b : mnodes)
+    {
+      const double N = fmst.shape_value(b, pm);
+      const auto dN = fmst.shape_grad(b, pm); // unit-cell derivatives
+      const unsigned int ln = master.local_node(mc, b);
+      ip.master_nodes.push_back(master.block.cell_nodes[mc * master.block.nodes_per_cell + b]);
+      ip.master_values.push_back(N);
+      ip.master_dr.push_back(dN[0]);
+      ip.master_ds.push_back(dN[1]);
+      for (unsigned int d = 0; d < 3; ++d)
       {
-        const double       N  = fmst.shape_value(b, pm);
-        const auto         dN = fmst.shape_grad(b, pm); // unit-cell derivatives
-        const unsigned int ln = master.local_node(mc, b);
-        ip.master_nodes.push_back(master.block.cell_nodes[mc * master.block.nodes_per_cell + b]);
-        ip.master_values.push_back(N);
-        ip.master_dr.push_back(dN[0]);
-        ip.master_ds.push_back(dN[1]);
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            xm[d] += N * master.X[3 * ln + d];
-            ar[d] += dN[0] * master.X[3 * ln + d];
-            as[d] += dN[1] * master.X[3 * ln + d];
-          }
+        xm[d] += N * master.X[3 * ln + d];
+        ar[d] += dN[0] * master.X[3 * ln + d];
+        as[d] += dN[1] * master.X[3 * ln + d];
       }
+    }
     for (unsigned int d = 0; d < 3; ++d)
-      {
-        ip.tangent_r.push_back(ar[d]);
-        ip.tangent_s.push_back(as[d]);
-        ip.g0.push_back(xm[d] - xs[d]);
-      }
+    {
+      ip.tangent_r.push_back(ar[d]);
+      ip.tangent_s.push_back(as[d]);
+      ip.g0.push_back(xm[d] - xs[d]);
+    }
     ip.slave_nodes.insert(ip.slave_nodes.end(), nodes.begin(), nodes.end());
     ip.slave_values.insert(ip.slave_values.end(), values.begin(), values.end());
     ip.weight.push_back(weight);
     return ip.n_points++;
   };
 
-  const bool         triangle  = !sfaces.empty() && sfaces[0].corners.size() == 3;
-  const bool         nodal     = quadrature == InterfaceQuadrature::nodal && !(triangle && slave.degree == 2);
+  const bool triangle = !sfaces.empty() && sfaces[0].corners.size() == 3;
+  const bool nodal = quadrature == InterfaceQuadrature::nodal && !(triangle && slave.degree == 2);
   const unsigned int n_corners = triangle ? 3 : 4;
   // The vertex nodes come first in FE_Q and FE_WedgeP, so a face's first nodes are its
   // corners, in unit-face order (0,0) (1,0) (0,1) [(1,1)]; VTK wants a quad's corners
   // in cyclic order.
   const unsigned int vtk_order[4] = {0, 1, 3, 2};
-  result.corners_per_face         = n_corners;
-  auto slave_node = [&](const LayerFace &f, unsigned int a) {
-    return slave.block.cell_nodes[f.cell * slave.block.nodes_per_cell + a];
-  };
+  result.corners_per_face = n_corners;
+  auto slave_node = [&](const LayerFace &f, unsigned int a)
+  { return slave.block.cell_nodes[f.cell * slave.block.nodes_per_cell + a]; };
   for (const auto &sf : sfaces)
     for (unsigned int k = 0; k < n_corners; ++k)
       result.face_corners.push_back(slave_node(sf, snodes[triangle ? k : vtk_order[k]]));
@@ -229,92 +233,97 @@ pair_plies(const Ply &below, const Ply &above, const InterfaceQuadrature quadrat
   // Quadrature points in unit-face coordinates (r, s) with weights: the face nodes
   // with Newton-Cotes / Gauss-Lobatto weights, or Gauss points.
   std::vector<Point<3>> unit;
-  std::vector<double>   unit_weight;
+  std::vector<double> unit_weight;
   if (nodal)
+  {
+    const auto pts = fs.get_unit_support_points();
+    for (const unsigned int a : snodes)
     {
-      const auto pts = fs.get_unit_support_points();
-      for (const unsigned int a : snodes)
-        {
-          unit.emplace_back(pts[a][0], pts[a][1], zs);
-          auto w1 = [&](double x) { return slave.degree == 1 ? 0.5 : (std::abs(x - 0.5) < 1e-12 ? 4.0 / 6 : 1.0 / 6); };
-          unit_weight.push_back(triangle ? 1.0 / 6 : w1(pts[a][0]) * w1(pts[a][1]));
-        }
+      unit.emplace_back(pts[a][0], pts[a][1], zs);
+      auto w1 = [&](double x)
+      { return slave.degree == 1 ? 0.5 : (std::abs(x - 0.5) < 1e-12 ? 4.0 / 6 : 1.0 / 6); };
+      unit_weight.push_back(triangle ? 1.0 / 6 : w1(pts[a][0]) * w1(pts[a][1]));
     }
+  }
   else
+  {
+    const Quadrature<2> q2 = triangle ? Quadrature<2>(QGaussSimplex<2>(slave.degree + 1))
+                                      : Quadrature<2>(QGauss<2>(slave.degree + 1));
+    for (unsigned int q = 0; q < q2.size(); ++q)
     {
-      const Quadrature<2> q2 = triangle ? Quadrature<2>(QGaussSimplex<2>(slave.degree + 1)) :
-                                          Quadrature<2>(QGauss<2>(slave.degree + 1));
-      for (unsigned int q = 0; q < q2.size(); ++q)
-        {
-          unit.emplace_back(q2.point(q)[0], q2.point(q)[1], zs);
-          unit_weight.push_back(q2.weight(q));
-        }
+      unit.emplace_back(q2.point(q)[0], q2.point(q)[1], zs);
+      unit_weight.push_back(q2.weight(q));
     }
+  }
   ip.slave_per_point = nodal ? 1 : snodes.size();
-  FEValues<3> fv(slave.mapping(), fs, Quadrature<3>(unit), update_values | update_jacobians | update_quadrature_points);
-  auto area_weight = [&](unsigned int q) {
+  FEValues<3> fv(slave.mapping(), fs, Quadrature<3>(unit),
+                 update_values | update_jacobians | update_quadrature_points);
+  auto area_weight = [&](unsigned int q)
+  {
     const DerivativeForm<1, 3, 3> J = fv.jacobian(q);
-    Tensor<1, 3>                  j0, j1;
+    Tensor<1, 3> j0, j1;
     for (unsigned int d = 0; d < 3; ++d)
-      {
-        j0[d] = J[d][0];
-        j1[d] = J[d][1];
-      }
+    {
+      j0[d] = J[d][0];
+      j1[d] = J[d][1];
+    }
     return cross_product_3d(j0, j1).norm() * unit_weight[q];
   };
 
   result.face_offsets.push_back(0);
   if (nodal)
+  {
+    // Nodal weights summed over the faces that share a node, then one point per node.
+    std::map<unsigned int, std::pair<double, Point<3>>> node_weight;
+    std::vector<unsigned int> order;
+    for (const auto &sf : sfaces)
     {
-      // Nodal weights summed over the faces that share a node, then one point per node.
-      std::map<unsigned int, std::pair<double, Point<3>>> node_weight;
-      std::vector<unsigned int>                           order;
-      for (const auto &sf : sfaces)
-        {
-          fv.reinit(typename Triangulation<3>::active_cell_iterator(&slave.triangulation(), 0, sf.cell));
-          for (unsigned int q = 0; q < unit.size(); ++q)
-            {
-              const unsigned int node = slave_node(sf, snodes[q]);
-              auto [it, fresh]        = node_weight.emplace(node, std::make_pair(0.0, fv.quadrature_point(q)));
-              it->second.first += area_weight(q);
-              if (fresh)
-                order.push_back(node);
-            }
-        }
-      std::map<unsigned int, unsigned int> point_of;
-      for (const unsigned int node : order)
-        {
-          const auto &[w, x] = node_weight[node];
-          const unsigned int p = pair_point(x, w, {node}, {1.0});
-          if (p != numbers::invalid_unsigned_int)
-            point_of[node] = p;
-        }
-      for (const auto &sf : sfaces)
-        {
-          for (const unsigned int a : snodes)
-            if (const auto it = point_of.find(slave_node(sf, a)); it != point_of.end())
-              result.face_points.push_back(it->second);
-          result.face_offsets.push_back(result.face_points.size());
-        }
+      fv.reinit(
+          typename Triangulation<3>::active_cell_iterator(&slave.triangulation(), 0, sf.cell));
+      for (unsigned int q = 0; q < unit.size(); ++q)
+      {
+        const unsigned int node = slave_node(sf, snodes[q]);
+        auto [it, fresh] = node_weight.emplace(node, std::make_pair(0.0, fv.quadrature_point(q)));
+        it->second.first += area_weight(q);
+        if (fresh)
+          order.push_back(node);
+      }
     }
+    std::map<unsigned int, unsigned int> point_of;
+    for (const unsigned int node : order)
+    {
+      const auto &[w, x] = node_weight[node];
+      const unsigned int p = pair_point(x, w, {node}, {1.0});
+      if (p != numbers::invalid_unsigned_int)
+        point_of[node] = p;
+    }
+    for (const auto &sf : sfaces)
+    {
+      for (const unsigned int a : snodes)
+        if (const auto it = point_of.find(slave_node(sf, a)); it != point_of.end())
+          result.face_points.push_back(it->second);
+      result.face_offsets.push_back(result.face_points.size());
+    }
+  }
   else
     for (const auto &sf : sfaces)
+    {
+      fv.reinit(
+          typename Triangulation<3>::active_cell_iterator(&slave.triangulation(), 0, sf.cell));
+      std::vector<unsigned int> nodes;
+      for (const unsigned int a : snodes)
+        nodes.push_back(slave_node(sf, a));
+      for (unsigned int q = 0; q < unit.size(); ++q)
       {
-        fv.reinit(typename Triangulation<3>::active_cell_iterator(&slave.triangulation(), 0, sf.cell));
-        std::vector<unsigned int> nodes;
+        std::vector<double> values;
         for (const unsigned int a : snodes)
-          nodes.push_back(slave_node(sf, a));
-        for (unsigned int q = 0; q < unit.size(); ++q)
-          {
-            std::vector<double> values;
-            for (const unsigned int a : snodes)
-              values.push_back(fv.shape_value(a, q));
-            const unsigned int p = pair_point(fv.quadrature_point(q), area_weight(q), nodes, values);
-            if (p != numbers::invalid_unsigned_int)
-              result.face_points.push_back(p);
-          }
-        result.face_offsets.push_back(result.face_points.size());
+          values.push_back(fv.shape_value(a, q));
+        const unsigned int p = pair_point(fv.quadrature_point(q), area_weight(q), nodes, values);
+        if (p != numbers::invalid_unsigned_int)
+          result.face_points.push_back(p);
       }
+      result.face_offsets.push_back(result.face_points.size());
+    }
   return result;
 }
 } // namespace plydem

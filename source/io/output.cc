@@ -9,15 +9,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 
 namespace plydem
 {
-OutputWriter::OutputWriter(const Model &m, const std::string &dir)
-  : model(m)
-  , directory(dir)
+OutputWriter::OutputWriter(const Model &m, const std::string &dir) : model(m), directory(dir)
 {
   std::filesystem::create_directories(directory);
 }
@@ -33,70 +31,73 @@ OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_i
   }() :
                                            tag_in;
   std::vector<std::string> pieces;
-  DataOut<3>               last;
+  DataOut<3> last;
   for (const auto &ply : model.plies)
+  {
+    const auto &b = ply->block;
+    const unsigned int n = 3 * ply->n_nodes;
+    const std::size_t o = 3 * static_cast<std::size_t>(ply->node_offset);
+    Vector<double> disp(n), vel(n);
+    for (unsigned int i = 0; i < n; ++i)
     {
-      const auto         &b  = ply->block;
-      const unsigned int  n  = 3 * ply->n_nodes;
-      const std::size_t   o  = 3 * static_cast<std::size_t>(ply->node_offset);
-      Vector<double>      disp(n), vel(n);
-      for (unsigned int i = 0; i < n; ++i)
-        {
-          disp[i] = solver.u[o + i];
-          vel[i]  = solver.v[o + i];
-        }
-      // Cell averages of strain and stress, rotated to the ply frame.
-      const char         *names[6] = {"11", "22", "33", "23", "13", "12"};
-      std::vector<Vector<double>> strain(6, Vector<double>(b.n_cells)), stress(6, Vector<double>(b.n_cells));
-      Vector<double>              ply_id(b.n_cells);
-      for (unsigned int c = 0; c < b.n_cells; ++c)
-        {
-          std::array<double, 6> e, s;
-          cell_average_strain_stress(b, c, solver.u.data(), e, s);
-          e = to_ply_frame(e, ply->angle);
-          s = to_ply_frame(s, ply->angle);
-          for (unsigned int k = 0; k < 6; ++k)
-            {
-              strain[k][c] = e[k];
-              stress[k][c] = s[k];
-            }
-          ply_id[c] = ply->index + 1;
-        }
-      DataOut<3> out;
-      out.attach_dof_handler(ply->dof_handler());
-      const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector3(
-        3, DataComponentInterpretation::component_is_part_of_vector);
-      out.add_data_vector(disp, std::vector<std::string>(3, "displacement"), DataOut<3>::type_dof_data, vector3);
-      out.add_data_vector(vel, std::vector<std::string>(3, "velocity"), DataOut<3>::type_dof_data, vector3);
+      disp[i] = solver.u[o + i];
+      vel[i] = solver.v[o + i];
+    }
+    // Cell averages of strain and stress, rotated to the ply frame.
+    const char *names[6] = {"11", "22", "33", "23", "13", "12"};
+    std::vector<Vector<double>> strain(6, Vector<double>(b.n_cells)),
+        stress(6, Vector<double>(b.n_cells));
+    Vector<double> ply_id(b.n_cells);
+    for (unsigned int c = 0; c < b.n_cells; ++c)
+    {
+      std::array<double, 6> e, s;
+      cell_average_strain_stress(b, c, solver.u.data(), e, s);
+      e = to_ply_frame(e, ply->angle);
+      s = to_ply_frame(s, ply->angle);
       for (unsigned int k = 0; k < 6; ++k)
-        {
-          out.add_data_vector(strain[k], std::string("strain_") + names[k], DataOut<3>::type_cell_data);
-          out.add_data_vector(stress[k], std::string("stress_") + names[k], DataOut<3>::type_cell_data);
-        }
-      out.add_data_vector(ply_id, "ply", DataOut<3>::type_cell_data);
-      out.build_patches(ply->mapping(), ply->degree);
-      const std::string piece = "ply" + std::to_string(ply->index + 1) + "_" + tag + ".vtu";
-      std::ofstream     file(directory + "/" + piece);
-      out.write_vtu(file);
-      pieces.push_back(piece);
-      if (&ply == &model.plies.back())
-        {
-          const std::string record = "plies_" + tag + ".pvtu";
-          std::ofstream     pvtu(directory + "/" + record);
-          out.write_pvtu_record(pvtu, pieces);
-          ply_records.emplace_back(solver.time, record);
-          std::ofstream pvd(directory + "/plies.pvd");
-          DataOutBase::write_pvd_record(pvd, ply_records);
-        }
+      {
+        strain[k][c] = e[k];
+        stress[k][c] = s[k];
+      }
+      ply_id[c] = ply->index + 1;
     }
-  if (!model.interfaces.empty())
+    DataOut<3> out;
+    out.attach_dof_handler(ply->dof_handler());
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector3(
+        3, DataComponentInterpretation::component_is_part_of_vector);
+    out.add_data_vector(disp, std::vector<std::string>(3, "displacement"),
+                        DataOut<3>::type_dof_data, vector3);
+    out.add_data_vector(vel, std::vector<std::string>(3, "velocity"), DataOut<3>::type_dof_data,
+                        vector3);
+    for (unsigned int k = 0; k < 6; ++k)
     {
-      const std::string name = "interfaces_" + tag + ".vtu";
-      write_interfaces(solver, name);
-      interface_records.emplace_back(solver.time, name);
-      std::ofstream pvd(directory + "/interfaces.pvd");
-      DataOutBase::write_pvd_record(pvd, interface_records);
+      out.add_data_vector(strain[k], std::string("strain_") + names[k], DataOut<3>::type_cell_data);
+      out.add_data_vector(stress[k], std::string("stress_") + names[k], DataOut<3>::type_cell_data);
     }
+    out.add_data_vector(ply_id, "ply", DataOut<3>::type_cell_data);
+    out.build_patches(ply->mapping(), ply->degree);
+    const std::string piece = "ply" + std::to_string(ply->index + 1) + "_" + tag + ".vtu";
+    std::ofstream file(directory + "/" + piece);
+    out.write_vtu(file);
+    pieces.push_back(piece);
+    if (&ply == &model.plies.back())
+    {
+      const std::string record = "plies_" + tag + ".pvtu";
+      std::ofstream pvtu(directory + "/" + record);
+      out.write_pvtu_record(pvtu, pieces);
+      ply_records.emplace_back(solver.time, record);
+      std::ofstream pvd(directory + "/plies.pvd");
+      DataOutBase::write_pvd_record(pvd, ply_records);
+    }
+  }
+  if (!model.interfaces.empty())
+  {
+    const std::string name = "interfaces_" + tag + ".vtu";
+    write_interfaces(solver, name);
+    interface_records.emplace_back(solver.time, name);
+    std::ofstream pvd(directory + "/interfaces.pvd");
+    DataOutBase::write_pvd_record(pvd, interface_records);
+  }
   ++frames;
 }
 
@@ -109,18 +110,22 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
   out << std::setprecision(9);
   std::size_t n_faces = 0, n_points = 0;
   for (const auto &mi : model.interfaces)
-    {
-      n_faces += mi.paired.face_corners.size() / mi.paired.corners_per_face;
-      n_points += mi.paired.face_corners.size();
-    }
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << n_points << "\" NumberOfCells=\"" << n_faces << "\">\n"
+  {
+    n_faces += mi.paired.face_corners.size() / mi.paired.corners_per_face;
+    n_points += mi.paired.face_corners.size();
+  }
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+         "byte_order=\"LittleEndian\">\n"
+      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << n_points << "\" NumberOfCells=\""
+      << n_faces << "\">\n"
       << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto &mi : model.interfaces)
     for (const unsigned int node : mi.paired.face_corners)
-      out << model.X[3 * node] + solver.u[3 * node] << ' ' << model.X[3 * node + 1] + solver.u[3 * node + 1] << ' '
+      out << model.X[3 * node] + solver.u[3 * node] << ' '
+          << model.X[3 * node + 1] + solver.u[3 * node + 1] << ' '
           << model.X[3 * node + 2] + solver.u[3 * node + 2] << '\n';
-  out << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  out << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+         "format=\"ascii\">\n";
   for (std::size_t i = 0; i < n_points; ++i)
     out << i << (i % 12 == 11 ? '\n' : ' ');
   out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
@@ -134,39 +139,42 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
       out << (mi.paired.corners_per_face == 4 ? 9 : 5) << '\n';
   out << "</DataArray>\n</Cells>\n<CellData>\n";
   // Face averages: gap (normal, tangential 1, 2), traction (same frame), interface id.
-  std::vector<double> gap(3 * n_faces, 0), traction(3 * n_faces, 0), id(n_faces, 0), count(n_faces, 0);
-  std::size_t         base = 0;
+  std::vector<double> gap(3 * n_faces, 0), traction(3 * n_faces, 0), id(n_faces, 0),
+      count(n_faces, 0);
+  std::size_t base = 0;
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-    {
-      const auto &mi = model.interfaces[k];
-      std::vector<InterfacePointState> states(mi.paired.points.n_points);
-      for (unsigned int p = 0; p < mi.paired.points.n_points; ++p)
-        states[p] = interface_point_state(mi.paired.points, mi.law, p, solver.u.data());
-      const std::size_t nf = mi.paired.face_corners.size() / mi.paired.corners_per_face;
-      for (std::size_t lf = 0; lf < nf; ++lf)
-        for (unsigned int k = mi.paired.face_offsets[lf]; k < mi.paired.face_offsets[lf + 1]; ++k)
-          {
-            const auto &st = states[mi.paired.face_points[k]];
-            for (unsigned int d = 0; d < 3; ++d)
-              {
-                gap[3 * (base + lf) + d] += st.gap[d];
-                traction[3 * (base + lf) + d] += st.traction[d];
-              }
-            count[base + lf] += 1;
-          }
-      for (std::size_t f = base; f < base + nf; ++f)
-        id[f] = k + 1;
-      base += nf;
-    }
-  auto array = [&](const char *label, const std::vector<double> &data, unsigned int comps) {
+  {
+    const auto &mi = model.interfaces[k];
+    std::vector<InterfacePointState> states(mi.paired.points.n_points);
+    for (unsigned int p = 0; p < mi.paired.points.n_points; ++p)
+      states[p] = interface_point_state(mi.paired.points, mi.law, p, solver.u.data());
+    const std::size_t nf = mi.paired.face_corners.size() / mi.paired.corners_per_face;
+    for (std::size_t lf = 0; lf < nf; ++lf)
+      for (unsigned int k = mi.paired.face_offsets[lf]; k < mi.paired.face_offsets[lf + 1]; ++k)
+      {
+        const auto &st = states[mi.paired.face_points[k]];
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          gap[3 * (base + lf) + d] += st.gap[d];
+          traction[3 * (base + lf) + d] += st.traction[d];
+        }
+        count[base + lf] += 1;
+      }
+    for (std::size_t f = base; f < base + nf; ++f)
+      id[f] = k + 1;
+    base += nf;
+  }
+  auto array = [&](const char *label, const std::vector<double> &data, unsigned int comps)
+  {
     out << "<DataArray type=\"Float64\" Name=\"" << label << "\" NumberOfComponents=\"" << comps
         << "\" format=\"ascii\">\n";
     for (std::size_t f = 0; f < n_faces; ++f)
-      {
-        for (unsigned int d = 0; d < comps; ++d)
-          out << (comps == 1 ? data[f] : (count[f] > 0 ? data[comps * f + d] / count[f] : 0.0)) << ' ';
-        out << '\n';
-      }
+    {
+      for (unsigned int d = 0; d < comps; ++d)
+        out << (comps == 1 ? data[f] : (count[f] > 0 ? data[comps * f + d] / count[f] : 0.0))
+            << ' ';
+      out << '\n';
+    }
     out << "</DataArray>\n";
   };
   array("gap", gap, 3);
@@ -176,10 +184,10 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
 }
 
 HistoryWriter::HistoryWriter(const Model &m, const std::string &file)
-  : model(m)
-  , out(new std::ofstream(file))
+    : model(m), out(new std::ofstream(file))
 {
-  *out << "time,kinetic,strain,interface,damping,external_work,reaction_work,balance,balance_fraction,"
+  *out << "time,kinetic,strain,interface,damping,external_work,reaction_work,balance,balance_"
+          "fraction,"
           "applied_x,applied_y,applied_z,reaction_x,reaction_y,reaction_z";
   for (const auto &p : model.probes)
     *out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
@@ -195,8 +203,9 @@ void
 HistoryWriter::write_row(const ExplicitSolver &s)
 {
   const auto &e = s.energies;
-  *out << s.energy_time << ',' << e.kinetic << ',' << e.strain << ',' << e.interface << ',' << e.damping << ','
-       << e.external_work << ',' << e.reaction_work << ',' << e.balance() << ',' << e.balance_fraction();
+  *out << s.energy_time << ',' << e.kinetic << ',' << e.strain << ',' << e.interface << ','
+       << e.damping << ',' << e.external_work << ',' << e.reaction_work << ',' << e.balance() << ','
+       << e.balance_fraction();
   for (const double f : s.applied_force)
     *out << ',' << f;
   for (const double f : s.reaction_force)
@@ -209,29 +218,34 @@ HistoryWriter::write_row(const ExplicitSolver &s)
 }
 
 void
-write_summary(const std::string &file, const Model &model, const ExplicitSolver &s, const RunFacts &facts)
+write_summary(const std::string &file,
+              const Model &model,
+              const ExplicitSolver &s,
+              const RunFacts &facts)
 {
   std::ofstream out(file);
   out << std::setprecision(10);
-  const auto  &e     = s.energies;
+  const auto &e = s.energies;
   const double cells = model.n_cells();
-  auto         quote = [](const std::string &t) {
+  auto quote = [](const std::string &t)
+  {
     std::string q = "\"";
     for (const char c : t)
+    {
+      if (c == '"' || c == '\\')
+        q += '\\';
+      if (c == '\n')
       {
-        if (c == '"' || c == '\\')
-          q += '\\';
-        if (c == '\n')
-          {
-            q += "\\n";
-            continue;
-          }
-        q += c;
+        q += "\\n";
+        continue;
       }
+      q += c;
+    }
     return q + "\"";
   };
   // JSON has no NaN or Inf: a non-finite number is written as null.
-  auto num = [](const double x) {
+  auto num = [](const double x)
+  {
     std::ostringstream o;
     o << std::setprecision(10);
     if (std::isfinite(x))
@@ -259,7 +273,8 @@ write_summary(const std::string &file, const Model &model, const ExplicitSolver 
       << num(facts.wall_seconds > 0 ? cells * s.n_steps / facts.wall_seconds : 0.0) << ",\n"
       << "  \"energies\": {\"kinetic\": " << num(e.kinetic) << ", \"strain\": " << num(e.strain)
       << ", \"interface\": " << num(e.interface) << ", \"damping\": " << num(e.damping)
-      << ", \"external_work\": " << num(e.external_work) << ", \"reaction_work\": " << num(e.reaction_work)
+      << ", \"external_work\": " << num(e.external_work)
+      << ", \"reaction_work\": " << num(e.reaction_work)
       << ", \"initial_kinetic\": " << num(e.initial_kinetic) << "},\n"
       << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
       << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << "\n"

@@ -37,7 +37,7 @@ ply_stiffness(const OrthotropicMaterial &m)
                          "': the Poisson ratios give a compliance that is not positive definite "
                          "(require 1 - nu12 nu21 - nu23 nu32 - nu13 nu31 - 2 nu21 nu32 nu13 > 0)"));
   const Eigen::Matrix<double, 6, 6> C = S.inverse();
-  Voigt66                           out;
+  Voigt66 out;
   for (unsigned int i = 0; i < 6; ++i)
     for (unsigned int j = 0; j < 6; ++j)
       out[6 * i + j] = 0.5 * (C(i, j) + C(j, i));
@@ -50,7 +50,7 @@ rotate_about_z(const Voigt66 &Cp, const double theta)
   const double c = std::cos(theta), s = std::sin(theta);
   // Rows are the ply axes in laminate coordinates: e1 = (c, s, 0), e2 = (-s, c, 0).
   const double R[3][3] = {{c, s, 0}, {-s, c, 0}, {0, 0, 1}};
-  double       Ct[3][3][3][3];
+  double Ct[3][3][3][3];
   for (unsigned int a = 0; a < 3; ++a)
     for (unsigned int b = 0; b < 3; ++b)
       for (unsigned int cc = 0; cc < 3; ++cc)
@@ -61,15 +61,15 @@ rotate_about_z(const Voigt66 &Cp, const double theta)
     for (unsigned int j = i; j < 3; ++j)
       for (unsigned int k = 0; k < 3; ++k)
         for (unsigned int l = k; l < 3; ++l)
-          {
-            double v = 0;
-            for (unsigned int a = 0; a < 3; ++a)
-              for (unsigned int b = 0; b < 3; ++b)
-                for (unsigned int cc = 0; cc < 3; ++cc)
-                  for (unsigned int d = 0; d < 3; ++d)
-                    v += R[a][i] * R[b][j] * R[cc][k] * R[d][l] * Ct[a][b][cc][d];
-            out[6 * voigt[i][j] + voigt[k][l]] = v;
-          }
+        {
+          double v = 0;
+          for (unsigned int a = 0; a < 3; ++a)
+            for (unsigned int b = 0; b < 3; ++b)
+              for (unsigned int cc = 0; cc < 3; ++cc)
+                for (unsigned int d = 0; d < 3; ++d)
+                  v += R[a][i] * R[b][j] * R[cc][k] * R[d][l] * Ct[a][b][cc][d];
+          out[6 * voigt[i][j] + voigt[k][l]] = v;
+        }
   return out;
 }
 
@@ -78,20 +78,20 @@ to_ply_frame(const std::array<double, 6> &t, const double theta)
 {
   const double c = std::cos(theta), s = std::sin(theta);
   const double R[3][3] = {{c, s, 0}, {-s, c, 0}, {0, 0, 1}};
-  double       T[3][3];
+  double T[3][3];
   for (unsigned int i = 0; i < 3; ++i)
     for (unsigned int j = 0; j < 3; ++j)
       T[i][j] = t[voigt[i][j]];
   std::array<double, 6> out{};
   for (unsigned int a = 0; a < 3; ++a)
     for (unsigned int b = a; b < 3; ++b)
-      {
-        double v = 0;
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            v += R[a][i] * R[b][j] * T[i][j];
-        out[voigt[a][b]] = v;
-      }
+    {
+      double v = 0;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          v += R[a][i] * R[b][j] * T[i][j];
+      out[voigt[a][b]] = v;
+    }
   return out;
 }
 

@@ -9,42 +9,49 @@
 namespace plydem
 {
 std::vector<double>
-graded_coordinates(const double length, const unsigned int n, const double x0_in, const double p, const bool graded)
+graded_coordinates(const double length,
+                   const unsigned int n,
+                   const double x0_in,
+                   const double p,
+                   const bool graded)
 {
   std::vector<double> x(n + 1);
   if (!graded || p == 1)
-    {
-      for (unsigned int i = 0; i <= n; ++i)
-        x[i] = length * i / n;
-      return x;
-    }
-  const double x0     = std::min(std::max(x0_in, 0.0), length);
+  {
+    for (unsigned int i = 0; i <= n; ++i)
+      x[i] = length * i / n;
+    return x;
+  }
+  const double x0 = std::min(std::max(x0_in, 0.0), length);
   unsigned int n_left = static_cast<unsigned int>(std::lround(n * x0 / length));
   if (x0 > 0 && x0 < length)
     n_left = std::min(std::max(n_left, 1u), n - 1);
   const unsigned int n_right = n - n_left;
   for (unsigned int i = 0; i <= n_left; ++i) // from 0 up to x0
-    {
-      const double s = n_left == 0 ? 0 : double(n_left - i) / n_left;
-      x[i]           = x0 - x0 * std::pow(s, p);
-    }
+  {
+    const double s = n_left == 0 ? 0 : double(n_left - i) / n_left;
+    x[i] = x0 - x0 * std::pow(s, p);
+  }
   for (unsigned int i = 0; i <= n_right; ++i)
-    {
-      const double s  = n_right == 0 ? 0 : double(i) / n_right;
-      x[n_left + i] = x0 + (length - x0) * std::pow(s, p);
-    }
+  {
+    const double s = n_right == 0 ? 0 : double(i) / n_right;
+    x[n_left + i] = x0 + (length - x0) * std::pow(s, p);
+  }
   x.front() = 0;
-  x.back()  = length;
+  x.back() = length;
   return x;
 }
 
 void
-make_ply_mesh(const Scene &scene, const unsigned int p, const double z0, dealii::Triangulation<3, 3> &tria)
+make_ply_mesh(const Scene &scene,
+              const unsigned int p,
+              const double z0,
+              dealii::Triangulation<3, 3> &tria)
 {
-  const PlySpec     &ply = scene.plies[p];
-  const GradingSpec &g   = scene.mesh.grading;
-  const bool         gx  = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_x;
-  const bool         gy  = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_y;
+  const PlySpec &ply = scene.plies[p];
+  const GradingSpec &g = scene.mesh.grading;
+  const bool gx = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_x;
+  const bool gy = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_y;
   const auto xs = graded_coordinates(scene.length_x, ply.cells_x, g.point[0], g.exponent, gx);
   const auto ys = graded_coordinates(scene.length_y, ply.cells_y, g.point[1], g.exponent, gy);
   std::vector<double> zs(ply.cells_z + 1);
@@ -61,66 +68,68 @@ make_ply_mesh(const Scene &scene, const unsigned int p, const double z0, dealii:
   auto v = [&](unsigned int i, unsigned int j, unsigned int k) { return i + nx * (j + ny * k); };
 
   if (scene.mesh.distortion > 0)
+  {
+    // Reproducible per ply; a vertex moves within the fraction of the smaller of its
+    // neighbouring spacings, only along directions in which it is not on a boundary.
+    std::mt19937 rng(12345 + p);
+    std::uniform_real_distribution<double> r(-1, 1);
+    const double f = scene.mesh.distortion;
+    auto spacing = [](const std::vector<double> &c, unsigned int i)
     {
-      // Reproducible per ply; a vertex moves within the fraction of the smaller of its
-      // neighbouring spacings, only along directions in which it is not on a boundary.
-      std::mt19937                           rng(12345 + p);
-      std::uniform_real_distribution<double> r(-1, 1);
-      const double                           f = scene.mesh.distortion;
-      auto spacing = [](const std::vector<double> &c, unsigned int i) {
-        double h = std::numeric_limits<double>::max();
-        if (i > 0)
-          h = std::min(h, c[i] - c[i - 1]);
-        if (i + 1 < c.size())
-          h = std::min(h, c[i + 1] - c[i]);
-        return h;
-      };
-      for (unsigned int k = 0; k < zs.size(); ++k)
-        for (unsigned int j = 0; j < ny; ++j)
-          for (unsigned int i = 0; i < nx; ++i)
-            {
-              auto        &x  = vertices[v(i, j, k)];
-              const double dx = r(rng), dy = r(rng), dz = r(rng);
-              if (i > 0 && i + 1 < nx)
-                x[0] += f * spacing(xs, i) * dx;
-              if (j > 0 && j + 1 < ny)
-                x[1] += f * spacing(ys, j) * dy;
-              if (k > 0 && k + 1 < zs.size())
-                x[2] += f * spacing(zs, k) * dz;
-            }
-    }
+      double h = std::numeric_limits<double>::max();
+      if (i > 0)
+        h = std::min(h, c[i] - c[i - 1]);
+      if (i + 1 < c.size())
+        h = std::min(h, c[i + 1] - c[i]);
+      return h;
+    };
+    for (unsigned int k = 0; k < zs.size(); ++k)
+      for (unsigned int j = 0; j < ny; ++j)
+        for (unsigned int i = 0; i < nx; ++i)
+        {
+          auto &x = vertices[v(i, j, k)];
+          const double dx = r(rng), dy = r(rng), dz = r(rng);
+          if (i > 0 && i + 1 < nx)
+            x[0] += f * spacing(xs, i) * dx;
+          if (j > 0 && j + 1 < ny)
+            x[1] += f * spacing(ys, j) * dy;
+          if (k > 0 && k + 1 < zs.size())
+            x[2] += f * spacing(zs, k) * dz;
+        }
+  }
 
   std::vector<dealii::CellData<3>> cells;
   for (unsigned int k = 0; k < ply.cells_z; ++k)
     for (unsigned int j = 0; j < ply.cells_y; ++j)
       for (unsigned int i = 0; i < ply.cells_x; ++i)
+      {
+        if (scene.mesh.cell_type == CellType::hexahedron)
         {
-          if (scene.mesh.cell_type == CellType::hexahedron)
-            {
-              // deal.II's lexicographic vertex order: x fastest, then y, then z.
-              dealii::CellData<3> c(8);
-              c.vertices = {v(i, j, k),     v(i + 1, j, k),     v(i, j + 1, k),     v(i + 1, j + 1, k),
-                            v(i, j, k + 1), v(i + 1, j, k + 1), v(i, j + 1, k + 1), v(i + 1, j + 1, k + 1)};
-              cells.push_back(c);
-            }
-          else
-            {
-              // Two wedges, bottom triangle counter-clockwise seen from above, then the
-              // top triangle: the unit wedge (0,0,0) (1,0,0) (0,1,0) (0,0,1) (1,0,1) (0,1,1).
-              const unsigned int a[2][3] = {{v(i, j, 0), v(i + 1, j, 0), v(i, j + 1, 0)},
-                                            {v(i + 1, j + 1, 0), v(i, j + 1, 0), v(i + 1, j, 0)}};
-              for (const auto &tri : a)
-                {
-                  dealii::CellData<3> c(6);
-                  for (unsigned int q = 0; q < 3; ++q)
-                    {
-                      c.vertices[q]     = tri[q] + nx * ny * k;
-                      c.vertices[q + 3] = tri[q] + nx * ny * (k + 1);
-                    }
-                  cells.push_back(c);
-                }
-            }
+          // deal.II's lexicographic vertex order: x fastest, then y, then z.
+          dealii::CellData<3> c(8);
+          c.vertices = {v(i, j, k),         v(i + 1, j, k),        v(i, j + 1, k),
+                        v(i + 1, j + 1, k), v(i, j, k + 1),        v(i + 1, j, k + 1),
+                        v(i, j + 1, k + 1), v(i + 1, j + 1, k + 1)};
+          cells.push_back(c);
         }
+        else
+        {
+          // Two wedges, bottom triangle counter-clockwise seen from above, then the
+          // top triangle: the unit wedge (0,0,0) (1,0,0) (0,1,0) (0,0,1) (1,0,1) (0,1,1).
+          const unsigned int a[2][3] = {{v(i, j, 0), v(i + 1, j, 0), v(i, j + 1, 0)},
+                                        {v(i + 1, j + 1, 0), v(i, j + 1, 0), v(i + 1, j, 0)}};
+          for (const auto &tri : a)
+          {
+            dealii::CellData<3> c(6);
+            for (unsigned int q = 0; q < 3; ++q)
+            {
+              c.vertices[q] = tri[q] + nx * ny * k;
+              c.vertices[q + 3] = tri[q] + nx * ny * (k + 1);
+            }
+            cells.push_back(c);
+          }
+        }
+      }
   tria.create_triangulation(vertices, cells, dealii::SubCellData());
 }
 } // namespace plydem

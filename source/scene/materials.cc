@@ -5,7 +5,8 @@ namespace plydem
 const std::vector<OrthotropicMaterial> &
 material_presets()
 {
-  static const std::vector<OrthotropicMaterial> presets = [] {
+  static const std::vector<OrthotropicMaterial> presets = []
+  {
     std::vector<OrthotropicMaterial> m;
     {
       // Mohammadi, Owen & Peric (2002) Table 2 (from Liu, Kutlu & Chang 1993):
@@ -14,36 +15,36 @@ material_presets()
       // E3 = E2, nu13 = nu12; nu23 = 0.4 assumed, G23 = E2 / (2 (1 + nu23)). Density: the
       // paper gives 1380-2000 kg/m^3; 1540 kg/m^3 (cured T300/epoxy) is used.
       OrthotropicMaterial t;
-      t.name    = "T300/976";
-      t.E1      = 139.3e9;
-      t.E2      = 9.7e9;
-      t.E3      = 9.7e9;
-      t.G12     = 5.58e9;
-      t.G13     = 5.58e9;
-      t.G23     = 9.7e9 / (2 * 1.4);
-      t.nu12    = 0.3;
-      t.nu13    = 0.3;
-      t.nu23    = 0.4;
+      t.name = "T300/976";
+      t.E1 = 139.3e9;
+      t.E2 = 9.7e9;
+      t.E3 = 9.7e9;
+      t.G12 = 5.58e9;
+      t.G13 = 5.58e9;
+      t.G23 = 9.7e9 / (2 * 1.4);
+      t.nu12 = 0.3;
+      t.nu13 = 0.3;
+      t.nu23 = 0.4;
       t.density = 1540;
-      t.source  = "Mohammadi et al. 2002 Table 2; G12 = G13 from Chang & Chang 1987; "
-                  "E3 = E2, nu23 = 0.4 assumed; density 1540 kg/m^3 chosen";
+      t.source = "Mohammadi et al. 2002 Table 2; G12 = G13 from Chang & Chang 1987; "
+                 "E3 = E2, nu23 = 0.4 assumed; density 1540 kg/m^3 chosen";
       m.push_back(t);
     }
     {
       // Camanho, Davila & de Moura, J. Compos. Mater. 37 (2003) 1415, DCB of AS4/PEEK.
       OrthotropicMaterial t;
-      t.name    = "AS4/PEEK";
-      t.E1      = 122.7e9;
-      t.E2      = 10.1e9;
-      t.E3      = 10.1e9;
-      t.G12     = 5.5e9;
-      t.G13     = 5.5e9;
-      t.G23     = 3.7e9;
-      t.nu12    = 0.25;
-      t.nu13    = 0.25;
-      t.nu23    = 0.45;
+      t.name = "AS4/PEEK";
+      t.E1 = 122.7e9;
+      t.E2 = 10.1e9;
+      t.E3 = 10.1e9;
+      t.G12 = 5.5e9;
+      t.G13 = 5.5e9;
+      t.G23 = 3.7e9;
+      t.nu12 = 0.25;
+      t.nu13 = 0.25;
+      t.nu23 = 0.45;
       t.density = 1570;
-      t.source  = "Camanho, Davila & de Moura 2003 (AS4/PEEK DCB)";
+      t.source = "Camanho, Davila & de Moura 2003 (AS4/PEEK DCB)";
       m.push_back(t);
     }
     {
@@ -51,19 +52,19 @@ material_presets()
       // Transverse isotropy assumed for E33 = E22, G13 = G12, nu13 = nu12; nu23 = 0.45
       // assumed, G23 = E22 / (2 (1 + nu23)); density 1600 kg/m^3 assumed.
       OrthotropicMaterial t;
-      t.name    = "T300/977-2";
-      t.E1      = 135.3e9;
-      t.E2      = 9.0e9;
-      t.E3      = 9.0e9;
-      t.G12     = 5.2e9;
-      t.G13     = 5.2e9;
-      t.G23     = 9.0e9 / (2 * 1.45);
-      t.nu12    = 0.24;
-      t.nu13    = 0.24;
-      t.nu23    = 0.45;
+      t.name = "T300/977-2";
+      t.E1 = 135.3e9;
+      t.E2 = 9.0e9;
+      t.E3 = 9.0e9;
+      t.G12 = 5.2e9;
+      t.G13 = 5.2e9;
+      t.G23 = 9.0e9 / (2 * 1.45);
+      t.nu12 = 0.24;
+      t.nu13 = 0.24;
+      t.nu23 = 0.45;
       t.density = 1600;
-      t.source  = "Alfano & Crisfield 2001 (DCB); transverse isotropy, nu23 = 0.45 and "
-                  "density 1600 kg/m^3 assumed";
+      t.source = "Alfano & Crisfield 2001 (DCB); transverse isotropy, nu23 = 0.45 and "
+                 "density 1600 kg/m^3 assumed";
       m.push_back(t);
     }
     return m;

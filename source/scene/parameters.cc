@@ -20,10 +20,10 @@ using dealii::ExcMessage;
 using dealii::ParameterHandler;
 namespace Patterns = dealii::Patterns;
 
-constexpr unsigned int n_bc_slots       = 8;
-constexpr unsigned int n_load_slots     = 4;
+constexpr unsigned int n_bc_slots = 8;
+constexpr unsigned int n_load_slots = 4;
 constexpr unsigned int n_velocity_slots = 2;
-constexpr double       max_double       = std::numeric_limits<double>::max();
+constexpr double max_double = std::numeric_limits<double>::max();
 
 /// What --print-parameters shows of one entry.
 struct EntryInfo
@@ -35,9 +35,9 @@ struct EntryInfo
 class Declarations
 {
 public:
-  explicit Declarations(ParameterHandler &prm)
-    : prm(prm)
-  {}
+  explicit Declarations(ParameterHandler &prm) : prm(prm)
+  {
+  }
 
   void
   enter(const std::string &s)
@@ -53,11 +53,11 @@ public:
   }
 
   void
-  add(const std::string        &name,
-      const std::string        &default_value,
+  add(const std::string &name,
+      const std::string &default_value,
       const Patterns::PatternBase &pattern,
-      const std::string        &unit,
-      const std::string        &doc)
+      const std::string &unit,
+      const std::string &doc)
   {
     prm.declare_entry(name, default_value, pattern, (unit.empty() ? "" : "[" + unit + "] ") + doc);
     std::string section;
@@ -69,7 +69,7 @@ public:
   std::vector<EntryInfo> entries;
 
 private:
-  ParameterHandler        &prm;
+  ParameterHandler &prm;
   std::vector<std::string> path;
 };
 
@@ -85,25 +85,27 @@ preset_names()
 void
 declare_all(Declarations &d)
 {
-  const Patterns::Double   positive(0, max_double);
-  const Patterns::Double   any_double;
+  const Patterns::Double positive(0, max_double);
+  const Patterns::Double any_double;
   const Patterns::Anything anything;
-  const Patterns::List     double_list(Patterns::Double(0, max_double), 0, 1000);
-  const Patterns::List     integer_list(Patterns::Integer(1), 0, 1000);
+  const Patterns::List double_list(Patterns::Double(0, max_double), 0, 1000);
+  const Patterns::List integer_list(Patterns::Integer(1), 0, 1000);
 
   d.enter("Laminate");
-  d.add("Length x", "0.1", positive, "m", "In-plane size of the laminate along x (it spans [0, Lx]).");
+  d.add("Length x", "0.1", positive, "m",
+        "In-plane size of the laminate along x (it spans [0, Lx]).");
   d.add("Length y", "0.1", positive, "m", "In-plane size along y (it spans [0, Ly]).");
   d.add("Layup", "[0/90]s", anything, "degrees",
         "Fibre angles from the bottom ply (z = 0) up, separated by '/'. '90_2' repeats an angle, "
         "'+-45' stands for 45/-45, a bracketed group followed by 's' is mirrored "
         "(symmetric layup) and by a number is repeated: [0/90]s = 0/90/90/0.");
-  d.add("Ply thickness", "0.25e-3", positive, "m", "Thickness of every ply not listed in 'Ply thicknesses'.");
+  d.add("Ply thickness", "0.25e-3", positive, "m",
+        "Thickness of every ply not listed in 'Ply thicknesses'.");
   d.add("Ply thicknesses", "", double_list, "m",
         "Optional per-ply thicknesses, bottom first; empty or one value per ply.");
   d.add("Material", "T300/976", anything, "",
         "Material of every ply not listed in 'Ply materials': a preset (" + preset_names() +
-          ") or the Name of the 'User material'.");
+            ") or the Name of the 'User material'.");
   d.add("Ply materials", "", Patterns::List(anything, 0, 1000), "",
         "Optional per-ply material names, bottom first; empty or one per ply.");
   d.leave();
@@ -116,7 +118,8 @@ declare_all(Declarations &d)
   d.add("G12", "5.58e9", positive, "Pa", "In-plane shear modulus.");
   d.add("G13", "5.58e9", positive, "Pa", "Transverse shear modulus in the 1-3 plane.");
   d.add("G23", "3.46e9", positive, "Pa", "Transverse shear modulus in the 2-3 plane.");
-  d.add("nu12", "0.3", Patterns::Double(-1, 1), "", "Poisson ratio nu12 (strain in 2 from stress in 1).");
+  d.add("nu12", "0.3", Patterns::Double(-1, 1), "",
+        "Poisson ratio nu12 (strain in 2 from stress in 1).");
   d.add("nu13", "0.3", Patterns::Double(-1, 1), "", "Poisson ratio nu13.");
   d.add("nu23", "0.4", Patterns::Double(-1, 1), "", "Poisson ratio nu23.");
   d.add("Density", "1540", positive, "kg/m^3", "Mass density.");
@@ -128,23 +131,29 @@ declare_all(Declarations &d)
         "in-plane along a diagonal.");
   d.add("Polynomial degree", "1", Patterns::Integer(1, 2), "",
         "Degree of the Lagrange elements (FE_Q or FE_WedgeP).");
-  d.add("Cells in x", "10", Patterns::Integer(1), "", "Cells along x in every ply not listed in 'Ply cells in x'.");
-  d.add("Cells in y", "10", Patterns::Integer(1), "", "Cells along y in every ply not listed in 'Ply cells in y'.");
-  d.add("Cells per ply thickness", "1", Patterns::Integer(1), "", "Cells through the thickness of each ply.");
+  d.add("Cells in x", "10", Patterns::Integer(1), "",
+        "Cells along x in every ply not listed in 'Ply cells in x'.");
+  d.add("Cells in y", "10", Patterns::Integer(1), "",
+        "Cells along y in every ply not listed in 'Ply cells in y'.");
+  d.add("Cells per ply thickness", "1", Patterns::Integer(1), "",
+        "Cells through the thickness of each ply.");
   d.add("Ply cells in x", "", integer_list, "",
-        "Optional per-ply cells along x, bottom first (adjacent plies may differ: non-matching meshes).");
+        "Optional per-ply cells along x, bottom first (adjacent plies may differ: non-matching "
+        "meshes).");
   d.add("Ply cells in y", "", integer_list, "", "Optional per-ply cells along y, bottom first.");
   d.add("Grading", "none", Patterns::Selection("none|point|line x|line y"), "",
         "In-plane grading: towards the 'Grading point' in x and y, or in x only towards the line "
         "x = x0 ('line x'), or in y only ('line y').");
-  d.add("Grading point", "0, 0", Patterns::List(Patterns::Double(), 2, 2), "m", "x0, y0 of the grading.");
+  d.add("Grading point", "0, 0", Patterns::List(Patterns::Double(), 2, 2), "m",
+        "x0, y0 of the grading.");
   d.add("Grading exponent", "1", Patterns::Double(1, 10), "",
         "p in x = x0 + L s^p (s uniform in [0,1] on each side of x0): 1 is uniform, larger values "
         "concentrate cells at x0 (the smallest cell is about (1/n)^p of the side).");
-  d.add("Random distortion", "0", Patterns::Double(0, 0.3), "",
-        "Moves every vertex by a reproducible random amount up to this fraction of the neighbouring "
-        "cell size, along the directions that keep the outer faces and the ply faces plane (for "
-        "robustness studies of distorted meshes).");
+  d.add(
+      "Random distortion", "0", Patterns::Double(0, 0.3), "",
+      "Moves every vertex by a reproducible random amount up to this fraction of the neighbouring "
+      "cell size, along the directions that keep the outer faces and the ply faces plane (for "
+      "robustness studies of distorted meshes).");
   d.leave();
 
   d.enter("Interfaces");
@@ -167,50 +176,54 @@ declare_all(Declarations &d)
   d.leave();
 
   for (unsigned int i = 1; i <= n_bc_slots; ++i)
-    {
-      d.enter("Boundary condition " + std::to_string(i));
-      d.add("Type", "none", Patterns::Selection("none|fixed|symmetry|displacement|velocity"), "",
-            "none; fixed (selected components zero); symmetry (the component normal to the "
-            "plane named in Components is zero); displacement or velocity (selected components "
-            "follow Value x Time function).");
-      d.add("Region", "", anything, "",
-            "Expression in x, y, z (reference coordinates, m); the condition applies to every "
-            "node where it is non-zero, e.g. 'x < 1e-9' or 'abs(y - 0.05) < 1e-9 && z > 0'.");
-      d.add("Components", "x, y, z", Patterns::MultipleSelection("x|y|z"), "",
-            "Constrained components; for 'symmetry' exactly one: the normal of the plane.");
-      d.add("Value", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "m or m/s",
-            "Prescribed displacement or velocity vector (only the selected components are used).");
-      d.add("Time function", "constant", anything, "",
-            "Amplitude: constant, ramp(t1), triangle(tp, te), table(t0:a0, t1:a1, ...) or "
-            "expr(EXPRESSION in t).");
-      d.leave();
-    }
+  {
+    d.enter("Boundary condition " + std::to_string(i));
+    d.add("Type", "none", Patterns::Selection("none|fixed|symmetry|displacement|velocity"), "",
+          "none; fixed (selected components zero); symmetry (the component normal to the "
+          "plane named in Components is zero); displacement or velocity (selected components "
+          "follow Value x Time function).");
+    d.add("Region", "", anything, "",
+          "Expression in x, y, z (reference coordinates, m); the condition applies to every "
+          "node where it is non-zero, e.g. 'x < 1e-9' or 'abs(y - 0.05) < 1e-9 && z > 0'.");
+    d.add("Components", "x, y, z", Patterns::MultipleSelection("x|y|z"), "",
+          "Constrained components; for 'symmetry' exactly one: the normal of the plane.");
+    d.add("Value", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "m or m/s",
+          "Prescribed displacement or velocity vector (only the selected components are used).");
+    d.add("Time function", "constant", anything, "",
+          "Amplitude: constant, ramp(t1), triangle(tp, te), table(t0:a0, t1:a1, ...) or "
+          "expr(EXPRESSION in t).");
+    d.leave();
+  }
   for (unsigned int i = 1; i <= n_load_slots; ++i)
-    {
-      d.enter("Load " + std::to_string(i));
-      d.add("Type", "none", Patterns::Selection("none|point|patch|pressure"), "",
-            "none; point (Force at the node nearest Point); patch (total Force spread over the "
-            "boundary faces in Region in proportion to area); pressure (Pressure on the "
-            "boundary faces in Region, along the inward reference normal).");
-      d.add("Region", "", anything, "", "Expression in x, y, z selecting boundary faces by their centres.");
-      d.add("Point", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "m", "Where a point load acts.");
-      d.add("Force", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "N",
-            "Force vector of a point or patch load, times the time function.");
-      d.add("Pressure", "0", any_double, "Pa", "Pressure of a pressure load, times the time function.");
-      d.add("Time function", "constant", anything, "",
-            "Amplitude: constant, ramp(t1), triangle(tp, te), table(t0:a0, t1:a1, ...) or "
-            "expr(EXPRESSION in t).");
-      d.leave();
-    }
+  {
+    d.enter("Load " + std::to_string(i));
+    d.add("Type", "none", Patterns::Selection("none|point|patch|pressure"), "",
+          "none; point (Force at the node nearest Point); patch (total Force spread over the "
+          "boundary faces in Region in proportion to area); pressure (Pressure on the "
+          "boundary faces in Region, along the inward reference normal).");
+    d.add("Region", "", anything, "",
+          "Expression in x, y, z selecting boundary faces by their centres.");
+    d.add("Point", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "m",
+          "Where a point load acts.");
+    d.add("Force", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "N",
+          "Force vector of a point or patch load, times the time function.");
+    d.add("Pressure", "0", any_double, "Pa",
+          "Pressure of a pressure load, times the time function.");
+    d.add("Time function", "constant", anything, "",
+          "Amplitude: constant, ramp(t1), triangle(tp, te), table(t0:a0, t1:a1, ...) or "
+          "expr(EXPRESSION in t).");
+    d.leave();
+  }
   for (unsigned int i = 1; i <= n_velocity_slots; ++i)
-    {
-      d.enter("Initial velocity " + std::to_string(i));
-      d.add("Region", "", anything, "", "Expression in x, y, z; empty: this initial velocity is unused.");
-      d.add("Velocity x", "0", anything, "m/s", "x component: an expression in x, y, z.");
-      d.add("Velocity y", "0", anything, "m/s", "y component: an expression in x, y, z.");
-      d.add("Velocity z", "0", anything, "m/s", "z component: an expression in x, y, z.");
-      d.leave();
-    }
+  {
+    d.enter("Initial velocity " + std::to_string(i));
+    d.add("Region", "", anything, "",
+          "Expression in x, y, z; empty: this initial velocity is unused.");
+    d.add("Velocity x", "0", anything, "m/s", "x component: an expression in x, y, z.");
+    d.add("Velocity y", "0", anything, "m/s", "y component: an expression in x, y, z.");
+    d.add("Velocity z", "0", anything, "m/s", "z component: an expression in x, y, z.");
+    d.leave();
+  }
 
   d.enter("Time");
   d.add("End time", "1e-5", positive, "s", "Simulated time at which the run stops.");
@@ -222,12 +235,15 @@ declare_all(Declarations &d)
   d.add("Damping", "0", Patterns::Double(0, max_double), "1/s",
         "Mass-proportional damping coefficient c (force -c M v), for quasi-static runs; "
         "critical damping of a mode of angular frequency w is c = 2 w.");
-  d.add("Threads", "0", Patterns::Integer(0, 256), "", "Threads of the explicit step; 0: all cores.");
+  d.add("Threads", "0", Patterns::Integer(0, 256), "",
+        "Threads of the explicit step; 0: all cores.");
   d.leave();
 
   d.enter("Output");
-  d.add("Directory", "output", anything, "", "Where VTU/PVD, history.csv and summary.json are written.");
-  d.add("Write VTU", "true", Patterns::Bool(), "", "Write VTU/PVD fields of the plies and interfaces.");
+  d.add("Directory", "output", anything, "",
+        "Where VTU/PVD, history.csv and summary.json are written.");
+  d.add("Write VTU", "true", Patterns::Bool(), "",
+        "Write VTU/PVD fields of the plies and interfaces.");
   d.add("VTU interval", "0", Patterns::Double(0, max_double), "s",
         "Simulated time between VTU frames; 0: the first and the last state only.");
   d.add("History interval", "0", Patterns::Double(0, max_double), "s",
@@ -244,14 +260,14 @@ std::vector<std::string>
 split(const std::string &s, const char sep)
 {
   std::vector<std::string> out;
-  std::stringstream        in(s);
-  std::string              item;
+  std::stringstream in(s);
+  std::string item;
   while (std::getline(in, item, sep))
-    {
-      const auto b = item.find_first_not_of(" \t");
-      const auto e = item.find_last_not_of(" \t");
-      out.push_back(b == std::string::npos ? "" : item.substr(b, e - b + 1));
-    }
+  {
+    const auto b = item.find_first_not_of(" \t");
+    const auto e = item.find_last_not_of(" \t");
+    out.push_back(b == std::string::npos ? "" : item.substr(b, e - b + 1));
+  }
   if (!s.empty() && s.back() == sep)
     out.push_back("");
   return out;
@@ -260,7 +276,7 @@ split(const std::string &s, const char sep)
 std::array<double, 3>
 get_vector(ParameterHandler &prm, const std::string &name)
 {
-  const auto            items = split(prm.get(name), ',');
+  const auto items = split(prm.get(name), ',');
   std::array<double, 3> v{};
   for (unsigned int i = 0; i < 3; ++i)
     v[i] = std::stod(items[i]);
@@ -270,18 +286,19 @@ get_vector(ParameterHandler &prm, const std::string &name)
 void
 check_expression(const std::string &expr, const std::string &entry)
 {
-  AssertThrow(!expr.empty(), ExcMessage("entry '" + entry + "' is empty; it needs an expression in x, y, z"));
+  AssertThrow(!expr.empty(),
+              ExcMessage("entry '" + entry + "' is empty; it needs an expression in x, y, z"));
   try
-    {
-      dealii::FunctionParser<3> f;
-      f.initialize("x,y,z", expr, {{"pi", M_PI}});
-      (void)f.value(dealii::Point<3>(0.1, 0.2, 0.3));
-    }
+  {
+    dealii::FunctionParser<3> f;
+    f.initialize("x,y,z", expr, {{"pi", M_PI}});
+    (void)f.value(dealii::Point<3>(0.1, 0.2, 0.3));
+  }
   catch (...)
-    {
-      AssertThrow(false, ExcMessage("entry '" + entry + "' = '" + expr +
-                                    "' is not a valid expression in x, y, z"));
-    }
+  {
+    AssertThrow(false, ExcMessage("entry '" + entry + "' = '" + expr +
+                                  "' is not a valid expression in x, y, z"));
+  }
 }
 
 /// Expands '_n' repeats and '+-' pairs of one token list without brackets.
@@ -289,48 +306,48 @@ void
 expand_tokens(const std::string &body, std::vector<double> &out, const std::string &text)
 {
   for (const auto &tok : split(body, '/'))
+  {
+    AssertThrow(!tok.empty(), ExcMessage("layup '" + text + "': empty ply angle"));
+    std::string angle = tok;
+    unsigned int n = 1;
+    if (const auto u = tok.find('_'); u != std::string::npos)
     {
-      AssertThrow(!tok.empty(), ExcMessage("layup '" + text + "': empty ply angle"));
-      std::string  angle = tok;
-      unsigned int n     = 1;
-      if (const auto u = tok.find('_'); u != std::string::npos)
-        {
-          angle = tok.substr(0, u);
-          try
-            {
-              n = std::stoul(tok.substr(u + 1));
-            }
-          catch (...)
-            {
-              n = 0;
-            }
-          AssertThrow(n > 0, ExcMessage("layup '" + text + "': bad repeat in '" + tok + "'"));
-        }
-      bool pm = false;
-      if (angle.rfind("+-", 0) == 0 || angle.rfind("±", 0) == 0)
-        {
-          pm    = true;
-          angle = angle.substr(angle[0] == '+' ? 2 : std::string("±").size());
-        }
-      std::size_t used = 0;
-      double      a    = 0;
+      angle = tok.substr(0, u);
       try
-        {
-          a = std::stod(angle, &used);
-        }
+      {
+        n = std::stoul(tok.substr(u + 1));
+      }
       catch (...)
-        {
-          used = 0;
-        }
-      AssertThrow(used == angle.size() && used > 0,
-                  ExcMessage("layup '" + text + "': '" + tok + "' is not an angle in degrees"));
-      for (unsigned int i = 0; i < n; ++i)
-        {
-          out.push_back(a);
-          if (pm)
-            out.push_back(-a);
-        }
+      {
+        n = 0;
+      }
+      AssertThrow(n > 0, ExcMessage("layup '" + text + "': bad repeat in '" + tok + "'"));
     }
+    bool pm = false;
+    if (angle.rfind("+-", 0) == 0 || angle.rfind("±", 0) == 0)
+    {
+      pm = true;
+      angle = angle.substr(angle[0] == '+' ? 2 : std::string("±").size());
+    }
+    std::size_t used = 0;
+    double a = 0;
+    try
+    {
+      a = std::stod(angle, &used);
+    }
+    catch (...)
+    {
+      used = 0;
+    }
+    AssertThrow(used == angle.size() && used > 0,
+                ExcMessage("layup '" + text + "': '" + tok + "' is not an angle in degrees"));
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      out.push_back(a);
+      if (pm)
+        out.push_back(-a);
+    }
+  }
 }
 
 Scene
@@ -341,18 +358,18 @@ build_scene(ParameterHandler &prm, const std::string &file)
 
   prm.enter_subsection("User material");
   OrthotropicMaterial user;
-  user.name    = prm.get("Name");
-  user.E1      = prm.get_double("E1");
-  user.E2      = prm.get_double("E2");
-  user.E3      = prm.get_double("E3");
-  user.G12     = prm.get_double("G12");
-  user.G13     = prm.get_double("G13");
-  user.G23     = prm.get_double("G23");
-  user.nu12    = prm.get_double("nu12");
-  user.nu13    = prm.get_double("nu13");
-  user.nu23    = prm.get_double("nu23");
+  user.name = prm.get("Name");
+  user.E1 = prm.get_double("E1");
+  user.E2 = prm.get_double("E2");
+  user.E3 = prm.get_double("E3");
+  user.G12 = prm.get_double("G12");
+  user.G13 = prm.get_double("G13");
+  user.G23 = prm.get_double("G23");
+  user.nu12 = prm.get_double("nu12");
+  user.nu13 = prm.get_double("nu13");
+  user.nu23 = prm.get_double("nu23");
   user.density = prm.get_double("Density");
-  user.source  = "user material in " + file;
+  user.source = "user material in " + file;
   prm.leave_subsection();
   std::map<std::string, OrthotropicMaterial> known;
   for (const auto &m : material_presets())
@@ -360,36 +377,37 @@ build_scene(ParameterHandler &prm, const std::string &file)
   known[user.name] = user;
 
   prm.enter_subsection("Laminate");
-  s.length_x                  = prm.get_double("Length x");
-  s.length_y                  = prm.get_double("Length y");
-  const std::string layup     = prm.get("Layup");
-  const auto        angles    = parse_layup(layup);
-  const double      thickness = prm.get_double("Ply thickness");
-  const auto        thick     = split(prm.get("Ply thicknesses"), ',');
-  const std::string material  = prm.get("Material");
-  const auto        mats      = split(prm.get("Ply materials"), ',');
+  s.length_x = prm.get_double("Length x");
+  s.length_y = prm.get_double("Length y");
+  const std::string layup = prm.get("Layup");
+  const auto angles = parse_layup(layup);
+  const double thickness = prm.get_double("Ply thickness");
+  const auto thick = split(prm.get("Ply thicknesses"), ',');
+  const std::string material = prm.get("Material");
+  const auto mats = split(prm.get("Ply materials"), ',');
   prm.leave_subsection();
 
   prm.enter_subsection("Mesh");
-  s.mesh.cell_type      = prm.get("Cell type") == "wedge" ? CellType::wedge : CellType::hexahedron;
-  s.mesh.degree         = prm.get_integer("Polynomial degree");
+  s.mesh.cell_type = prm.get("Cell type") == "wedge" ? CellType::wedge : CellType::hexahedron;
+  s.mesh.degree = prm.get_integer("Polynomial degree");
   const unsigned int nx = prm.get_integer("Cells in x"), ny = prm.get_integer("Cells in y");
   const unsigned int nz = prm.get_integer("Cells per ply thickness");
-  const auto         pnx = split(prm.get("Ply cells in x"), ',');
-  const auto         pny = split(prm.get("Ply cells in y"), ',');
-  const std::string  grading = prm.get("Grading");
-  s.mesh.grading.kind = grading == "point"    ? GradingSpec::Kind::point :
-                        grading == "line x"   ? GradingSpec::Kind::line_x :
-                        grading == "line y"   ? GradingSpec::Kind::line_y :
-                                                GradingSpec::Kind::none;
-  const auto gp          = split(prm.get("Grading point"), ',');
-  s.mesh.grading.point   = {{std::stod(gp[0]), std::stod(gp[1])}};
+  const auto pnx = split(prm.get("Ply cells in x"), ',');
+  const auto pny = split(prm.get("Ply cells in y"), ',');
+  const std::string grading = prm.get("Grading");
+  s.mesh.grading.kind = grading == "point"    ? GradingSpec::Kind::point
+                        : grading == "line x" ? GradingSpec::Kind::line_x
+                        : grading == "line y" ? GradingSpec::Kind::line_y
+                                              : GradingSpec::Kind::none;
+  const auto gp = split(prm.get("Grading point"), ',');
+  s.mesh.grading.point = {{std::stod(gp[0]), std::stod(gp[1])}};
   s.mesh.grading.exponent = prm.get_double("Grading exponent");
-  s.mesh.distortion       = prm.get_double("Random distortion");
+  s.mesh.distortion = prm.get_double("Random distortion");
   prm.leave_subsection();
 
   const std::size_t n_plies = angles.size();
-  auto check_list = [&](const std::vector<std::string> &list, const std::string &entry) {
+  auto check_list = [&](const std::vector<std::string> &list, const std::string &entry)
+  {
     const std::size_t n = (list.size() == 1 && list[0].empty()) ? 0 : list.size();
     AssertThrow(n == 0 || n == n_plies,
                 ExcMessage("entry '" + entry + "' has " + std::to_string(n) +
@@ -398,176 +416,179 @@ build_scene(ParameterHandler &prm, const std::string &file)
     return n > 0;
   };
   const bool has_thick = check_list(thick, "Laminate / Ply thicknesses");
-  const bool has_mats  = check_list(mats, "Laminate / Ply materials");
-  const bool has_nx    = check_list(pnx, "Mesh / Ply cells in x");
-  const bool has_ny    = check_list(pny, "Mesh / Ply cells in y");
+  const bool has_mats = check_list(mats, "Laminate / Ply materials");
+  const bool has_nx = check_list(pnx, "Mesh / Ply cells in x");
+  const bool has_ny = check_list(pny, "Mesh / Ply cells in y");
   for (std::size_t p = 0; p < n_plies; ++p)
-    {
-      PlySpec ply;
-      ply.angle_degrees = angles[p];
-      ply.thickness     = has_thick ? std::stod(thick[p]) : thickness;
-      AssertThrow(ply.thickness > 0, ExcMessage("entry 'Laminate / Ply thicknesses': ply " +
-                                                std::to_string(p + 1) + " has thickness " +
-                                                (has_thick ? thick[p] : std::to_string(thickness)) +
-                                                "; it must be > 0"));
-      ply.material = has_mats ? mats[p] : material;
-      const auto it = known.find(ply.material);
-      AssertThrow(it != known.end(),
-                  ExcMessage("entry '" + std::string(has_mats ? "Laminate / Ply materials" : "Laminate / Material") +
-                             "' = '" + ply.material + "' is not a known material; allowed: " +
-                             preset_names() + ", " + user.name + " (User material / Name)"));
-      s.materials[ply.material] = it->second;
-      ply.cells_x               = has_nx ? std::stoul(pnx[p]) : nx;
-      ply.cells_y               = has_ny ? std::stoul(pny[p]) : ny;
-      ply.cells_z               = nz;
-      s.plies.push_back(ply);
-    }
+  {
+    PlySpec ply;
+    ply.angle_degrees = angles[p];
+    ply.thickness = has_thick ? std::stod(thick[p]) : thickness;
+    AssertThrow(ply.thickness > 0,
+                ExcMessage("entry 'Laminate / Ply thicknesses': ply " + std::to_string(p + 1) +
+                           " has thickness " + (has_thick ? thick[p] : std::to_string(thickness)) +
+                           "; it must be > 0"));
+    ply.material = has_mats ? mats[p] : material;
+    const auto it = known.find(ply.material);
+    AssertThrow(
+        it != known.end(),
+        ExcMessage(
+            "entry '" + std::string(has_mats ? "Laminate / Ply materials" : "Laminate / Material") +
+            "' = '" + ply.material + "' is not a known material; allowed: " + preset_names() +
+            ", " + user.name + " (User material / Name)"));
+    s.materials[ply.material] = it->second;
+    ply.cells_x = has_nx ? std::stoul(pnx[p]) : nx;
+    ply.cells_y = has_ny ? std::stoul(pny[p]) : ny;
+    ply.cells_z = nz;
+    s.plies.push_back(ply);
+  }
   for (const auto &[name, m] : s.materials)
+  {
+    try
     {
-      try
-        {
-          (void)ply_stiffness(m);
-        }
-      catch (dealii::ExceptionBase &e)
-        {
-          std::ostringstream msg;
-          e.print_info(msg);
-          AssertThrow(false, ExcMessage("Material '" + name + "' (" +
-                                        (name == user.name ? "User material" : "preset") +
-                                        "): " + msg.str()));
-        }
+      (void)ply_stiffness(m);
     }
+    catch (dealii::ExceptionBase &e)
+    {
+      std::ostringstream msg;
+      e.print_info(msg);
+      AssertThrow(false,
+                  ExcMessage("Material '" + name + "' (" +
+                             (name == user.name ? "User material" : "preset") + "): " + msg.str()));
+    }
+  }
 
   prm.enter_subsection("Interfaces");
   s.interfaces.law = prm.get("Law") == "free" ? InterfaceSpec::Law::free : InterfaceSpec::Law::tied;
-  s.interfaces.normal_stiffness     = prm.get_double("Normal stiffness");
+  s.interfaces.normal_stiffness = prm.get_double("Normal stiffness");
   s.interfaces.tangential_stiffness = prm.get_double("Tangential stiffness");
-  s.interfaces.penalty_factor       = prm.get_double("Penalty factor");
-  s.interfaces.nodal_quadrature     = prm.get("Quadrature") == "nodal";
+  s.interfaces.penalty_factor = prm.get_double("Penalty factor");
+  s.interfaces.nodal_quadrature = prm.get("Quadrature") == "nodal";
   prm.leave_subsection();
 
   for (unsigned int i = 1; i <= n_bc_slots; ++i)
+  {
+    const std::string section = "Boundary condition " + std::to_string(i);
+    prm.enter_subsection(section);
+    const std::string type = prm.get("Type");
+    if (type != "none")
     {
-      const std::string section = "Boundary condition " + std::to_string(i);
-      prm.enter_subsection(section);
-      const std::string type = prm.get("Type");
-      if (type != "none")
-        {
-          BoundaryConditionSpec bc;
-          bc.section = section;
-          bc.type    = type == "fixed"        ? BoundaryConditionSpec::Type::fixed :
-                       type == "symmetry"     ? BoundaryConditionSpec::Type::symmetry :
-                       type == "displacement" ? BoundaryConditionSpec::Type::displacement :
-                                                BoundaryConditionSpec::Type::velocity;
-          bc.region  = prm.get("Region");
-          check_expression(bc.region, section + " / Region");
-          const std::string comps = prm.get("Components");
-          bc.components = {{comps.find('x') != std::string::npos, comps.find('y') != std::string::npos,
-                            comps.find('z') != std::string::npos}};
-          const unsigned int n_comp = bc.components[0] + bc.components[1] + bc.components[2];
-          AssertThrow(n_comp > 0, ExcMessage("entry '" + section + " / Components' is empty; "
-                                             "allowed: a selection of x, y, z"));
-          AssertThrow(bc.type != BoundaryConditionSpec::Type::symmetry || n_comp == 1,
-                      ExcMessage("entry '" + section + " / Components' = '" + comps +
-                                 "': a symmetry condition needs exactly one component, the plane "
-                                 "normal (x, y or z)"));
-          bc.value         = get_vector(prm, "Value");
-          bc.time_function = prm.get("Time function");
-          (void)TimeFunction(bc.time_function, section + " / Time function");
-          s.boundary_conditions.push_back(bc);
-        }
-      prm.leave_subsection();
+      BoundaryConditionSpec bc;
+      bc.section = section;
+      bc.type = type == "fixed"          ? BoundaryConditionSpec::Type::fixed
+                : type == "symmetry"     ? BoundaryConditionSpec::Type::symmetry
+                : type == "displacement" ? BoundaryConditionSpec::Type::displacement
+                                         : BoundaryConditionSpec::Type::velocity;
+      bc.region = prm.get("Region");
+      check_expression(bc.region, section + " / Region");
+      const std::string comps = prm.get("Components");
+      bc.components = {{comps.find('x') != std::string::npos, comps.find('y') != std::string::npos,
+                        comps.find('z') != std::string::npos}};
+      const unsigned int n_comp = bc.components[0] + bc.components[1] + bc.components[2];
+      AssertThrow(n_comp > 0, ExcMessage("entry '" + section +
+                                         " / Components' is empty; "
+                                         "allowed: a selection of x, y, z"));
+      AssertThrow(bc.type != BoundaryConditionSpec::Type::symmetry || n_comp == 1,
+                  ExcMessage("entry '" + section + " / Components' = '" + comps +
+                             "': a symmetry condition needs exactly one component, the plane "
+                             "normal (x, y or z)"));
+      bc.value = get_vector(prm, "Value");
+      bc.time_function = prm.get("Time function");
+      (void)TimeFunction(bc.time_function, section + " / Time function");
+      s.boundary_conditions.push_back(bc);
     }
+    prm.leave_subsection();
+  }
   for (unsigned int i = 1; i <= n_load_slots; ++i)
+  {
+    const std::string section = "Load " + std::to_string(i);
+    prm.enter_subsection(section);
+    const std::string type = prm.get("Type");
+    if (type != "none")
     {
-      const std::string section = "Load " + std::to_string(i);
-      prm.enter_subsection(section);
-      const std::string type = prm.get("Type");
-      if (type != "none")
-        {
-          LoadSpec load;
-          load.section = section;
-          load.type    = type == "point" ? LoadSpec::Type::point :
-                         type == "patch" ? LoadSpec::Type::patch :
-                                           LoadSpec::Type::pressure;
-          load.region  = prm.get("Region");
-          if (load.type != LoadSpec::Type::point)
-            check_expression(load.region, section + " / Region");
-          load.point         = get_vector(prm, "Point");
-          load.force         = get_vector(prm, "Force");
-          load.pressure      = prm.get_double("Pressure");
-          load.time_function = prm.get("Time function");
-          (void)TimeFunction(load.time_function, section + " / Time function");
-          s.loads.push_back(load);
-        }
-      prm.leave_subsection();
+      LoadSpec load;
+      load.section = section;
+      load.type = type == "point"   ? LoadSpec::Type::point
+                  : type == "patch" ? LoadSpec::Type::patch
+                                    : LoadSpec::Type::pressure;
+      load.region = prm.get("Region");
+      if (load.type != LoadSpec::Type::point)
+        check_expression(load.region, section + " / Region");
+      load.point = get_vector(prm, "Point");
+      load.force = get_vector(prm, "Force");
+      load.pressure = prm.get_double("Pressure");
+      load.time_function = prm.get("Time function");
+      (void)TimeFunction(load.time_function, section + " / Time function");
+      s.loads.push_back(load);
     }
+    prm.leave_subsection();
+  }
   for (unsigned int i = 1; i <= n_velocity_slots; ++i)
+  {
+    const std::string section = "Initial velocity " + std::to_string(i);
+    prm.enter_subsection(section);
+    InitialVelocitySpec iv;
+    iv.section = section;
+    iv.region = prm.get("Region");
+    if (!iv.region.empty())
     {
-      const std::string section = "Initial velocity " + std::to_string(i);
-      prm.enter_subsection(section);
-      InitialVelocitySpec iv;
-      iv.section = section;
-      iv.region  = prm.get("Region");
-      if (!iv.region.empty())
-        {
-          check_expression(iv.region, section + " / Region");
-          const char *names[3] = {"Velocity x", "Velocity y", "Velocity z"};
-          for (unsigned int c = 0; c < 3; ++c)
-            {
-              iv.velocity[c] = prm.get(names[c]);
-              check_expression(iv.velocity[c], section + " / " + names[c]);
-            }
-          s.initial_velocities.push_back(iv);
-        }
-      prm.leave_subsection();
+      check_expression(iv.region, section + " / Region");
+      const char *names[3] = {"Velocity x", "Velocity y", "Velocity z"};
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        iv.velocity[c] = prm.get(names[c]);
+        check_expression(iv.velocity[c], section + " / " + names[c]);
+      }
+      s.initial_velocities.push_back(iv);
     }
+    prm.leave_subsection();
+  }
 
   prm.enter_subsection("Time");
-  s.time.end_time       = prm.get_double("End time");
-  s.time.fixed_step     = prm.get_double("Time step");
+  s.time.end_time = prm.get_double("End time");
+  s.time.fixed_step = prm.get_double("Time step");
   s.time.automatic_step = s.time.fixed_step == 0;
-  s.time.safety_factor  = prm.get_double("Safety factor");
-  s.time.damping        = prm.get_double("Damping");
-  s.time.threads        = prm.get_integer("Threads");
+  s.time.safety_factor = prm.get_double("Safety factor");
+  s.time.damping = prm.get_double("Damping");
+  s.time.threads = prm.get_integer("Threads");
   prm.leave_subsection();
   AssertThrow(s.time.end_time > 0, ExcMessage("entry 'Time / End time' must be > 0"));
 
   prm.enter_subsection("Output");
-  s.output.directory        = prm.get("Directory");
-  s.output.write_vtu        = prm.get_bool("Write VTU");
-  s.output.vtu_interval     = prm.get_double("VTU interval");
+  s.output.directory = prm.get("Directory");
+  s.output.write_vtu = prm.get_bool("Write VTU");
+  s.output.vtu_interval = prm.get_double("VTU interval");
   s.output.history_interval = prm.get_double("History interval");
   s.output.progress_seconds = prm.get_double("Progress interval");
   AssertThrow(!s.output.directory.empty(), ExcMessage("entry 'Output / Directory' is empty"));
   const std::string probes = prm.get("Probes");
   if (!probes.empty())
     for (const auto &item : split(probes, ';'))
+    {
+      if (item.empty())
+        continue;
+      const auto colon = item.find(':');
+      const auto xyz = colon == std::string::npos ? std::vector<std::string>()
+                                                  : split(item.substr(colon + 1), ',');
+      bool ok = colon != std::string::npos && colon > 0 && xyz.size() == 3;
+      ProbeSpec probe;
+      if (ok)
       {
-        if (item.empty())
-          continue;
-        const auto colon = item.find(':');
-        const auto xyz   = colon == std::string::npos ? std::vector<std::string>() :
-                                                        split(item.substr(colon + 1), ',');
-        bool       ok    = colon != std::string::npos && colon > 0 && xyz.size() == 3;
-        ProbeSpec  probe;
-        if (ok)
-          {
-            probe.name = item.substr(0, colon);
-            try
-              {
-                for (unsigned int c = 0; c < 3; ++c)
-                  probe.point[c] = std::stod(xyz[c]);
-              }
-            catch (...)
-              {
-                ok = false;
-              }
-          }
-        AssertThrow(ok, ExcMessage("entry 'Output / Probes': '" + item +
-                                   "' is not of the form 'name: x, y, z'"));
-        s.output.probes.push_back(probe);
+        probe.name = item.substr(0, colon);
+        try
+        {
+          for (unsigned int c = 0; c < 3; ++c)
+            probe.point[c] = std::stod(xyz[c]);
+        }
+        catch (...)
+        {
+          ok = false;
+        }
       }
+      AssertThrow(ok, ExcMessage("entry 'Output / Probes': '" + item +
+                                 "' is not of the form 'name: x, y, z'"));
+      s.output.probes.push_back(probe);
+    }
   prm.leave_subsection();
   return s;
 }
@@ -576,26 +597,26 @@ Scene
 read_with(const std::function<void(ParameterHandler &)> &parse, const std::string &name)
 {
   ParameterHandler prm;
-  Declarations     d(prm);
+  Declarations d(prm);
   declare_all(d);
   try
-    {
-      parse(prm);
-      return build_scene(prm, name);
-    }
+  {
+    parse(prm);
+    return build_scene(prm, name);
+  }
   catch (dealii::ExceptionBase &e)
-    {
-      std::ostringstream msg;
-      e.print_info(msg);
-      std::string text = msg.str();
-      while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-        text.pop_back();
-      throw InputError("bad input in " + name + ":\n" + text);
-    }
+  {
+    std::ostringstream msg;
+    e.print_info(msg);
+    std::string text = msg.str();
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
+      text.pop_back();
+    throw InputError("bad input in " + name + ":\n" + text);
+  }
   catch (std::exception &e)
-    {
-      throw InputError("bad input in " + name + ": " + e.what());
-    }
+  {
+    throw InputError("bad input in " + name + ": " + e.what());
+  }
 }
 } // namespace
 
@@ -603,50 +624,53 @@ std::vector<double>
 parse_layup(const std::string &text)
 {
   std::vector<double> angles;
-  std::string         rest = text;
+  std::string rest = text;
   rest.erase(std::remove_if(rest.begin(), rest.end(), ::isspace), rest.end());
-  AssertThrow(!rest.empty(), ExcMessage("entry 'Laminate / Layup' is empty; it needs at least one ply angle"));
+  AssertThrow(!rest.empty(),
+              ExcMessage("entry 'Laminate / Layup' is empty; it needs at least one ply angle"));
   // Bracket groups with an optional count and 's': [body]Ns or [body]N or [body]s.
   std::size_t pos = 0;
   while (pos < rest.size())
+  {
+    if (rest[pos] == '/')
     {
-      if (rest[pos] == '/')
-        {
-          ++pos;
-          continue;
-        }
-      if (rest[pos] == '[')
-        {
-          const auto close = rest.find(']', pos);
-          AssertThrow(close != std::string::npos, ExcMessage("layup '" + text + "': missing ']'"));
-          std::vector<double> group;
-          expand_tokens(rest.substr(pos + 1, close - pos - 1), group, text);
-          std::size_t  q = close + 1;
-          unsigned int n = 0;
-          while (q < rest.size() && std::isdigit(static_cast<unsigned char>(rest[q])))
-            n = 10 * n + (rest[q++] - '0');
-          std::vector<double> repeated;
-          for (unsigned int i = 0; i < std::max(1u, n); ++i)
-            repeated.insert(repeated.end(), group.begin(), group.end());
-          if (q < rest.size() && rest[q] == 's')
-            {
-              repeated.insert(repeated.end(), repeated.rbegin(), repeated.rend());
-              ++q;
-            }
-          angles.insert(angles.end(), repeated.begin(), repeated.end());
-          pos = q;
-        }
-      else
-        {
-          const auto next = rest.find_first_of("[", pos);
-          std::string body = rest.substr(pos, next == std::string::npos ? std::string::npos : next - pos);
-          if (!body.empty() && body.back() == '/')
-            body.pop_back();
-          expand_tokens(body, angles, text);
-          pos = next == std::string::npos ? rest.size() : next;
-        }
+      ++pos;
+      continue;
     }
-  AssertThrow(!angles.empty(), ExcMessage("entry 'Laminate / Layup' = '" + text + "' has no plies"));
+    if (rest[pos] == '[')
+    {
+      const auto close = rest.find(']', pos);
+      AssertThrow(close != std::string::npos, ExcMessage("layup '" + text + "': missing ']'"));
+      std::vector<double> group;
+      expand_tokens(rest.substr(pos + 1, close - pos - 1), group, text);
+      std::size_t q = close + 1;
+      unsigned int n = 0;
+      while (q < rest.size() && std::isdigit(static_cast<unsigned char>(rest[q])))
+        n = 10 * n + (rest[q++] - '0');
+      std::vector<double> repeated;
+      for (unsigned int i = 0; i < std::max(1u, n); ++i)
+        repeated.insert(repeated.end(), group.begin(), group.end());
+      if (q < rest.size() && rest[q] == 's')
+      {
+        repeated.insert(repeated.end(), repeated.rbegin(), repeated.rend());
+        ++q;
+      }
+      angles.insert(angles.end(), repeated.begin(), repeated.end());
+      pos = q;
+    }
+    else
+    {
+      const auto next = rest.find_first_of("[", pos);
+      std::string body =
+          rest.substr(pos, next == std::string::npos ? std::string::npos : next - pos);
+      if (!body.empty() && body.back() == '/')
+        body.pop_back();
+      expand_tokens(body, angles, text);
+      pos = next == std::string::npos ? rest.size() : next;
+    }
+  }
+  AssertThrow(!angles.empty(),
+              ExcMessage("entry 'Laminate / Layup' = '" + text + "' has no plies"));
   return angles;
 }
 
@@ -673,7 +697,7 @@ void
 print_parameters(std::ostream &out)
 {
   ParameterHandler prm;
-  Declarations     d(prm);
+  Declarations d(prm);
   declare_all(d);
   out << "# plydem scene parameters\n\n"
       << "Generated by `plydem --print-parameters`; do not edit by hand "
@@ -685,31 +709,33 @@ print_parameters(std::ostream &out)
          "whose Type is 'none' (or whose Region is empty) is unused.\n";
   std::string section;
   for (const auto &e : d.entries)
+  {
+    const bool slot =
+        (e.section.rfind("Boundary condition ", 0) == 0 && e.section != "Boundary condition 1") ||
+        (e.section.rfind("Load ", 0) == 0 && e.section != "Load 1") ||
+        (e.section.rfind("Initial velocity ", 0) == 0 && e.section != "Initial velocity 1");
+    if (e.section != section)
     {
-      const bool slot = (e.section.rfind("Boundary condition ", 0) == 0 && e.section != "Boundary condition 1") ||
-                        (e.section.rfind("Load ", 0) == 0 && e.section != "Load 1") ||
-                        (e.section.rfind("Initial velocity ", 0) == 0 && e.section != "Initial velocity 1");
-      if (e.section != section)
-        {
-          section = e.section;
-          out << "\n## " << section << "\n\n";
-          if (slot)
-            {
-              const std::string base = section.substr(0, section.rfind(' ')) + " 1";
-              out << "Same entries and defaults as '" << base << "'.\n";
-            }
-          else
-            out << "| entry | default | allowed | unit | meaning |\n|---|---|---|---|---|\n";
-        }
+      section = e.section;
+      out << "\n## " << section << "\n\n";
       if (slot)
-        continue;
-      auto cell = [](std::string s) {
-        for (std::size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2)
-          s.replace(i, 1, "\\|");
-        return s;
-      };
-      out << "| " << e.name << " | `" << (e.default_value.empty() ? " " : e.default_value) << "` | "
-          << cell(e.allowed) << " | " << cell(e.unit) << " | " << cell(e.doc) << " |\n";
+      {
+        const std::string base = section.substr(0, section.rfind(' ')) + " 1";
+        out << "Same entries and defaults as '" << base << "'.\n";
+      }
+      else
+        out << "| entry | default | allowed | unit | meaning |\n|---|---|---|---|---|\n";
     }
+    if (slot)
+      continue;
+    auto cell = [](std::string s)
+    {
+      for (std::size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2)
+        s.replace(i, 1, "\\|");
+      return s;
+    };
+    out << "| " << e.name << " | `" << (e.default_value.empty() ? " " : e.default_value) << "` | "
+        << cell(e.allowed) << " | " << cell(e.unit) << " | " << cell(e.doc) << " |\n";
+  }
 }
 } // namespace plydem

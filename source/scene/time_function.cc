@@ -29,8 +29,8 @@ std::vector<std::string>
 split(const std::string &s, const char sep)
 {
   std::vector<std::string> out;
-  std::stringstream        in(s);
-  std::string              item;
+  std::stringstream in(s);
+  std::string item;
   while (std::getline(in, item, sep))
     out.push_back(trim(item));
   return out;
@@ -40,115 +40,115 @@ double
 to_number(const std::string &s, const std::string &entry, const std::string &text)
 {
   std::size_t used = 0;
-  double      v    = 0;
+  double v = 0;
   try
-    {
-      v = std::stod(s, &used);
-    }
+  {
+    v = std::stod(s, &used);
+  }
   catch (...)
-    {
-      used = 0;
-    }
-  AssertThrow(used == s.size() && used > 0,
-              dealii::ExcMessage("entry '" + entry + "' = '" + text + "': '" + s +
-                                 "' is not a number"));
+  {
+    used = 0;
+  }
+  AssertThrow(used == s.size() && used > 0, dealii::ExcMessage("entry '" + entry + "' = '" + text +
+                                                               "': '" + s + "' is not a number"));
   return v;
 }
 } // namespace
 
 TimeFunction::TimeFunction(const std::string &text_in, const std::string &entry)
 {
-  const std::string text  = trim(text_in);
+  const std::string text = trim(text_in);
   const std::string usage = "; allowed: constant, ramp(t1), triangle(tp, te), "
                             "table(t0:a0, t1:a1, ...), expr(EXPRESSION in t)";
-  const auto        open  = text.find('(');
-  const std::string name  = trim(text.substr(0, open));
-  std::string       args;
+  const auto open = text.find('(');
+  const std::string name = trim(text.substr(0, open));
+  std::string args;
   if (open != std::string::npos)
-    {
-      AssertThrow(text.back() == ')', dealii::ExcMessage("entry '" + entry + "' = '" + text +
-                                                         "': missing closing ')'" + usage));
-      args = text.substr(open + 1, text.size() - open - 2);
-    }
+  {
+    AssertThrow(text.back() == ')', dealii::ExcMessage("entry '" + entry + "' = '" + text +
+                                                       "': missing closing ')'" + usage));
+    args = text.substr(open + 1, text.size() - open - 2);
+  }
   if (name == "constant" && open == std::string::npos)
     kind = Kind::constant;
   else if (name == "ramp" || name == "triangle")
-    {
-      kind = name == "ramp" ? Kind::ramp : Kind::triangle;
-      for (const auto &a : split(args, ','))
-        times.push_back(to_number(a, entry, text));
-      const std::size_t n = kind == Kind::ramp ? 1 : 2;
-      AssertThrow(times.size() == n && times[0] > 0 && (n == 1 || times[1] > times[0]),
-                  dealii::ExcMessage("entry '" + entry + "' = '" + text +
-                                     "': ramp needs one time t1 > 0, triangle two times "
-                                     "0 < tp < te"));
-    }
+  {
+    kind = name == "ramp" ? Kind::ramp : Kind::triangle;
+    for (const auto &a : split(args, ','))
+      times.push_back(to_number(a, entry, text));
+    const std::size_t n = kind == Kind::ramp ? 1 : 2;
+    AssertThrow(times.size() == n && times[0] > 0 && (n == 1 || times[1] > times[0]),
+                dealii::ExcMessage("entry '" + entry + "' = '" + text +
+                                   "': ramp needs one time t1 > 0, triangle two times "
+                                   "0 < tp < te"));
+  }
   else if (name == "table")
+  {
+    kind = Kind::table;
+    for (const auto &pair : split(args, ','))
     {
-      kind = Kind::table;
-      for (const auto &pair : split(args, ','))
-        {
-          const auto tv = split(pair, ':');
-          AssertThrow(tv.size() == 2, dealii::ExcMessage("entry '" + entry + "' = '" + text +
-                                                         "': table items are time:value pairs"));
-          times.push_back(to_number(tv[0], entry, text));
-          values.push_back(to_number(tv[1], entry, text));
-        }
-      AssertThrow(!times.empty() && std::is_sorted(times.begin(), times.end()),
-                  dealii::ExcMessage("entry '" + entry + "' = '" + text +
-                                     "': table needs at least one pair, times increasing"));
+      const auto tv = split(pair, ':');
+      AssertThrow(tv.size() == 2, dealii::ExcMessage("entry '" + entry + "' = '" + text +
+                                                     "': table items are time:value pairs"));
+      times.push_back(to_number(tv[0], entry, text));
+      values.push_back(to_number(tv[1], entry, text));
     }
+    AssertThrow(!times.empty() && std::is_sorted(times.begin(), times.end()),
+                dealii::ExcMessage("entry '" + entry + "' = '" + text +
+                                   "': table needs at least one pair, times increasing"));
+  }
   else if (name == "expr")
+  {
+    kind = Kind::expression;
+    parser = std::make_unique<Parser>();
+    try
     {
-      kind   = Kind::expression;
-      parser = std::make_unique<Parser>();
-      try
-        {
-          parser->function.initialize("t", args, {{"pi", M_PI}});
-          (void)parser->function.value(dealii::Point<1>(0.0));
-        }
-      catch (std::exception &e)
-        {
-          AssertThrow(false, dealii::ExcMessage("entry '" + entry + "' = '" + text +
-                                                "': cannot parse the expression in t"));
-        }
+      parser->function.initialize("t", args, {{"pi", M_PI}});
+      (void)parser->function.value(dealii::Point<1>(0.0));
     }
+    catch (std::exception &e)
+    {
+      AssertThrow(false, dealii::ExcMessage("entry '" + entry + "' = '" + text +
+                                            "': cannot parse the expression in t"));
+    }
+  }
   else
     AssertThrow(false, dealii::ExcMessage("entry '" + entry + "' = '" + text +
                                           "': unknown time function" + usage));
 }
 
-TimeFunction::~TimeFunction()                                  = default;
-TimeFunction::TimeFunction(TimeFunction &&) noexcept           = default;
-TimeFunction &TimeFunction::operator=(TimeFunction &&) noexcept = default;
+TimeFunction::~TimeFunction() = default;
+TimeFunction::TimeFunction(TimeFunction &&) noexcept = default;
+TimeFunction &
+TimeFunction::operator=(TimeFunction &&) noexcept = default;
 
 double
 TimeFunction::operator()(const double t) const
 {
   switch (kind)
+  {
+    case Kind::constant:
+      return 1.0;
+    case Kind::ramp:
+      return t <= 0 ? 0.0 : std::min(1.0, t / times[0]);
+    case Kind::triangle:
+      if (t <= 0 || t >= times[1])
+        return 0.0;
+      return t <= times[0] ? t / times[0] : (times[1] - t) / (times[1] - times[0]);
+    case Kind::table:
     {
-      case Kind::constant:
-        return 1.0;
-      case Kind::ramp:
-        return t <= 0 ? 0.0 : std::min(1.0, t / times[0]);
-      case Kind::triangle:
-        if (t <= 0 || t >= times[1])
-          return 0.0;
-        return t <= times[0] ? t / times[0] : (times[1] - t) / (times[1] - times[0]);
-      case Kind::table:
-        {
-          if (t <= times.front())
-            return values.front();
-          if (t >= times.back())
-            return values.back();
-          const auto   it = std::upper_bound(times.begin(), times.end(), t);
-          const auto   i  = static_cast<std::size_t>(it - times.begin());
-          const double s  = (t - times[i - 1]) / (times[i] - times[i - 1]);
-          return (1 - s) * values[i - 1] + s * values[i];
-        }
-      case Kind::expression:
-        return parser->function.value(dealii::Point<1>(t));
+      if (t <= times.front())
+        return values.front();
+      if (t >= times.back())
+        return values.back();
+      const auto it = std::upper_bound(times.begin(), times.end(), t);
+      const auto i = static_cast<std::size_t>(it - times.begin());
+      const double s = (t - times[i - 1]) / (times[i] - times[i - 1]);
+      return (1 - s) * values[i - 1] + s * values[i];
     }
+    case Kind::expression:
+      return parser->function.value(dealii::Point<1>(t));
+  }
   return 0.0;
 }
 

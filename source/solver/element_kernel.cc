@@ -13,102 +13,105 @@ namespace
 template <int NPC, int NQ>
 double
 forces_fixed(const ElementBlock &b,
-             const unsigned int  begin,
-             const unsigned int  end,
+             const unsigned int begin,
+             const unsigned int end,
              const double *__restrict u,
              double *__restrict force)
 {
-  const double *C      = b.C.data();
-  double        energy = 0;
+  const double *C = b.C.data();
+  double energy = 0;
   for (unsigned int c = begin; c < end; ++c)
+  {
+    const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * NPC];
+    const std::size_t geo = b.cell_geometry[c];
+    const double *__restrict G = &b.gradients[geo * NPC * 3 * NQ];
+    const double *__restrict W = &b.jxw[geo * NQ];
+
+    double ue[NPC][3];
+    for (int a = 0; a < NPC; ++a)
+      for (int i = 0; i < 3; ++i)
+        ue[a][i] = u[3 * nodes[a] + i];
+
+    // Displacement gradient H_ij at every point.
+    alignas(64) double H[9][NQ] = {};
+    for (int a = 0; a < NPC; ++a)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+        {
+          const double uai = ue[a][i];
+          const double *g = G + (a * 3 + j) * NQ;
+          for (int q = 0; q < NQ; ++q)
+            H[3 * i + j][q] += uai * g[q];
+        }
+
+    // P = (I + H) S JxW at every point.
+    alignas(64) double P[9][NQ];
+    double e_cell = 0;
+    for (int q = 0; q < NQ; ++q)
     {
-      const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * NPC];
-      const std::size_t   geo   = b.cell_geometry[c];
-      const double *__restrict G = &b.gradients[geo * NPC * 3 * NQ];
-      const double *__restrict W = &b.jxw[geo * NQ];
-
-      double ue[NPC][3];
-      for (int a = 0; a < NPC; ++a)
-        for (int i = 0; i < 3; ++i)
-          ue[a][i] = u[3 * nodes[a] + i];
-
-      // Displacement gradient H_ij at every point.
-      alignas(64) double H[9][NQ] = {};
-      for (int a = 0; a < NPC; ++a)
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j)
-            {
-              const double  uai = ue[a][i];
-              const double *g   = G + (a * 3 + j) * NQ;
-              for (int q = 0; q < NQ; ++q)
-                H[3 * i + j][q] += uai * g[q];
-            }
-
-      // P = (I + H) S JxW at every point.
-      alignas(64) double P[9][NQ];
-      double             e_cell = 0;
-      for (int q = 0; q < NQ; ++q)
-        {
-          const double h00 = H[0][q], h01 = H[1][q], h02 = H[2][q];
-          const double h10 = H[3][q], h11 = H[4][q], h12 = H[5][q];
-          const double h20 = H[6][q], h21 = H[7][q], h22 = H[8][q];
-          // Green-Lagrange strain, engineering shear.
-          double e[6];
-          e[0] = h00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20);
-          e[1] = h11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21);
-          e[2] = h22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22);
-          e[3] = h12 + h21 + (h01 * h02 + h11 * h12 + h21 * h22);
-          e[4] = h02 + h20 + (h00 * h02 + h10 * h12 + h20 * h22);
-          e[5] = h01 + h10 + (h00 * h01 + h10 * h11 + h20 * h21);
-          double s[6];
-          for (int I = 0; I < 6; ++I)
-            {
-              double v = 0;
-              for (int J = 0; J < 6; ++J)
-                v += C[6 * I + J] * e[J];
-              s[I] = v * W[q];
-            }
-          e_cell += s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] +
-                    s[5] * e[5];
-          // S is symmetric: S00 s0, S11 s1, S22 s2, S12 s3, S02 s4, S01 s5.
-          const double S00 = s[0], S11 = s[1], S22 = s[2], S12 = s[3], S02 = s[4], S01 = s[5];
-          const double f00 = 1 + h00, f11 = 1 + h11, f22 = 1 + h22;
-          P[0][q] = f00 * S00 + h01 * S01 + h02 * S02;
-          P[1][q] = f00 * S01 + h01 * S11 + h02 * S12;
-          P[2][q] = f00 * S02 + h01 * S12 + h02 * S22;
-          P[3][q] = h10 * S00 + f11 * S01 + h12 * S02;
-          P[4][q] = h10 * S01 + f11 * S11 + h12 * S12;
-          P[5][q] = h10 * S02 + f11 * S12 + h12 * S22;
-          P[6][q] = h20 * S00 + h21 * S01 + f22 * S02;
-          P[7][q] = h20 * S01 + h21 * S11 + f22 * S12;
-          P[8][q] = h20 * S02 + h21 * S12 + f22 * S22;
-        }
-      energy += 0.5 * e_cell;
-
-      for (int a = 0; a < NPC; ++a)
-        {
-          const double *g0 = G + (a * 3 + 0) * NQ;
-          const double *g1 = G + (a * 3 + 1) * NQ;
-          const double *g2 = G + (a * 3 + 2) * NQ;
-          double       *fa = force + 3 * nodes[a];
-          for (int i = 0; i < 3; ++i)
-            {
-              double v = 0;
-              for (int q = 0; q < NQ; ++q)
-                v += P[3 * i][q] * g0[q] + P[3 * i + 1][q] * g1[q] + P[3 * i + 2][q] * g2[q];
-              fa[i] += v;
-            }
-        }
+      const double h00 = H[0][q], h01 = H[1][q], h02 = H[2][q];
+      const double h10 = H[3][q], h11 = H[4][q], h12 = H[5][q];
+      const double h20 = H[6][q], h21 = H[7][q], h22 = H[8][q];
+      // Green-Lagrange strain, engineering shear.
+      double e[6];
+      e[0] = h00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20);
+      e[1] = h11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21);
+      e[2] = h22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22);
+      e[3] = h12 + h21 + (h01 * h02 + h11 * h12 + h21 * h22);
+      e[4] = h02 + h20 + (h00 * h02 + h10 * h12 + h20 * h22);
+      e[5] = h01 + h10 + (h00 * h01 + h10 * h11 + h20 * h21);
+      double s[6];
+      for (int I = 0; I < 6; ++I)
+      {
+        double v = 0;
+        for (int J = 0; J < 6; ++J)
+          v += C[6 * I + J] * e[J];
+        s[I] = v * W[q];
+      }
+      e_cell += s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] + s[5] * e[5];
+      // S is symmetric: S00 s0, S11 s1, S22 s2, S12 s3, S02 s4, S01 s5.
+      const double S00 = s[0], S11 = s[1], S22 = s[2], S12 = s[3], S02 = s[4], S01 = s[5];
+      const double f00 = 1 + h00, f11 = 1 + h11, f22 = 1 + h22;
+      P[0][q] = f00 * S00 + h01 * S01 + h02 * S02;
+      P[1][q] = f00 * S01 + h01 * S11 + h02 * S12;
+      P[2][q] = f00 * S02 + h01 * S12 + h02 * S22;
+      P[3][q] = h10 * S00 + f11 * S01 + h12 * S02;
+      P[4][q] = h10 * S01 + f11 * S11 + h12 * S12;
+      P[5][q] = h10 * S02 + f11 * S12 + h12 * S22;
+      P[6][q] = h20 * S00 + h21 * S01 + f22 * S02;
+      P[7][q] = h20 * S01 + h21 * S11 + f22 * S12;
+      P[8][q] = h20 * S02 + h21 * S12 + f22 * S22;
     }
+    energy += 0.5 * e_cell;
+
+    for (int a = 0; a < NPC; ++a)
+    {
+      const double *g0 = G + (a * 3 + 0) * NQ;
+      const double *g1 = G + (a * 3 + 1) * NQ;
+      const double *g2 = G + (a * 3 + 2) * NQ;
+      double *fa = force + 3 * nodes[a];
+      for (int i = 0; i < 3; ++i)
+      {
+        double v = 0;
+        for (int q = 0; q < NQ; ++q)
+          v += P[3 * i][q] * g0[q] + P[3 * i + 1][q] * g1[q] + P[3 * i + 2][q] * g2[q];
+        fa[i] += v;
+      }
+    }
+  }
   return energy;
 }
 
 /// Displacement gradient at point q of a cell, any size (output path, not hot).
 void
-gradient_at(const ElementBlock &b, const unsigned int c, const unsigned int q, const double *u, double H[3][3])
+gradient_at(const ElementBlock &b,
+            const unsigned int c,
+            const unsigned int q,
+            const double *u,
+            double H[3][3])
 {
-  const unsigned int  npc = b.nodes_per_cell, nq = b.n_qp;
-  const double       *G   = &b.gradients[static_cast<std::size_t>(b.cell_geometry[c]) * npc * 3 * nq];
+  const unsigned int npc = b.nodes_per_cell, nq = b.n_qp;
+  const double *G = &b.gradients[static_cast<std::size_t>(b.cell_geometry[c]) * npc * 3 * nq];
   const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * npc];
   for (unsigned int i = 0; i < 3; ++i)
     for (unsigned int j = 0; j < 3; ++j)
@@ -120,76 +123,84 @@ gradient_at(const ElementBlock &b, const unsigned int c, const unsigned int q, c
 }
 
 double
-forces_generic(const ElementBlock &b, const unsigned int begin, const unsigned int end, const double *u, double *force)
+forces_generic(const ElementBlock &b,
+               const unsigned int begin,
+               const unsigned int end,
+               const double *u,
+               double *force)
 {
   const unsigned int npc = b.nodes_per_cell, nq = b.n_qp;
-  double             energy = 0;
+  double energy = 0;
   for (unsigned int c = begin; c < end; ++c)
+  {
+    const double *G = &b.gradients[static_cast<std::size_t>(b.cell_geometry[c]) * npc * 3 * nq];
+    const double *W = &b.jxw[static_cast<std::size_t>(b.cell_geometry[c]) * nq];
+    const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * npc];
+    for (unsigned int q = 0; q < nq; ++q)
     {
-      const double       *G     = &b.gradients[static_cast<std::size_t>(b.cell_geometry[c]) * npc * 3 * nq];
-      const double       *W     = &b.jxw[static_cast<std::size_t>(b.cell_geometry[c]) * nq];
-      const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * npc];
-      for (unsigned int q = 0; q < nq; ++q)
+      double H[3][3];
+      gradient_at(b, c, q, u, H);
+      double F[3][3], E[3][3];
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          F[i][j] = H[i][j] + (i == j);
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          E[i][j] = 0.5 * (F[0][i] * F[0][j] + F[1][i] * F[1][j] + F[2][i] * F[2][j] - (i == j));
+      const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
+      double s[6];
+      for (unsigned int I = 0; I < 6; ++I)
+      {
+        s[I] = 0;
+        for (unsigned int J = 0; J < 6; ++J)
+          s[I] += b.C[6 * I + J] * e[J];
+      }
+      for (unsigned int I = 0; I < 6; ++I)
+        energy += 0.5 * s[I] * e[I] * W[q];
+      const double S[3][3] = {{s[0], s[5], s[4]}, {s[5], s[1], s[3]}, {s[4], s[3], s[2]}};
+      for (unsigned int a = 0; a < npc; ++a)
+        for (unsigned int i = 0; i < 3; ++i)
         {
-          double H[3][3];
-          gradient_at(b, c, q, u, H);
-          double F[3][3], E[3][3];
-          for (unsigned int i = 0; i < 3; ++i)
-            for (unsigned int j = 0; j < 3; ++j)
-              F[i][j] = H[i][j] + (i == j);
-          for (unsigned int i = 0; i < 3; ++i)
-            for (unsigned int j = 0; j < 3; ++j)
-              E[i][j] = 0.5 * (F[0][i] * F[0][j] + F[1][i] * F[1][j] + F[2][i] * F[2][j] - (i == j));
-          const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
-          double       s[6];
-          for (unsigned int I = 0; I < 6; ++I)
-            {
-              s[I] = 0;
-              for (unsigned int J = 0; J < 6; ++J)
-                s[I] += b.C[6 * I + J] * e[J];
-            }
-          for (unsigned int I = 0; I < 6; ++I)
-            energy += 0.5 * s[I] * e[I] * W[q];
-          const double S[3][3] = {{s[0], s[5], s[4]}, {s[5], s[1], s[3]}, {s[4], s[3], s[2]}};
-          for (unsigned int a = 0; a < npc; ++a)
-            for (unsigned int i = 0; i < 3; ++i)
-              {
-                double v = 0;
-                for (unsigned int j = 0; j < 3; ++j)
-                  for (unsigned int k = 0; k < 3; ++k)
-                    v += F[i][k] * S[k][j] * G[(a * 3 + j) * nq + q];
-                force[3 * nodes[a] + i] += v * W[q];
-              }
+          double v = 0;
+          for (unsigned int j = 0; j < 3; ++j)
+            for (unsigned int k = 0; k < 3; ++k)
+              v += F[i][k] * S[k][j] * G[(a * 3 + j) * nq + q];
+          force[3 * nodes[a] + i] += v * W[q];
         }
     }
+  }
   return energy;
 }
 } // namespace
 
 double
-add_internal_forces(const ElementBlock &b, const unsigned int begin, const unsigned int end, const double *u, double *force)
+add_internal_forces(const ElementBlock &b,
+                    const unsigned int begin,
+                    const unsigned int end,
+                    const double *u,
+                    double *force)
 {
   const unsigned int key = b.nodes_per_cell * 1000 + b.n_qp;
   switch (key)
-    {
-      case 8 * 1000 + 8: // hexahedron, degree 1, 2x2x2 Gauss
-        return forces_fixed<8, 8>(b, begin, end, u, force);
-      case 27 * 1000 + 27: // hexahedron, degree 2, 3x3x3 Gauss
-        return forces_fixed<27, 27>(b, begin, end, u, force);
-      case 6 * 1000 + 6: // wedge, degree 1
-        return forces_fixed<6, 6>(b, begin, end, u, force);
-      case 18 * 1000 + 18: // wedge, degree 2
-        return forces_fixed<18, 18>(b, begin, end, u, force);
-      default:
-        return forces_generic(b, begin, end, u, force);
-    }
+  {
+    case 8 * 1000 + 8: // hexahedron, degree 1, 2x2x2 Gauss
+      return forces_fixed<8, 8>(b, begin, end, u, force);
+    case 27 * 1000 + 27: // hexahedron, degree 2, 3x3x3 Gauss
+      return forces_fixed<27, 27>(b, begin, end, u, force);
+    case 6 * 1000 + 6: // wedge, degree 1
+      return forces_fixed<6, 6>(b, begin, end, u, force);
+    case 18 * 1000 + 18: // wedge, degree 2
+      return forces_fixed<18, 18>(b, begin, end, u, force);
+    default:
+      return forces_generic(b, begin, end, u, force);
+  }
 }
 
 void
-point_strain_stress(const ElementBlock    &b,
-                    const unsigned int     c,
-                    const unsigned int     q,
-                    const double          *u,
+point_strain_stress(const ElementBlock &b,
+                    const unsigned int c,
+                    const unsigned int q,
+                    const double *u,
                     std::array<double, 6> &strain,
                     std::array<double, 6> &stress)
 {
@@ -198,21 +209,22 @@ point_strain_stress(const ElementBlock    &b,
   double E[3][3];
   for (unsigned int i = 0; i < 3; ++i)
     for (unsigned int j = 0; j < 3; ++j)
-      E[i][j] = 0.5 * (H[i][j] + H[j][i] + H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j]);
+      E[i][j] =
+          0.5 * (H[i][j] + H[j][i] + H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j]);
   const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
-  strain            = {{E[0][0], E[1][1], E[2][2], E[1][2], E[0][2], E[0][1]}};
+  strain = {{E[0][0], E[1][1], E[2][2], E[1][2], E[0][2], E[0][1]}};
   for (unsigned int I = 0; I < 6; ++I)
-    {
-      stress[I] = 0;
-      for (unsigned int J = 0; J < 6; ++J)
-        stress[I] += b.C[6 * I + J] * e[J];
-    }
+  {
+    stress[I] = 0;
+    for (unsigned int J = 0; J < 6; ++J)
+      stress[I] += b.C[6 * I + J] * e[J];
+  }
 }
 
 void
-cell_average_strain_stress(const ElementBlock    &b,
-                           const unsigned int     c,
-                           const double          *u,
+cell_average_strain_stress(const ElementBlock &b,
+                           const unsigned int c,
+                           const double *u,
                            std::array<double, 6> &strain,
                            std::array<double, 6> &stress)
 {
@@ -221,20 +233,20 @@ cell_average_strain_stress(const ElementBlock    &b,
   stress.fill(0);
   double volume = 0;
   for (unsigned int q = 0; q < b.n_qp; ++q)
+  {
+    std::array<double, 6> e, s;
+    point_strain_stress(b, c, q, u, e, s);
+    for (unsigned int I = 0; I < 6; ++I)
     {
-      std::array<double, 6> e, s;
-      point_strain_stress(b, c, q, u, e, s);
-      for (unsigned int I = 0; I < 6; ++I)
-        {
-          stress[I] += s[I] * W[q];
-          strain[I] += e[I] * W[q];
-        }
-      volume += W[q];
+      stress[I] += s[I] * W[q];
+      strain[I] += e[I] * W[q];
     }
+    volume += W[q];
+  }
   for (unsigned int I = 0; I < 6; ++I)
-    {
-      strain[I] /= volume;
-      stress[I] /= volume;
-    }
+  {
+    strain[I] /= volume;
+    stress[I] /= volume;
+  }
 }
 } // namespace plydem

@@ -9,17 +9,18 @@
 namespace plydem
 {
 ExplicitSolver::ExplicitSolver(const Model &m, const double time_step, const unsigned int threads)
-  : model(m)
-  , dt(time_step)
-  , pool([&] {
-    unsigned int n = threads > 0 ? threads : m.scene.time.threads;
-    if (n == 0)
-      n = std::max(1u, std::thread::hardware_concurrency());
-    // Below a few thousand cells a thread's wake-up costs more than its share.
-    if (threads == 0 && m.n_cells() < 2000)
-      n = 1;
-    return n;
-  }())
+    : model(m), dt(time_step), pool(
+                                   [&]
+                                   {
+                                     unsigned int n = threads > 0 ? threads : m.scene.time.threads;
+                                     if (n == 0)
+                                       n = std::max(1u, std::thread::hardware_concurrency());
+                                     // Below a few thousand cells a thread's wake-up costs more
+                                     // than its share.
+                                     if (threads == 0 && m.n_cells() < 2000)
+                                       n = 1;
+                                     return n;
+                                   }())
 {
   const std::size_t nd = 3 * static_cast<std::size_t>(model.n_nodes);
   u.assign(nd, 0.0);
@@ -37,7 +38,7 @@ void
 ExplicitSolver::set_initial_velocity(const std::vector<double> &velocity)
 {
   Assert(n_steps == 0, dealii::ExcInternalError());
-  v                        = velocity;
+  v = velocity;
   energies.initial_kinetic = 0;
   for (std::size_t i = 0; i < v.size(); ++i)
     energies.initial_kinetic += 0.5 * model.mass[i / 3] * v[i] * v[i];
@@ -54,114 +55,122 @@ ExplicitSolver::partition()
   // points, an interface point about three times its face nodes.
   struct Range
   {
-    bool         interface;
+    bool interface;
     unsigned int index, n;
-    double       cost_each;
+    double cost_each;
   };
   std::vector<Range> ranges;
-  double             total = 0;
+  double total = 0;
   for (const auto &p : model.plies)
-    {
-      ranges.push_back({false, p->index, p->block.n_cells, double(p->block.nodes_per_cell) * p->block.n_qp});
-      total += ranges.back().n * ranges.back().cost_each;
-    }
+  {
+    ranges.push_back(
+        {false, p->index, p->block.n_cells, double(p->block.nodes_per_cell) * p->block.n_qp});
+    total += ranges.back().n * ranges.back().cost_each;
+  }
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-    {
-      const auto &ip = model.interfaces[k].paired.points;
-      // Measured: a nodal point with a 4-node master face costs about a fifth of a
-      // degree-1 hexahedron (nodes x points = 64).
-      ranges.push_back({true, k, ip.n_points, 2.5 * (ip.slave_per_point + ip.master_per_point)});
-      total += ranges.back().n * ranges.back().cost_each;
-    }
+  {
+    const auto &ip = model.interfaces[k].paired.points;
+    // Measured: a nodal point with a 4-node master face costs about a fifth of a
+    // degree-1 hexahedron (nodes x points = 64).
+    ranges.push_back({true, k, ip.n_points, 2.5 * (ip.slave_per_point + ip.master_per_point)});
+    total += ranges.back().n * ranges.back().cost_each;
+  }
   const unsigned int nt = pool.size();
   work.assign(nt, {});
   const double share = total / nt;
-  unsigned int t     = 0;
-  double       used  = 0;
+  unsigned int t = 0;
+  double used = 0;
   for (const auto &r : ranges)
+  {
+    unsigned int b = 0;
+    while (b < r.n)
     {
-      unsigned int b = 0;
-      while (b < r.n)
-        {
-          const double left = (t + 1) * share - used;
-          unsigned int take = t + 1 == nt ? r.n - b :
-                                            static_cast<unsigned int>(std::max(0.0, std::ceil(left / r.cost_each)));
-          take = std::min(take, r.n - b);
-          if (take > 0)
-            work[t].push_back({r.interface, r.index, b, b + take});
-          b += take;
-          used += take * r.cost_each;
-          if (b < r.n || used >= (t + 1) * share)
-            if (t + 1 < nt)
-              ++t;
-        }
+      const double left = (t + 1) * share - used;
+      unsigned int take =
+          t + 1 == nt ? r.n - b
+                      : static_cast<unsigned int>(std::max(0.0, std::ceil(left / r.cost_each)));
+      take = std::min(take, r.n - b);
+      if (take > 0)
+        work[t].push_back({r.interface, r.index, b, b + take});
+      b += take;
+      used += take * r.cost_each;
+      if (b < r.n || used >= (t + 1) * share)
+        if (t + 1 < nt)
+          ++t;
     }
+  }
 }
 
 void
-ExplicitSolver::compute_forces(std::vector<double> &f, double &strain_energy, double &interface_energy)
+ExplicitSolver::compute_forces(std::vector<double> &f,
+                               double &strain_energy,
+                               double &interface_energy)
 {
   const std::size_t nd = f.size();
   std::fill(thread_sum.begin(), thread_sum.end(), 0.0);
-  pool.run([&](const unsigned int t) {
-    double *out = t == 0 ? f.data() : buffers[t - 1].data();
-    std::fill(out, out + nd, 0.0);
-    double se = 0, ie = 0;
-    for (const auto &w : work[t])
-      if (w.interface)
-        {
-          const auto &mi = model.interfaces[w.index];
-          ie += add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, u.data(), out);
-        }
-      else
-        se += add_internal_forces(model.plies[w.index]->block, w.begin, w.end, u.data(), out);
-    thread_sum[4 * t]     = se;
-    thread_sum[4 * t + 1] = ie;
-  });
+  pool.run(
+      [&](const unsigned int t)
+      {
+        double *out = t == 0 ? f.data() : buffers[t - 1].data();
+        std::fill(out, out + nd, 0.0);
+        double se = 0, ie = 0;
+        for (const auto &w : work[t])
+          if (w.interface)
+          {
+            const auto &mi = model.interfaces[w.index];
+            ie += add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, u.data(), out);
+          }
+          else
+            se += add_internal_forces(model.plies[w.index]->block, w.begin, w.end, u.data(), out);
+        thread_sum[4 * t] = se;
+        thread_sum[4 * t + 1] = ie;
+      });
   strain_energy = interface_energy = 0;
   for (unsigned int t = 0; t < pool.size(); ++t)
-    {
-      strain_energy += thread_sum[4 * t];
-      interface_energy += thread_sum[4 * t + 1];
-    }
+  {
+    strain_energy += thread_sum[4 * t];
+    interface_energy += thread_sum[4 * t + 1];
+  }
   if (pool.size() > 1)
-    pool.run([&](const unsigned int t) {
-      const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
-      for (const auto &buf : buffers)
-        for (std::size_t i = b; i < e; ++i)
-          f[i] += buf[i];
-    });
+    pool.run(
+        [&](const unsigned int t)
+        {
+          const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
+          for (const auto &buf : buffers)
+            for (std::size_t i = b; i < e; ++i)
+              f[i] += buf[i];
+        });
   applied_force = {{0, 0, 0}};
   for (unsigned int l = 0; l < model.loads.size(); ++l)
-    {
-      const auto  &load = model.loads[l];
-      const double a    = model.time_functions[load.time_function](time);
-      for (unsigned int k = 0; k < load.dofs.size(); ++k)
-        f[load.dofs[k]] -= a * load.values[k];
-      for (unsigned int d = 0; d < 3; ++d)
-        applied_force[d] += a * load.total[d];
-    }
+  {
+    const auto &load = model.loads[l];
+    const double a = model.time_functions[load.time_function](time);
+    for (unsigned int k = 0; k < load.dofs.size(); ++k)
+      f[load.dofs[k]] -= a * load.values[k];
+    for (unsigned int d = 0; d < 3; ++d)
+      applied_force[d] += a * load.total[d];
+  }
 }
 
 void
 ExplicitSolver::step()
 {
-  const bool   first = n_steps == 0;
-  const double h     = first ? 0.5 * dt : dt; // v^{1/2} = v^0 + dt/2 a^0
-  const double c     = model.scene.time.damping;
+  const bool first = n_steps == 0;
+  const double h = first ? 0.5 * dt : dt; // v^{1/2} = v^0 + dt/2 a^0
+  const double c = model.scene.time.damping;
 
   // External work over [t - dt, t]: trapezoid of the load amplitudes times the
   // displacement increment dt v^{n-1/2}.
   if (!first)
     for (unsigned int l = 0; l < model.loads.size(); ++l)
-      {
-        const auto  &load = model.loads[l];
-        const double a    = model.time_functions[load.time_function](time);
-        double       p    = 0;
-        for (unsigned int k = 0; k < load.dofs.size(); ++k)
-          p += load.values[k] * v[load.dofs[k]];
-        energies.external_work += 0.5 * (a + load_amplitude_prev[l]) * dt * p;
-      }
+    {
+      const auto &load = model.loads[l];
+      const double a = model.time_functions[load.time_function](time);
+      double p = 0;
+      for (unsigned int k = 0; k < load.dofs.size(); ++k)
+        p += load.values[k] * v[load.dofs[k]];
+      energies.external_work += 0.5 * (a + load_amplitude_prev[l]) * dt * p;
+    }
   for (unsigned int l = 0; l < model.loads.size(); ++l)
     load_amplitude_prev[l] = model.time_functions[model.loads[l].time_function](time);
 
@@ -169,94 +178,98 @@ ExplicitSolver::step()
   compute_forces(force, se, ie);
 
   // Velocities of the constrained dofs before the update (for their energies).
-  const std::size_t   nc = model.constraints.size();
+  const std::size_t nc = model.constraints.size();
   std::vector<double> v_old_c(nc);
   for (std::size_t k = 0; k < nc; ++k)
     v_old_c[k] = v[model.constraints[k].dof];
 
-  const double      damp_a = 1 - 0.5 * c * h, damp_b = 1 / (1 + 0.5 * c * h);
-  const std::size_t nd     = u.size();
+  const double damp_a = 1 - 0.5 * c * h, damp_b = 1 / (1 + 0.5 * c * h);
+  const std::size_t nd = u.size();
   std::fill(thread_sum.begin(), thread_sum.end(), 0.0);
-  pool.run([&](const unsigned int t) {
-    const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
-    double            ke = 0, dd = 0;
-    const double     *m  = model.mass.data();
-    for (std::size_t i = b; i < e; ++i)
+  pool.run(
+      [&](const unsigned int t)
       {
-        const double mi    = m[i / 3];
-        const double v_old = v[i];
-        const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
-        const double vm    = first ? v_old : 0.5 * (v_old + v_new);
-        ke += mi * vm * vm;
-        dd += mi * v_old * v_old;
-        v[i] = v_new;
-        u[i] += dt * v_new;
-      }
-    thread_sum[4 * t + 2] = 0.5 * ke;
-    thread_sum[4 * t + 3] = dd;
-  });
+        const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
+        double ke = 0, dd = 0;
+        const double *m = model.mass.data();
+        for (std::size_t i = b; i < e; ++i)
+        {
+          const double mi = m[i / 3];
+          const double v_old = v[i];
+          const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
+          const double vm = first ? v_old : 0.5 * (v_old + v_new);
+          ke += mi * vm * vm;
+          dd += mi * v_old * v_old;
+          v[i] = v_new;
+          u[i] += dt * v_new;
+        }
+        thread_sum[4 * t + 2] = 0.5 * ke;
+        thread_sum[4 * t + 3] = dd;
+      });
   double ke = 0, dd = 0;
   for (unsigned int t = 0; t < pool.size(); ++t)
-    {
-      ke += thread_sum[4 * t + 2];
-      dd += thread_sum[4 * t + 3];
-    }
+  {
+    ke += thread_sum[4 * t + 2];
+    dd += thread_sum[4 * t + 3];
+  }
 
   // Constraints on v^{n+1/2}; the reaction is the force that makes the constrained
   // dof follow its prescription: r = m (v_c - v_old) / h + (f_int - f_ext).
   reaction_force = {{0, 0, 0}};
   const double t_next = time + dt, t_mid = time + 0.5 * dt;
   for (std::size_t k = 0; k < nc; ++k)
+  {
+    const Constraint &con = model.constraints[k];
+    const unsigned int i = con.dof;
+    const double mi = model.mass[i / 3];
+    const double v_new = v[i];
+    const double u_old = u[i] - dt * v_new;
+    double v_c = 0;
+    switch (con.kind)
     {
-      const Constraint &con   = model.constraints[k];
-      const unsigned int i    = con.dof;
-      const double      mi    = model.mass[i / 3];
-      const double      v_new = v[i];
-      const double      u_old = u[i] - dt * v_new;
-      double            v_c   = 0;
-      switch (con.kind)
-        {
-          case Constraint::Kind::zero:
-            v_c = 0;
-            break;
-          case Constraint::Kind::displacement:
-            v_c = (con.value * model.time_functions[con.time_function](t_next) - u_old) / dt;
-            break;
-          case Constraint::Kind::velocity:
-            v_c = con.value * model.time_functions[con.time_function](t_mid);
-            break;
-        }
-      // Replace the free update by the prescribed one in u, v and the energies.
-      const double vm_free = first ? v_old_c[k] : 0.5 * (v_old_c[k] + v_new);
-      const double vm_c    = first ? v_old_c[k] : 0.5 * (v_old_c[k] + v_c);
-      ke += 0.5 * mi * (vm_c * vm_c - vm_free * vm_free);
-      dd -= mi * v_old_c[k] * v_old_c[k];
-      v[i] = v_c;
-      u[i] = u_old + dt * v_c;
-      const double r = mi * (v_c - v_old_c[k]) / h + force[i];
-      if (!first)
-        energies.reaction_work += 0.5 * (reaction_prev[k] + r) * dt * v_old_c[k];
-      reaction_prev[k] = r;
-      reaction_force[i % 3] += r;
+      case Constraint::Kind::zero:
+        v_c = 0;
+        break;
+      case Constraint::Kind::displacement:
+        v_c = (con.value * model.time_functions[con.time_function](t_next) - u_old) / dt;
+        break;
+      case Constraint::Kind::velocity:
+        v_c = con.value * model.time_functions[con.time_function](t_mid);
+        break;
     }
+    // Replace the free update by the prescribed one in u, v and the energies.
+    const double vm_free = first ? v_old_c[k] : 0.5 * (v_old_c[k] + v_new);
+    const double vm_c = first ? v_old_c[k] : 0.5 * (v_old_c[k] + v_c);
+    ke += 0.5 * mi * (vm_c * vm_c - vm_free * vm_free);
+    dd -= mi * v_old_c[k] * v_old_c[k];
+    v[i] = v_c;
+    u[i] = u_old + dt * v_c;
+    const double r = mi * (v_c - v_old_c[k]) / h + force[i];
+    if (!first)
+      energies.reaction_work += 0.5 * (reaction_prev[k] + r) * dt * v_old_c[k];
+    reaction_prev[k] = r;
+    reaction_force[i % 3] += r;
+  }
 
   if (!first)
     energies.damping += dt * c * dd;
-  energies.kinetic   = ke;
-  energies.strain    = se;
+  energies.kinetic = ke;
+  energies.strain = se;
   energies.interface = ie;
-  const double input = energies.initial_kinetic + std::abs(energies.external_work) + std::abs(energies.reaction_work);
-  energies.largest   = std::max({energies.largest, ke, se + ie, input});
+  const double input = energies.initial_kinetic + std::abs(energies.external_work) +
+                       std::abs(energies.reaction_work);
+  energies.largest = std::max({energies.largest, ke, se + ie, input});
 
   if (!std::isfinite(ke) || !std::isfinite(se) || !std::isfinite(ie))
-    throw NumericalFailure("non-finite energy (kinetic " + std::to_string(ke) + ", strain " + std::to_string(se) +
-                           ", interface " + std::to_string(ie) + ") at step " + std::to_string(n_steps) +
-                           ", t = " + std::to_string(time) + " s");
+    throw NumericalFailure("non-finite energy (kinetic " + std::to_string(ke) + ", strain " +
+                           std::to_string(se) + ", interface " + std::to_string(ie) + ") at step " +
+                           std::to_string(n_steps) + ", t = " + std::to_string(time) + " s");
   // Stored energy an order of magnitude above everything put in: the step is unstable.
   if (ke + se + ie > 10 * input + 1e-30 && n_steps > 10)
     throw NumericalFailure("energy blow-up: stored energy " + std::to_string(ke + se + ie) +
-                           " J exceeds ten times the energy put in (" + std::to_string(input) + " J) at step " +
-                           std::to_string(n_steps) + ", t = " + std::to_string(time) + " s");
+                           " J exceeds ten times the energy put in (" + std::to_string(input) +
+                           " J) at step " + std::to_string(n_steps) +
+                           ", t = " + std::to_string(time) + " s");
 
   energy_time = time;
   time += dt;

@@ -35,60 +35,61 @@ format_point(const double *p)
 }
 } // namespace
 
-Model::Model(const Scene &s)
-  : scene(s)
+Model::Model(const Scene &s) : scene(s)
 {
   double z = 0;
   for (unsigned int p = 0; p < scene.plies.size(); ++p)
-    {
-      plies.push_back(std::make_unique<Ply>(scene, p, z, n_nodes));
-      z += scene.plies[p].thickness;
-      n_nodes += plies.back()->n_nodes;
-    }
+  {
+    plies.push_back(std::make_unique<Ply>(scene, p, z, n_nodes));
+    z += scene.plies[p].thickness;
+    n_nodes += plies.back()->n_nodes;
+  }
   X.reserve(3 * n_nodes);
   mass.reserve(n_nodes);
   for (const auto &ply : plies)
-    {
-      X.insert(X.end(), ply->X.begin(), ply->X.end());
-      mass.insert(mass.end(), ply->mass.begin(), ply->mass.end());
-    }
+  {
+    X.insert(X.end(), ply->X.begin(), ply->X.end());
+    mass.insert(mass.end(), ply->mass.begin(), ply->mass.end());
+  }
 
   if (scene.interfaces.law == InterfaceSpec::Law::tied)
     for (unsigned int p = 0; p + 1 < plies.size(); ++p)
-      {
-        ModelInterface mi;
-        mi.paired = pair_plies(*plies[p], *plies[p + 1],
-                               scene.interfaces.nodal_quadrature ? InterfaceQuadrature::nodal : InterfaceQuadrature::gauss);
-        const Ply &a = *plies[p], &b = *plies[p + 1];
-        const double t       = std::min(a.z1 - a.z0, b.z1 - b.z0);
-        const double alpha   = scene.interfaces.penalty_factor;
-        mi.law.normal_stiffness = scene.interfaces.normal_stiffness > 0 ?
-                                    scene.interfaces.normal_stiffness :
-                                    alpha * std::min(a.material.E3, b.material.E3) / t;
-        mi.law.tangential_stiffness = scene.interfaces.tangential_stiffness > 0 ?
-                                        scene.interfaces.tangential_stiffness :
-                                        alpha * std::min(a.material.G13, b.material.G13) / t;
-        interfaces.push_back(std::move(mi));
-      }
+    {
+      ModelInterface mi;
+      mi.paired = pair_plies(*plies[p], *plies[p + 1],
+                             scene.interfaces.nodal_quadrature ? InterfaceQuadrature::nodal
+                                                               : InterfaceQuadrature::gauss);
+      const Ply &a = *plies[p], &b = *plies[p + 1];
+      const double t = std::min(a.z1 - a.z0, b.z1 - b.z0);
+      const double alpha = scene.interfaces.penalty_factor;
+      mi.law.normal_stiffness = scene.interfaces.normal_stiffness > 0
+                                    ? scene.interfaces.normal_stiffness
+                                    : alpha * std::min(a.material.E3, b.material.E3) / t;
+      mi.law.tangential_stiffness = scene.interfaces.tangential_stiffness > 0
+                                        ? scene.interfaces.tangential_stiffness
+                                        : alpha * std::min(a.material.G13, b.material.G13) / t;
+      interfaces.push_back(std::move(mi));
+    }
 
   build_constraints();
   build_loads();
   build_initial_velocity();
   for (const auto &ps : scene.output.probes)
+  {
+    Probe probe{ps.name, 0, ps.point};
+    double best = std::numeric_limits<double>::max();
+    for (unsigned int n = 0; n < n_nodes; ++n)
     {
-      Probe        probe{ps.name, 0, ps.point};
-      double       best = std::numeric_limits<double>::max();
-      for (unsigned int n = 0; n < n_nodes; ++n)
-        {
-          const double d = std::hypot(X[3 * n] - ps.point[0], X[3 * n + 1] - ps.point[1], X[3 * n + 2] - ps.point[2]);
-          if (d < best)
-            {
-              best       = d;
-              probe.node = n;
-            }
-        }
-      probes.push_back(probe);
+      const double d = std::hypot(X[3 * n] - ps.point[0], X[3 * n + 1] - ps.point[1],
+                                  X[3 * n + 2] - ps.point[2]);
+      if (d < best)
+      {
+        best = d;
+        probe.node = n;
+      }
     }
+    probes.push_back(probe);
+  }
   compute_stable_step();
 }
 
@@ -100,50 +101,50 @@ Model::build_constraints()
   // Later conditions override earlier ones on the same degree of freedom.
   std::vector<int> slot(3 * n_nodes, -1);
   for (const auto &bc : scene.boundary_conditions)
+  {
+    const auto region = region_function(bc.region);
+    const unsigned int tf = time_functions.size();
+    time_functions.emplace_back(bc.time_function, bc.section + " / Time function");
+    unsigned int selected = 0;
+    for (unsigned int n = 0; n < n_nodes; ++n)
     {
-      const auto         region = region_function(bc.region);
-      const unsigned int tf     = time_functions.size();
-      time_functions.emplace_back(bc.time_function, bc.section + " / Time function");
-      unsigned int selected = 0;
-      for (unsigned int n = 0; n < n_nodes; ++n)
+      if (region->value(dealii::Point<3>(X[3 * n], X[3 * n + 1], X[3 * n + 2])) == 0)
+        continue;
+      ++selected;
+      for (unsigned int c = 0; c < 3; ++c)
+        if (bc.components[c])
         {
-          if (region->value(dealii::Point<3>(X[3 * n], X[3 * n + 1], X[3 * n + 2])) == 0)
-            continue;
-          ++selected;
-          for (unsigned int c = 0; c < 3; ++c)
-            if (bc.components[c])
-              {
-                Constraint k;
-                k.dof           = 3 * n + c;
-                k.time_function = tf;
-                k.value         = bc.value[c];
-                switch (bc.type)
-                  {
-                    case BoundaryConditionSpec::Type::fixed:
-                    case BoundaryConditionSpec::Type::symmetry:
-                      k.kind  = Constraint::Kind::zero;
-                      k.value = 0;
-                      break;
-                    case BoundaryConditionSpec::Type::displacement:
-                      k.kind = Constraint::Kind::displacement;
-                      break;
-                    case BoundaryConditionSpec::Type::velocity:
-                      k.kind = Constraint::Kind::velocity;
-                      break;
-                  }
-                if (slot[k.dof] >= 0)
-                  constraints[slot[k.dof]] = k;
-                else
-                  {
-                    slot[k.dof] = constraints.size();
-                    constraints.push_back(k);
-                  }
-              }
+          Constraint k;
+          k.dof = 3 * n + c;
+          k.time_function = tf;
+          k.value = bc.value[c];
+          switch (bc.type)
+          {
+            case BoundaryConditionSpec::Type::fixed:
+            case BoundaryConditionSpec::Type::symmetry:
+              k.kind = Constraint::Kind::zero;
+              k.value = 0;
+              break;
+            case BoundaryConditionSpec::Type::displacement:
+              k.kind = Constraint::Kind::displacement;
+              break;
+            case BoundaryConditionSpec::Type::velocity:
+              k.kind = Constraint::Kind::velocity;
+              break;
+          }
+          if (slot[k.dof] >= 0)
+            constraints[slot[k.dof]] = k;
+          else
+          {
+            slot[k.dof] = constraints.size();
+            constraints.push_back(k);
+          }
         }
-      if (selected == 0)
-        throw InputError("bad input in " + scene.file + ": entry '" + bc.section + " / Region' = '" +
-                         bc.region + "' selects no node of the model");
     }
+    if (selected == 0)
+      throw InputError("bad input in " + scene.file + ": entry '" + bc.section + " / Region' = '" +
+                       bc.region + "' selects no node of the model");
+  }
 }
 
 void
@@ -151,88 +152,90 @@ Model::build_loads()
 {
   using namespace dealii;
   for (const auto &ls : scene.loads)
+  {
+    NodalLoad load;
+    load.section = ls.section;
+    load.time_function = time_functions.size();
+    time_functions.emplace_back(ls.time_function, ls.section + " / Time function");
+    if (ls.type == LoadSpec::Type::point)
     {
-      NodalLoad load;
-      load.section       = ls.section;
-      load.time_function = time_functions.size();
-      time_functions.emplace_back(ls.time_function, ls.section + " / Time function");
-      if (ls.type == LoadSpec::Type::point)
+      unsigned int node = 0;
+      double best = std::numeric_limits<double>::max();
+      for (unsigned int n = 0; n < n_nodes; ++n)
+      {
+        const double d = std::hypot(X[3 * n] - ls.point[0], X[3 * n + 1] - ls.point[1],
+                                    X[3 * n + 2] - ls.point[2]);
+        if (d < best)
         {
-          unsigned int node = 0;
-          double       best = std::numeric_limits<double>::max();
-          for (unsigned int n = 0; n < n_nodes; ++n)
-            {
-              const double d = std::hypot(X[3 * n] - ls.point[0], X[3 * n + 1] - ls.point[1], X[3 * n + 2] - ls.point[2]);
-              if (d < best)
-                {
-                  best = d;
-                  node = n;
-                }
-            }
-          for (unsigned int c = 0; c < 3; ++c)
-            {
-              load.dofs.push_back(3 * node + c);
-              load.values.push_back(ls.force[c]);
-            }
+          best = d;
+          node = n;
         }
-      else
-        {
-          const auto          region = region_function(ls.region);
-          std::vector<double> nodal(3 * n_nodes, 0.0);
-          double              area = 0;
-          // First the consistent face integrals of N_a (patch) or N_a n (pressure).
-          for (const auto &ply : plies)
-            {
-              const FiniteElement<3> &fe = ply->scalar_element();
-              hp::QCollection<2>      q;
-              for (unsigned int f = 0; f < fe.reference_cell().n_faces(); ++f)
-                {
-                  if (fe.reference_cell().face_reference_cell(f).is_simplex())
-                    q.push_back(QGaussSimplex<2>(ply->degree + 1));
-                  else
-                    q.push_back(QGauss<2>(ply->degree + 1));
-                }
-              FEFaceValues<3> fv(ply->mapping(), fe, q, update_values | update_JxW_values | update_normal_vectors);
-              for (const auto &cell : ply->triangulation().active_cell_iterators())
-                for (const unsigned int f : cell->face_indices())
-                  {
-                    if (!cell->face(f)->at_boundary())
-                      continue;
-                    const Point<3> c = cell->face(f)->center();
-                    if (region->value(c) == 0)
-                      continue;
-                    fv.reinit(cell, f);
-                    const unsigned int ci = cell->active_cell_index();
-                    for (unsigned int qp = 0; qp < fv.n_quadrature_points; ++qp)
-                      {
-                        area += fv.JxW(qp);
-                        for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
-                          {
-                            const double       w    = fv.shape_value(a, qp) * fv.JxW(qp);
-                            const unsigned int node = ply->block.cell_nodes[ci * ply->block.nodes_per_cell + a];
-                            for (unsigned int d = 0; d < 3; ++d)
-                              nodal[3 * node + d] += ls.type == LoadSpec::Type::pressure ?
-                                                       -ls.pressure * w * fv.normal_vector(qp)[d] :
-                                                       w * ls.force[d];
-                          }
-                      }
-                  }
-            }
-          if (area == 0)
-            throw InputError("bad input in " + scene.file + ": entry '" + ls.section + " / Region' = '" +
-                             ls.region + "' selects no boundary face of the model");
-          const double factor = ls.type == LoadSpec::Type::patch ? 1 / area : 1.0;
-          for (unsigned int i = 0; i < nodal.size(); ++i)
-            if (nodal[i] != 0)
-              {
-                load.dofs.push_back(i);
-                load.values.push_back(nodal[i] * factor);
-              }
-        }
-      for (unsigned int k = 0; k < load.dofs.size(); ++k)
-        load.total[load.dofs[k] % 3] += load.values[k];
-      loads.push_back(std::move(load));
+      }
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        load.dofs.push_back(3 * node + c);
+        load.values.push_back(ls.force[c]);
+      }
     }
+    else
+    {
+      const auto region = region_function(ls.region);
+      std::vector<double> nodal(3 * n_nodes, 0.0);
+      double area = 0;
+      // First the consistent face integrals of N_a (patch) or N_a n (pressure).
+      for (const auto &ply : plies)
+      {
+        const FiniteElement<3> &fe = ply->scalar_element();
+        hp::QCollection<2> q;
+        for (unsigned int f = 0; f < fe.reference_cell().n_faces(); ++f)
+        {
+          if (fe.reference_cell().face_reference_cell(f).is_simplex())
+            q.push_back(QGaussSimplex<2>(ply->degree + 1));
+          else
+            q.push_back(QGauss<2>(ply->degree + 1));
+        }
+        FEFaceValues<3> fv(ply->mapping(), fe, q,
+                           update_values | update_JxW_values | update_normal_vectors);
+        for (const auto &cell : ply->triangulation().active_cell_iterators())
+          for (const unsigned int f : cell->face_indices())
+          {
+            if (!cell->face(f)->at_boundary())
+              continue;
+            const Point<3> c = cell->face(f)->center();
+            if (region->value(c) == 0)
+              continue;
+            fv.reinit(cell, f);
+            const unsigned int ci = cell->active_cell_index();
+            for (unsigned int qp = 0; qp < fv.n_quadrature_points; ++qp)
+            {
+              area += fv.JxW(qp);
+              for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+              {
+                const double w = fv.shape_value(a, qp) * fv.JxW(qp);
+                const unsigned int node = ply->block.cell_nodes[ci * ply->block.nodes_per_cell + a];
+                for (unsigned int d = 0; d < 3; ++d)
+                  nodal[3 * node + d] += ls.type == LoadSpec::Type::pressure
+                                             ? -ls.pressure * w * fv.normal_vector(qp)[d]
+                                             : w * ls.force[d];
+              }
+            }
+          }
+      }
+      if (area == 0)
+        throw InputError("bad input in " + scene.file + ": entry '" + ls.section +
+                         " / Region' = '" + ls.region + "' selects no boundary face of the model");
+      const double factor = ls.type == LoadSpec::Type::patch ? 1 / area : 1.0;
+      for (unsigned int i = 0; i < nodal.size(); ++i)
+        if (nodal[i] != 0)
+        {
+          load.dofs.push_back(i);
+          load.values.push_back(nodal[i] * factor);
+        }
+    }
+    for (unsigned int k = 0; k < load.dofs.size(); ++k)
+      load.total[load.dofs[k] % 3] += load.values[k];
+    loads.push_back(std::move(load));
+  }
 }
 
 void
@@ -240,25 +243,25 @@ Model::build_initial_velocity()
 {
   initial_velocity.assign(3 * n_nodes, 0.0);
   for (const auto &iv : scene.initial_velocities)
+  {
+    const auto region = region_function(iv.region);
+    std::array<std::unique_ptr<dealii::FunctionParser<3>>, 3> v;
+    for (unsigned int c = 0; c < 3; ++c)
+      v[c] = region_function(iv.velocity[c]);
+    unsigned int selected = 0;
+    for (unsigned int n = 0; n < n_nodes; ++n)
     {
-      const auto region = region_function(iv.region);
-      std::array<std::unique_ptr<dealii::FunctionParser<3>>, 3> v;
+      const dealii::Point<3> p(X[3 * n], X[3 * n + 1], X[3 * n + 2]);
+      if (region->value(p) == 0)
+        continue;
+      ++selected;
       for (unsigned int c = 0; c < 3; ++c)
-        v[c] = region_function(iv.velocity[c]);
-      unsigned int selected = 0;
-      for (unsigned int n = 0; n < n_nodes; ++n)
-        {
-          const dealii::Point<3> p(X[3 * n], X[3 * n + 1], X[3 * n + 2]);
-          if (region->value(p) == 0)
-            continue;
-          ++selected;
-          for (unsigned int c = 0; c < 3; ++c)
-            initial_velocity[3 * n + c] = v[c]->value(p);
-        }
-      if (selected == 0)
-        throw InputError("bad input in " + scene.file + ": entry '" + iv.section + " / Region' = '" +
-                         iv.region + "' selects no node of the model");
+        initial_velocity[3 * n + c] = v[c]->value(p);
     }
+    if (selected == 0)
+      throw InputError("bad input in " + scene.file + ": entry '" + iv.section + " / Region' = '" +
+                       iv.region + "' selects no node of the model");
+  }
 }
 
 void
@@ -269,47 +272,53 @@ Model::compute_stable_step()
   std::string element_limit;
   for (const auto &ply : plies)
     if (ply->dt_element < stable_step.element)
-      {
-        stable_step.element = ply->dt_element;
-        const typename dealii::Triangulation<3>::active_cell_iterator cell(&ply->triangulation(), 0, ply->dt_cell);
-        const auto c  = cell->center();
-        const double p[3] = {c[0], c[1], c[2]};
-        element_limit = "ply " + std::to_string(ply->index + 1) + " cell " + std::to_string(ply->dt_cell) +
-                        " at " + format_point(p);
-      }
+    {
+      stable_step.element = ply->dt_element;
+      const typename dealii::Triangulation<3>::active_cell_iterator cell(&ply->triangulation(), 0,
+                                                                         ply->dt_cell);
+      const auto c = cell->center();
+      const double p[3] = {c[0], c[1], c[2]};
+      element_limit = "ply " + std::to_string(ply->index + 1) + " cell " +
+                      std::to_string(ply->dt_cell) + " at " + format_point(p);
+    }
   // Interface springs: Gershgorin bound of M^-1 K_penalty, node by node.
-  double      omega2_i = 0;
+  double omega2_i = 0;
   std::string interface_limit;
   std::vector<double> row(n_nodes);
   for (unsigned int k = 0; k < interfaces.size(); ++k)
+  {
+    const auto &ip = interfaces[k].paired.points;
+    const double kmax =
+        std::max(interfaces[k].law.normal_stiffness, interfaces[k].law.tangential_stiffness);
+    std::fill(row.begin(), row.end(), 0.0);
+    for (unsigned int p = 0; p < ip.n_points; ++p)
     {
-      const auto  &ip = interfaces[k].paired.points;
-      const double kmax = std::max(interfaces[k].law.normal_stiffness, interfaces[k].law.tangential_stiffness);
-      std::fill(row.begin(), row.end(), 0.0);
-      for (unsigned int p = 0; p < ip.n_points; ++p)
-        {
-          const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
-          double             sum = 0;
-          for (unsigned int a = 0; a < ns; ++a)
-            sum += std::abs(ip.slave_values[p * ns + a]);
-          for (unsigned int b = 0; b < nm; ++b)
-            sum += std::abs(ip.master_values[p * nm + b]);
-          for (unsigned int a = 0; a < ns; ++a)
-            row[ip.slave_nodes[p * ns + a]] += kmax * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
-          for (unsigned int b = 0; b < nm; ++b)
-            row[ip.master_nodes[p * nm + b]] += kmax * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
-        }
-      for (unsigned int n = 0; n < n_nodes; ++n)
-        if (row[n] / mass[n] > omega2_i)
-          {
-            omega2_i        = row[n] / mass[n];
-            interface_limit = "interface " + std::to_string(k + 1) + " (plies " + std::to_string(k + 1) + "/" +
-                              std::to_string(k + 2) + ") at node " + format_point(&X[3 * n]);
-          }
+      const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
+      double sum = 0;
+      for (unsigned int a = 0; a < ns; ++a)
+        sum += std::abs(ip.slave_values[p * ns + a]);
+      for (unsigned int b = 0; b < nm; ++b)
+        sum += std::abs(ip.master_values[p * nm + b]);
+      for (unsigned int a = 0; a < ns; ++a)
+        row[ip.slave_nodes[p * ns + a]] +=
+            kmax * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
+      for (unsigned int b = 0; b < nm; ++b)
+        row[ip.master_nodes[p * nm + b]] +=
+            kmax * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
     }
-  const double omega_e  = 2 / stable_step.element;
-  stable_step.interface = omega2_i > 0 ? 2 / std::sqrt(omega2_i) : std::numeric_limits<double>::infinity();
-  stable_step.combined  = 2 / std::sqrt(omega_e * omega_e + omega2_i);
+    for (unsigned int n = 0; n < n_nodes; ++n)
+      if (row[n] / mass[n] > omega2_i)
+      {
+        omega2_i = row[n] / mass[n];
+        interface_limit = "interface " + std::to_string(k + 1) + " (plies " +
+                          std::to_string(k + 1) + "/" + std::to_string(k + 2) + ") at node " +
+                          format_point(&X[3 * n]);
+      }
+  }
+  const double omega_e = 2 / stable_step.element;
+  stable_step.interface =
+      omega2_i > 0 ? 2 / std::sqrt(omega2_i) : std::numeric_limits<double>::infinity();
+  stable_step.combined = 2 / std::sqrt(omega_e * omega_e + omega2_i);
   stable_step.limited_by = omega2_i > omega_e * omega_e ? interface_limit : element_limit;
 }
 
@@ -336,22 +345,25 @@ Model::memory_estimate(const unsigned int threads) const
 {
   std::size_t bytes = (X.size() + mass.size() + initial_velocity.size()) * sizeof(double);
   for (const auto &p : plies)
-    {
-      const auto &b = p->block;
-      bytes += (b.cell_nodes.size() + b.cell_geometry.size()) * sizeof(unsigned int) +
-               (b.gradients.size() + b.jxw.size()) * sizeof(double) + p->X.size() * sizeof(double) * 2;
-      // deal.II mesh and DoFHandler: about 1 kB per cell.
-      bytes += 1024 * static_cast<std::size_t>(b.n_cells);
-    }
+  {
+    const auto &b = p->block;
+    bytes += (b.cell_nodes.size() + b.cell_geometry.size()) * sizeof(unsigned int) +
+             (b.gradients.size() + b.jxw.size()) * sizeof(double) +
+             p->X.size() * sizeof(double) * 2;
+    // deal.II mesh and DoFHandler: about 1 kB per cell.
+    bytes += 1024 * static_cast<std::size_t>(b.n_cells);
+  }
   for (const auto &i : interfaces)
-    {
-      const auto &ip = i.paired.points;
-      bytes += (ip.slave_nodes.size() + ip.master_nodes.size()) * sizeof(unsigned int) +
-               (ip.slave_values.size() + 3 * ip.master_values.size() + 10 * ip.n_points) * sizeof(double);
-    }
+  {
+    const auto &ip = i.paired.points;
+    bytes +=
+        (ip.slave_nodes.size() + ip.master_nodes.size()) * sizeof(unsigned int) +
+        (ip.slave_values.size() + 3 * ip.master_values.size() + 10 * ip.n_points) * sizeof(double);
+  }
   // Solver: u, v, force, previous velocity for energies, and one force buffer per
   // extra thread.
-  bytes += (4 + (threads > 1 ? threads : 0)) * 3 * static_cast<std::size_t>(n_nodes) * sizeof(double);
+  bytes +=
+      (4 + (threads > 1 ? threads : 0)) * 3 * static_cast<std::size_t>(n_nodes) * sizeof(double);
   return bytes;
 }
 } // namespace plydem

@@ -2,8 +2,7 @@
 
 namespace plydem
 {
-ThreadPool::ThreadPool(const unsigned int n_threads)
-  : n(n_threads == 0 ? 1 : n_threads)
+ThreadPool::ThreadPool(const unsigned int n_threads) : n(n_threads == 0 ? 1 : n_threads)
 {
   for (unsigned int t = 1; t < n; ++t)
     threads.emplace_back([this, t] { worker(t); });
@@ -24,10 +23,10 @@ void
 ThreadPool::run(const std::function<void(unsigned int)> &job)
 {
   if (n == 1)
-    {
-      job(0);
-      return;
-    }
+  {
+    job(0);
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(mutex);
     current = &job;
@@ -46,22 +45,22 @@ ThreadPool::worker(const unsigned int t)
 {
   unsigned long seen = 0;
   for (;;)
+  {
+    const std::function<void(unsigned int)> *job;
     {
-      const std::function<void(unsigned int)> *job;
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        start.wait(lock, [&] { return stop || generation != seen; });
-        if (stop)
-          return;
-        seen = generation;
-        job  = current;
-      }
-      (*job)(t);
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (--running == 0)
-          done.notify_one();
-      }
+      std::unique_lock<std::mutex> lock(mutex);
+      start.wait(lock, [&] { return stop || generation != seen; });
+      if (stop)
+        return;
+      seen = generation;
+      job = current;
     }
+    (*job)(t);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (--running == 0)
+        done.notify_one();
+    }
+  }
 }
 } // namespace plydem

@@ -15,14 +15,14 @@ class Model;
 struct RunOptions
 {
   unsigned int threads = 0; ///< 0: the scene's Time / Threads
-  bool         quiet   = false;
+  bool quiet = false;
 };
 
 /// Exit codes of the command line.
 enum ExitCode : int
 {
-  exit_success           = 0,
-  exit_bad_input         = 2,
+  exit_success = 0,
+  exit_bad_input = 2,
   exit_numerical_failure = 3
 };
 

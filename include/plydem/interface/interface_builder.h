@@ -14,14 +14,14 @@ class Ply;
 
 struct PairedInterface
 {
-  unsigned int    below = 0, above = 0; ///< ply indices
-  bool            slave_is_below = true;
+  unsigned int below = 0, above = 0; ///< ply indices
+  bool slave_is_below = true;
   InterfacePoints points;
   /// Points of the slave face whose projection fell outside every master face.
   unsigned int n_unpaired = 0;
   /// For output: corner nodes of each slave face (3 or 4, VTK order), and the points
   /// of each face (CSR: face f has points face_points[face_offsets[f] .. [f+1])).
-  unsigned int              corners_per_face = 0;
+  unsigned int corners_per_face = 0;
   std::vector<unsigned int> face_corners, face_offsets, face_points;
 };
 

@@ -43,17 +43,17 @@ struct TiedLaw
 /// The paired points of one interface.
 struct InterfacePoints
 {
-  unsigned int n_points         = 0;
-  unsigned int slave_per_point  = 0; ///< 1 for nodal quadrature, the face's nodes for Gauss
+  unsigned int n_points = 0;
+  unsigned int slave_per_point = 0;  ///< 1 for nodal quadrature, the face's nodes for Gauss
   unsigned int master_per_point = 0; ///< the master face's nodes (3, 4, 6 or 9)
   /// +1 when a_r x a_s of the master face points from the slave to the master, else -1.
   double normal_sign = 1;
   /// [p][a]: slave nodes and shape values.
   std::vector<unsigned int> slave_nodes;
-  std::vector<double>       slave_values;
+  std::vector<double> slave_values;
   /// [p][b]: master nodes, shape values and derivatives along the unit-face axes r, s.
   std::vector<unsigned int> master_nodes;
-  std::vector<double>       master_values, master_dr, master_ds;
+  std::vector<double> master_values, master_dr, master_ds;
   /// [p][3]: reference tangents A_r, A_s of the master face, and the reference gap
   /// x_m - x_s of the pairing (zero for matching flat plies).
   std::vector<double> tangent_r, tangent_s, g0;
@@ -75,13 +75,16 @@ struct InterfacePointState
  */
 double
 add_interface_forces(const InterfacePoints &points,
-                     const TiedLaw         &law,
-                     unsigned int           begin,
-                     unsigned int           end,
-                     const double          *u,
-                     double                *force);
+                     const TiedLaw &law,
+                     unsigned int begin,
+                     unsigned int end,
+                     const double *u,
+                     double *force);
 
 /// The state of point @p p (output path).
 InterfacePointState
-interface_point_state(const InterfacePoints &points, const TiedLaw &law, unsigned int p, const double *u);
+interface_point_state(const InterfacePoints &points,
+                      const TiedLaw &law,
+                      unsigned int p,
+                      const double *u);
 } // namespace plydem

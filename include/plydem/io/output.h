@@ -34,9 +34,9 @@ private:
   void
   write_interfaces(const ExplicitSolver &solver, const std::string &name) const;
 
-  const Model                               &model;
-  std::string                                directory;
-  unsigned int                               frames = 0;
+  const Model &model;
+  std::string directory;
+  unsigned int frames = 0;
   std::vector<std::pair<double, std::string>> ply_records, interface_records;
 };
 
@@ -50,7 +50,7 @@ public:
   write_row(const ExplicitSolver &solver);
 
 private:
-  const Model  &model;
+  const Model &model;
   std::ostream *out;
 };
 
@@ -59,10 +59,13 @@ struct RunFacts
 {
   std::string status; ///< "completed" or "numerical_failure"
   std::string message;
-  double      wall_seconds          = 0;
-  double      max_balance_fraction  = 0;
+  double wall_seconds = 0;
+  double max_balance_fraction = 0;
 };
 
 void
-write_summary(const std::string &file, const Model &model, const ExplicitSolver &solver, const RunFacts &facts);
+write_summary(const std::string &file,
+              const Model &model,
+              const ExplicitSolver &solver,
+              const RunFacts &facts);
 } // namespace plydem

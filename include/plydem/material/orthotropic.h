@@ -20,10 +20,10 @@ using Voigt66 = std::array<double, 36>;
 struct OrthotropicMaterial
 {
   std::string name;
-  double      E1 = 0, E2 = 0, E3 = 0;
-  double      G12 = 0, G13 = 0, G23 = 0;
-  double      nu12 = 0, nu13 = 0, nu23 = 0;
-  double      density = 0;
+  double E1 = 0, E2 = 0, E3 = 0;
+  double G12 = 0, G13 = 0, G23 = 0;
+  double nu12 = 0, nu13 = 0, nu23 = 0;
+  double density = 0;
   /// Where the numbers come from (shown by --check and in the summary).
   std::string source;
 };

@@ -13,8 +13,7 @@
 
 namespace dealii
 {
-template <int dim, int spacedim>
-class Triangulation;
+template <int dim, int spacedim> class Triangulation;
 }
 
 namespace plydem

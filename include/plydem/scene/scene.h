@@ -24,9 +24,9 @@ enum class CellType
 /// One ply, bottom (z = 0) first.
 struct PlySpec
 {
-  double       angle_degrees = 0; ///< fibre angle about z, from the x axis
-  double       thickness     = 0; ///< m
-  std::string  material;          ///< key into Scene::materials
+  double angle_degrees = 0; ///< fibre angle about z, from the x axis
+  double thickness = 0;     ///< m
+  std::string material;     ///< key into Scene::materials
   unsigned int cells_x = 1, cells_y = 1, cells_z = 1;
 };
 
@@ -40,16 +40,16 @@ struct GradingSpec
     line_x, ///< grade in x towards the line x = x0
     line_y  ///< grade in y towards the line y = y0
   };
-  Kind                  kind     = Kind::none;
-  std::array<double, 2> point    = {{0, 0}};
-  double                exponent = 1; ///< x = x0 + L s^p, s uniform in [0, 1]
+  Kind kind = Kind::none;
+  std::array<double, 2> point = {{0, 0}};
+  double exponent = 1; ///< x = x0 + L s^p, s uniform in [0, 1]
 };
 
 struct MeshSpec
 {
-  CellType     cell_type = CellType::hexahedron;
-  unsigned int degree    = 1;
-  GradingSpec  grading;
+  CellType cell_type = CellType::hexahedron;
+  unsigned int degree = 1;
+  GradingSpec grading;
   /// Random vertex displacement as a fraction of the local cell size (robustness and
   /// patch tests); the outer box and the ply faces stay plane.
   double distortion = 0;
@@ -65,12 +65,12 @@ struct BoundaryConditionSpec
     displacement,
     velocity
   };
-  Type                  type;
-  std::string           section;    ///< e.g. "Boundary condition 2", for messages
-  std::string           region;     ///< expression in x, y, z; a node is in it where != 0
-  std::array<bool, 3>   components; ///< constrained components (x, y, z)
-  std::array<double, 3> value;      ///< m or m/s, times the time function
-  std::string           time_function;
+  Type type;
+  std::string section;            ///< e.g. "Boundary condition 2", for messages
+  std::string region;             ///< expression in x, y, z; a node is in it where != 0
+  std::array<bool, 3> components; ///< constrained components (x, y, z)
+  std::array<double, 3> value;    ///< m or m/s, times the time function
+  std::string time_function;
 };
 
 /// External load: a point force, a total force spread over a patch of boundary faces
@@ -83,19 +83,19 @@ struct LoadSpec
     patch,
     pressure
   };
-  Type                  type;
-  std::string           section;
-  std::string           region;
-  std::array<double, 3> point    = {{0, 0, 0}};
-  std::array<double, 3> force    = {{0, 0, 0}}; ///< N
-  double                pressure = 0;           ///< Pa, positive pushes into the body
-  std::string           time_function;
+  Type type;
+  std::string section;
+  std::string region;
+  std::array<double, 3> point = {{0, 0, 0}};
+  std::array<double, 3> force = {{0, 0, 0}}; ///< N
+  double pressure = 0;                       ///< Pa, positive pushes into the body
+  std::string time_function;
 };
 
 struct InitialVelocitySpec
 {
-  std::string           section;
-  std::string           region;
+  std::string section;
+  std::string region;
   /// m/s; each component an expression in x, y, z
   std::array<std::string, 3> velocity;
 };
@@ -108,51 +108,51 @@ struct InterfaceSpec
     tied, ///< bonded: linear penalty springs in normal and tangential directions
     free  ///< not connected
   };
-  Law    law                  = Law::tied;
-  double normal_stiffness     = 0;  ///< N/m^3; 0: penalty factor x E3 / t
-  double tangential_stiffness = 0;  ///< N/m^3; 0: penalty factor x G13 / t
-  double penalty_factor       = 50; ///< Turon et al.: alpha >= 50
-  bool   nodal_quadrature     = true; ///< false: Gauss points on the slave faces
+  Law law = Law::tied;
+  double normal_stiffness = 0;     ///< N/m^3; 0: penalty factor x E3 / t
+  double tangential_stiffness = 0; ///< N/m^3; 0: penalty factor x G13 / t
+  double penalty_factor = 50;      ///< Turon et al.: alpha >= 50
+  bool nodal_quadrature = true;    ///< false: Gauss points on the slave faces
 };
 
 struct TimeSpec
 {
-  double       end_time       = 0;
-  bool         automatic_step = true;
-  double       safety_factor  = 0.9;
-  double       fixed_step     = 0;
-  double       damping        = 0; ///< mass-proportional damping coefficient, 1/s
-  unsigned int threads        = 0; ///< 0: all cores
+  double end_time = 0;
+  bool automatic_step = true;
+  double safety_factor = 0.9;
+  double fixed_step = 0;
+  double damping = 0;       ///< mass-proportional damping coefficient, 1/s
+  unsigned int threads = 0; ///< 0: all cores
 };
 
 struct ProbeSpec
 {
-  std::string           name;
+  std::string name;
   std::array<double, 3> point;
 };
 
 struct OutputSpec
 {
-  std::string            directory        = "output";
-  double                 vtu_interval     = 0; ///< s; 0: first and last state only
-  double                 history_interval = 0; ///< s; 0: every step
-  double                 progress_seconds = 2;
-  bool                   write_vtu        = true;
+  std::string directory = "output";
+  double vtu_interval = 0;     ///< s; 0: first and last state only
+  double history_interval = 0; ///< s; 0: every step
+  double progress_seconds = 2;
+  bool write_vtu = true;
   std::vector<ProbeSpec> probes;
 };
 
 struct Scene
 {
-  std::string                                file; ///< where it was read from
-  double                                     length_x = 0, length_y = 0;
-  std::vector<PlySpec>                       plies;
+  std::string file; ///< where it was read from
+  double length_x = 0, length_y = 0;
+  std::vector<PlySpec> plies;
   std::map<std::string, OrthotropicMaterial> materials;
-  MeshSpec                                   mesh;
-  std::vector<BoundaryConditionSpec>         boundary_conditions;
-  std::vector<LoadSpec>                      loads;
-  std::vector<InitialVelocitySpec>           initial_velocities;
-  InterfaceSpec                              interfaces;
-  TimeSpec                                   time;
-  OutputSpec                                 output;
+  MeshSpec mesh;
+  std::vector<BoundaryConditionSpec> boundary_conditions;
+  std::vector<LoadSpec> loads;
+  std::vector<InitialVelocitySpec> initial_velocities;
+  InterfaceSpec interfaces;
+  TimeSpec time;
+  OutputSpec output;
 };
 } // namespace plydem

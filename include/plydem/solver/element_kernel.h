@@ -23,8 +23,8 @@ namespace plydem
 struct ElementBlock
 {
   unsigned int nodes_per_cell = 0;
-  unsigned int n_qp           = 0;
-  unsigned int n_cells        = 0;
+  unsigned int n_qp = 0;
+  unsigned int n_cells = 0;
   /// Global node index of local node a of cell c: cell_nodes[c * nodes_per_cell + a].
   std::vector<unsigned int> cell_nodes;
   /// Geometry table of each cell.
@@ -43,20 +43,20 @@ struct ElementBlock
  */
 double
 add_internal_forces(const ElementBlock &block,
-                    unsigned int        begin,
-                    unsigned int        end,
-                    const double       *u,
-                    double             *force);
+                    unsigned int begin,
+                    unsigned int end,
+                    const double *u,
+                    double *force);
 
 /**
  * Green-Lagrange strain and 2nd Piola-Kirchhoff stress at point @p q of @p cell,
  * tensor components 11 22 33 23 13 12, laminate frame.
  */
 void
-point_strain_stress(const ElementBlock    &block,
-                    unsigned int           cell,
-                    unsigned int           q,
-                    const double          *u,
+point_strain_stress(const ElementBlock &block,
+                    unsigned int cell,
+                    unsigned int q,
+                    const double *u,
                     std::array<double, 6> &strain,
                     std::array<double, 6> &stress);
 
@@ -65,9 +65,9 @@ point_strain_stress(const ElementBlock    &block,
  * Piola-Kirchhoff stress, tensor components 11 22 33 23 13 12, laminate frame.
  */
 void
-cell_average_strain_stress(const ElementBlock    &block,
-                           unsigned int           cell,
-                           const double          *u,
+cell_average_strain_stress(const ElementBlock &block,
+                           unsigned int cell,
+                           const double *u,
                            std::array<double, 6> &strain,
                            std::array<double, 6> &stress);
 } // namespace plydem

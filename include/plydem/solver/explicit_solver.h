@@ -54,11 +54,11 @@ public:
 
   const Model &model;
   const double dt;
-  double       time    = 0;
+  double time = 0;
   unsigned long n_steps = 0;
 
   std::vector<double> u, v; ///< displacement at t, velocity at t - dt/2 (v0 before the first step)
-  Energies            energies;
+  Energies energies;
   /// Time of the energies, forces and reactions (the step's start).
   double energy_time = 0;
   std::array<double, 3> applied_force{}, reaction_force{};
@@ -77,16 +77,16 @@ public:
 private:
   struct WorkItem
   {
-    bool         interface;
+    bool interface;
     unsigned int index, begin, end;
   };
-  ThreadPool                          pool;
-  std::vector<std::vector<WorkItem>>  work;          ///< per thread
-  std::vector<std::vector<double>>    buffers;       ///< force buffers of threads 1..n-1
-  std::vector<double>                 force;
-  std::vector<double>                 reaction_prev; ///< per constraint
-  std::vector<double>                 load_amplitude_prev;
-  std::vector<double>                 thread_sum;
+  ThreadPool pool;
+  std::vector<std::vector<WorkItem>> work;  ///< per thread
+  std::vector<std::vector<double>> buffers; ///< force buffers of threads 1..n-1
+  std::vector<double> force;
+  std::vector<double> reaction_prev; ///< per constraint
+  std::vector<double> load_amplitude_prev;
+  std::vector<double> thread_sum;
   void
   partition();
 };

@@ -20,7 +20,7 @@ namespace plydem
 struct ModelInterface
 {
   PairedInterface paired;
-  TiedLaw         law;
+  TiedLaw law;
 };
 
 /// A constrained degree of freedom (global dof = 3 node + component).
@@ -33,8 +33,8 @@ struct Constraint
     velocity
   };
   unsigned int dof;
-  Kind         kind;
-  double       value;         ///< times the time function
+  Kind kind;
+  double value;               ///< times the time function
   unsigned int time_function; ///< index into Model::time_functions
 };
 
@@ -42,25 +42,25 @@ struct Constraint
 struct NodalLoad
 {
   std::vector<unsigned int> dofs;
-  std::vector<double>       values;
-  unsigned int              time_function;
-  std::array<double, 3>     total = {{0, 0, 0}}; ///< sum of the nodal forces
-  std::string               section;
+  std::vector<double> values;
+  unsigned int time_function;
+  std::array<double, 3> total = {{0, 0, 0}}; ///< sum of the nodal forces
+  std::string section;
 };
 
 struct Probe
 {
-  std::string           name;
-  unsigned int          node;
+  std::string name;
+  unsigned int node;
   std::array<double, 3> position;
 };
 
 /// The stable time step and what limits it.
 struct StableStep
 {
-  double      element = 0;   ///< 2 / omega_max of the elements alone
-  double      interface = 0; ///< of the interface springs alone (inf if none)
-  double      combined = 0;  ///< 2 / sqrt(omega_e^2 + omega_i^2)
+  double element = 0;   ///< 2 / omega_max of the elements alone
+  double interface = 0; ///< of the interface springs alone (inf if none)
+  double combined = 0;  ///< 2 / sqrt(omega_e^2 + omega_i^2)
   std::string limited_by;
 };
 
@@ -71,17 +71,17 @@ public:
   explicit Model(const Scene &scene);
   ~Model();
 
-  const Scene                      &scene;
+  const Scene &scene;
   std::vector<std::unique_ptr<Ply>> plies;
-  std::vector<ModelInterface>       interfaces;
-  unsigned int                      n_nodes = 0;
-  std::vector<double>               X, mass; ///< 3 per node, 1 per node
-  std::vector<Constraint>           constraints;
-  std::vector<NodalLoad>            loads;
-  std::vector<TimeFunction>         time_functions;
-  std::vector<double>               initial_velocity; ///< 3 per node
-  std::vector<Probe>                probes;
-  StableStep                        stable_step;
+  std::vector<ModelInterface> interfaces;
+  unsigned int n_nodes = 0;
+  std::vector<double> X, mass; ///< 3 per node, 1 per node
+  std::vector<Constraint> constraints;
+  std::vector<NodalLoad> loads;
+  std::vector<TimeFunction> time_functions;
+  std::vector<double> initial_velocity; ///< 3 per node
+  std::vector<Probe> probes;
+  StableStep stable_step;
 
   unsigned int
   n_cells() const;

@@ -14,14 +14,10 @@
 
 namespace dealii
 {
-template <int dim, int spacedim>
-class Triangulation;
-template <int dim, int spacedim>
-class DoFHandler;
-template <int dim, int spacedim>
-class FiniteElement;
-template <int dim, int spacedim>
-class Mapping;
+template <int dim, int spacedim> class Triangulation;
+template <int dim, int spacedim> class DoFHandler;
+template <int dim, int spacedim> class FiniteElement;
+template <int dim, int spacedim> class Mapping;
 } // namespace dealii
 
 namespace plydem
@@ -34,11 +30,11 @@ public:
   Ply(const Scene &scene, unsigned int index, double z0, unsigned int node_offset);
   ~Ply();
 
-  unsigned int        index;
-  double              angle; ///< radians
-  double              z0, z1;
+  unsigned int index;
+  double angle; ///< radians
+  double z0, z1;
   OrthotropicMaterial material;
-  unsigned int        degree;
+  unsigned int degree;
 
   /// Cells as the kernel sees them (global node numbers).
   ElementBlock block;
@@ -55,9 +51,10 @@ public:
 
   /// Element stable step: 2 / sqrt(largest eigenvalue of M_e^-1 K_e) over the cells
   /// (Irons' bound), and the cell that gives it.
-  double       dt_element = 0;
-  unsigned int dt_cell    = 0;
-  unsigned int n_geometries() const
+  double dt_element = 0;
+  unsigned int dt_cell = 0;
+  unsigned int
+  n_geometries() const
   {
     return static_cast<unsigned int>(block.jxw.size() / block.n_qp);
   }

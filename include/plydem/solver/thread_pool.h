@@ -35,13 +35,13 @@ private:
   void
   worker(unsigned int t);
 
-  unsigned int                           n;
-  std::vector<std::thread>               threads;
-  std::mutex                             mutex;
-  std::condition_variable                start, done;
-  const std::function<void(unsigned int)> *current    = nullptr;
-  unsigned long                          generation = 0;
-  unsigned int                           running    = 0;
-  bool                                   stop       = false;
+  unsigned int n;
+  std::vector<std::thread> threads;
+  std::mutex mutex;
+  std::condition_variable start, done;
+  const std::function<void(unsigned int)> *current = nullptr;
+  unsigned long generation = 0;
+  unsigned int running = 0;
+  bool stop = false;
 };
 } // namespace plydem
