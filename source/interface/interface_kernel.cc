@@ -39,9 +39,10 @@ evaluate(const InterfacePoints &ip,
       ar[i] += dr[b] * ub;
       as[i] += ds[b] * ub;
     }
+  // Nodal quadrature: the slave point is a node, its shape value is 1.
   for (int a = 0; a < ns; ++a)
     for (int i = 0; i < 3; ++i)
-      g[i] -= sv[a] * u[3 * sn[a] + i];
+      g[i] -= (NS == 1 ? 1.0 : sv[a]) * u[3 * sn[a] + i];
   double n[3] = {ar[1] * as[2] - ar[2] * as[1], ar[2] * as[0] - ar[0] * as[2],
                  ar[0] * as[1] - ar[1] * as[0]};
   const double nn = ip.normal_sign / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);

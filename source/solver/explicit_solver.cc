@@ -51,8 +51,9 @@ ExplicitSolver::~ExplicitSolver() = default;
 void
 ExplicitSolver::partition()
 {
-  // Contiguous ranges of equal estimated cost: a cell costs about its nodes times its
-  // points, an interface point about three times its face nodes.
+  // Contiguous ranges of equal estimated cost, in the order ply 1, ply 2, interface
+  // 1/2, ply 3, interface 2/3, ...: an interface follows the two plies it joins while
+  // their displacements are still in cache.
   struct Range
   {
     bool interface;
@@ -66,14 +67,15 @@ ExplicitSolver::partition()
     ranges.push_back(
         {false, p->index, p->block.n_cells, double(p->block.nodes_per_cell) * p->block.n_qp});
     total += ranges.back().n * ranges.back().cost_each;
-  }
-  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-  {
-    const auto &ip = model.interfaces[k].paired.points;
-    // Measured: a nodal point with a 4-node master face costs about a fifth of a
-    // degree-1 hexahedron (nodes x points = 64).
-    ranges.push_back({true, k, ip.n_points, 2.5 * (ip.slave_per_point + ip.master_per_point)});
-    total += ranges.back().n * ranges.back().cost_each;
+    for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+      if (model.interfaces[k].paired.above == p->index)
+      {
+        const auto &ip = model.interfaces[k].paired.points;
+        // Measured: a nodal point with a 4-node master face costs about a fifth of a
+        // degree-1 hexahedron (nodes x points = 64).
+        ranges.push_back({true, k, ip.n_points, 2.5 * (ip.slave_per_point + ip.master_per_point)});
+        total += ranges.back().n * ranges.back().cost_each;
+      }
   }
   const unsigned int nt = pool.size();
   work.assign(nt, {});
