@@ -93,7 +93,7 @@ forces(const InterfacePoints &ip,
     for (int a = 0; a < ns; ++a)
     {
       double *fs = force + 3 * ip.slave_nodes[static_cast<std::size_t>(p) * ns + a];
-      const double v = ip.slave_values[static_cast<std::size_t>(p) * ns + a];
+      const double v = NS == 1 ? 1.0 : ip.slave_values[static_cast<std::size_t>(p) * ns + a];
       for (int i = 0; i < 3; ++i)
         fs[i] -= v * t[i];
     }
