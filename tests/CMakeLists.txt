@@ -22,3 +22,4 @@ add_test(NAME command_line COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_
 # The quick-start scene: runs, completes, and keeps its energy balance within 1 %.
 add_test(NAME quickstart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_scene_check.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR}/prm/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/quickstart 0.01)
+plydem_test(boundary_conditions)

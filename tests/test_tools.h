@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace plydem::test
@@ -58,6 +61,21 @@ fmt(const char *format, double a)
   char buf[256];
   std::snprintf(buf, sizeof buf, format, a);
   return buf;
+}
+
+/// The whole text of a file (a scene); exits when it cannot be read.
+inline std::string
+read_text(const char *path)
+{
+  std::ifstream in(path);
+  if (!in)
+  {
+    std::printf("cannot read %s\n", path);
+    std::exit(1);
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 /// Node's reference position.

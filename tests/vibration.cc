@@ -3,8 +3,6 @@
 // undamped run of 10^4 steps.
 #include "test_tools.h"
 
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 using namespace plydem;
@@ -74,10 +72,7 @@ main(int argc, char **argv)
     std::printf("usage: test_vibration prm/verification/ss_beam_vibration.prm\n");
     return 1;
   }
-  std::ifstream in(argv[1]);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  base_text = ss.str();
+  base_text = read_text(argv[1]);
 
   // T300/976 preset: E1 = 139.3 GPa, G13 = 5.58 GPa, rho = 1540 kg/m^3.
   const double omega = timoshenko_omega(139.3e9, 5.58e9, 1540, 0.05, 0.002, 0.002);

@@ -3,8 +3,6 @@
 // behind it is rho c v0 (BENCHMARKS.md, explicit dynamics checks).
 #include "test_tools.h"
 
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 using namespace plydem;
@@ -88,10 +86,7 @@ main(int argc, char **argv)
     std::printf("usage: test_wave_bar prm/verification/wave_bar.prm\n");
     return 1;
   }
-  std::ifstream in(argv[1]);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  base_text = ss.str();
+  base_text = read_text(argv[1]);
   wave("hexahedron", 1, 100);
   wave("hexahedron", 2, 50);
   wave("wedge", 1, 100);

@@ -379,6 +379,9 @@ build_scene(ParameterHandler &prm, const std::string &file)
   prm.enter_subsection("Laminate");
   s.length_x = prm.get_double("Length x");
   s.length_y = prm.get_double("Length y");
+  AssertThrow(s.length_x > 0 && s.length_y > 0,
+              ExcMessage("entries 'Laminate / Length x' and 'Length y' = " + prm.get("Length x") +
+                         ", " + prm.get("Length y") + " must be > 0"));
   const std::string layup = prm.get("Layup");
   const auto angles = parse_layup(layup);
   const double thickness = prm.get_double("Ply thickness");

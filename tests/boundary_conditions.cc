@@ -1,0 +1,85 @@
+// Boundary conditions and loads: a prescribed displacement is followed exactly, a
+// symmetry plane holds only its normal component, load vectors add up to the force or
+// pressure they stand for, and at quasi-static equilibrium the reactions balance the
+// applied load.
+#include "test_tools.h"
+
+using namespace plydem;
+using namespace plydem::test;
+
+int
+main()
+{
+  const std::string base = "subsection Laminate\n set Length x = 0.02\n set Length y = 0.004\n set "
+                           "Layup = 0/90\n set Ply thickness = 1e-3\nend\n"
+                           "subsection Mesh\n set Cells in x = 10\n set Cells in y = 2\n set "
+                           "Polynomial degree = 2\nend\n";
+  {
+    // Cantilever: clamped at x = 0, symmetry y = 0, tip point load, critically damped.
+    const std::string text =
+        base +
+        "subsection Boundary condition 1\n set Type = fixed\n set Region = x < 1e-9\nend\n"
+        "subsection Boundary condition 2\n set Type = symmetry\n set Region = y < 1e-9\n set "
+        "Components = y\nend\n"
+        "subsection Load 1\n set Type = point\n set Point = 0.02, 0, 2e-3\n set Force = 0, 0, -2\n"
+        " set Time function = ramp(2e-4)\nend\n"
+        "subsection Load 2\n set Type = pressure\n set Region = z > 2e-3 - 1e-9\n set Pressure = "
+        "1000\n"
+        " set Time function = ramp(2e-4)\nend\n"
+        "subsection Load 3\n set Type = patch\n set Region = x > 0.02 - 1e-9\n set Force = 0.5, 0, "
+        "0\n"
+        " set Time function = ramp(2e-4)\nend\n"
+        "subsection Time\n set Damping = 20000\nend\n";
+    const Scene scene = read_scene_from_string(text, "cantilever");
+    const Model model(scene);
+    check_relative("point load: sum of nodal forces (N)", model.loads[0].total[2], -2, 1e-12);
+    check_relative("pressure 1 kPa on the top: total force (N)", model.loads[1].total[2],
+                   -1000 * 0.02 * 0.004, 1e-10);
+    check_below("pressure on the top: in-plane components (N)",
+                std::abs(model.loads[1].total[0]) + std::abs(model.loads[1].total[1]), 1e-14);
+    check_relative("patch load on the end face: total force (N)", model.loads[2].total[0], 0.5,
+                   1e-10);
+    ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+    while (solver.time < 1.5e-3)
+      solver.step();
+    const double applied = -2 - 0.08;
+    check_relative("quasi-static cantilever: applied z force (N)", solver.applied_force[2], applied,
+                   1e-12);
+    // Equilibrium within 0.1 %: the remaining motion of the damped relaxation.
+    check_relative("quasi-static cantilever: reaction z = -applied (N)", solver.reaction_force[2],
+                   -applied, 1e-3);
+    check_relative("quasi-static cantilever: reaction x = -patch load (N)",
+                   solver.reaction_force[0], -0.5, 1e-3);
+    bool symmetry_ok = true;
+    for (const auto &c : model.constraints)
+      if (c.kind == Constraint::Kind::zero && model.X[3 * (c.dof / 3)] > 1e-9)
+        symmetry_ok = symmetry_ok && c.dof % 3 == 1 && std::abs(solver.u[c.dof]) == 0;
+    check(symmetry_ok, "symmetry plane y = 0: only u_y is held, and it stays zero");
+    std::printf("energy balance error %.3g\n", solver.energies.balance_fraction());
+    check_below("quasi-static cantilever: energy balance error (fraction)",
+                solver.energies.balance_fraction(), 0.01);
+  }
+  {
+    // Prescribed displacement d(t) = 1e-5 m * ramp(1e-4) along x on the end face.
+    const std::string text =
+        base +
+        "subsection Boundary condition 1\n set Type = fixed\n set Region = x < 1e-9\nend\n"
+        "subsection Boundary condition 2\n set Type = displacement\n set Region = x > 0.02 - 1e-9\n"
+        " set Components = x\n set Value = 1e-5, 0, 0\n set Time function = ramp(1e-4)\nend\n";
+    const Scene scene = read_scene_from_string(text, "displacement");
+    const Model model(scene);
+    ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+    double err = 0;
+    while (solver.time < 1.5e-4)
+    {
+      solver.step();
+      for (const auto &c : model.constraints)
+        if (c.kind == Constraint::Kind::displacement)
+          err = std::max(err, std::abs(solver.u[c.dof] - 1e-5 * std::min(1.0, solver.time / 1e-4)));
+    }
+    check_below("prescribed displacement: largest deviation from d(t) (m)", err, 1e-18);
+    check_below("prescribed displacement: energy balance error (fraction)",
+                solver.energies.balance_fraction(), 0.01);
+  }
+  return finish();
+}
