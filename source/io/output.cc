@@ -75,6 +75,46 @@ OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_i
       out.add_data_vector(stress[k], std::string("stress_") + names[k], DataOut<3>::type_cell_data);
     }
     out.add_data_vector(ply_id, "ply", DataOut<3>::type_cell_data);
+    // Plasticity fields, for every ply as soon as one ply has plasticity (the pieces of
+    // a PVTU record must carry the same fields): the largest Hoffman index of the
+    // cell's points, the mean equivalent plastic strain and plastic strain (ply frame).
+    bool any_plastic = false;
+    for (const auto &p : model.plies)
+      any_plastic = any_plastic || p->plastic;
+    std::vector<Vector<double>> plastic(6, Vector<double>(b.n_cells));
+    Vector<double> hoffman(b.n_cells), kappa(b.n_cells);
+    if (any_plastic)
+    {
+      if (ply->plastic)
+        for (unsigned int c = 0; c < b.n_cells; ++c)
+        {
+          double volume = 0;
+          const double *W = &b.jxw[static_cast<std::size_t>(b.cell_geometry[c]) * b.n_qp];
+          for (unsigned int q = 0; q < b.n_qp; ++q)
+          {
+            const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
+            std::array<double, 6> e, s;
+            point_strain_stress(b, c, q, solver.u.data(), e, s);
+            double sp[6], ep[6];
+            rotate_stress_z(s.data(), ply->angle, sp);
+            rotate_strain_z(&ply->plastic->plastic_strain[6 * k], ply->angle, ep);
+            const double scale = 1 + ply->plastic->model.hardening * ply->plastic->kappa[k];
+            hoffman[c] = std::max(hoffman[c], hoffman_index(ply->plastic->model, sp, scale));
+            kappa[c] += ply->plastic->kappa[k] * W[q];
+            for (unsigned int i = 0; i < 6; ++i)
+              plastic[i][c] += (i < 3 ? ep[i] : 0.5 * ep[i]) * W[q];
+            volume += W[q];
+          }
+          kappa[c] /= volume;
+          for (unsigned int i = 0; i < 6; ++i)
+            plastic[i][c] /= volume;
+        }
+      out.add_data_vector(hoffman, "hoffman_index", DataOut<3>::type_cell_data);
+      out.add_data_vector(kappa, "equivalent_plastic_strain", DataOut<3>::type_cell_data);
+      for (unsigned int k = 0; k < 6; ++k)
+        out.add_data_vector(plastic[k], std::string("plastic_strain_") + names[k],
+                            DataOut<3>::type_cell_data);
+    }
     out.build_patches(ply->mapping(), ply->degree);
     const std::string piece = "ply" + std::to_string(ply->index + 1) + "_" + tag + ".vtu";
     std::ofstream file(directory + "/" + piece);
@@ -186,9 +226,8 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
 HistoryWriter::HistoryWriter(const Model &m, const std::string &file)
     : model(m), out(new std::ofstream(file))
 {
-  *out << "time,kinetic,strain,interface,damping,external_work,reaction_work,balance,balance_"
-          "fraction,"
-          "applied_x,applied_y,applied_z,reaction_x,reaction_y,reaction_z";
+  *out << "time,kinetic,strain,interface,damping,plastic_dissipation,external_work,reaction_work,"
+          "balance,balance_fraction,applied_x,applied_y,applied_z,reaction_x,reaction_y,reaction_z";
   for (const auto &p : model.probes)
     *out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
   *out << '\n' << std::setprecision(10);
@@ -204,8 +243,8 @@ HistoryWriter::write_row(const ExplicitSolver &s)
 {
   const auto &e = s.energies;
   *out << s.energy_time << ',' << e.kinetic << ',' << e.strain << ',' << e.interface << ','
-       << e.damping << ',' << e.external_work << ',' << e.reaction_work << ',' << e.balance() << ','
-       << e.balance_fraction();
+       << e.damping << ',' << e.plastic << ',' << e.external_work << ',' << e.reaction_work << ','
+       << e.balance() << ',' << e.balance_fraction();
   for (const double f : s.applied_force)
     *out << ',' << f;
   for (const double f : s.reaction_force)
@@ -273,6 +312,7 @@ write_summary(const std::string &file,
       << num(facts.wall_seconds > 0 ? cells * s.n_steps / facts.wall_seconds : 0.0) << ",\n"
       << "  \"energies\": {\"kinetic\": " << num(e.kinetic) << ", \"strain\": " << num(e.strain)
       << ", \"interface\": " << num(e.interface) << ", \"damping\": " << num(e.damping)
+      << ", \"plastic_dissipation\": " << num(e.plastic)
       << ", \"external_work\": " << num(e.external_work)
       << ", \"reaction_work\": " << num(e.reaction_work)
       << ", \"initial_kinetic\": " << num(e.initial_kinetic) << "},\n"

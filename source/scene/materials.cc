@@ -25,9 +25,24 @@ material_presets()
       t.nu12 = 0.3;
       t.nu13 = 0.3;
       t.nu23 = 0.4;
-      t.density = 1540;
+      t.density = 1540; // Strengths, Table 2: Xt = 1150, Xc = 1120 (printed as "transverse" in the
+                        // paper; it
+      // is the longitudinal compressive strength), Yt = 40, Yc = 170, S = 100 MPa.
+      // Through the thickness (not given): transverse isotropy Zt = Yt, Zc = Yc,
+      // S13 = S12; S23 = Yc / (2 (1 + p)) = 68 MPa with p = 0.25 (Puck's fracture-plane
+      // relation, assumed).
+      t.strengths.Xt = 1150e6;
+      t.strengths.Xc = 1120e6;
+      t.strengths.Yt = 40e6;
+      t.strengths.Yc = 170e6;
+      t.strengths.Zt = 40e6;
+      t.strengths.Zc = 170e6;
+      t.strengths.S12 = 100e6;
+      t.strengths.S13 = 100e6;
+      t.strengths.S23 = 68e6;
       t.source = "Mohammadi et al. 2002 Table 2; G12 = G13 from Chang & Chang 1987; "
-                 "E3 = E2, nu23 = 0.4 assumed; density 1540 kg/m^3 chosen";
+                 "E3 = E2, nu23 = 0.4 assumed; density 1540 kg/m^3 chosen; strengths Table 2, "
+                 "Zt = Yt, Zc = Yc, S13 = S12, S23 = 68 MPa assumed";
       m.push_back(t);
     }
     {

@@ -123,6 +123,19 @@ declare_all(Declarations &d)
   d.add("nu13", "0.3", Patterns::Double(-1, 1), "", "Poisson ratio nu13.");
   d.add("nu23", "0.4", Patterns::Double(-1, 1), "", "Poisson ratio nu23.");
   d.add("Density", "1540", positive, "kg/m^3", "Mass density.");
+  const char *strength_names[9][2] = {
+      {"Xt", "tensile strength along the fibres"},
+      {"Xc", "compressive strength along the fibres (magnitude)"},
+      {"Yt", "in-plane transverse tensile strength"},
+      {"Yc", "in-plane transverse compressive strength (magnitude)"},
+      {"Zt", "through-thickness tensile strength"},
+      {"Zc", "through-thickness compressive strength (magnitude)"},
+      {"S12", "in-plane shear strength"},
+      {"S13", "transverse shear strength in the 1-3 plane"},
+      {"S23", "transverse shear strength in the 2-3 plane"}};
+  for (const auto &sn : strength_names)
+    d.add(sn[0], "0", Patterns::Double(0, max_double), "Pa",
+          std::string("Hoffman ") + sn[1] + "; 0 for all nine: no plasticity for this material.");
   d.leave();
 
   d.enter("Mesh");
@@ -224,6 +237,22 @@ declare_all(Declarations &d)
     d.add("Velocity z", "0", anything, "m/s", "z component: an expression in x, y, z.");
     d.leave();
   }
+  d.enter("Plasticity");
+  d.add("Model", "elastic", Patterns::Selection("elastic|hoffman"), "",
+        "'hoffman': Hoffman anisotropic plasticity (backward Euler return mapping) in every ply "
+        "whose material has strengths; 'elastic': none (a ply without strengths is always elastic "
+        "and costs nothing extra).");
+  d.add("Tolerance", "1e-12", Patterns::Double(1e-15, 1e-3), "",
+        "Newton tolerance on |Phi|, the Hoffman function minus one (dimensionless).");
+  d.add("Maximum iterations", "50", Patterns::Integer(1, 1000), "",
+        "Newton iterations on the plastic multiplier before the increment is split.");
+  d.add("Maximum substeps", "64", Patterns::Integer(1, 65536), "",
+        "The strain increment is split into 2, 4, ... up to this many parts when Newton fails; "
+        "a point that still fails stops the run (exit code 3).");
+  d.add("Hardening", "0", Patterns::Double(0, max_double), "",
+        "h of linear isotropic hardening: all nine strengths are multiplied by 1 + h kappa, kappa "
+        "the equivalent plastic strain; 0 is perfect plasticity.");
+  d.leave();
 
   d.enter("Time");
   d.add("End time", "1e-5", positive, "s", "Simulated time at which the run stops.");
@@ -369,6 +398,15 @@ build_scene(ParameterHandler &prm, const std::string &file)
   user.nu13 = prm.get_double("nu13");
   user.nu23 = prm.get_double("nu23");
   user.density = prm.get_double("Density");
+  user.strengths.Xt = prm.get_double("Xt");
+  user.strengths.Xc = prm.get_double("Xc");
+  user.strengths.Yt = prm.get_double("Yt");
+  user.strengths.Yc = prm.get_double("Yc");
+  user.strengths.Zt = prm.get_double("Zt");
+  user.strengths.Zc = prm.get_double("Zc");
+  user.strengths.S12 = prm.get_double("S12");
+  user.strengths.S13 = prm.get_double("S13");
+  user.strengths.S23 = prm.get_double("S23");
   user.source = "user material in " + file;
   prm.leave_subsection();
   std::map<std::string, OrthotropicMaterial> known;
@@ -546,6 +584,27 @@ build_scene(ParameterHandler &prm, const std::string &file)
     }
     prm.leave_subsection();
   }
+  prm.enter_subsection("Plasticity");
+  s.plasticity.enabled = prm.get("Model") == "hoffman";
+  s.plasticity.tolerance = prm.get_double("Tolerance");
+  s.plasticity.max_iterations = prm.get_integer("Maximum iterations");
+  s.plasticity.max_substeps = prm.get_integer("Maximum substeps");
+  s.plasticity.hardening = prm.get_double("Hardening");
+  prm.leave_subsection();
+  if (s.plasticity.enabled)
+    for (const auto &[name, m] : s.materials)
+    {
+      const auto &st = m.strengths;
+      const int n_set = (st.Xt > 0) + (st.Xc > 0) + (st.Yt > 0) + (st.Yc > 0) + (st.Zt > 0) +
+                        (st.Zc > 0) + (st.S12 > 0) + (st.S13 > 0) + (st.S23 > 0);
+      AssertThrow(
+          n_set == 0 || n_set == 9,
+          ExcMessage("Material '" + name + "': " + std::to_string(n_set) +
+                     " of the nine Hoffman strengths are set; set all nine (User material / Xt ... "
+                     "S23) or none"));
+      if (n_set == 9)
+        (void)make_hoffman_model(ply_stiffness(m), st, 0, 0, 1e-12, 50, 1, name.c_str());
+    }
 
   prm.enter_subsection("Time");
   s.time.end_time = prm.get_double("End time");

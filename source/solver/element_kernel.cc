@@ -7,19 +7,91 @@ namespace plydem
 namespace
 {
 /**
+ * 2nd Piola-Kirchhoff stress S at point q of cell c from its Green-Lagrange strain
+ * @p e (engineering shear; on return the elastic part). With plasticity the stored
+ * plastic strain is subtracted, the Hoffman index of the trial stress is checked in
+ * the laminate frame (P_global, p_global: no rotation), and where it exceeds one the
+ * point is returned to the surface. Returns the elastic energy density S . e / 2.
+ */
+template <bool PLASTIC>
+inline double
+point_stress(const ElementBlock &b,
+             const unsigned int c,
+             const unsigned int q,
+             double e[6],
+             double s[6],
+             KernelTotals &totals,
+             const double jxw)
+{
+  const double *C = b.C.data();
+  double *ep = nullptr, *kappa = nullptr;
+  const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
+  if constexpr (PLASTIC)
+    if (b.plastic->yielded[c])
+    {
+      ep = &b.plastic->plastic_strain[6 * k];
+      kappa = &b.plastic->kappa[k];
+      for (int I = 0; I < 6; ++I)
+        e[I] -= ep[I];
+    }
+  for (int I = 0; I < 6; ++I)
+  {
+    double v = 0;
+    for (int J = 0; J < 6; ++J)
+      v += C[6 * I + J] * e[J];
+    s[I] = v;
+  }
+  if constexpr (PLASTIC)
+  {
+    const HoffmanModel &m = b.plastic->model;
+    const double scale = kappa ? 1 + m.hardening * *kappa : 1.0;
+    double quad = 0, lin = 0;
+    for (int I = 0; I < 6; ++I)
+    {
+      double r = 0;
+      for (int J = 0; J < 6; ++J)
+        r += m.P_global[6 * I + J] * s[J];
+      quad += s[I] * r;
+      lin += m.p_global[I] * s[I];
+    }
+    if (0.5 * quad / (scale * scale) + lin / scale > 1 + m.tolerance)
+    {
+      if (!ep)
+      {
+        b.plastic->yielded[c] = 1;
+        ep = &b.plastic->plastic_strain[6 * k];
+        kappa = &b.plastic->kappa[k];
+      }
+      double ep_old[6], dissipation = 0;
+      for (int I = 0; I < 6; ++I)
+        ep_old[I] = ep[I];
+      if (hoffman_update(m, s, ep, *kappa, dissipation).code == ReturnStatus::failed &&
+          totals.failed_cell == static_cast<unsigned int>(-1))
+      {
+        totals.failed_cell = c;
+        totals.failed_point = q;
+      }
+      for (int I = 0; I < 6; ++I)
+        e[I] -= ep[I] - ep_old[I];
+      totals.plastic_dissipation += dissipation * jxw;
+    }
+  }
+  return 0.5 * (s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] + s[5] * e[5]);
+}
+
+/**
  * The kernel for NPC nodes and NQ points per cell. Quadrature-point quantities are
  * held as arrays over q so that the compiler vectorises across points.
  */
-template <int NPC, int NQ>
-double
+template <int NPC, int NQ, bool PLASTIC>
+KernelTotals
 forces_fixed(const ElementBlock &b,
              const unsigned int begin,
              const unsigned int end,
              const double *__restrict u,
              double *__restrict force)
 {
-  const double *C = b.C.data();
-  double energy = 0;
+  KernelTotals totals;
   for (unsigned int c = begin; c < end; ++c)
   {
     const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * NPC];
@@ -61,14 +133,9 @@ forces_fixed(const ElementBlock &b,
       e[4] = h02 + h20 + (h00 * h02 + h10 * h12 + h20 * h22);
       e[5] = h01 + h10 + (h00 * h01 + h10 * h11 + h20 * h21);
       double s[6];
+      e_cell += point_stress<PLASTIC>(b, c, q, e, s, totals, W[q]) * W[q];
       for (int I = 0; I < 6; ++I)
-      {
-        double v = 0;
-        for (int J = 0; J < 6; ++J)
-          v += C[6 * I + J] * e[J];
-        s[I] = v * W[q];
-      }
-      e_cell += s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] + s[5] * e[5];
+        s[I] *= W[q];
       // S is symmetric: S00 s0, S11 s1, S22 s2, S12 s3, S02 s4, S01 s5.
       const double S00 = s[0], S11 = s[1], S22 = s[2], S12 = s[3], S02 = s[4], S01 = s[5];
       const double f00 = 1 + h00, f11 = 1 + h11, f22 = 1 + h22;
@@ -82,7 +149,7 @@ forces_fixed(const ElementBlock &b,
       P[7][q] = h20 * S01 + h21 * S11 + f22 * S12;
       P[8][q] = h20 * S02 + h21 * S12 + f22 * S22;
     }
-    energy += 0.5 * e_cell;
+    totals.strain_energy += e_cell;
 
     for (int a = 0; a < NPC; ++a)
     {
@@ -99,7 +166,7 @@ forces_fixed(const ElementBlock &b,
       }
     }
   }
-  return energy;
+  return totals;
 }
 
 /// Displacement gradient at point q of a cell, any size (output path, not hot).
@@ -122,7 +189,7 @@ gradient_at(const ElementBlock &b,
         H[i][j] += u[3 * nodes[a] + i] * G[(a * 3 + j) * nq + q];
 }
 
-double
+KernelTotals
 forces_generic(const ElementBlock &b,
                const unsigned int begin,
                const unsigned int end,
@@ -130,7 +197,7 @@ forces_generic(const ElementBlock &b,
                double *force)
 {
   const unsigned int npc = b.nodes_per_cell, nq = b.n_qp;
-  double energy = 0;
+  KernelTotals totals;
   for (unsigned int c = begin; c < end; ++c)
   {
     const double *G = &b.gradients[static_cast<std::size_t>(b.cell_geometry[c]) * npc * 3 * nq];
@@ -147,16 +214,11 @@ forces_generic(const ElementBlock &b,
       for (unsigned int i = 0; i < 3; ++i)
         for (unsigned int j = 0; j < 3; ++j)
           E[i][j] = 0.5 * (F[0][i] * F[0][j] + F[1][i] * F[1][j] + F[2][i] * F[2][j] - (i == j));
-      const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
+      double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
       double s[6];
-      for (unsigned int I = 0; I < 6; ++I)
-      {
-        s[I] = 0;
-        for (unsigned int J = 0; J < 6; ++J)
-          s[I] += b.C[6 * I + J] * e[J];
-      }
-      for (unsigned int I = 0; I < 6; ++I)
-        energy += 0.5 * s[I] * e[I] * W[q];
+      totals.strain_energy += (b.plastic ? point_stress<true>(b, c, q, e, s, totals, W[q])
+                                         : point_stress<false>(b, c, q, e, s, totals, W[q])) *
+                              W[q];
       const double S[3][3] = {{s[0], s[5], s[4]}, {s[5], s[1], s[3]}, {s[4], s[3], s[2]}};
       for (unsigned int a = 0; a < npc; ++a)
         for (unsigned int i = 0; i < 3; ++i)
@@ -169,11 +231,11 @@ forces_generic(const ElementBlock &b,
         }
     }
   }
-  return energy;
+  return totals;
 }
 } // namespace
 
-double
+KernelTotals
 add_internal_forces(const ElementBlock &b,
                     const unsigned int begin,
                     const unsigned int end,
@@ -184,13 +246,17 @@ add_internal_forces(const ElementBlock &b,
   switch (key)
   {
     case 8 * 1000 + 8: // hexahedron, degree 1, 2x2x2 Gauss
-      return forces_fixed<8, 8>(b, begin, end, u, force);
+      return b.plastic ? forces_fixed<8, 8, true>(b, begin, end, u, force)
+                       : forces_fixed<8, 8, false>(b, begin, end, u, force);
     case 27 * 1000 + 27: // hexahedron, degree 2, 3x3x3 Gauss
-      return forces_fixed<27, 27>(b, begin, end, u, force);
+      return b.plastic ? forces_fixed<27, 27, true>(b, begin, end, u, force)
+                       : forces_fixed<27, 27, false>(b, begin, end, u, force);
     case 6 * 1000 + 6: // wedge, degree 1
-      return forces_fixed<6, 6>(b, begin, end, u, force);
+      return b.plastic ? forces_fixed<6, 6, true>(b, begin, end, u, force)
+                       : forces_fixed<6, 6, false>(b, begin, end, u, force);
     case 18 * 1000 + 18: // wedge, degree 2
-      return forces_fixed<18, 18>(b, begin, end, u, force);
+      return b.plastic ? forces_fixed<18, 18, true>(b, begin, end, u, force)
+                       : forces_fixed<18, 18, false>(b, begin, end, u, force);
     default:
       return forces_generic(b, begin, end, u, force);
   }
@@ -211,8 +277,11 @@ point_strain_stress(const ElementBlock &b,
     for (unsigned int j = 0; j < 3; ++j)
       E[i][j] =
           0.5 * (H[i][j] + H[j][i] + H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j]);
-  const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
+  double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
   strain = {{E[0][0], E[1][1], E[2][2], E[1][2], E[0][2], E[0][1]}};
+  if (b.plastic)
+    for (unsigned int I = 0; I < 6; ++I)
+      e[I] -= b.plastic->plastic_strain[6 * (static_cast<std::size_t>(c) * b.n_qp + q) + I];
   for (unsigned int I = 0; I < 6; ++I)
   {
     stress[I] = 0;

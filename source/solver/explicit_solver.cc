@@ -29,7 +29,7 @@ ExplicitSolver::ExplicitSolver(const Model &m, const double time_step, const uns
   buffers.resize(pool.size() - 1, std::vector<double>(nd, 0.0));
   reaction_prev.assign(model.constraints.size(), 0.0);
   load_amplitude_prev.assign(model.loads.size(), 0.0);
-  thread_sum.assign(4 * pool.size(), 0.0);
+  thread_sum.assign(8 * pool.size(), 0.0);
   partition();
   set_initial_velocity(model.initial_velocity);
 }
@@ -115,7 +115,7 @@ ExplicitSolver::compute_forces(std::vector<double> &f,
       {
         double *out = t == 0 ? f.data() : buffers[t - 1].data();
         std::fill(out, out + nd, 0.0);
-        double se = 0, ie = 0;
+        double se = 0, ie = 0, pd = 0;
         for (const auto &w : work[t])
           if (w.interface)
           {
@@ -123,15 +123,38 @@ ExplicitSolver::compute_forces(std::vector<double> &f,
             ie += add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, u.data(), out);
           }
           else
-            se += add_internal_forces(model.plies[w.index]->block, w.begin, w.end, u.data(), out);
-        thread_sum[4 * t] = se;
-        thread_sum[4 * t + 1] = ie;
+          {
+            const KernelTotals kt =
+                add_internal_forces(model.plies[w.index]->block, w.begin, w.end, u.data(), out);
+            se += kt.strain_energy;
+            pd += kt.plastic_dissipation;
+            if (kt.failed_cell != static_cast<unsigned int>(-1))
+            {
+              thread_sum[8 * t + 4] = 1;
+              thread_sum[8 * t + 5] = w.index;
+              thread_sum[8 * t + 6] = kt.failed_cell;
+              thread_sum[8 * t + 7] = kt.failed_point;
+            }
+          }
+        thread_sum[8 * t] = se;
+        thread_sum[8 * t + 1] = ie;
+        thread_sum[8 * t + 2] = pd;
       });
-  strain_energy = interface_energy = 0;
+  strain_energy = interface_energy = plastic_increment = 0;
   for (unsigned int t = 0; t < pool.size(); ++t)
   {
-    strain_energy += thread_sum[4 * t];
-    interface_energy += thread_sum[4 * t + 1];
+    strain_energy += thread_sum[8 * t];
+    interface_energy += thread_sum[8 * t + 1];
+    plastic_increment += thread_sum[8 * t + 2];
+    if (thread_sum[8 * t + 4] != 0)
+      throw NumericalFailure(
+          "the Hoffman return mapping did not converge in ply " +
+          std::to_string(static_cast<unsigned int>(thread_sum[8 * t + 5]) + 1) + ", cell " +
+          std::to_string(static_cast<unsigned int>(thread_sum[8 * t + 6])) + ", point " +
+          std::to_string(static_cast<unsigned int>(thread_sum[8 * t + 7])) + " at step " +
+          std::to_string(n_steps) + ", t = " + std::to_string(time) +
+          " s (raise Plasticity / Maximum iterations or Maximum substeps, or lower the "
+          "time step)");
   }
   if (pool.size() > 1)
     pool.run(
@@ -205,14 +228,14 @@ ExplicitSolver::step()
           v[i] = v_new;
           u[i] += dt * v_new;
         }
-        thread_sum[4 * t + 2] = 0.5 * ke;
-        thread_sum[4 * t + 3] = dd;
+        thread_sum[8 * t + 2] = 0.5 * ke;
+        thread_sum[8 * t + 3] = dd;
       });
   double ke = 0, dd = 0;
   for (unsigned int t = 0; t < pool.size(); ++t)
   {
-    ke += thread_sum[4 * t + 2];
-    dd += thread_sum[4 * t + 3];
+    ke += thread_sum[8 * t + 2];
+    dd += thread_sum[8 * t + 3];
   }
 
   // Constraints on v^{n+1/2}; the reaction is the force that makes the constrained
@@ -252,9 +275,9 @@ ExplicitSolver::step()
     reaction_prev[k] = r;
     reaction_force[i % 3] += r;
   }
-
   if (!first)
     energies.damping += dt * c * dd;
+  energies.plastic += plastic_increment;
   energies.kinetic = ke;
   energies.strain = se;
   energies.interface = ie;

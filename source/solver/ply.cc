@@ -221,6 +221,18 @@ Ply::Ply(const Scene &scene, const unsigned int idx, const double bottom, const 
     }
     block.cell_geometry[c] = geo;
   }
+  if (scene.plasticity.enabled && material.strengths.set())
+  {
+    const auto &ps = scene.plasticity;
+    plastic = std::make_unique<PlasticState>();
+    plastic->model =
+        make_hoffman_model(ply_stiffness(material), material.strengths, angle, ps.hardening,
+                           ps.tolerance, ps.max_iterations, ps.max_substeps, material.name.c_str());
+    plastic->plastic_strain.assign(static_cast<std::size_t>(block.n_cells) * nq * 6, 0.0);
+    plastic->kappa.assign(static_cast<std::size_t>(block.n_cells) * nq, 0.0);
+    plastic->yielded.assign(block.n_cells, 0);
+    block.plastic = plastic.get();
+  }
 
   // Stable step per geometry, then the smallest over the cells.
   std::vector<double> geometry_dt(geometry_mass.size());

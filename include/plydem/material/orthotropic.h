@@ -7,6 +7,8 @@
  * Voigt order everywhere in plydem: 11, 22, 33, 23, 13, 12, with engineering shear
  * strains (gamma_ij = 2 E_ij), so that sigma_I = C_IJ eps_J.
  */
+#include <plydem/material/hoffman.h>
+
 #include <array>
 #include <string>
 
@@ -24,6 +26,8 @@ struct OrthotropicMaterial
   double G12 = 0, G13 = 0, G23 = 0;
   double nu12 = 0, nu13 = 0, nu23 = 0;
   double density = 0;
+  /// Hoffman strengths (Pa); not set: the ply stays elastic.
+  HoffmanStrengths strengths;
   /// Where the numbers come from (shown by --check and in the summary).
   std::string source;
 };

@@ -115,6 +115,16 @@ struct InterfaceSpec
   bool nodal_quadrature = true;    ///< false: Gauss points on the slave faces
 };
 
+/// Hoffman plasticity (paper section 5) of the plies whose material has strengths.
+struct PlasticitySpec
+{
+  bool enabled = false;
+  double tolerance = 1e-12; ///< on |Phi|
+  unsigned int max_iterations = 50;
+  unsigned int max_substeps = 64;
+  double hardening = 0; ///< strengths times 1 + h kappa
+};
+
 struct TimeSpec
 {
   double end_time = 0;
@@ -152,6 +162,7 @@ struct Scene
   std::vector<LoadSpec> loads;
   std::vector<InitialVelocitySpec> initial_velocities;
   InterfaceSpec interfaces;
+  PlasticitySpec plasticity;
   TimeSpec time;
   OutputSpec output;
 };

@@ -10,11 +10,36 @@
  * f_a += F S dN_a/dX JxW (the discrete form of paper eq. 3 in the reference
  * configuration), W = S : E / 2 JxW.
  */
+#include <plydem/material/hoffman.h>
+
 #include <array>
 #include <vector>
 
 namespace plydem
 {
+/**
+ * Quadrature-point state of Hoffman plasticity of one ply, keyed by (cell, point):
+ * plastic Green-Lagrange strain (laminate frame, engineering shear) and equivalent
+ * plastic strain. A cell whose points have never yielded is skipped without reading
+ * its state.
+ */
+struct PlasticState
+{
+  HoffmanModel model;
+  std::vector<double> plastic_strain; ///< [cell][q][6]
+  std::vector<double> kappa;          ///< [cell][q]
+  std::vector<unsigned char> yielded; ///< [cell]
+};
+
+/// What one call of the force kernel adds up.
+struct KernelTotals
+{
+  double strain_energy = 0;
+  double plastic_dissipation = 0; ///< sigma . d eps_p JxW of this call
+  unsigned int failed_cell = static_cast<unsigned int>(-1);
+  unsigned int failed_point = 0;
+};
+
 /**
  * One ply's cells as the kernel sees them. Cells with the same reference geometry
  * (same shape-function gradients and weights, e.g. every cell of a uniform or graded
@@ -32,24 +57,26 @@ struct ElementBlock
   /// Per geometry g: dN_a/dX_j at point q, stored [g][a][j][q] (q fastest).
   std::vector<double> gradients;
   /// Per geometry g: JxW at point q, stored [g][q].
-  std::vector<double> jxw;
-  /// Laminate-frame stiffness, Voigt 11 22 33 23 13 12, engineering shear.
+  std::vector<double> jxw; /// Laminate-frame stiffness, Voigt 11 22 33 23 13 12, engineering shear.
   std::array<double, 36> C;
+  /// Hoffman plasticity of this ply; null: elastic (and no cost for plasticity).
+  PlasticState *plastic = nullptr;
 };
 
 /**
  * Adds the internal forces of cells [begin, end) to @p force (3 entries per global
- * node) for the displacement @p u; returns their strain energy.
+ * node) for the displacement @p u; returns their strain energy and, with plasticity,
+ * advances the plastic state to @p u (call once per step).
  */
-double
+KernelTotals
 add_internal_forces(const ElementBlock &block,
                     unsigned int begin,
                     unsigned int end,
                     const double *u,
                     double *force);
 
-/**
- * Green-Lagrange strain and 2nd Piola-Kirchhoff stress at point @p q of @p cell,
+/** * Green-Lagrange strain and 2nd Piola-Kirchhoff stress at point @p q of @p cell
+ * (with plasticity: S = C (E - E_p) of the stored plastic strain),
  * tensor components 11 22 33 23 13 12, laminate frame.
  */
 void

@@ -21,13 +21,16 @@ struct Energies
 {
   double kinetic = 0, strain = 0, interface = 0;
   double external_work = 0, reaction_work = 0, damping = 0, initial_kinetic = 0;
+  /// Plastic dissipation, sum of sigma . d eps_p over points and steps.
+  double plastic = 0;
   /// Largest of kinetic, strain + interface and input energy so far.
   double largest = 0;
   /// Stored + dissipated - input energy.
   double
   balance() const
   {
-    return kinetic + strain + interface + damping - initial_kinetic - external_work - reaction_work;
+    return kinetic + strain + interface + damping + plastic - initial_kinetic - external_work -
+           reaction_work;
   }
   /// |balance| / largest energy of the run.
   double
@@ -67,12 +70,15 @@ public:
   n_threads() const
   {
     return pool.size();
-  }
-
-  /// Internal minus contact minus external forces at (u, t), and the stored energies;
-  /// used by step() and by tests.
+  } /// Internal minus contact minus external forces at (u, t), and the stored energies;
+  /// used by step() and by tests. With plasticity this advances the plastic state to u
+  /// and sets plastic_increment (the dissipation of the update); a point whose return
+  /// mapping fails throws NumericalFailure.
   void
   compute_forces(std::vector<double> &force, double &strain_energy, double &interface_energy);
+
+  /// Plastic dissipation of the last compute_forces().
+  double plastic_increment = 0;
 
 private:
   struct WorkItem

@@ -69,6 +69,9 @@ public:
   const dealii::Mapping<3, 3> &
   mapping() const;
 
+  /// Hoffman plasticity state, or null for an elastic ply (block.plastic points here).
+  std::unique_ptr<PlasticState> plastic;
+
 private:
   struct Impl;
   std::unique_ptr<Impl> impl;
