@@ -23,3 +23,4 @@ add_test(NAME command_line COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_
 add_test(NAME quickstart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_scene_check.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR}/prm/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/quickstart 0.01)
 plydem_test(boundary_conditions)
+plydem_test(hoffman_point)

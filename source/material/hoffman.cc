@@ -55,8 +55,11 @@ return_fixed_scale(const HoffmanModel &m,
     ++iterations;
     const Mat6 A = (S + d_lambda * P).inverse(); // symmetric positive definite for d_lambda >= 0
     sigma = A * (eps_trial - d_lambda * p);      // eq. 27
-    const double phi = 0.5 * sigma.dot(P * sigma) + p.dot(sigma) - 1;
-    if (std::abs(phi) <= m.tolerance)
+    const double quadratic = 0.5 * sigma.dot(P * sigma), linear = p.dot(sigma);
+    const double phi = quadratic + linear - 1;
+    // Relative to the size of the terms: far out on the open Hoffman surface the
+    // quadratic and linear parts are large and cancel, and round-off grows with them.
+    if (std::abs(phi) <= m.tolerance * (1 + std::abs(quadratic) + std::abs(linear)))
       return true;
     if (phi > 0)
       lo = d_lambda;

@@ -46,7 +46,8 @@ struct HoffmanModel
   std::array<double, 36> C{}, S{}; ///< ply-frame stiffness and compliance
   double angle = 0;                ///< ply angle (rad)
   double hardening = 0;            ///< h in s = 1 + h kappa
-  double tolerance = 1e-12;        ///< on |Phi| (Phi is dimensionless)
+  double tolerance =
+      1e-12; ///< on |Phi| / (1 + |quadratic part| + |linear part|) (Phi is dimensionless)
   unsigned int max_iterations = 50;
   unsigned int max_substeps = 64;
 };
