@@ -24,3 +24,8 @@ add_test(NAME quickstart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DI
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR}/prm/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/quickstart 0.01)
 plydem_test(boundary_conditions)
 plydem_test(hoffman_point)
+plydem_test(hoffman_cell)
+# The section 6.1 beam, elastic and with Hoffman plasticity (two runs in parallel).
+add_test(NAME beam_plasticity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/beam_plasticity.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/beam_plasticity)
+set_tests_properties(beam_plasticity PROPERTIES PROCESSORS 2)

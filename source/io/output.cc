@@ -228,6 +228,8 @@ HistoryWriter::HistoryWriter(const Model &m, const std::string &file)
 {
   *out << "time,kinetic,strain,interface,damping,plastic_dissipation,external_work,reaction_work,"
           "balance,balance_fraction,applied_x,applied_y,applied_z,reaction_x,reaction_y,reaction_z";
+  for (unsigned int k = 0; k < model.scene.boundary_conditions.size(); ++k)
+    *out << ",bc" << k + 1 << "_reaction_x,bc" << k + 1 << "_reaction_y,bc" << k + 1 << "_reaction_z";
   for (const auto &p : model.probes)
     *out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
   *out << '\n' << std::setprecision(10);
@@ -249,6 +251,9 @@ HistoryWriter::write_row(const ExplicitSolver &s)
     *out << ',' << f;
   for (const double f : s.reaction_force)
     *out << ',' << f;
+  for (unsigned int k = 0; k < model.scene.boundary_conditions.size(); ++k)
+    for (unsigned int d = 0; d < 3; ++d)
+      *out << ',' << (k < s.condition_reaction.size() ? s.condition_reaction[k][d] : 0.0);
   // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
   for (const auto &p : model.probes)
     for (unsigned int d = 0; d < 3; ++d)

@@ -241,6 +241,7 @@ ExplicitSolver::step()
   // Constraints on v^{n+1/2}; the reaction is the force that makes the constrained
   // dof follow its prescription: r = m (v_c - v_old) / h + (f_int - f_ext).
   reaction_force = {{0, 0, 0}};
+  condition_reaction.assign(model.scene.boundary_conditions.size(), {{0, 0, 0}});
   const double t_next = time + dt, t_mid = time + 0.5 * dt;
   for (std::size_t k = 0; k < nc; ++k)
   {
@@ -274,6 +275,7 @@ ExplicitSolver::step()
       energies.reaction_work += 0.5 * (reaction_prev[k] + r) * dt * v_old_c[k];
     reaction_prev[k] = r;
     reaction_force[i % 3] += r;
+    condition_reaction[con.condition][i % 3] += r;
   }
   if (!first)
     energies.damping += dt * c * dd;

@@ -116,6 +116,7 @@ Model::build_constraints()
         {
           Constraint k;
           k.dof = 3 * n + c;
+          k.condition = static_cast<unsigned int>(&bc - scene.boundary_conditions.data());
           k.time_function = tf;
           k.value = bc.value[c];
           switch (bc.type)

@@ -65,6 +65,8 @@ public:
   /// Time of the energies, forces and reactions (the step's start).
   double energy_time = 0;
   std::array<double, 3> applied_force{}, reaction_force{};
+  /// Reaction of each boundary condition of the scene, 3 components each.
+  std::vector<std::array<double, 3>> condition_reaction;
 
   unsigned int
   n_threads() const

@@ -36,6 +36,7 @@ struct Constraint
   Kind kind;
   double value;               ///< times the time function
   unsigned int time_function; ///< index into Model::time_functions
+  unsigned int condition;     ///< index into Scene::boundary_conditions
 };
 
 /// A load as a sparse nodal vector times an amplitude.
