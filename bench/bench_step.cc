@@ -2,7 +2,10 @@
 // hexahedra, one cell per ply (the mesh of ../shared/bench/reference-hex8), degree 1,
 // T300/976, random initial velocities as in the reference.
 //
-// usage: plydem_bench NX NZ STEPS THREADS free|tied
+// usage: plydem_bench NX NZ STEPS THREADS free|tied [elastic|plastic|yielding]
+//   plastic: Hoffman plasticity on with the T300/976 strengths (no point yields);
+//   yielding: the same elastic constants with strengths 1e8 times lower, so that every
+//   point yields in every step (the worst case).
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
 #include <plydem/interface/interface_kernel.h>
@@ -20,11 +23,21 @@ int
 main(int argc, char **argv)
 {
   using namespace plydem;
-  if (argc != 6)
+  if (argc != 6 && argc != 7)
   {
-    std::fprintf(stderr, "usage: %s NX NZ STEPS THREADS free|tied\n", argv[0]);
+    std::fprintf(stderr, "usage: %s NX NZ STEPS THREADS free|tied [elastic|plastic|yielding]\n",
+                 argv[0]);
     return 2;
   }
+  const std::string material_mode = argc == 7 ? argv[6] : "elastic";
+  std::string material_text;
+  if (material_mode == "plastic")
+    material_text = "subsection Plasticity\n set Model = hoffman\nend\n";
+  else if (material_mode == "yielding")
+    material_text = "subsection Plasticity\n set Model = hoffman\nend\nsubsection User material\n"
+                    " set Xt = 11.5\n set Xc = 11.2\n set Yt = 0.4\n set Yc = 1.7\n set Zt = 0.4\n"
+                    " set Zc = 1.7\n set S12 = 1\n set S13 = 1\n set S23 = 0.68\nend\n"
+                    "subsection Laminate\n set Material = user\nend\n";
   const unsigned int nx = std::stoul(argv[1]), nz = std::stoul(argv[2]),
                      steps = std::stoul(argv[3]);
   const unsigned int threads = std::stoul(argv[4]);
@@ -37,7 +50,7 @@ main(int argc, char **argv)
       "\n set Length y = " + std::to_string(nx * 1e-3) + "\n set Layup = " + layup +
       "\n set Ply thickness = 1.25e-4\nend\nsubsection Mesh\n set Cells in x = " +
       std::to_string(nx) + "\n set Cells in y = " + std::to_string(nx) +
-      "\nend\nsubsection Interfaces\n set Law = " + law + "\nend\n";
+      "\nend\nsubsection Interfaces\n set Law = " + law + "\nend\n" + material_text;
   const auto t_setup = std::chrono::steady_clock::now();
   const Scene scene = read_scene_from_string(text, "bench");
   const Model model(scene);

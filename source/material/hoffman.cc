@@ -169,6 +169,10 @@ make_hoffman_model(const std::array<double, 36> &ply_C,
       T(i, j) = r[i];
   }
   m.P_global = as_array(T.transpose() * P * T);
+  // Monoclinic like the stiffness (the element kernel skips these products).
+  for (const unsigned int I : {0u, 1u, 2u, 5u})
+    for (const unsigned int J : {3u, 4u})
+      m.P_global[6 * I + J] = m.P_global[6 * J + I] = 0;
   Vec6 p;
   for (unsigned int i = 0; i < 6; ++i)
     p(i) = m.p[i];

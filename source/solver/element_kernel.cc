@@ -7,6 +7,39 @@ namespace plydem
 namespace
 {
 /**
+ * Return mapping of one point whose trial stress @p s = C e (e: total minus stored
+ * plastic strain) exceeds the Hoffman surface: updates the stored plastic strain and
+ * kappa (first marking the cell as yielded), and leaves in @p e and @p s the elastic
+ * strain and the returned stress.
+ */
+inline void
+yield_point(const ElementBlock &b,
+            const unsigned int c,
+            const unsigned int q,
+            double e[6],
+            double s[6],
+            KernelTotals &totals,
+            const double jxw)
+{
+  PlasticState &ps = *b.plastic;
+  const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
+  ps.yielded[c] = 1;
+  double *ep = &ps.plastic_strain[6 * k];
+  double ep_old[6], dissipation = 0;
+  for (int I = 0; I < 6; ++I)
+    ep_old[I] = ep[I];
+  if (hoffman_update(ps.model, s, ep, ps.kappa[k], dissipation).code == ReturnStatus::failed &&
+      totals.failed_cell == static_cast<unsigned int>(-1))
+  {
+    totals.failed_cell = c;
+    totals.failed_point = q;
+  }
+  for (int I = 0; I < 6; ++I)
+    e[I] -= ep[I] - ep_old[I];
+  totals.plastic_dissipation += dissipation * jxw;
+}
+
+/**
  * 2nd Piola-Kirchhoff stress S at point q of cell c from its Green-Lagrange strain
  * @p e (engineering shear; on return the elastic part). With plasticity the stored
  * plastic strain is subtracted, the Hoffman index of the trial stress is checked in
@@ -55,26 +88,7 @@ point_stress(const ElementBlock &b,
       lin += m.p_global[I] * s[I];
     }
     if (0.5 * quad / (scale * scale) + lin / scale > 1 + m.tolerance)
-    {
-      if (!ep)
-      {
-        b.plastic->yielded[c] = 1;
-        ep = &b.plastic->plastic_strain[6 * k];
-        kappa = &b.plastic->kappa[k];
-      }
-      double ep_old[6], dissipation = 0;
-      for (int I = 0; I < 6; ++I)
-        ep_old[I] = ep[I];
-      if (hoffman_update(m, s, ep, *kappa, dissipation).code == ReturnStatus::failed &&
-          totals.failed_cell == static_cast<unsigned int>(-1))
-      {
-        totals.failed_cell = c;
-        totals.failed_point = q;
-      }
-      for (int I = 0; I < 6; ++I)
-        e[I] -= ep[I] - ep_old[I];
-      totals.plastic_dissipation += dissipation * jxw;
-    }
+      yield_point(b, c, q, e, s, totals, jxw);
   }
   return 0.5 * (s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] + s[5] * e[5]);
 }
@@ -91,6 +105,7 @@ forces_fixed(const ElementBlock &b,
              const double *__restrict u,
              double *__restrict force)
 {
+  const double *C = b.C.data();
   KernelTotals totals;
   for (unsigned int c = begin; c < end; ++c)
   {
@@ -116,7 +131,87 @@ forces_fixed(const ElementBlock &b,
             H[3 * i + j][q] += uai * g[q];
         }
 
-    // P = (I + H) S JxW at every point.
+    // Green-Lagrange strain (engineering shear) at every point.
+    alignas(64) double e[6][NQ];
+    for (int q = 0; q < NQ; ++q)
+    {
+      const double h00 = H[0][q], h01 = H[1][q], h02 = H[2][q];
+      const double h10 = H[3][q], h11 = H[4][q], h12 = H[5][q];
+      const double h20 = H[6][q], h21 = H[7][q], h22 = H[8][q];
+      e[0][q] = h00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20);
+      e[1][q] = h11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21);
+      e[2][q] = h22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22);
+      e[3][q] = h12 + h21 + (h01 * h02 + h11 * h12 + h21 * h22);
+      e[4][q] = h02 + h20 + (h00 * h02 + h10 * h12 + h20 * h22);
+      e[5][q] = h01 + h10 + (h00 * h01 + h10 * h11 + h20 * h21);
+    }
+    if constexpr (PLASTIC)
+      if (b.plastic->yielded[c])
+      {
+        const double *ep = &b.plastic->plastic_strain[6 * static_cast<std::size_t>(c) * NQ];
+        for (int q = 0; q < NQ; ++q)
+          for (int I = 0; I < 6; ++I)
+            e[I][q] -= ep[6 * q + I];
+      }
+    // S = C (E - E_p) at every point. A ply's stiffness rotated about z is monoclinic:
+    // the components 11 22 33 12 do not couple with 23 13 (checked when the ply is
+    // built), which saves 16 of the 36 products.
+    alignas(64) double sv[6][NQ];
+    constexpr int in_plane[4] = {0, 1, 2, 5};
+    for (int I : in_plane)
+      for (int q = 0; q < NQ; ++q)
+        sv[I][q] = C[6 * I + 0] * e[0][q] + C[6 * I + 1] * e[1][q] + C[6 * I + 2] * e[2][q] +
+                   C[6 * I + 5] * e[5][q];
+    for (int q = 0; q < NQ; ++q)
+    {
+      sv[3][q] = C[6 * 3 + 3] * e[3][q] + C[6 * 3 + 4] * e[4][q];
+      sv[4][q] = C[6 * 4 + 3] * e[3][q] + C[6 * 4 + 4] * e[4][q];
+    }
+    if constexpr (PLASTIC)
+    {
+      // The cheap check at every point (vectorised), the return only where it yields.
+      const HoffmanModel &m = b.plastic->model;
+      const double *kappa = &b.plastic->kappa[static_cast<std::size_t>(c) * NQ];
+      const bool hardening = m.hardening != 0 && b.plastic->yielded[c];
+      alignas(64) double F[NQ];
+      bool any = false;
+      for (int q = 0; q < NQ; ++q)
+      {
+        // P_global and p_global have the monoclinic structure of the stiffness.
+        const double *Pg = m.P_global.data();
+        double quad = 0, lin = 0;
+        for (int I : in_plane)
+        {
+          quad += sv[I][q] * (Pg[6 * I + 0] * sv[0][q] + Pg[6 * I + 1] * sv[1][q] +
+                              Pg[6 * I + 2] * sv[2][q] + Pg[6 * I + 5] * sv[5][q]);
+          lin += m.p_global[I] * sv[I][q];
+        }
+        quad += sv[3][q] * (Pg[6 * 3 + 3] * sv[3][q] + Pg[6 * 3 + 4] * sv[4][q]) +
+                sv[4][q] * (Pg[6 * 4 + 3] * sv[3][q] + Pg[6 * 4 + 4] * sv[4][q]);
+        const double scale = hardening ? 1 + m.hardening * kappa[q] : 1.0;
+        F[q] = 0.5 * quad / (scale * scale) + lin / scale;
+        any = any || F[q] > 1 + m.tolerance;
+      }
+      if (any)
+        for (int q = 0; q < NQ; ++q)
+          if (F[q] > 1 + m.tolerance)
+          {
+            double eq[6], sq[6];
+            for (int I = 0; I < 6; ++I)
+            {
+              eq[I] = e[I][q];
+              sq[I] = sv[I][q];
+            }
+            yield_point(b, c, q, eq, sq, totals, W[q]);
+            for (int I = 0; I < 6; ++I)
+            {
+              e[I][q] = eq[I];
+              sv[I][q] = sq[I];
+            }
+          }
+    }
+
+    // Elastic energy and P = (I + H) S JxW at every point.
     alignas(64) double P[9][NQ];
     double e_cell = 0;
     for (int q = 0; q < NQ; ++q)
@@ -124,18 +219,14 @@ forces_fixed(const ElementBlock &b,
       const double h00 = H[0][q], h01 = H[1][q], h02 = H[2][q];
       const double h10 = H[3][q], h11 = H[4][q], h12 = H[5][q];
       const double h20 = H[6][q], h21 = H[7][q], h22 = H[8][q];
-      // Green-Lagrange strain, engineering shear.
-      double e[6];
-      e[0] = h00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20);
-      e[1] = h11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21);
-      e[2] = h22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22);
-      e[3] = h12 + h21 + (h01 * h02 + h11 * h12 + h21 * h22);
-      e[4] = h02 + h20 + (h00 * h02 + h10 * h12 + h20 * h22);
-      e[5] = h01 + h10 + (h00 * h01 + h10 * h11 + h20 * h21);
       double s[6];
-      e_cell += point_stress<PLASTIC>(b, c, q, e, s, totals, W[q]) * W[q];
+      double w_energy = 0;
       for (int I = 0; I < 6; ++I)
-        s[I] *= W[q];
+      {
+        w_energy += sv[I][q] * e[I][q];
+        s[I] = sv[I][q] * W[q];
+      }
+      e_cell += 0.5 * w_energy * W[q];
       // S is symmetric: S00 s0, S11 s1, S22 s2, S12 s3, S02 s4, S01 s5.
       const double S00 = s[0], S11 = s[1], S22 = s[2], S12 = s[3], S02 = s[4], S01 = s[5];
       const double f00 = 1 + h00, f11 = 1 + h11, f22 = 1 + h22;

@@ -129,6 +129,14 @@ Ply::Ply(const Scene &scene, const unsigned int idx, const double bottom, const 
   block.n_qp = nq;
   block.n_cells = impl->tria.n_active_cells();
   block.C = rotate_about_z(ply_stiffness(material), angle);
+  // The element kernel relies on the monoclinic structure of a stiffness rotated about
+  // z: no coupling between the components 11 22 33 12 and 23 13.
+  for (const unsigned int I : {0u, 1u, 2u, 5u})
+    for (const unsigned int J : {3u, 4u})
+    {
+      AssertThrow(std::abs(block.C[6 * I + J]) <= 1e-12 * block.C[0], ExcInternalError());
+      block.C[6 * I + J] = block.C[6 * J + I] = 0;
+    }
   block.cell_nodes.resize(static_cast<std::size_t>(block.n_cells) * npc);
   block.cell_geometry.resize(block.n_cells);
   X.assign(3 * n_nodes, 0);
