@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace plydem
@@ -34,7 +35,12 @@ as_array(const Mat6 &m)
   return a;
 }
 
-/// Single return from sigma_trial at fixed strength scale s; false if Newton fails.
+/**
+ * Single return from sigma_trial at fixed strength scale s; false if Newton fails.
+ * In the ply frame the compliance S and the Hoffman matrix P are block diagonal (a
+ * 3 x 3 normal block and three uncoupled shears), so A = (S + d_lambda P)^-1 of
+ * eqs. 27 and 29 takes one 3 x 3 inverse and three divisions.
+ */
 bool
 return_fixed_scale(const HoffmanModel &m,
                    const Vec6 &sigma_trial,
@@ -43,19 +49,77 @@ return_fixed_scale(const HoffmanModel &m,
                    double &d_lambda,
                    unsigned int &iterations)
 {
-  const Mat6 P = as_matrix(m.P) / (s * s), S = as_matrix(m.S);
-  Vec6 p;
-  for (unsigned int i = 0; i < 6; ++i)
-    p(i) = m.p[i] / s;
-  const Vec6 eps_trial = S * sigma_trial;
+  const double s2 = s * s;
+  double Pn[3][3], Sn[3][3], pn[3], en[3], Ps[3], Ss[3], es[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      Pn[i][j] = m.P[6 * i + j] / s2;
+      Sn[i][j] = m.S[6 * i + j];
+    }
+    pn[i] = m.p[i] / s;
+    Ps[i] = m.P[6 * (i + 3) + i + 3] / s2;
+    Ss[i] = m.S[6 * (i + 3) + i + 3];
+  }
+  // Elastic trial strain eps_trial = S sigma_trial.
+  for (int i = 0; i < 3; ++i)
+  {
+    en[i] = 0;
+    for (int j = 0; j < 3; ++j)
+      en[i] += Sn[i][j] * sigma_trial(j);
+    es[i] = Ss[i] * sigma_trial(i + 3);
+  }
   double lo = 0, hi = std::numeric_limits<double>::infinity();
   d_lambda = 0;
   for (unsigned int k = 0; k < m.max_iterations; ++k)
   {
     ++iterations;
-    const Mat6 A = (S + d_lambda * P).inverse(); // symmetric positive definite for d_lambda >= 0
-    sigma = A * (eps_trial - d_lambda * p);      // eq. 27
-    const double quadratic = 0.5 * sigma.dot(P * sigma), linear = p.dot(sigma);
+    // A_n = (S_n + d_lambda P_n)^-1 by cofactors (symmetric positive definite).
+    double M[3][3], A[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        M[i][j] = Sn[i][j] + d_lambda * Pn[i][j];
+    A[0][0] = M[1][1] * M[2][2] - M[1][2] * M[2][1];
+    A[0][1] = M[0][2] * M[2][1] - M[0][1] * M[2][2];
+    A[0][2] = M[0][1] * M[1][2] - M[0][2] * M[1][1];
+    A[1][1] = M[0][0] * M[2][2] - M[0][2] * M[2][0];
+    A[1][2] = M[0][2] * M[1][0] - M[0][0] * M[1][2];
+    A[2][2] = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+    const double det = M[0][0] * A[0][0] + M[0][1] * (M[1][2] * M[2][0] - M[1][0] * M[2][2]) +
+                       M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+    A[1][0] = A[0][1];
+    A[2][0] = A[0][2];
+    A[2][1] = A[1][2];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        A[i][j] /= det;
+    // sigma = A (eps_trial - d_lambda p), eq. 27.
+    double sn[3], ss[3], a_s[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      sn[i] = 0;
+      for (int j = 0; j < 3; ++j)
+        sn[i] += A[i][j] * (en[j] - d_lambda * pn[j]);
+      a_s[i] = 1 / (Ss[i] + d_lambda * Ps[i]);
+      ss[i] = a_s[i] * es[i];
+    }
+    double quadratic = 0, linear = 0, nn[3], ns[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      double r = 0;
+      for (int j = 0; j < 3; ++j)
+        r += Pn[i][j] * sn[j];
+      nn[i] = r + pn[i];
+      ns[i] = Ps[i] * ss[i];
+      quadratic += 0.5 * (sn[i] * r + ss[i] * ns[i]);
+      linear += pn[i] * sn[i];
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      sigma(i) = sn[i];
+      sigma(i + 3) = ss[i];
+    }
     const double phi = quadratic + linear - 1;
     // Relative to the size of the terms: far out on the open Hoffman surface the
     // quadratic and linear parts are large and cancel, and round-off grows with them.
@@ -65,8 +129,14 @@ return_fixed_scale(const HoffmanModel &m,
       lo = d_lambda;
     else
       hi = d_lambda;
-    const Vec6 n = P * sigma + p;
-    const double dphi = -n.dot(A * n);   // eq. 29
+    // dPhi/d d_lambda = -n^T A n with n = P sigma + p, eq. 29.
+    double dphi = 0;
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+        dphi -= nn[i] * A[i][j] * nn[j];
+      dphi -= ns[i] * a_s[i] * ns[i];
+    }
     double next = d_lambda - phi / dphi; // eq. 28
     // Keep Newton inside the bracket [lo, hi]; Phi decreases with d_lambda.
     if (!std::isfinite(next) || next <= lo || next >= hi)
