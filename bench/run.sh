@@ -34,3 +34,11 @@ for nx in 11 35 112 354; do
   r=$("$reference" "$nx" 8 "$steps" | us)
   echo "$nx x $nx x 8 = $((nx * nx * 8)) cells: plydem $(echo "$out" | us) us, reference $r us"
 done
+
+echo "== Hoffman plasticity, 100 x 100 x 8, no interfaces, 1 thread"
+el=$("$bench" 100 8 30 1 free elastic | us)
+pl=$("$bench" 100 8 30 1 free plastic | us)
+yi=$("$bench" 100 8 5 1 free yielding | us)
+echo "elastic                      $el us per element-step"
+echo "plasticity on, none yielding $pl us (ratio to elastic $(ratio "$pl" "$el"))"
+echo "every point yielding         $yi us (ratio to elastic $(ratio "$yi" "$el"))"

@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-plydem = sys.argv[1] if len(sys.argv) > 1 else os.path.join(top, "build", "plydem")
+plydem = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(top, "build", "plydem"))
 figures = os.path.join(top, "doc", "figures")
 os.makedirs(figures, exist_ok=True)
 
@@ -99,4 +99,40 @@ with tempfile.TemporaryDirectory() as tmp:
     fig.suptitle("Quick start: quarter [0/90]s plate, 5 kN triangular pulse over 5 µs (prm/quickstart.prm)")
     fig.tight_layout()
     fig.savefig(os.path.join(figures, "quickstart.png"), dpi=110)
+# Hoffman plasticity: the section 6.1 beam (elastic and plastic) and the cyclic shear cell.
+build = os.path.dirname(plydem)
+with tempfile.TemporaryDirectory() as tmp:
+    curve = os.path.join(tmp, "beam.csv")
+    subprocess.run([sys.executable, os.path.join(top, "tests", "beam_plasticity.py"), plydem, top, tmp, curve],
+                   check=True, stdout=subprocess.DEVNULL)
+    rows = list(csv.DictReader(open(curve)))
+    d = [float(r["deflection"]) * 1e3 for r in rows]
+    E1, E2, L, h, b = 139.3e9, 9.7e9, 0.1016, 2.49e-3, 0.0254
+    D = b * (E1 * (h / 3) ** 3 + E2 * (h**3 - (h / 3) ** 3)) / 12
+    delta_y = 40e6 * L**2 / (6 * E2 * h) * 1e3
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    ax.plot(d, [float(r["load_elastic"]) for r in rows], label="plydem, elastic")
+    ax.plot(d, [float(r["load_plastic"]) for r in rows], label="plydem, Hoffman plasticity")
+    ax.plot([0, 6], [0, 48 * D / L**3 * 6e-3], "k--", lw=0.8, label="laminated beam theory")
+    ax.axvline(delta_y, color="grey", ls=":", label="first yield, beam theory (Yt in the 90° ply)")
+    ax.set_xlabel("midspan deflection (mm)")
+    ax.set_ylabel("load P = d(internal work)/dδ (N)")
+    ax.legend(fontsize=8)
+    ax.set_title("[90/0/90] T300/976 beam, three-point bending (prm/paper/beam_90_0_90.prm)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(figures, "beam_90_0_90.png"), dpi=110)
+with tempfile.TemporaryDirectory() as tmp:
+    loop = os.path.join(tmp, "loop.csv")
+    subprocess.run([os.path.join(build, "tests", "test_hoffman_cell"), loop], check=True, stdout=subprocess.DEVNULL)
+    rows = list(csv.DictReader(open(loop)))
+    g = [float(r["gamma"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for key, label in [("sigma_12", "σ12"), ("sigma_22", "σ22"), ("sigma_33", "σ33")]:
+        ax.plot(g, [float(r[key]) / 1e6 for r in rows], label=label)
+    ax.set_xlabel("shear γ (simple shear, lateral motion held)")
+    ax.set_ylabel("stress (MPa)")
+    ax.legend(fontsize=8)
+    ax.set_title("One T300/976 cell under cyclic simple shear, Hoffman plasticity (tests/hoffman_cell.cc)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(figures, "hoffman_cyclic_shear.png"), dpi=110)
 print("figures written to", figures)
