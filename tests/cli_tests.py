@@ -69,6 +69,9 @@ BAD = {
     "bad time function": ("subsection Load 2\n  set Type = point\n  set Time function = wobble(3)\nend\n",
                           "Load 2 / Time function"),
     "time step above the stable one": ("subsection Time\n  set Time step = 1e-3\nend\n", "Time / Time step"),
+    "some but not all Hoffman strengths": ("subsection Plasticity\n  set Model = hoffman\nend\n"
+                                           "subsection User material\n  set Xt = 1e9\n  set Yt = 4e7\nend\n"
+                                           "subsection Laminate\n  set Material = user\nend\n", "Hoffman strengths"),
     "non positive-definite material": ("subsection User material\n  set nu12 = 0.95\n  set nu13 = 0.95\n  set nu23 = 0.95\n"
                                        "end\nsubsection Laminate\n  set Material = user\nend\n", "Material 'user'"),
 }
@@ -129,6 +132,33 @@ with tempfile.TemporaryDirectory() as tmp:
     check(s["status"] == "numerical_failure", "NaN load: summary says numerical_failure")
     good = os.path.join(d, "out", "ply1_last_good.vtu")
     check(os.path.exists(good) and "nan" not in open(good).read().lower(), "NaN load: last good state written, no NaN in it")
+
+    # Plasticity: the VTU carries its fields; a return mapping that cannot converge
+    # (one Newton iteration, no substeps, strengths a million times too low) exits 3.
+    plastic = SMALL + ("subsection Plasticity\n  set Model = hoffman\nend\n"
+                       "subsection Load 1\n  set Force = 0, 0, -2000\nend\n")
+    d = os.path.join(tmp, "plastic")
+    os.makedirs(d)
+    with open(os.path.join(d, "scene.prm"), "w") as f:
+        f.write(plastic)
+    code, out, err = run(["--quiet", "scene.prm"], d)
+    check(code == 0, f"plastic run: exit code {code} {err.strip()}")
+    vtu = open(os.path.join(d, "out", "ply1_00002.vtu")).read()
+    check(all(n in vtu for n in ["hoffman_index", "equivalent_plastic_strain", "plastic_strain_12"]),
+          "plastic run: VTU has the Hoffman index, equivalent plastic strain and plastic strain")
+    s = json.load(open(os.path.join(d, "out", "summary.json")))
+    check(s["energies"]["plastic_dissipation"] > 0, f"plastic run: dissipation {s['energies']['plastic_dissipation']:.3g} J")
+    d = os.path.join(tmp, "plastic_fail")
+    os.makedirs(d)
+    with open(os.path.join(d, "scene.prm"), "w") as f:
+        f.write(plastic + "subsection Plasticity\n  set Maximum iterations = 1\n  set Maximum substeps = 1\nend\n"
+                "subsection User material\n  set Xt = 1150\n  set Xc = 1120\n  set Yt = 40\n  set Yc = 170\n"
+                "  set Zt = 40\n  set Zc = 170\n  set S12 = 100\n  set S13 = 100\n  set S23 = 68\nend\n"
+                "subsection Laminate\n  set Material = user\nend\n")
+    code, out, err = run(["scene.prm"], d)
+    check(code == 3 and "Hoffman return mapping did not converge in ply" in out and "cell" in out,
+          f"return mapping failure: exit code {code} (expected 3), says where")
+    check(os.path.exists(os.path.join(d, "out", "ply1_last_good.vtu")), "return mapping failure: last good state written")
 
 # The parameter reference is generated from the declarations.
 code, out, err = run(["--print-parameters"], source)
