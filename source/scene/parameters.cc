@@ -1,5 +1,6 @@
 #include <plydem/scene/materials.h>
 #include <plydem/scene/parameters.h>
+#include <plydem/scene/text.h>
 #include <plydem/scene/time_function.h>
 
 #include <deal.II/base/exceptions.h>
@@ -288,18 +289,7 @@ declare_all(Declarations &d)
 std::vector<std::string>
 split(const std::string &s, const char sep)
 {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, sep))
-  {
-    const auto b = item.find_first_not_of(" \t");
-    const auto e = item.find_last_not_of(" \t");
-    out.push_back(b == std::string::npos ? "" : item.substr(b, e - b + 1));
-  }
-  if (!s.empty() && s.back() == sep)
-    out.push_back("");
-  return out;
+  return split_trimmed(s, sep);
 }
 
 std::array<double, 3>
@@ -358,17 +348,8 @@ expand_tokens(const std::string &body, std::vector<double> &out, const std::stri
       pm = true;
       angle = angle.substr(angle[0] == '+' ? 2 : std::string("±").size());
     }
-    std::size_t used = 0;
     double a = 0;
-    try
-    {
-      a = std::stod(angle, &used);
-    }
-    catch (...)
-    {
-      used = 0;
-    }
-    AssertThrow(used == angle.size() && used > 0,
+    AssertThrow(parse_number(angle, a),
                 ExcMessage("layup '" + text + "': '" + tok + "' is not an angle in degrees"));
     for (unsigned int i = 0; i < n; ++i)
     {

@@ -1,3 +1,4 @@
+#include <plydem/scene/text.h>
 #include <plydem/scene/time_function.h>
 
 #include <deal.II/base/exceptions.h>
@@ -28,29 +29,15 @@ trim(const std::string &s)
 std::vector<std::string>
 split(const std::string &s, const char sep)
 {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, sep))
-    out.push_back(trim(item));
-  return out;
+  return split_trimmed(s, sep);
 }
 
 double
 to_number(const std::string &s, const std::string &entry, const std::string &text)
 {
-  std::size_t used = 0;
   double v = 0;
-  try
-  {
-    v = std::stod(s, &used);
-  }
-  catch (...)
-  {
-    used = 0;
-  }
-  AssertThrow(used == s.size() && used > 0, dealii::ExcMessage("entry '" + entry + "' = '" + text +
-                                                               "': '" + s + "' is not a number"));
+  AssertThrow(parse_number(s, v), dealii::ExcMessage("entry '" + entry + "' = '" + text + "': '" +
+                                                     s + "' is not a number"));
   return v;
 }
 } // namespace

@@ -76,19 +76,7 @@ Model::Model(const Scene &s) : scene(s)
   build_initial_velocity();
   for (const auto &ps : scene.output.probes)
   {
-    Probe probe{ps.name, 0, ps.point};
-    double best = std::numeric_limits<double>::max();
-    for (unsigned int n = 0; n < n_nodes; ++n)
-    {
-      const double d = std::hypot(X[3 * n] - ps.point[0], X[3 * n + 1] - ps.point[1],
-                                  X[3 * n + 2] - ps.point[2]);
-      if (d < best)
-      {
-        best = d;
-        probe.node = n;
-      }
-    }
-    probes.push_back(probe);
+    probes.push_back({ps.name, nearest_node(ps.point), ps.point});
   }
   compute_stable_step();
 }
@@ -160,18 +148,7 @@ Model::build_loads()
     time_functions.emplace_back(ls.time_function, ls.section + " / Time function");
     if (ls.type == LoadSpec::Type::point)
     {
-      unsigned int node = 0;
-      double best = std::numeric_limits<double>::max();
-      for (unsigned int n = 0; n < n_nodes; ++n)
-      {
-        const double d = std::hypot(X[3 * n] - ls.point[0], X[3 * n + 1] - ls.point[1],
-                                    X[3 * n + 2] - ls.point[2]);
-        if (d < best)
-        {
-          best = d;
-          node = n;
-        }
-      }
+      const unsigned int node = nearest_node(ls.point);
       for (unsigned int c = 0; c < 3; ++c)
       {
         load.dofs.push_back(3 * node + c);
@@ -321,6 +298,24 @@ Model::compute_stable_step()
       omega2_i > 0 ? 2 / std::sqrt(omega2_i) : std::numeric_limits<double>::infinity();
   stable_step.combined = 2 / std::sqrt(omega_e * omega_e + omega2_i);
   stable_step.limited_by = omega2_i > omega_e * omega_e ? interface_limit : element_limit;
+}
+
+unsigned int
+Model::nearest_node(const std::array<double, 3> &point) const
+{
+  unsigned int node = 0;
+  double best = std::numeric_limits<double>::max();
+  for (unsigned int n = 0; n < n_nodes; ++n)
+  {
+    const double d =
+        std::hypot(X[3 * n] - point[0], X[3 * n + 1] - point[1], X[3 * n + 2] - point[2]);
+    if (d < best)
+    {
+      best = d;
+      node = n;
+    }
+  }
+  return node;
 }
 
 unsigned int

@@ -84,6 +84,10 @@ public:
   std::vector<Probe> probes;
   StableStep stable_step;
 
+  /// The node nearest to @p point (reference configuration).
+  unsigned int
+  nearest_node(const std::array<double, 3> &point) const;
+
   unsigned int
   n_cells() const;
   /// Interface points over all interfaces.
