@@ -177,6 +177,23 @@ ExplicitSolver::compute_forces(std::vector<double> &f,
   }
 }
 
+std::string
+ExplicitSolver::locate_non_finite() const
+{
+  for (std::size_t i = 0; i < u.size(); ++i)
+    if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
+    {
+      const unsigned int node = i / 3;
+      unsigned int ply = 0;
+      while (ply + 1 < model.plies.size() && model.plies[ply + 1]->node_offset <= node)
+        ++ply;
+      return "ply " + std::to_string(ply + 1) + " at (" + std::to_string(model.X[3 * node]) + ", " +
+             std::to_string(model.X[3 * node + 1]) + ", " + std::to_string(model.X[3 * node + 2]) +
+             ") m";
+    }
+  return "the loads (no displacement is non-finite yet)";
+}
+
 void
 ExplicitSolver::step()
 {
@@ -204,7 +221,8 @@ ExplicitSolver::step()
 
   // Velocities of the constrained dofs before the update (for their energies).
   const std::size_t nc = model.constraints.size();
-  std::vector<double> v_old_c(nc);
+  std::vector<double> &v_old_c = v_old_constrained;
+  v_old_c.resize(nc);
   for (std::size_t k = 0; k < nc; ++k)
     v_old_c[k] = v[model.constraints[k].dof];
 
@@ -290,7 +308,8 @@ ExplicitSolver::step()
   if (!std::isfinite(ke) || !std::isfinite(se) || !std::isfinite(ie))
     throw NumericalFailure("non-finite energy (kinetic " + std::to_string(ke) + ", strain " +
                            std::to_string(se) + ", interface " + std::to_string(ie) + ") at step " +
-                           std::to_string(n_steps) + ", t = " + std::to_string(time) + " s");
+                           std::to_string(n_steps) + ", t = " + std::to_string(time) +
+                           " s, first in " + locate_non_finite());
   // Stored energy an order of magnitude above everything put in: the step is unstable.
   if (ke + se + ie > 10 * input + 1e-30 && n_steps > 10)
     throw NumericalFailure("energy blow-up: stored energy " + std::to_string(ke + se + ie) +

@@ -95,6 +95,10 @@ private:
   std::vector<double> reaction_prev; ///< per constraint
   std::vector<double> load_amplitude_prev;
   std::vector<double> thread_sum;
+  std::vector<double> v_old_constrained; ///< per constraint, reused every step
+  /// "ply P at (x, y, z)" of the first non-finite displacement or velocity.
+  std::string
+  locate_non_finite() const;
   void
   partition();
 };
