@@ -29,3 +29,4 @@ plydem_test(hoffman_cell)
 add_test(NAME beam_plasticity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/beam_plasticity.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/beam_plasticity)
 set_tests_properties(beam_plasticity PROPERTIES PROCESSORS 2)
+plydem_test(cohesive_law)

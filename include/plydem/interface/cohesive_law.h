@@ -1,0 +1,77 @@
+#pragma once
+/**
+ * @file
+ * Interface laws of debonding plies at one interface point, as pure functions (state
+ * in, state out; no deal.II, no mesh): the coupled mode I/II bilinear damage law of
+ * Mi et al. (paper eqs. 7-19) and the Benzeggagh-Kenane mixed-mode bilinear law of
+ * Camanho & Davila (NASA/TM-2002-211737), both with penalty contact in compression and,
+ * once fully debonded, incremental Coulomb friction.
+ *
+ * Gaps and tractions are in the local frame: component 0 normal (opening positive),
+ * 1 and 2 tangential. Units: m, Pa, J/m^2.
+ */
+namespace plydem
+{
+/// Parameters of an interface law; derived quantities are computed by finalise().
+struct CohesiveParameters
+{
+  enum class Law
+  {
+    mi_crisfield,
+    benzeggagh_kenane
+  } law = Law::mi_crisfield;
+  double strength_normal = 0;  ///< sigma_bar_N, Pa
+  double strength_shear = 0;   ///< sigma_bar_T, Pa
+  double G_Ic = 0;             ///< J/m^2
+  double G_IIc = 0;            ///< J/m^2
+  double stiffness_normal = 0; ///< E_N = sigma_bar_N / g0_N (undamaged), Pa/m
+  double stiffness_shear = 0;  ///< E_T = sigma_bar_T / g0_T; B-K uses stiffness_normal for both
+  double contact_normal = 0;   ///< alpha_N: penalty in compression, Pa/m
+  double contact_shear = 0;    ///< alpha_T: stick penalty after debonding, Pa/m
+  double friction = 0;         ///< Coulomb coefficient mu
+  double eta = 1;              ///< Benzeggagh-Kenane exponent
+
+  // Derived (finalise()).
+  double g0_normal = 0, g0_shear = 0;     ///< onset gaps
+  double gmax_normal = 0, gmax_shear = 0; ///< final gaps in pure modes (eqs. 8-9)
+
+  /// Computes the derived gaps; throws (ExcMessage) for inconsistent data, e.g. a final
+  /// gap not beyond the onset gap (2 G_c / sigma_bar <= sigma_bar / E).
+  void
+  finalise();
+};
+
+/// History of one interface point.
+struct CohesiveState
+{
+  double damage_driver = 0; ///< Mi-Crisfield: kappa_max (eq. 12); B-K: damage d_max
+  bool debonded = false;
+  double slip[2] = {0, 0};  ///< stored tangential slip once debonded
+  double dissipated = 0;    ///< fracture energy released so far, J/m^2
+  double friction_work = 0; ///< J/m^2
+};
+
+/// What a law evaluation reports besides the traction.
+struct CohesiveResponse
+{
+  double traction[3];
+  double stored_energy; ///< recoverable energy density at this gap, J/m^2
+  double mode_mixity;   ///< G_II / (G_I + G_II) of the current gap (0 pure mode I)
+  double damage;        ///< 0 intact ... 1 debonded (normal component for Mi-Crisfield)
+};
+
+/**
+ * Traction for the local gap @p gap given the history @p state, which is advanced
+ * (irreversible damage, friction slip, dissipated energy). Call once per step.
+ */
+CohesiveResponse
+cohesive_traction(const CohesiveParameters &parameters, const double gap[3], CohesiveState &state);
+
+/**
+ * Fracture energy per unit area that a proportional opening with mode ratio
+ * g_T / g_N = @p shear_over_normal dissipates until full debonding, as the law implies
+ * (derived in doc/theory.md); for checks and reports.
+ */
+double
+proportional_fracture_energy(const CohesiveParameters &parameters, double shear_over_normal);
+} // namespace plydem

@@ -1,0 +1,176 @@
+#include <plydem/interface/cohesive_law.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace plydem
+{
+namespace
+{
+double
+positive(const double x)
+{
+  return x > 0 ? x : 0.0;
+}
+
+/**
+ * Incremental Coulomb friction of a debonded point (replaces the closed form of eq. 19,
+ * whose sign is wrong and which is path-independent; PAPER-NOTES.md): elastic stick
+ * predictor alpha_T (g_T - slip), return to the cone |t_T| <= mu <-t_N> (eq. 10), slip
+ * stored. Adds the frictional work.
+ */
+void
+friction(const CohesiveParameters &p,
+         const double gap[3],
+         const double t_normal,
+         CohesiveState &s,
+         double t[3],
+         double &stored)
+{
+  double trial[2];
+  for (int k = 0; k < 2; ++k)
+    trial[k] = p.contact_shear * (gap[1 + k] - s.slip[k]);
+  const double limit = p.friction * positive(-t_normal);
+  const double norm = std::hypot(trial[0], trial[1]);
+  if (norm > limit)
+  {
+    // Slide: the traction on the cone, the slip takes up the rest.
+    const double scale = norm > 0 ? limit / norm : 0.0;
+    for (int k = 0; k < 2; ++k)
+    {
+      const double tk = scale * trial[k];
+      const double new_slip = gap[1 + k] - tk / p.contact_shear;
+      s.friction_work += tk * (new_slip - s.slip[k]);
+      s.slip[k] = new_slip;
+      trial[k] = tk;
+    }
+  }
+  t[1] = trial[0];
+  t[2] = trial[1];
+  stored += 0.5 * (t[1] * t[1] + t[2] * t[2]) / p.contact_shear;
+}
+} // namespace
+
+void
+CohesiveParameters::finalise()
+{
+  using dealii::ExcMessage;
+  AssertThrow(
+      strength_normal > 0 && strength_shear > 0 && G_Ic > 0 && G_IIc > 0 && stiffness_normal > 0,
+      ExcMessage(
+          "interface law: strengths, fracture energies and the penalty stiffness must be > 0"));
+  if (stiffness_shear <= 0 || law == Law::benzeggagh_kenane)
+    stiffness_shear = stiffness_normal;
+  if (contact_normal <= 0)
+    contact_normal = stiffness_normal;
+  if (contact_shear <= 0)
+    contact_shear = stiffness_shear;
+  g0_normal = strength_normal / stiffness_normal;
+  g0_shear = strength_shear / stiffness_shear;
+  gmax_normal = 2 * G_Ic / strength_normal; // eq. 8
+  gmax_shear = 2 * G_IIc / strength_shear;  // eq. 9
+  AssertThrow(
+      gmax_normal > g0_normal && gmax_shear > g0_shear,
+      ExcMessage(
+          "interface law: the final gap 2 G_c / strength must exceed the onset gap strength / "
+          "stiffness (raise the penalty stiffness or lower the strength)"));
+}
+
+CohesiveResponse
+cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveState &s)
+{
+  CohesiveResponse r{};
+  const double gn = gap[0], gt = std::hypot(gap[1], gap[2]);
+  const double energy_n = p.stiffness_normal * positive(gn) * positive(gn);
+  const double energy_t = p.stiffness_shear * gt * gt;
+  r.mode_mixity = energy_n + energy_t > 0 ? energy_t / (energy_n + energy_t) : 0.0;
+  const double contact = gn < 0 ? p.contact_normal * gn : 0.0;
+  r.stored_energy = 0.5 * p.contact_normal * positive(-gn) * positive(-gn);
+
+  if (!s.debonded)
+  {
+    double factor_n, factor_t; // 1 - damage of the normal (opening) and shear stiffness
+    if (p.law == CohesiveParameters::Law::mi_crisfield)
+    {
+      // eq. 12 with the largest value so far: damage is irreversible.
+      const double kappa = std::hypot(positive(gn) / p.g0_normal, gt / p.g0_shear) - 1;
+      const double k_old = s.damage_driver;
+      const double k = std::max(k_old, kappa);
+      const double rn = p.gmax_normal / p.g0_normal, rt = p.gmax_shear / p.g0_shear;
+      auto S = [](double kk, double ratio) { // eqs. 15-16
+        return kk <= 0 ? 0.0 : std::min(1.0, kk / (1 + kk) * ratio / (ratio - 1));
+      };
+      const double sn = S(k, rn), st = S(k, rt);
+      // Released energy: the secant stiffness drops by E dS at the current gap.
+      s.dissipated += 0.5 * (energy_n * (sn - S(k_old, rn)) + energy_t * (st - S(k_old, rt)));
+      s.damage_driver = k;
+      factor_n = 1 - sn;
+      factor_t = 1 - st;
+      r.damage = sn;
+      // Full debonding once both modes have lost their stiffness, i.e. at
+      // kappa = max(r_N, r_T) - 1: the larger ratio of final to onset gap governs.
+      if (sn >= 1 && st >= 1)
+        s.debonded = true;
+    }
+    else
+    {
+      // Camanho & Davila: mixed-mode onset and final displacement from the mode ratio.
+      const double K = p.stiffness_normal;
+      const double dm = std::hypot(positive(gn), gt);
+      double dm0, dmf;
+      if (gn > 0)
+      {
+        const double beta = gt / gn, d30 = p.g0_normal, d10 = p.g0_shear;
+        dm0 = d30 * d10 * std::sqrt((1 + beta * beta) / (d10 * d10 + beta * beta * d30 * d30));
+        const double ratio = beta * beta / (1 + beta * beta); // G_II / G_T
+        dmf = 2 / (K * dm0) * (p.G_Ic + (p.G_IIc - p.G_Ic) * std::pow(ratio, p.eta));
+      }
+      else
+      {
+        dm0 = p.g0_shear;
+        dmf = p.gmax_shear;
+      }
+      const double d_new =
+          dm <= dm0 ? 0.0 : (dm >= dmf ? 1.0 : dmf * (dm - dm0) / (dm * (dmf - dm0)));
+      const double d = std::max(s.damage_driver, d_new);
+      s.dissipated += 0.5 * K * dm * dm * (d - s.damage_driver);
+      s.damage_driver = d;
+      factor_n = factor_t = 1 - d;
+      r.damage = d;
+      if (d >= 1)
+        s.debonded = true;
+    }
+    if (!s.debonded)
+    {
+      r.traction[0] = gn > 0 ? factor_n * p.stiffness_normal * gn : contact; // eq. 18
+      r.traction[1] = factor_t * p.stiffness_shear * gap[1];                 // eq. 19
+      r.traction[2] = factor_t * p.stiffness_shear * gap[2];
+      r.stored_energy += 0.5 * (factor_n * energy_n + factor_t * energy_t);
+      return r;
+    }
+    // Debonded now: stick starts from the tangential gap reached at failure (the role
+    // of g*_Tu, eq. 17).
+    s.slip[0] = gap[1];
+    s.slip[1] = gap[2];
+  }
+  r.damage = 1;
+  r.traction[0] = contact;
+  friction(p, gap, contact, s, r.traction, r.stored_energy);
+  return r;
+}
+
+double
+proportional_fracture_energy(const CohesiveParameters &p, const double shear_over_normal)
+{
+  if (p.law == CohesiveParameters::Law::mi_crisfield)
+  {
+    // doc/theory.md: G = (G_Ic u^2 + G_IIc w^2) / (u^2 + w^2), u = 1 / g0_N, w = r / g0_T.
+    const double u = 1 / p.g0_normal, w = shear_over_normal / p.g0_shear;
+    return (p.G_Ic * u * u + p.G_IIc * w * w) / (u * u + w * w);
+  }
+  const double b2 = shear_over_normal * shear_over_normal;
+  return p.G_Ic + (p.G_IIc - p.G_Ic) * std::pow(b2 / (1 + b2), p.eta);
+}
+} // namespace plydem

@@ -1,0 +1,199 @@
+// The interface laws at one point: pure mode I and II traction-separation curves and
+// their dissipated energy (G_Ic, G_IIc), unloading and reloading along the damaged
+// branch, proportional mixed-mode paths against the energy the law implies, contact in
+// compression without damage, and Coulomb friction (stick, slide at mu p, reversal).
+// Data: the AS4/PEEK interface of DCB-B (BENCHMARKS.md).
+#include "test_tools.h"
+
+#include <plydem/interface/cohesive_law.h>
+
+using namespace plydem;
+using namespace plydem::test;
+
+namespace
+{
+CohesiveParameters
+parameters(CohesiveParameters::Law law)
+{
+  CohesiveParameters p;
+  p.law = law;
+  p.strength_normal = 80e6;
+  p.strength_shear = 100e6;
+  p.G_Ic = 969;
+  p.G_IIc = 1719;
+  p.stiffness_normal = 1e15; // 1e6 N/mm^3
+  p.stiffness_shear = 1e15;
+  p.friction = 0.3;
+  p.eta = 2.284;
+  p.finalise();
+  return p;
+}
+
+const char *
+name(const CohesiveParameters &p)
+{
+  return p.law == CohesiveParameters::Law::mi_crisfield ? "Mi-Crisfield" : "Benzeggagh-Kenane";
+}
+
+/// Work of the traction along the straight path from gap a to gap b in n steps
+/// (trapezoid; exact for the piecewise-linear laws up to the steps at the kinks).
+double
+work(const CohesiveParameters &p,
+     CohesiveState &s,
+     const double a[3],
+     const double b[3],
+     unsigned int n,
+     double *peak = nullptr)
+{
+  double w = 0, g_prev[3] = {a[0], a[1], a[2]}, t_prev[3];
+  {
+    CohesiveState probe = s;
+    const auto r = cohesive_traction(p, a, probe);
+    for (int i = 0; i < 3; ++i)
+      t_prev[i] = r.traction[i];
+  }
+  for (unsigned int k = 1; k <= n; ++k)
+  {
+    double g[3];
+    for (int i = 0; i < 3; ++i)
+      g[i] = a[i] + (b[i] - a[i]) * double(k) / n;
+    const auto r = cohesive_traction(p, g, s);
+    for (int i = 0; i < 3; ++i)
+    {
+      w += 0.5 * (r.traction[i] + t_prev[i]) * (g[i] - g_prev[i]);
+      t_prev[i] = r.traction[i];
+      g_prev[i] = g[i];
+    }
+    if (peak)
+      *peak = std::max(*peak, std::hypot(std::hypot(r.traction[0], r.traction[1]), r.traction[2]));
+  }
+  return w;
+}
+} // namespace
+
+int
+main()
+{
+  for (const auto law :
+       {CohesiveParameters::Law::mi_crisfield, CohesiveParameters::Law::benzeggagh_kenane})
+  {
+    const CohesiveParameters p = parameters(law);
+    const std::string n = name(p);
+    // Pure modes: open to 1.2 x the final gap in 2e5 steps, the onset gap on a step.
+    for (int mode = 0; mode < 2; ++mode)
+    {
+      const double g0 = mode == 0 ? p.g0_normal : p.g0_shear,
+                   gmax = mode == 0 ? p.gmax_normal : p.gmax_shear;
+      const double strength = mode == 0 ? p.strength_normal : p.strength_shear;
+      const double G = mode == 0 ? p.G_Ic : p.G_IIc;
+      const unsigned int steps = 200000;
+      const double end = 1.2 * gmax;
+      CohesiveState s;
+      const double a[3] = {0, 0, 0}, b[3] = {mode == 0 ? end : 0, mode == 1 ? end : 0, 0};
+      double peak = 0;
+      const double w = work(p, s, a, b, steps, &peak);
+      const std::string m = mode == 0 ? "mode I" : "mode II";
+      check_below(n + ", pure " + m + ": peak traction over the path / strength - 1",
+                  peak / strength - 1, 1e-12);
+      {
+        CohesiveState fresh;
+        const double at_onset[3] = {mode == 0 ? g0 : 0, mode == 1 ? g0 : 0, 0};
+        check_relative(n + ", pure " + m + ": traction at the onset gap = strength (Pa)",
+                       cohesive_traction(p, at_onset, fresh).traction[mode], strength, 1e-12);
+      }
+      check_relative(n + ", pure " + m + ": work to separation = G_c (J/m^2)", w, G, 1e-6);
+      // The recorded release is first order in the step (secant drop at the end gap).
+      check_relative(n + ", pure " + m + ": recorded fracture energy (J/m^2)", s.dissipated, G,
+                     1e-4);
+      check(s.debonded, n + ", pure " + m + ": debonded beyond the final gap");
+      // The softening branch: sigma_bar (gmax - g) / (gmax - g0), then unload to the origin
+      // and reload on the damaged secant.
+      CohesiveState u;
+      const double g1 = 0.5 * (g0 + gmax), g2 = 0.75 * (g0 + gmax) - 0.25 * g0;
+      double gap[3] = {0, 0, 0};
+      const double b1[3] = {mode == 0 ? g1 : 0, mode == 1 ? g1 : 0, 0};
+      work(p, u, a, b1, 20000);
+      const double t1 = cohesive_traction(p, b1, u).traction[mode];
+      check_relative(n + ", " + m + ": softening branch at the mid gap (Pa)", t1,
+                     strength * (gmax - g1) / (gmax - g0), 1e-12);
+      const double damage = u.damage_driver;
+      gap[mode] = 0.5 * g1;
+      const double t_half = cohesive_traction(p, gap, u).traction[mode];
+      check_relative(n + ", " + m +
+                         ": unloading to half the gap halves the traction (secant to the origin)",
+                     t_half, 0.5 * t1, 1e-12);
+      gap[mode] = g1;
+      const double t_back = cohesive_traction(p, gap, u).traction[mode];
+      check(std::abs(t_back - t1) <= 1e-12 * t1 && u.damage_driver == damage,
+            n + ", " + m + ": reloading to the same gap gives the same traction, no new damage");
+      gap[mode] = g2;
+      const double t2 = cohesive_traction(p, gap, u).traction[mode];
+      check_relative(n + ", " + m + ": beyond it, the original softening branch again (Pa)", t2,
+                     strength * (gmax - g2) / (gmax - g0), 1e-12);
+    }
+    // Proportional mixed-mode openings g_T = r g_N to full debonding.
+    for (const double r : {0.3, 1.0, 3.0})
+    {
+      CohesiveState s;
+      const double reach = 1.5 * std::max(p.gmax_normal, p.gmax_shear);
+      const double a[3] = {0, 0, 0},
+                   b[3] = {reach / std::hypot(1.0, r), r * reach / std::hypot(1.0, r), 0};
+      const double w = work(p, s, a, b, 400000);
+      // 1e-6: the trapezoid is exact on the linear pieces; the kinks cost O(step^2).
+      check_relative(n + fmt(", proportional path g_T/g_N = %g: work = fracture energy the law "
+                             "implies (J/m^2)",
+                             r),
+                     w, proportional_fracture_energy(p, r), 1e-6);
+      check(s.debonded, n + fmt(", proportional path %g: debonded", r));
+    }
+    // Compression: the contact penalty, no damage, nothing dissipated.
+    {
+      CohesiveState s;
+      const double g[3] = {-5 * p.g0_normal, 0, 0};
+      const auto r = cohesive_traction(p, g, s);
+      check_relative(n + ", compression: contact penalty traction (Pa)", r.traction[0],
+                     p.contact_normal * g[0], 1e-14);
+      check(s.damage_driver == 0 && s.dissipated == 0 && !s.debonded,
+            n + ", compression: no damage");
+    }
+    // Friction: debond in mode II, press with p = 50 MPa, slide back and forth.
+    {
+      CohesiveState s;
+      const double a[3] = {0, 0, 0}, b[3] = {0, 1.1 * p.gmax_shear, 0};
+      work(p, s, a, b, 5000);
+      check(s.debonded, n + ", friction: debonded in mode II");
+      const double pressure = 50e6, gn = -pressure / p.contact_normal,
+                   limit = p.friction * pressure;
+      const double g_fail = s.slip[0];
+      double g[3] = {gn, g_fail, 0};
+      double t = cohesive_traction(p, g, s).traction[1];
+      // Stick: below mu p the traction is alpha_T times the displacement since failure.
+      g[1] = g_fail + 0.5 * limit / p.contact_shear;
+      t = cohesive_traction(p, g, s).traction[1];
+      check_relative(n + ", friction: stick below mu p (Pa)", t, 0.5 * limit, 1e-9);
+      // Slide at exactly mu p.
+      g[1] = g_fail + 10 * limit / p.contact_shear;
+      t = cohesive_traction(p, g, s).traction[1];
+      check_relative(n + ", friction: sliding at mu p (Pa)", t, limit, 1e-12);
+      const double w_slide = s.friction_work;
+      check_relative(n + ", friction: work of sliding mu p x slip (J/m^2)", w_slide,
+                     limit * 9 * limit / p.contact_shear, 1e-9);
+      // Reversal: elastic unloading first, then sliding the other way at -mu p.
+      g[1] -= 1.0 * limit / p.contact_shear;
+      t = cohesive_traction(p, g, s).traction[1];
+      check_below(n + ", friction: reversal by mu p / alpha_T unloads elastically to zero traction "
+                      "(|t| / mu p)",
+                  std::abs(t) / limit, 1e-9);
+      g[1] -= 5 * limit / p.contact_shear;
+      t = cohesive_traction(p, g, s).traction[1];
+      check_relative(n + ", friction: sliding back at -mu p (Pa)", t, -limit, 1e-12);
+      check(s.friction_work > w_slide, n + ", friction: sliding back adds frictional work");
+      // No pressure, no friction.
+      g[0] = 0.1 * p.gmax_normal;
+      t = cohesive_traction(p, g, s).traction[1];
+      check(t == 0 && cohesive_traction(p, g, s).traction[0] == 0,
+            n + ", friction: open debonded point carries nothing");
+    }
+  }
+  return finish();
+}
