@@ -162,6 +162,17 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
 }
 
 double
+damage_of(const CohesiveParameters &p, const CohesiveState &s)
+{
+  if (s.debonded)
+    return 1;
+  if (p.law == CohesiveParameters::Law::benzeggagh_kenane)
+    return s.damage_driver;
+  const double k = s.damage_driver, r = p.gmax_normal / p.g0_normal;
+  return k <= 0 ? 0.0 : std::min(1.0, k / (1 + k) * r / (r - 1));
+}
+
+double
 proportional_fracture_energy(const CohesiveParameters &p, const double shear_over_normal)
 {
   if (p.law == CohesiveParameters::Law::mi_crisfield)

@@ -8,10 +8,10 @@ namespace
 {
 /// Jump, frame and traction at point p; templated on the point's node counts (0:
 /// read them at run time).
-template <int NS, int NM>
+template <int NS, int NM, class Law>
 inline double
 evaluate(const InterfacePoints &ip,
-         const TiedLaw &law,
+         Law &law,
          const unsigned int p,
          const double *__restrict u,
          InterfacePointState &st)
@@ -57,7 +57,7 @@ evaluate(const InterfacePoints &ip,
   st.gap[0] = g[0] * n[0] + g[1] * n[1] + g[2] * n[2];
   st.gap[1] = g[0] * ar[0] + g[1] * ar[1] + g[2] * ar[2];
   st.gap[2] = g[0] * t2[0] + g[1] * t2[1] + g[2] * t2[2];
-  const double energy = law.traction(st.gap, st.traction);
+  const double energy = law(p, st.gap, st.traction);
   for (int i = 0; i < 3; ++i)
   {
     st.normal[i] = n[i];
@@ -67,10 +67,10 @@ evaluate(const InterfacePoints &ip,
   return energy;
 }
 
-template <int NS, int NM>
+template <int NS, int NM, class Law>
 double
 forces(const InterfacePoints &ip,
-       const TiedLaw &law,
+       Law &law,
        const unsigned int begin,
        const unsigned int end,
        const double *u,
@@ -107,15 +107,15 @@ forces(const InterfacePoints &ip,
   }
   return energy;
 }
-} // namespace
-
+/// Dispatch on the node counts of the points.
+template <class Law>
 double
-add_interface_forces(const InterfacePoints &ip,
-                     const TiedLaw &law,
-                     const unsigned int begin,
-                     const unsigned int end,
-                     const double *u,
-                     double *force)
+dispatch(const InterfacePoints &ip,
+         Law &law,
+         const unsigned int begin,
+         const unsigned int end,
+         const double *u,
+         double *force)
 {
   const unsigned int key = 100 * ip.slave_per_point + ip.master_per_point;
   switch (key)
@@ -137,6 +137,67 @@ add_interface_forces(const InterfacePoints &ip,
   }
 }
 
+/// The tie as a point law.
+struct Tie
+{
+  const TiedLaw &law;
+  double
+  operator()(unsigned int, const double gap[3], double t[3]) const
+  {
+    return law.traction(gap, t);
+  }
+};
+
+/// A debonding law with its per-point history; sums what it releases.
+struct Debonding
+{
+  const CohesiveParameters &parameters;
+  CohesiveState *state; ///< the history of point p is state[p - first]
+  unsigned int first;
+  const double *weight;
+  InterfaceTotals &totals;
+  double
+  operator()(unsigned int p, const double gap[3], double t[3])
+  {
+    CohesiveState &s = state[p - first];
+    const double fracture = s.dissipated, friction = s.friction_work;
+    const CohesiveResponse r = cohesive_traction(parameters, gap, s);
+    for (int i = 0; i < 3; ++i)
+      t[i] = r.traction[i];
+    totals.fracture += weight[p] * (s.dissipated - fracture);
+    totals.friction += weight[p] * (s.friction_work - friction);
+    return r.stored_energy;
+  }
+};
+} // namespace
+
+double
+add_interface_forces(const InterfacePoints &ip,
+                     const TiedLaw &law,
+                     const unsigned int begin,
+                     const unsigned int end,
+                     const double *u,
+                     double *force)
+{
+  Tie tie{law};
+  return dispatch(ip, tie, begin, end, u, force);
+}
+
+InterfaceTotals
+add_debonding_interface_forces(const InterfacePoints &ip,
+                               const CohesiveParameters &parameters,
+                               CohesiveState *state,
+                               const unsigned int begin,
+                               const unsigned int end,
+                               const double *u,
+                               double *force)
+{
+  InterfaceTotals totals;
+  Debonding law{parameters, state, 0, ip.weight.data(), totals};
+  totals.stored = dispatch(ip, law, begin, end, u, force);
+  return totals;
+}
+
 InterfacePointState
 interface_point_state(const InterfacePoints &ip,
                       const TiedLaw &law,
@@ -144,6 +205,22 @@ interface_point_state(const InterfacePoints &ip,
                       const double *u)
 {
   InterfacePointState st;
+  Tie tie{law};
+  evaluate<0, 0>(ip, tie, p, u, st);
+  return st;
+}
+
+InterfacePointState
+interface_point_state(const InterfacePoints &ip,
+                      const CohesiveParameters &parameters,
+                      CohesiveState state,
+                      const unsigned int p,
+                      const double *u)
+{
+  // Evaluated on a copy of the history: output does not advance it.
+  InterfacePointState st;
+  InterfaceTotals totals;
+  Debonding law{parameters, &state, p, ip.weight.data(), totals};
   evaluate<0, 0>(ip, law, p, u, st);
   return st;
 }

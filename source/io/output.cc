@@ -178,26 +178,36 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
     for (std::size_t f = 0; f < mi.paired.face_corners.size() / mi.paired.corners_per_face; ++f)
       out << (mi.paired.corners_per_face == 4 ? 9 : 5) << '\n';
   out << "</DataArray>\n</Cells>\n<CellData>\n";
-  // Face averages: gap (normal, tangential 1, 2), traction (same frame), interface id.
+  // Face averages: gap (normal, tangential 1, 2), traction (same frame), damage (0 intact,
+  // 1 debonded), interface id.
   std::vector<double> gap(3 * n_faces, 0), traction(3 * n_faces, 0), id(n_faces, 0),
-      count(n_faces, 0);
+      count(n_faces, 0), damage(n_faces, 0);
   std::size_t base = 0;
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
   {
     const auto &mi = model.interfaces[k];
     std::vector<InterfacePointState> states(mi.paired.points.n_points);
+    std::vector<double> point_damage(mi.paired.points.n_points, 0.0);
     for (unsigned int p = 0; p < mi.paired.points.n_points; ++p)
-      states[p] = interface_point_state(mi.paired.points, mi.law, p, solver.u.data());
+      if (mi.debonding)
+      {
+        const CohesiveState &cs = solver.interface_state[k][p];
+        states[p] = interface_point_state(mi.paired.points, mi.cohesive, cs, p, solver.u.data());
+        point_damage[p] = damage_of(mi.cohesive, cs);
+      }
+      else
+        states[p] = interface_point_state(mi.paired.points, mi.law, p, solver.u.data());
     const std::size_t nf = mi.paired.face_corners.size() / mi.paired.corners_per_face;
     for (std::size_t lf = 0; lf < nf; ++lf)
-      for (unsigned int k = mi.paired.face_offsets[lf]; k < mi.paired.face_offsets[lf + 1]; ++k)
+      for (unsigned int kk = mi.paired.face_offsets[lf]; kk < mi.paired.face_offsets[lf + 1]; ++kk)
       {
-        const auto &st = states[mi.paired.face_points[k]];
+        const auto &st = states[mi.paired.face_points[kk]];
         for (unsigned int d = 0; d < 3; ++d)
         {
           gap[3 * (base + lf) + d] += st.gap[d];
           traction[3 * (base + lf) + d] += st.traction[d];
         }
+        damage[base + lf] += point_damage[mi.paired.face_points[kk]];
         count[base + lf] += 1;
       }
     for (std::size_t f = base; f < base + nf; ++f)
@@ -219,6 +229,9 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
   };
   array("gap", gap, 3);
   array("traction", traction, 3);
+  for (std::size_t f = 0; f < n_faces; ++f)
+    damage[f] = count[f] > 0 ? damage[f] / count[f] : 0.0;
+  array("damage", damage, 1);
   array("interface", id, 1);
   out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 }
@@ -226,10 +239,12 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
 HistoryWriter::HistoryWriter(const Model &m, const std::string &file)
     : model(m), out(new std::ofstream(file))
 {
-  *out << "time,kinetic,strain,interface,damping,plastic_dissipation,external_work,reaction_work,"
+  *out << "time,kinetic,strain,interface,damping,plastic_dissipation,fracture_energy,friction_work,"
+          "external_work,reaction_work,"
           "balance,balance_fraction,applied_x,applied_y,applied_z,reaction_x,reaction_y,reaction_z";
   for (unsigned int k = 0; k < model.scene.boundary_conditions.size(); ++k)
-    *out << ",bc" << k + 1 << "_reaction_x,bc" << k + 1 << "_reaction_y,bc" << k + 1 << "_reaction_z";
+    *out << ",bc" << k + 1 << "_reaction_x,bc" << k + 1 << "_reaction_y,bc" << k + 1
+         << "_reaction_z";
   for (const auto &p : model.probes)
     *out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
   *out << '\n' << std::setprecision(10);
@@ -245,8 +260,9 @@ HistoryWriter::write_row(const ExplicitSolver &s)
 {
   const auto &e = s.energies;
   *out << s.energy_time << ',' << e.kinetic << ',' << e.strain << ',' << e.interface << ','
-       << e.damping << ',' << e.plastic << ',' << e.external_work << ',' << e.reaction_work << ','
-       << e.balance() << ',' << e.balance_fraction();
+       << e.damping << ',' << e.plastic << ',' << e.fracture << ',' << e.friction << ','
+       << e.external_work << ',' << e.reaction_work << ',' << e.balance() << ','
+       << e.balance_fraction();
   for (const double f : s.applied_force)
     *out << ',' << f;
   for (const double f : s.reaction_force)
@@ -318,6 +334,7 @@ write_summary(const std::string &file,
       << "  \"energies\": {\"kinetic\": " << num(e.kinetic) << ", \"strain\": " << num(e.strain)
       << ", \"interface\": " << num(e.interface) << ", \"damping\": " << num(e.damping)
       << ", \"plastic_dissipation\": " << num(e.plastic)
+      << ", \"fracture_energy\": " << num(e.fracture) << ", \"friction_work\": " << num(e.friction)
       << ", \"external_work\": " << num(e.external_work)
       << ", \"reaction_work\": " << num(e.reaction_work)
       << ", \"initial_kinetic\": " << num(e.initial_kinetic) << "},\n"

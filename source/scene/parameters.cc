@@ -171,9 +171,12 @@ declare_all(Declarations &d)
   d.leave();
 
   d.enter("Interfaces");
-  d.add("Law", "tied", Patterns::Selection("tied|free"), "",
-        "How adjacent plies are joined: 'tied' bonds them with face-to-face penalty springs, "
-        "'free' leaves them unconnected.");
+  d.add("Law", "tied", Patterns::Selection("tied|free|mi-crisfield|benzeggagh-kenane"), "",
+        "How adjacent plies are joined: 'tied' bonds them with face-to-face penalty springs; "
+        "'free' leaves them unconnected; 'mi-crisfield' is the coupled mode I/II bilinear damage "
+        "law of the paper (eqs. 7-19) and 'benzeggagh-kenane' the B-K mixed-mode bilinear law "
+        "(Camanho & Davila 2002), both with penalty contact in compression and Coulomb friction "
+        "once debonded. The penalty stiffnesses below are the undamaged stiffnesses of the laws.");
   d.add("Normal stiffness", "0", Patterns::Double(0, max_double), "N/m^3",
         "Penalty stiffness normal to the interface; 0 takes 'Penalty factor' x E3 / t with t the "
         "thinner of the two plies.");
@@ -182,6 +185,21 @@ declare_all(Declarations &d)
   d.add("Penalty factor", "50", Patterns::Double(1, max_double), "",
         "alpha in K = alpha E / t (Turon et al. 2007: alpha >= 50 keeps the added compliance "
         "near 2 %).");
+  d.add("Normal strength", "0", Patterns::Double(0, max_double), "Pa",
+        "Interlaminar tensile strength sigma_N (debonding laws).");
+  d.add("Shear strength", "0", Patterns::Double(0, max_double), "Pa",
+        "Interlaminar shear strength sigma_T (debonding laws).");
+  d.add("Mode I fracture energy", "0", Patterns::Double(0, max_double), "J/m^2",
+        "G_Ic (debonding laws).");
+  d.add("Mode II fracture energy", "0", Patterns::Double(0, max_double), "J/m^2",
+        "G_IIc (debonding laws).");
+  d.add("BK exponent", "2", Patterns::Double(0.1, 100), "",
+        "eta of the Benzeggagh-Kenane criterion.");
+  d.add("Friction coefficient", "0.3", Patterns::Double(0, 10), "",
+        "Coulomb coefficient mu of debonded plies in contact (paper eq. 10).");
+  d.add("Contact stiffness", "0", Patterns::Double(0, max_double), "N/m^3",
+        "Penalty alpha_N against interpenetration and alpha_T of the stick predictor after "
+        "debonding; 0 takes the normal and the tangential stiffness.");
   d.add("Quadrature", "nodal", Patterns::Selection("nodal|gauss"), "",
         "Integration of the interface over the faces of the finer ply: 'nodal' (Newton-Cotes / "
         "Gauss-Lobatto points at the face nodes, one point per node; free of the traction "
@@ -481,7 +499,27 @@ build_scene(ParameterHandler &prm, const std::string &file)
   }
 
   prm.enter_subsection("Interfaces");
-  s.interfaces.law = prm.get("Law") == "free" ? InterfaceSpec::Law::free : InterfaceSpec::Law::tied;
+  const std::string law = prm.get("Law");
+  s.interfaces.law = law == "free"                ? InterfaceSpec::Law::free
+                     : law == "mi-crisfield"      ? InterfaceSpec::Law::mi_crisfield
+                     : law == "benzeggagh-kenane" ? InterfaceSpec::Law::benzeggagh_kenane
+                                                  : InterfaceSpec::Law::tied;
+  s.interfaces.normal_strength = prm.get_double("Normal strength");
+  s.interfaces.shear_strength = prm.get_double("Shear strength");
+  s.interfaces.G_Ic = prm.get_double("Mode I fracture energy");
+  s.interfaces.G_IIc = prm.get_double("Mode II fracture energy");
+  s.interfaces.bk_exponent = prm.get_double("BK exponent");
+  s.interfaces.friction = prm.get_double("Friction coefficient");
+  s.interfaces.contact_stiffness = prm.get_double("Contact stiffness");
+  if (s.interfaces.law == InterfaceSpec::Law::mi_crisfield ||
+      s.interfaces.law == InterfaceSpec::Law::benzeggagh_kenane)
+    AssertThrow(
+        s.interfaces.normal_strength > 0 && s.interfaces.shear_strength > 0 &&
+            s.interfaces.G_Ic > 0 && s.interfaces.G_IIc > 0,
+        ExcMessage(
+            "entry 'Interfaces / Law' = '" + law +
+            "' needs 'Normal strength', 'Shear strength', 'Mode I fracture energy' and 'Mode II "
+            "fracture energy' > 0"));
   s.interfaces.normal_stiffness = prm.get_double("Normal stiffness");
   s.interfaces.tangential_stiffness = prm.get_double("Tangential stiffness");
   s.interfaces.penalty_factor = prm.get_double("Penalty factor");

@@ -8,6 +8,13 @@
 
 namespace plydem
 {
+namespace
+{
+/// Per-thread partial sums: 0 strain, 1 interface, 2 plastic, 3 damping, 4-7 a failed
+/// return (flag, ply, cell, point), 8 fracture, 9 friction.
+constexpr unsigned int slots = 10;
+} // namespace
+
 ExplicitSolver::ExplicitSolver(const Model &m, const double time_step, const unsigned int threads)
     : model(m), dt(time_step), pool(
                                    [&]
@@ -29,9 +36,13 @@ ExplicitSolver::ExplicitSolver(const Model &m, const double time_step, const uns
   buffers.resize(pool.size() - 1, std::vector<double>(nd, 0.0));
   reaction_prev.assign(model.constraints.size(), 0.0);
   load_amplitude_prev.assign(model.loads.size(), 0.0);
-  thread_sum.assign(8 * pool.size(), 0.0);
+  thread_sum.assign(slots * pool.size(), 0.0);
   partition();
   set_initial_velocity(model.initial_velocity);
+  interface_state.resize(model.interfaces.size());
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].debonding)
+      interface_state[k].resize(model.interfaces[k].paired.points.n_points);
 }
 
 void
@@ -120,7 +131,17 @@ ExplicitSolver::compute_forces(std::vector<double> &f,
           if (w.interface)
           {
             const auto &mi = model.interfaces[w.index];
-            ie += add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, u.data(), out);
+            if (mi.debonding)
+            {
+              const InterfaceTotals it = add_debonding_interface_forces(
+                  mi.paired.points, mi.cohesive, interface_state[w.index].data(), w.begin, w.end,
+                  u.data(), out);
+              ie += it.stored;
+              thread_sum[slots * t + 8] += it.fracture;
+              thread_sum[slots * t + 9] += it.friction;
+            }
+            else
+              ie += add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, u.data(), out);
           }
           else
           {
@@ -130,28 +151,31 @@ ExplicitSolver::compute_forces(std::vector<double> &f,
             pd += kt.plastic_dissipation;
             if (kt.failed_cell != static_cast<unsigned int>(-1))
             {
-              thread_sum[8 * t + 4] = 1;
-              thread_sum[8 * t + 5] = w.index;
-              thread_sum[8 * t + 6] = kt.failed_cell;
-              thread_sum[8 * t + 7] = kt.failed_point;
+              thread_sum[slots * t + 4] = 1;
+              thread_sum[slots * t + 5] = w.index;
+              thread_sum[slots * t + 6] = kt.failed_cell;
+              thread_sum[slots * t + 7] = kt.failed_point;
             }
           }
-        thread_sum[8 * t] = se;
-        thread_sum[8 * t + 1] = ie;
-        thread_sum[8 * t + 2] = pd;
+        thread_sum[slots * t] = se;
+        thread_sum[slots * t + 1] = ie;
+        thread_sum[slots * t + 2] = pd;
       });
-  strain_energy = interface_energy = plastic_increment = 0;
+  strain_energy = interface_energy = plastic_increment = fracture_increment = friction_increment =
+      0;
   for (unsigned int t = 0; t < pool.size(); ++t)
   {
-    strain_energy += thread_sum[8 * t];
-    interface_energy += thread_sum[8 * t + 1];
-    plastic_increment += thread_sum[8 * t + 2];
-    if (thread_sum[8 * t + 4] != 0)
+    strain_energy += thread_sum[slots * t];
+    interface_energy += thread_sum[slots * t + 1];
+    plastic_increment += thread_sum[slots * t + 2];
+    fracture_increment += thread_sum[slots * t + 8];
+    friction_increment += thread_sum[slots * t + 9];
+    if (thread_sum[slots * t + 4] != 0)
       throw NumericalFailure(
           "the Hoffman return mapping did not converge in ply " +
-          std::to_string(static_cast<unsigned int>(thread_sum[8 * t + 5]) + 1) + ", cell " +
-          std::to_string(static_cast<unsigned int>(thread_sum[8 * t + 6])) + ", point " +
-          std::to_string(static_cast<unsigned int>(thread_sum[8 * t + 7])) + " at step " +
+          std::to_string(static_cast<unsigned int>(thread_sum[slots * t + 5]) + 1) + ", cell " +
+          std::to_string(static_cast<unsigned int>(thread_sum[slots * t + 6])) + ", point " +
+          std::to_string(static_cast<unsigned int>(thread_sum[slots * t + 7])) + " at step " +
           std::to_string(n_steps) + ", t = " + std::to_string(time) +
           " s (raise Plasticity / Maximum iterations or Maximum substeps, or lower the "
           "time step)");
@@ -246,14 +270,14 @@ ExplicitSolver::step()
           v[i] = v_new;
           u[i] += dt * v_new;
         }
-        thread_sum[8 * t + 2] = 0.5 * ke;
-        thread_sum[8 * t + 3] = dd;
+        thread_sum[slots * t + 2] = 0.5 * ke;
+        thread_sum[slots * t + 3] = dd;
       });
   double ke = 0, dd = 0;
   for (unsigned int t = 0; t < pool.size(); ++t)
   {
-    ke += thread_sum[8 * t + 2];
-    dd += thread_sum[8 * t + 3];
+    ke += thread_sum[slots * t + 2];
+    dd += thread_sum[slots * t + 3];
   }
 
   // Constraints on v^{n+1/2}; the reaction is the force that makes the constrained
@@ -298,6 +322,8 @@ ExplicitSolver::step()
   if (!first)
     energies.damping += dt * c * dd;
   energies.plastic += plastic_increment;
+  energies.fracture += fracture_increment;
+  energies.friction += friction_increment;
   energies.kinetic = ke;
   energies.strain = se;
   energies.interface = ie;

@@ -52,7 +52,7 @@ Model::Model(const Scene &s) : scene(s)
     mass.insert(mass.end(), ply->mass.begin(), ply->mass.end());
   }
 
-  if (scene.interfaces.law == InterfaceSpec::Law::tied)
+  if (scene.interfaces.law != InterfaceSpec::Law::free)
     for (unsigned int p = 0; p + 1 < plies.size(); ++p)
     {
       ModelInterface mi;
@@ -68,6 +68,40 @@ Model::Model(const Scene &s) : scene(s)
       mi.law.tangential_stiffness = scene.interfaces.tangential_stiffness > 0
                                         ? scene.interfaces.tangential_stiffness
                                         : alpha * std::min(a.material.G13, b.material.G13) / t;
+      const auto &is = scene.interfaces;
+      if (is.law == InterfaceSpec::Law::mi_crisfield ||
+          is.law == InterfaceSpec::Law::benzeggagh_kenane)
+      {
+        mi.debonding = true;
+        auto &c = mi.cohesive;
+        c.law = is.law == InterfaceSpec::Law::mi_crisfield
+                    ? CohesiveParameters::Law::mi_crisfield
+                    : CohesiveParameters::Law::benzeggagh_kenane;
+        c.strength_normal = is.normal_strength;
+        c.strength_shear = is.shear_strength;
+        c.G_Ic = is.G_Ic;
+        c.G_IIc = is.G_IIc;
+        c.eta = is.bk_exponent;
+        c.friction = is.friction;
+        c.stiffness_normal = mi.law.normal_stiffness;
+        c.stiffness_shear = mi.law.tangential_stiffness;
+        c.contact_normal = is.contact_stiffness;
+        c.contact_shear = is.contact_stiffness;
+        try
+        {
+          c.finalise();
+        }
+        catch (dealii::ExceptionBase &e)
+        {
+          std::ostringstream m;
+          e.print_info(m);
+          throw InputError("bad input in " + scene.file + ": section 'Interfaces', interface " +
+                           std::to_string(p + 1) + ": " + m.str());
+        }
+        // The contact penalty may be stiffer than the tie: the stable step sees the larger.
+        mi.law.normal_stiffness = std::max(c.stiffness_normal, c.contact_normal);
+        mi.law.tangential_stiffness = std::max(c.stiffness_shear, c.contact_shear);
+      }
       interfaces.push_back(std::move(mi));
     }
 

@@ -67,6 +67,11 @@ struct CohesiveResponse
 CohesiveResponse
 cohesive_traction(const CohesiveParameters &parameters, const double gap[3], CohesiveState &state);
 
+/// Damage of a point for output: 0 intact ... 1 debonded (Mi-Crisfield: S_N(kappa_max),
+/// eq. 15; Benzeggagh-Kenane: d).
+double
+damage_of(const CohesiveParameters &parameters, const CohesiveState &state);
+
 /**
  * Fracture energy per unit area that a proportional opening with mode ratio
  * g_T / g_N = @p shear_over_normal dissipates until full debonding, as the law implies

@@ -15,6 +15,8 @@
  * slave nodes (+) and the master nodes (-), equal and opposite, so momentum is
  * conserved.
  */
+#include <plydem/interface/cohesive_law.h>
+
 #include <array>
 #include <vector>
 
@@ -80,6 +82,35 @@ add_interface_forces(const InterfacePoints &points,
                      unsigned int end,
                      const double *u,
                      double *force);
+
+/// What a debonding interface adds up in one call.
+struct InterfaceTotals
+{
+  double stored = 0;   ///< recoverable energy, J
+  double fracture = 0; ///< fracture energy released in this call, J
+  double friction = 0; ///< frictional work of this call, J
+};
+
+/**
+ * The same with a debonding law (Mi-Crisfield or Benzeggagh-Kenane with contact and
+ * friction): advances the history @p state of points [begin, end) (call once per step).
+ */
+InterfaceTotals
+add_debonding_interface_forces(const InterfacePoints &points,
+                               const CohesiveParameters &parameters,
+                               CohesiveState *state,
+                               unsigned int begin,
+                               unsigned int end,
+                               const double *u,
+                               double *force);
+
+/// The state of point @p p of a debonding interface, from a copy of its history.
+InterfacePointState
+interface_point_state(const InterfacePoints &points,
+                      const CohesiveParameters &parameters,
+                      CohesiveState state,
+                      unsigned int p,
+                      const double *u);
 
 /// The state of point @p p (output path).
 InterfacePointState

@@ -105,14 +105,22 @@ struct InterfaceSpec
 {
   enum class Law
   {
-    tied, ///< bonded: linear penalty springs in normal and tangential directions
-    free  ///< not connected
+    tied,             ///< bonded: linear penalty springs in normal and tangential directions
+    free,             ///< not connected
+    mi_crisfield,     ///< coupled mode I/II damage (paper eqs. 7-19), contact, friction
+    benzeggagh_kenane ///< B-K mixed-mode bilinear law (Camanho & Davila), contact, friction
   };
   Law law = Law::tied;
   double normal_stiffness = 0;     ///< N/m^3; 0: penalty factor x E3 / t
   double tangential_stiffness = 0; ///< N/m^3; 0: penalty factor x G13 / t
   double penalty_factor = 50;      ///< Turon et al.: alpha >= 50
   bool nodal_quadrature = true;    ///< false: Gauss points on the slave faces
+  double normal_strength = 0;      ///< Pa (debonding laws)
+  double shear_strength = 0;       ///< Pa
+  double G_Ic = 0, G_IIc = 0;      ///< J/m^2
+  double bk_exponent = 2;          ///< Benzeggagh-Kenane eta
+  double friction = 0.3;           ///< Coulomb coefficient after debonding
+  double contact_stiffness = 0;    ///< N/m^3; 0: the normal stiffness
 };
 
 /// Hoffman plasticity (paper section 5) of the plies whose material has strengths.

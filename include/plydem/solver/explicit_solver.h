@@ -23,14 +23,16 @@ struct Energies
   double external_work = 0, reaction_work = 0, damping = 0, initial_kinetic = 0;
   /// Plastic dissipation, sum of sigma . d eps_p over points and steps.
   double plastic = 0;
+  /// Fracture energy released by debonding interfaces, and their frictional work.
+  double fracture = 0, friction = 0;
   /// Largest of kinetic, strain + interface and input energy so far.
   double largest = 0;
   /// Stored + dissipated - input energy.
   double
   balance() const
   {
-    return kinetic + strain + interface + damping + plastic - initial_kinetic - external_work -
-           reaction_work;
+    return kinetic + strain + interface + damping + plastic + fracture + friction -
+           initial_kinetic - external_work - reaction_work;
   }
   /// |balance| / largest energy of the run.
   double
@@ -79,8 +81,11 @@ public:
   void
   compute_forces(std::vector<double> &force, double &strain_energy, double &interface_energy);
 
-  /// Plastic dissipation of the last compute_forces().
-  double plastic_increment = 0;
+  /// Plastic dissipation, fracture energy and frictional work of the last compute_forces().
+  double plastic_increment = 0, fracture_increment = 0, friction_increment = 0;
+
+  /// History of every point of each debonding interface (empty for tied ones).
+  std::vector<std::vector<CohesiveState>> interface_state;
 
 private:
   struct WorkItem

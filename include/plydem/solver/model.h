@@ -20,7 +20,11 @@ namespace plydem
 struct ModelInterface
 {
   PairedInterface paired;
+  /// The penalty stiffnesses: the tie, or the undamaged stiffness of a debonding law.
   TiedLaw law;
+  /// A debonding law (Mi-Crisfield or Benzeggagh-Kenane); otherwise the plies are tied.
+  bool debonding = false;
+  CohesiveParameters cohesive;
 };
 
 /// A constrained degree of freedom (global dof = 3 node + component).
