@@ -30,3 +30,4 @@ add_test(NAME beam_plasticity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOUR
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/beam_plasticity)
 set_tests_properties(beam_plasticity PROPERTIES PROCESSORS 2)
 plydem_test(cohesive_law)
+plydem_test(debonding_block)

@@ -17,10 +17,11 @@ using namespace plydem::test;
 int
 main(int argc, char **argv)
 {
-  const std::string text = "subsection Laminate\n set Length x = 1e-3\n set Length y = 1e-3\n set Layup = 0\n"
-                           " set Ply thickness = 1e-3\nend\n"
-                           "subsection Mesh\n set Cells in x = 1\n set Cells in y = 1\nend\n"
-                           "subsection Plasticity\n set Model = hoffman\nend\n";
+  const std::string text =
+      "subsection Laminate\n set Length x = 1e-3\n set Length y = 1e-3\n set Layup = 0\n"
+      " set Ply thickness = 1e-3\nend\n"
+      "subsection Mesh\n set Cells in x = 1\n set Cells in y = 1\nend\n"
+      "subsection Plasticity\n set Model = hoffman\nend\n";
   const Scene scene = read_scene_from_string(text, "cyclic shear");
   const Model model(scene);
   ExplicitSolver solver(model, 1e-9, 1);
@@ -48,7 +49,8 @@ main(int argc, char **argv)
     csv.open(argv[1]);
     csv << "gamma,sigma_12,sigma_22,sigma_33\n";
   }
-  std::vector<double> f(solver.u.size()), f_prev(solver.u.size(), 0.0), u_prev(solver.u.size(), 0.0);
+  std::vector<double> f(solver.u.size()), f_prev(solver.u.size(), 0.0),
+      u_prev(solver.u.size(), 0.0);
   double work = 0, dissipation = 0, se = 0, ie = 0, tau_max = 0, tau_min = 0, worst_index = 0;
   const double volume = 1e-9;
   for (const double gamma : path)
@@ -78,16 +80,20 @@ main(int argc, char **argv)
     if (csv)
       csv << gamma << ',' << s[5] << ',' << s[1] << ',' << s[2] << '\n';
   }
-  std::printf("cyclic shear to +-%.4g: work %.6g J, dissipation %.6g J, final elastic energy %.6g J\n", amplitude, work,
-              dissipation, se);
-  check_below("largest Hoffman index of the points over the cycles (1: on the surface)", worst_index, 1 + 1e-9);
+  std::printf(
+      "cyclic shear to +-%.4g: work %.6g J, dissipation %.6g J, final elastic energy %.6g J\n",
+      amplitude, work, dissipation, se);
+  check_below("largest Hoffman index of the points over the cycles (1: on the surface)",
+              worst_index, 1 + 1e-9);
   // Back at gamma = 0 the plastic strain leaves residual stresses: elastic energy.
-  check(se > 0.1 * dissipation, fmt("residual elastic energy at gamma = 0 after the cycles: %.4g J", se));
+  check(se > 0.1 * dissipation,
+        fmt("residual elastic energy at gamma = 0 after the cycles: %.4g J", se));
   std::printf("shear stress range over the cycles: %.4g to %.4g Pa\n", tau_min, tau_max);
   check(dissipation > 0.01 * se, fmt("plastic dissipation %.4g J over the cycles", dissipation));
   (void)volume;
   // Work = elastic energy change + dissipation. The trapezoid of the work and the
   // backward Euler sigma_n+1 . d eps_p of the dissipation differ by O(increment): 0.5 %.
-  check_relative("work done = elastic energy + plastic dissipation (J)", se + dissipation, work, 5e-3);
+  check_relative("work done = elastic energy + plastic dissipation (J)", se + dissipation, work,
+                 5e-3);
   return finish();
 }

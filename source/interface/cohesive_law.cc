@@ -85,6 +85,12 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
   const double gn = gap[0], gt = std::hypot(gap[1], gap[2]);
   const double energy_n = p.stiffness_normal * positive(gn) * positive(gn);
   const double energy_t = p.stiffness_shear * gt * gt;
+  // E g^2 at the middle of the step (mean of the old and the new value).
+  const double gn_old = s.last_gap[0], gt_old = std::hypot(s.last_gap[1], s.last_gap[2]);
+  const double mid_n = 0.5 * (energy_n + p.stiffness_normal * positive(gn_old) * positive(gn_old));
+  const double mid_t = 0.5 * (energy_t + p.stiffness_shear * gt_old * gt_old);
+  for (int i = 0; i < 3; ++i)
+    s.last_gap[i] = gap[i];
   r.mode_mixity = energy_n + energy_t > 0 ? energy_t / (energy_n + energy_t) : 0.0;
   const double contact = gn < 0 ? p.contact_normal * gn : 0.0;
   r.stored_energy = 0.5 * p.contact_normal * positive(-gn) * positive(-gn);
@@ -103,8 +109,8 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
         return kk <= 0 ? 0.0 : std::min(1.0, kk / (1 + kk) * ratio / (ratio - 1));
       };
       const double sn = S(k, rn), st = S(k, rt);
-      // Released energy: the secant stiffness drops by E dS at the current gap.
-      s.dissipated += 0.5 * (energy_n * (sn - S(k_old, rn)) + energy_t * (st - S(k_old, rt)));
+      // Released energy: the secant stiffness drops by E dS over the step.
+      s.dissipated += 0.5 * (mid_n * (sn - S(k_old, rn)) + mid_t * (st - S(k_old, rt)));
       s.damage_driver = k;
       factor_n = 1 - sn;
       factor_t = 1 - st;
@@ -135,7 +141,7 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
       const double d_new =
           dm <= dm0 ? 0.0 : (dm >= dmf ? 1.0 : dmf * (dm - dm0) / (dm * (dmf - dm0)));
       const double d = std::max(s.damage_driver, d_new);
-      s.dissipated += 0.5 * K * dm * dm * (d - s.damage_driver);
+      s.dissipated += 0.5 * (mid_n + mid_t) * (d - s.damage_driver);
       s.damage_driver = d;
       factor_n = factor_t = 1 - d;
       r.damage = d;

@@ -300,7 +300,11 @@ Model::compute_stable_step()
   for (unsigned int k = 0; k < interfaces.size(); ++k)
   {
     const auto &ip = interfaces[k].paired.points;
+    // A debonding interface switches its contact penalty on and off; central differences
+    // keep the energy only if that oscillation is resolved, so its springs count with
+    // omega dt <= 1 rather than 2 (four times the stiffness in the bound).
     const double kmax =
+        (interfaces[k].debonding ? 4.0 : 1.0) *
         std::max(interfaces[k].law.normal_stiffness, interfaces[k].law.tangential_stiffness);
     std::fill(row.begin(), row.end(), 0.0);
     for (unsigned int p = 0; p < ip.n_points; ++p)

@@ -49,6 +49,9 @@ struct CohesiveState
   double slip[2] = {0, 0};  ///< stored tangential slip once debonded
   double dissipated = 0;    ///< fracture energy released so far, J/m^2
   double friction_work = 0; ///< J/m^2
+  /// Gap of the previous call: the release over a step is recorded with the mean of the
+  /// old and new squared gaps (second order; a dynamic jump can open a gap fast).
+  double last_gap[3] = {0, 0, 0};
 };
 
 /// What a law evaluation reports besides the traction.

@@ -1,0 +1,103 @@
+// Two plies bonded by a debonding interface and pulled apart by their outer faces, in
+// mode I (opening) and mode II (sliding): the whole interface softens uniformly, so the
+// released energy per unit area is G_Ic or G_IIc, the peak traction the strength, and the
+// energy balance (with fracture energy) closes. Data: the AS4/PEEK interface of DCB-B.
+#include "test_tools.h"
+
+using namespace plydem;
+using namespace plydem::test;
+
+namespace
+{
+void
+pull(const std::string &law, bool mode_two)
+{
+  const std::string text =
+      "subsection Laminate\n set Length x = 2e-3\n set Length y = 2e-3\n set Layup = 0/0\n set Ply "
+      "thickness = 1e-3\n"
+      " set Material = AS4/PEEK\nend\n"
+      "subsection Mesh\n set Cells in x = 2\n set Cells in y = 2\nend\n"
+      "subsection Interfaces\n set Law = " +
+      law +
+      "\n set Normal strength = 80e6\n set Shear strength = 100e6\n set Mode I fracture energy = "
+      "969\n"
+      " set Mode II fracture energy = 1719\n set BK exponent = 2.284\n set Normal stiffness = "
+      "1e15\n"
+      " set Tangential stiffness = 1e15\nend\n" +
+      // Mode I: normal motion only, symmetry planes x = 0 and y = 0, so that the plies are
+      // in uniform uniaxial stress and every interface point opens alike. Mode II: the
+      // outer faces held and moved rigidly.
+      (mode_two
+           ? std::string(
+                 "subsection Boundary condition 1\n set Type = fixed\n set Region = z < 1e-9\nend\n"
+                 "subsection Boundary condition 2\n set Type = velocity\n set Region = z > 2e-3 - "
+                 "1e-9\n"
+                 " set Value = 1, 0, 0\nend\n")
+           : std::string(
+                 "subsection Boundary condition 1\n set Type = fixed\n set Region = z < 1e-9\n"
+                 " set Components = z\nend\n"
+                 "subsection Boundary condition 2\n set Type = velocity\n set Region = z > 2e-3 - "
+                 "1e-9\n"
+                 " set Components = z\n set Value = 0, 0, 1\nend\n"
+                 "subsection Boundary condition 3\n set Type = symmetry\n set Region = x < 1e-9\n"
+                 " set Components = x\nend\n"
+                 "subsection Boundary condition 4\n set Type = symmetry\n set Region = y < 1e-9\n"
+                 " set Components = y\nend\n"));
+  const Scene scene = read_scene_from_string(text, "debonding block");
+  const Model model(scene);
+  ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+  const double area = 4e-6, G = mode_two ? 1719 : 969, strength = mode_two ? 100e6 : 80e6;
+  double peak = 0, max_balance = 0;
+  // 1 m/s: the interface needs about 40 um of opening (softening plus the plies' own
+  // stretch), reached in 40 us, a hundred times the plies' wave transit time.
+  while (solver.time < 6e-5)
+  {
+    solver.step();
+    // Mean traction over the interface, from the points (the reaction would also
+    // carry the plies' inertia once the interface lets go).
+    const auto &mi = model.interfaces[0];
+    double mean = 0;
+    for (unsigned int q = 0; q < mi.paired.points.n_points; ++q)
+    {
+      const auto st = interface_point_state(mi.paired.points, mi.cohesive,
+                                            solver.interface_state[0][q], q, solver.u.data());
+      mean += mi.paired.points.weight[q] *
+              std::hypot(st.traction[0], std::hypot(st.traction[1], st.traction[2]));
+    }
+    peak = std::max(peak, mean / area);
+    max_balance = std::max(max_balance, std::abs(solver.energies.balance()));
+  }
+  unsigned int debonded = 0;
+  for (const auto &s : solver.interface_state[0])
+    debonded += s.debonded;
+  const std::string what = law + (mode_two ? ", mode II" : ", mode I") + " block";
+  check(debonded == model.interfaces[0].paired.points.n_points,
+        what + ": every interface point debonded (" + std::to_string(debonded) + ")");
+  // 1 %: the release is recorded at the end gap of each step (first order in the step)
+  // and the plies' stress waves add a little dynamic opening.
+  check_relative(what + ": released fracture energy per area (J/m^2)",
+                 solver.energies.fracture / area, G, 0.01);
+  if (!mode_two)
+    // 1e-3: uniform uniaxial stress, every point at its peak together (to the step).
+    check_relative(what + ": peak mean interface traction (Pa)", peak, strength, 1e-3);
+  else
+    // Shear through a block with free ends is not uniform (shear lag): the mean
+    // traction at the peak stays below the strength.
+    check(peak <= strength * 1.02 && peak > 0.9 * strength,
+          what + fmt(": peak mean shear traction %.4g Pa between 0.9 and 1.02 times the strength",
+                     peak));
+  check_below(what + ": energy balance error over the run (fraction)",
+              max_balance / solver.energies.largest, 0.01);
+}
+} // namespace
+
+int
+main()
+{
+  for (const std::string law : {"mi-crisfield", "benzeggagh-kenane"})
+  {
+    pull(law, false);
+    pull(law, true);
+  }
+  return finish();
+}
