@@ -102,6 +102,13 @@ with tempfile.TemporaryDirectory() as tmp:
                                                 "stable step", "limited by", "memory estimate"]),
           f"--check reports the model: exit {code}")
     check(not os.path.exists(os.path.join(d, "out")), "--check writes nothing")
+    with open(os.path.join(d, "debond.prm"), "w") as f:
+        f.write(SMALL + "subsection Interfaces\n  set Law = mi-crisfield\n  set Normal strength = 80e6\n"
+                "  set Shear strength = 100e6\n  set Mode I fracture energy = 969\n  set Mode II fracture energy = 1719\n"
+                "end\n")
+    code, out, err = run(["--check", "debond.prm"], d)
+    check(code == 0 and "mode I  cohesive zone length" in out and "WARNING: fewer than 3 cells" in out,
+          f"--check of a debonding interface reports the cohesive zone and warns when it is unresolved: exit {code}")
     code, out, err = run(["--quiet", "scene.prm"], d)
     check(code == 0, f"run: exit code {code} {err.strip()}")
     o = os.path.join(d, "out")

@@ -61,6 +61,32 @@ check_scene(const Scene &scene, std::ostream &out)
     if (mi.paired.n_unpaired > 0)
       out << ", " << mi.paired.n_unpaired << " points without a partner face";
     out << "\n";
+    if (mi.debonding)
+    {
+      // Cohesive zone length (Turon et al. 2007), l_cz = M E2 G_c / tau0^2 with M = 1,
+      // against the cells of the finer ply along x and y.
+      const Ply &a = *model.plies[mi.paired.below], &b = *model.plies[mi.paired.above];
+      const double E2 = std::min(a.material.E2, b.material.E2);
+      const auto &sp = scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
+      // Largest cells of the ply along x and y (the crack may run either way).
+      const double hx = scene.length_x / sp.cells_x, hy = scene.length_y / sp.cells_y;
+      const auto &c = mi.cohesive;
+      for (int mode = 0; mode < 2; ++mode)
+      {
+        const double G = mode == 0 ? c.G_Ic : c.G_IIc,
+                     tau = mode == 0 ? c.strength_normal : c.strength_shear;
+        const double l = E2 * G / (tau * tau), nx = l / hx;
+        const double ny = l / hy;
+        out << "      mode " << (mode == 0 ? "I " : "II") << " cohesive zone length " << l
+            << " m: " << nx << " cells along x, " << ny << " along y";
+        if (std::min(nx, ny) < 3)
+          out << "  WARNING: fewer than 3 cells along " << (nx < ny ? "x" : "y")
+              << " (mean cell size); where a crack runs that way, refine or lower the strength "
+                 "(Turon et al.: "
+                 "tau0 = sqrt(9 pi E2 G_c / (32 N_e l_e)))";
+        out << "\n";
+      }
+    }
   }
   out << "  constrained dofs " << model.constraints.size() << "\n"
       << "  loads            " << model.loads.size() << "\n"
