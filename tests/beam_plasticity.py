@@ -9,6 +9,7 @@ dissipation)/d(deflection): the loader's reaction also carries the mass-proporti
 damping drag and inertia while the beam moves, and equals it once the beam is at rest.
 usage: beam_plasticity.py PLYDEM SOURCE_DIR WORK_DIR [CSV_OUT]"""
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -52,7 +53,11 @@ for name, p in runs.items():
           f"{name}: at rest the loader's reaction {last[6]:.2f} N equals the internal-work load {window:.2f} N "
           f"over the last 2 % of the deflection (2 %)")
     check(last[3] < 1e-3 * last[4], f"{name}: at rest at the end (kinetic / strain energy {last[3] / last[4]:.2g})")
-    check(max(abs(r[5]) for r in curves[name]) < 0.01, f"{name}: energy balance within 1 %")
+    # The largest imbalance of the run against its largest energy (summary.json); the
+    # history's running fraction is meaningless in the first steps, when every energy is ~0.
+    summary = json.load(open(os.path.join(work, name, "summary.json")))
+    check(summary["max_balance_error"] < 0.01,
+          f"{name}: energy balance within 1 % ({summary['max_balance_error']:.2g} over the run)")
 
 # Laminated beam theory: D = b [E1 (h/3)^3 + E2 (h^3 - (h/3)^3)] / 12, delta = P L^3 / (48 D).
 E1, E2, Yt = 139.3e9, 9.7e9, 40e6

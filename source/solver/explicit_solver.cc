@@ -315,7 +315,16 @@ ExplicitSolver::step()
     const double r = mi * (v_c - v_old_c[k]) / h + force[i];
     if (!first)
       energies.reaction_work += 0.5 * (reaction_prev[k] + r) * dt * v_old_c[k];
-    reaction_prev[k] = r;
+    else
+    {
+      // A velocity imposed as a jump at t = 0 is an impulse m (v_c - v_0): its work is
+      // exactly the kinetic energy it gives, 1/2 m (v_c^2 - v_0^2). The trapezoid of the
+      // impulsive reaction over the first step would count it twice.
+      energies.reaction_work += 0.5 * mi * (v_c * v_c - v_old_c[k] * v_old_c[k]);
+      reaction_prev[k] = force[i];
+    }
+    if (!first)
+      reaction_prev[k] = r;
     reaction_force[i % 3] += r;
     condition_reaction[con.condition][i % 3] += r;
   }
