@@ -109,6 +109,15 @@ with tempfile.TemporaryDirectory() as tmp:
     code, out, err = run(["--check", "debond.prm"], d)
     check(code == 0 and "mode I  cohesive zone length" in out and "WARNING: fewer than 3 cells" in out,
           f"--check of a debonding interface reports the cohesive zone and warns when it is unresolved: exit {code}")
+    with open(os.path.join(d, "debond.prm"), "a") as f:
+        f.write("subsection Output\n  set Directory = debond_out\nend\n")
+    code, out, err = run(["--quiet", "debond.prm"], d)
+    header = open(os.path.join(d, "debond_out", "history.csv")).readline()
+    s = json.load(open(os.path.join(d, "debond_out", "summary.json")))
+    vtu = open(os.path.join(d, "debond_out", "interfaces_00001.vtu")).read()
+    check(code == 0 and "interface1_debonded_area" in header and "interface1_fracture_energy" in header and
+          s["interfaces"][0]["interface"] == 1 and all(n in vtu for n in ["damage", "debonded", "mode_mixity"]),
+          "a debonding run reports debonded area and energies per interface and writes damage, debonded, mode mixity")
     code, out, err = run(["--quiet", "scene.prm"], d)
     check(code == 0, f"run: exit code {code} {err.strip()}")
     o = os.path.join(d, "out")

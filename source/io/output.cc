@@ -15,6 +15,21 @@
 
 namespace plydem
 {
+std::array<double, 3>
+interface_totals(const Model &model, const ExplicitSolver &solver, const unsigned int k)
+{
+  std::array<double, 3> t{{0, 0, 0}};
+  const auto &w = model.interfaces[k].paired.points.weight;
+  const auto &state = solver.interface_state[k];
+  for (std::size_t p = 0; p < state.size(); ++p)
+  {
+    t[0] += state[p].debonded ? w[p] : 0.0;
+    t[1] += w[p] * state[p].dissipated;
+    t[2] += w[p] * state[p].friction_work;
+  }
+  return t;
+}
+
 OutputWriter::OutputWriter(const Model &m, const std::string &dir) : model(m), directory(dir)
 {
   std::filesystem::create_directories(directory);
@@ -181,19 +196,28 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
   // Face averages: gap (normal, tangential 1, 2), traction (same frame), damage (0 intact,
   // 1 debonded), interface id.
   std::vector<double> gap(3 * n_faces, 0), traction(3 * n_faces, 0), id(n_faces, 0),
-      count(n_faces, 0), damage(n_faces, 0);
+      count(n_faces, 0), damage(n_faces, 0), debonded(n_faces, 0), mixity(n_faces, 0);
   std::size_t base = 0;
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
   {
     const auto &mi = model.interfaces[k];
     std::vector<InterfacePointState> states(mi.paired.points.n_points);
-    std::vector<double> point_damage(mi.paired.points.n_points, 0.0);
+    std::vector<double> point_damage(mi.paired.points.n_points, 0.0),
+        point_debonded(mi.paired.points.n_points, 0.0),
+        point_mixity(mi.paired.points.n_points, 0.0);
     for (unsigned int p = 0; p < mi.paired.points.n_points; ++p)
       if (mi.debonding)
       {
         const CohesiveState &cs = solver.interface_state[k][p];
         states[p] = interface_point_state(mi.paired.points, mi.cohesive, cs, p, solver.u.data());
         point_damage[p] = damage_of(mi.cohesive, cs);
+        point_debonded[p] = cs.debonded;
+        const double gn = std::max(0.0, states[p].gap[0]);
+        const double gt2 =
+            states[p].gap[1] * states[p].gap[1] + states[p].gap[2] * states[p].gap[2];
+        const double en = mi.cohesive.stiffness_normal * gn * gn,
+                     et = mi.cohesive.stiffness_shear * gt2;
+        point_mixity[p] = en + et > 0 ? et / (en + et) : 0.0;
       }
       else
         states[p] = interface_point_state(mi.paired.points, mi.law, p, solver.u.data());
@@ -208,6 +232,8 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
           traction[3 * (base + lf) + d] += st.traction[d];
         }
         damage[base + lf] += point_damage[mi.paired.face_points[kk]];
+        debonded[base + lf] += point_debonded[mi.paired.face_points[kk]];
+        mixity[base + lf] += point_mixity[mi.paired.face_points[kk]];
         count[base + lf] += 1;
       }
     for (std::size_t f = base; f < base + nf; ++f)
@@ -230,8 +256,17 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
   array("gap", gap, 3);
   array("traction", traction, 3);
   for (std::size_t f = 0; f < n_faces; ++f)
-    damage[f] = count[f] > 0 ? damage[f] / count[f] : 0.0;
+    if (count[f] > 0)
+    {
+      damage[f] /= count[f];
+      debonded[f] /= count[f];
+      mixity[f] /= count[f];
+    }
   array("damage", damage, 1);
+  // Fraction of the face's points debonded, and the mode mixity G_II / (G_I + G_II) of the
+  // current gap (E_T g_T^2 / (E_N <g_N>^2 + E_T g_T^2)).
+  array("debonded", debonded, 1);
+  array("mode_mixity", mixity, 1);
   array("interface", id, 1);
   out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 }
@@ -245,6 +280,10 @@ HistoryWriter::HistoryWriter(const Model &m, const std::string &file)
   for (unsigned int k = 0; k < model.scene.boundary_conditions.size(); ++k)
     *out << ",bc" << k + 1 << "_reaction_x,bc" << k + 1 << "_reaction_y,bc" << k + 1
          << "_reaction_z";
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].debonding)
+      *out << ",interface" << k + 1 << "_debonded_area,interface" << k + 1
+           << "_fracture_energy,interface" << k + 1 << "_friction_work";
   for (const auto &p : model.probes)
     *out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
   *out << '\n' << std::setprecision(10);
@@ -270,6 +309,12 @@ HistoryWriter::write_row(const ExplicitSolver &s)
   for (unsigned int k = 0; k < model.scene.boundary_conditions.size(); ++k)
     for (unsigned int d = 0; d < 3; ++d)
       *out << ',' << (k < s.condition_reaction.size() ? s.condition_reaction[k][d] : 0.0);
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].debonding)
+    {
+      const auto t = interface_totals(model, s, k);
+      *out << ',' << t[0] << ',' << t[1] << ',' << t[2];
+    }
   // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
   for (const auto &p : model.probes)
     for (unsigned int d = 0; d < 3; ++d)
@@ -338,6 +383,18 @@ write_summary(const std::string &file,
       << ", \"external_work\": " << num(e.external_work)
       << ", \"reaction_work\": " << num(e.reaction_work)
       << ", \"initial_kinetic\": " << num(e.initial_kinetic) << "},\n"
+      << "  \"interfaces\": [";
+  bool first = true;
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].debonding)
+    {
+      const auto t = interface_totals(model, s, k);
+      out << (first ? "" : ", ") << "{\"interface\": " << k + 1
+          << ", \"debonded_area\": " << num(t[0]) << ", \"fracture_energy\": " << num(t[1])
+          << ", \"friction_work\": " << num(t[2]) << "}";
+      first = false;
+    }
+  out << "],\n"
       << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
       << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << "\n"
       << "}\n";

@@ -5,6 +5,7 @@
  * series (plies.pvd), the interface surfaces (interfaces.pvd), history.csv and
  * summary.json. Reads the model and the solver; changes neither.
  */
+#include <array>
 #include <iosfwd>
 #include <string>
 #include <utility>
@@ -53,6 +54,11 @@ private:
   const Model &model;
   std::ostream *out;
 };
+
+/// Debonded area (m^2), released fracture energy and frictional work (J) of debonding
+/// interface @p k, summed over its points.
+std::array<double, 3>
+interface_totals(const Model &model, const ExplicitSolver &solver, unsigned int k);
 
 /// Facts of a finished (or failed) run for summary.json.
 struct RunFacts
