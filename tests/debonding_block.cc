@@ -14,7 +14,8 @@ pull(const std::string &law,
      bool mode_two,
      double stiffness = 1e15,
      double strength_normal = 80e6,
-     double speed = 1.0)
+     double speed = 1.0,
+     const std::string &crack = "")
 {
   const std::string interface =
       "subsection Interfaces\n set Law = " + law +
@@ -23,7 +24,7 @@ pull(const std::string &law,
       "\n set Mode I fracture energy = 969\n set Mode II fracture energy = 1719\n"
       " set BK exponent = 2.284\n set Normal stiffness = " +
       std::to_string(stiffness) + "\n set Tangential stiffness = " + std::to_string(stiffness) +
-      "\nend\n";
+      "\n set Initial crack = " + crack + "\nend\n";
   // Mode I: normal motion only, symmetry planes x = 0 and y = 0, so that the plies are
   // in uniform uniaxial stress and every interface point opens alike. Mode II: the
   // outer faces held and moved rigidly.
@@ -51,7 +52,8 @@ pull(const std::string &law,
   const Scene scene = read_scene_from_string(text, "debonding block");
   const Model model(scene);
   ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
-  const double area = 4e-6, G = mode_two ? 1719 : 969;
+  // A pre-crack x < 1e-3 holds the nodal points of the edge x = 0: a quarter of the area.
+  const double area = crack.empty() ? 4e-6 : 3e-6, G = mode_two ? 1719 : 969;
   const double strength =
       mode_two ? (strength_normal == 80e6 ? 100e6 : strength_normal) : strength_normal;
   double peak = 0, max_balance = 0;
@@ -85,6 +87,7 @@ pull(const std::string &law,
     debonded += mode_two ? s.debonded : damage_of(model.interfaces[0].cohesive, s) >= 1;
   const std::string what =
       law + (mode_two ? ", mode II" : ", mode I") + " block" +
+      (crack.empty() ? std::string() : ", pre-crack " + crack) +
       (stiffness != 1e15 ? fmt(", penalty %.0e N/m^3", stiffness) : std::string());
   std::printf("%s: %lu steps of %.3g s\n", what.c_str(), solver.n_steps, solver.dt);
   check(debonded == model.interfaces[0].paired.points.n_points,
@@ -94,7 +97,9 @@ pull(const std::string &law,
   // and the plies' stress waves add a little dynamic opening.
   check_relative(what + ": released fracture energy per area (J/m^2)",
                  solver.energies.fracture / area, G, 0.01);
-  if (!mode_two)
+  if (!crack.empty())
+    ; // the pre-crack makes the stress over the rest non-uniform: no peak check
+  else if (!mode_two)
     // Uniform uniaxial stress, every point at its peak together; sampled at the steps,
     // so within the softening over one step (up to 0.3 % for the softest penalty).
     check_relative(what + ": peak mean interface traction (Pa)", peak, strength, 5e-3);
@@ -122,5 +127,7 @@ main()
   // (shear too) that even 1e12 keeps the onset gap (10 um) below the final one (194 um).
   for (const double k : {1e12, 1e13, 1e14, 1e15, 1e16})
     pull("mi-crisfield", false, k, 10e6, 1.0);
+  // A pre-cracked quarter starts debonded and releases nothing.
+  pull("benzeggagh-kenane", false, 1e15, 80e6, 1.0, "x < 1e-3");
   return finish();
 }

@@ -200,6 +200,10 @@ declare_all(Declarations &d)
   d.add("Contact stiffness", "0", Patterns::Double(0, max_double), "N/m^3",
         "Penalty alpha_N against interpenetration and alpha_T of the stick predictor after "
         "debonding; 0 takes the normal and the tangential stiffness.");
+  d.add("Initial crack", "", anything, "",
+        "Expression in x, y, z (reference coordinates): the interface points where it is non-zero "
+        "start debonded (a pre-crack, e.g. 'x < 0.0329' for a DCB); empty: none. Debonding laws "
+        "only.");
   d.add("Quadrature", "nodal", Patterns::Selection("nodal|gauss"), "",
         "Integration of the interface over the faces of the finer ply: 'nodal' (Newton-Cotes / "
         "Gauss-Lobatto points at the face nodes, one point per node; free of the traction "
@@ -511,6 +515,9 @@ build_scene(ParameterHandler &prm, const std::string &file)
   s.interfaces.bk_exponent = prm.get_double("BK exponent");
   s.interfaces.friction = prm.get_double("Friction coefficient");
   s.interfaces.contact_stiffness = prm.get_double("Contact stiffness");
+  s.interfaces.initial_crack = prm.get("Initial crack");
+  if (!s.interfaces.initial_crack.empty())
+    check_expression(s.interfaces.initial_crack, "Interfaces / Initial crack");
   if (s.interfaces.law == InterfaceSpec::Law::mi_crisfield ||
       s.interfaces.law == InterfaceSpec::Law::benzeggagh_kenane)
     AssertThrow(

@@ -42,7 +42,12 @@ ExplicitSolver::ExplicitSolver(const Model &m, const double time_step, const uns
   interface_state.resize(model.interfaces.size());
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     if (model.interfaces[k].debonding)
-      interface_state[k].resize(model.interfaces[k].paired.points.n_points);
+    {
+      const auto &ip = model.interfaces[k].paired.points;
+      interface_state[k].resize(ip.n_points);
+      for (unsigned int p = 0; p < ip.n_points; ++p)
+        interface_state[k][p].debonded = model.interfaces[k].initially_debonded[p];
+    }
 }
 
 void

@@ -98,6 +98,22 @@ Model::Model(const Scene &s) : scene(s)
           throw InputError("bad input in " + scene.file + ": section 'Interfaces', interface " +
                            std::to_string(p + 1) + ": " + m.str());
         }
+        // The pre-crack: points whose reference position lies in the region.
+        mi.initially_debonded.assign(mi.paired.points.n_points, false);
+        if (!is.initial_crack.empty())
+        {
+          const auto crack = region_function(is.initial_crack);
+          const auto &ip = mi.paired.points;
+          for (unsigned int q = 0; q < ip.n_points; ++q)
+          {
+            dealii::Point<3> x;
+            for (unsigned int a = 0; a < ip.slave_per_point; ++a)
+              for (unsigned int d = 0; d < 3; ++d)
+                x[d] += ip.slave_values[q * ip.slave_per_point + a] *
+                        X[3 * ip.slave_nodes[q * ip.slave_per_point + a] + d];
+            mi.initially_debonded[q] = crack->value(x) != 0;
+          }
+        }
         // The contact penalty may be stiffer than the tie: the stable step sees the larger.
         mi.law.normal_stiffness = std::max(c.stiffness_normal, c.contact_normal);
         mi.law.tangential_stiffness = std::max(c.stiffness_shear, c.contact_shear);

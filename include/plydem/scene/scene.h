@@ -121,6 +121,7 @@ struct InterfaceSpec
   double bk_exponent = 2;          ///< Benzeggagh-Kenane eta
   double friction = 0.3;           ///< Coulomb coefficient after debonding
   double contact_stiffness = 0;    ///< N/m^3; 0: the normal stiffness
+  std::string initial_crack; ///< expression in x, y, z: points where it is non-zero start debonded
 };
 
 /// Hoffman plasticity (paper section 5) of the plies whose material has strengths.

@@ -25,6 +25,8 @@ struct ModelInterface
   /// A debonding law (Mi-Crisfield or Benzeggagh-Kenane); otherwise the plies are tied.
   bool debonding = false;
   CohesiveParameters cohesive;
+  /// Points inside the scene's initial crack (they start debonded).
+  std::vector<bool> initially_debonded;
 };
 
 /// A constrained degree of freedom (global dof = 3 node + component).
