@@ -97,13 +97,12 @@ pull(const std::string &law,
   // and the plies' stress waves add a little dynamic opening.
   check_relative(what + ": released fracture energy per area (J/m^2)",
                  solver.energies.fracture / area, G, 0.01);
-  if (!crack.empty())
-    ; // the pre-crack makes the stress over the rest non-uniform: no peak check
-  else if (!mode_two)
+  // (With a pre-crack the stress over the rest is not uniform: no peak check.)
+  if (crack.empty() && !mode_two)
     // Uniform uniaxial stress, every point at its peak together; sampled at the steps,
     // so within the softening over one step (up to 0.3 % for the softest penalty).
     check_relative(what + ": peak mean interface traction (Pa)", peak, strength, 5e-3);
-  else
+  else if (crack.empty())
     // Shear through a block with free ends is not uniform (shear lag): the mean
     // traction at the peak stays below the strength.
     check(peak <= strength * 1.02 && peak > 0.9 * strength,
