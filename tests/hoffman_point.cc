@@ -193,13 +193,8 @@ main()
       for (int i = 0; i < 6; ++i)
         dir[i] = r(rng) * (i < 3 ? 1.0 : 0.3);
       // Scale to the surface along dir, then beyond.
-      double a2 = 0, a1 = 0;
-      for (int i = 0; i < 6; ++i)
-      {
-        for (int j = 0; j < 6; ++j)
-          a2 += 0.5 * dir[i] * m0.P[6 * i + j] * dir[j];
-        a1 += m0.p[i] * dir[i];
-      }
+      double a2, a1;
+      hoffman_terms(m0, dir, a2, a1);
       const double t = (-a1 + std::sqrt(a1 * a1 + 4 * a2)) / (2 * a2);
       for (int i = 0; i < 6; ++i)
         trial[i] = factor * t * dir[i];
@@ -213,13 +208,8 @@ main()
       max_iterations = std::max(max_iterations, status.iterations);
       max_substeps = std::max(max_substeps, status.substeps);
       // |Phi| relative to the size of its quadratic and linear terms.
-      double quad = 0, lin = 0;
-      for (int i = 0; i < 6; ++i)
-      {
-        for (int j = 0; j < 6; ++j)
-          quad += 0.5 * sigma[i] * m0.P[6 * i + j] * sigma[j];
-        lin += m0.p[i] * sigma[i];
-      }
+      double quad, lin;
+      hoffman_terms(m0, sigma, quad, lin);
       worst_phi =
           std::max(worst_phi, std::abs(quad + lin - 1) / (1 + std::abs(quad) + std::abs(lin)));
       // Flow along dPhi/dsigma = P sigma + p: |dep x n| / (|dep| |n|) via the Gram form.

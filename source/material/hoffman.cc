@@ -255,16 +255,23 @@ make_hoffman_model(const std::array<double, 36> &ply_C,
 double
 hoffman_index(const HoffmanModel &m, const double sigma[6], const double s)
 {
-  double q = 0, l = 0;
+  double quadratic, linear;
+  hoffman_terms(m, sigma, quadratic, linear);
+  return quadratic / (s * s) + linear / s;
+}
+
+void
+hoffman_terms(const HoffmanModel &m, const double sigma[6], double &quadratic, double &linear)
+{
+  quadratic = linear = 0;
   for (unsigned int i = 0; i < 6; ++i)
   {
     double r = 0;
     for (unsigned int j = 0; j < 6; ++j)
       r += m.P[6 * i + j] * sigma[j];
-    q += sigma[i] * r;
-    l += m.p[i] * sigma[i];
+    quadratic += 0.5 * sigma[i] * r;
+    linear += m.p[i] * sigma[i];
   }
-  return 0.5 * q / (s * s) + l / s;
 }
 
 ReturnStatus
@@ -286,15 +293,33 @@ hoffman_return(const HoffmanModel &m,
   if (hoffman_index(m, sigma_trial, 1 + m.hardening * kappa) <= 1 + m.tolerance)
     return status;
   status.code = ReturnStatus::plastic;
-  Vec6 start, increment;
+  Vec6 start = Vec6::Zero(), increment;
   for (unsigned int i = 0; i < 6; ++i)
-  {
-    start(i) = sigma_start[i];
-    increment(i) = sigma_trial[i] - sigma_start[i];
-  }
+    increment(i) = sigma_trial[i];
   // Substepping: n equal parts of the elastic trial increment C d eps, each returned.
+  // The first try (n = 1) is the full backward Euler step from the trial stress and
+  // needs no start.
   for (unsigned int n = 1; n <= m.max_substeps; n *= 2)
   {
+    if (n == 2)
+    {
+      // The start of the increment: the given one, or where the radial path from the
+      // unstressed state to the trial stress meets the current surface (admissible).
+      double a2, a1, t = 1;
+      hoffman_terms(m, sigma_trial, a2, a1);
+      const double sc = 1 + m.hardening * kappa;
+      a2 /= sc * sc;
+      a1 /= sc;
+      // a2 t^2 + a1 t - 1 = 0 for the scale t in (0, 1] of the trial stress.
+      if (!sigma_start)
+        t = std::min(
+            1.0, std::max(0.0, a2 > 0 ? (-a1 + std::sqrt(a1 * a1 + 4 * a2)) / (2 * a2) : 1 / a1));
+      for (unsigned int i = 0; i < 6; ++i)
+      {
+        start(i) = sigma_start ? sigma_start[i] : t * sigma_trial[i];
+        increment(i) = sigma_trial[i] - start(i);
+      }
+    }
     status.substeps = n;
     Vec6 s = start, dep_total = Vec6::Zero();
     double k = kappa;
@@ -368,29 +393,9 @@ hoffman_update(const HoffmanModel &m,
 {
   double trial[6], sigma[6], dep[6], dep_global[6];
   rotate_stress_z(stress, m.angle, trial);
-  // The start of the increment for substeps: the point where the radial path from the
-  // unstressed state to the trial stress meets the current surface (admissible; the
-  // stress of the previous step is not stored).
-  const double s = 1 + m.hardening * kappa;
-  const double a2 = 0.5 *
-                    [&]
-  {
-    double q = 0;
-    for (unsigned int i = 0; i < 6; ++i)
-      for (unsigned int j = 0; j < 6; ++j)
-        q += trial[i] * m.P[6 * i + j] * trial[j];
-    return q;
-  }() / (s * s);
-  double a1 = 0;
-  for (unsigned int i = 0; i < 6; ++i)
-    a1 += m.p[i] * trial[i] / s;
-  // a2 t^2 + a1 t - 1 = 0 for the scale t in (0, 1] of the trial stress.
-  const double t = a2 > 0 ? (-a1 + std::sqrt(a1 * a1 + 4 * a2)) / (2 * a2) : 1 / a1;
-  double start[6];
-  for (unsigned int i = 0; i < 6; ++i)
-    start[i] = std::min(1.0, std::max(0.0, t)) * trial[i];
+  // The stress of the previous step is not stored: substeps start on the radial path.
   double dk;
-  const ReturnStatus status = hoffman_return(m, start, trial, kappa, sigma, dep, dk);
+  const ReturnStatus status = hoffman_return(m, nullptr, trial, kappa, sigma, dep, dk);
   if (status.code == ReturnStatus::elastic)
     return status;
   rotate_stress_z(sigma, -m.angle, stress);

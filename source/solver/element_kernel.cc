@@ -7,6 +7,32 @@ namespace plydem
 namespace
 {
 /**
+ * Hoffman index of a laminate-frame stress (components 11 22 33 23 13 12) with the
+ * strengths scaled by @p scale. P_global and p_global have the monoclinic structure of
+ * a stiffness rotated about z (11 22 33 12 do not couple with 23 13): 20 products.
+ */
+inline double
+laminate_index(const HoffmanModel &m,
+               const double s0,
+               const double s1,
+               const double s2,
+               const double s3,
+               const double s4,
+               const double s5,
+               const double scale)
+{
+  const double *P = m.P_global.data();
+  const double *p = m.p_global.data();
+  const double quad = s0 * (P[0] * s0 + P[1] * s1 + P[2] * s2 + P[5] * s5) +
+                      s1 * (P[6] * s0 + P[7] * s1 + P[8] * s2 + P[11] * s5) +
+                      s2 * (P[12] * s0 + P[13] * s1 + P[14] * s2 + P[17] * s5) +
+                      s5 * (P[30] * s0 + P[31] * s1 + P[32] * s2 + P[35] * s5) +
+                      s3 * (P[21] * s3 + P[22] * s4) + s4 * (P[27] * s3 + P[28] * s4);
+  const double lin = p[0] * s0 + p[1] * s1 + p[2] * s2 + p[5] * s5;
+  return 0.5 * quad / (scale * scale) + lin / scale;
+}
+
+/**
  * Return mapping of one point whose trial stress @p s = C e (e: total minus stored
  * plastic strain) exceeds the Hoffman surface: updates the stored plastic strain and
  * kappa (first marking the cell as yielded), and leaves in @p e and @p s the elastic
@@ -78,16 +104,7 @@ point_stress(const ElementBlock &b,
   {
     const HoffmanModel &m = b.plastic->model;
     const double scale = kappa ? 1 + m.hardening * *kappa : 1.0;
-    double quad = 0, lin = 0;
-    for (int I = 0; I < 6; ++I)
-    {
-      double r = 0;
-      for (int J = 0; J < 6; ++J)
-        r += m.P_global[6 * I + J] * s[J];
-      quad += s[I] * r;
-      lin += m.p_global[I] * s[I];
-    }
-    if (0.5 * quad / (scale * scale) + lin / scale > 1 + m.tolerance)
+    if (laminate_index(m, s[0], s[1], s[2], s[3], s[4], s[5], scale) > 1 + m.tolerance)
       yield_point(b, c, q, e, s, totals, jxw);
   }
   return 0.5 * (s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] + s[5] * e[5]);
@@ -177,19 +194,8 @@ forces_fixed(const ElementBlock &b,
       bool any = false;
       for (int q = 0; q < NQ; ++q)
       {
-        // P_global and p_global have the monoclinic structure of the stiffness.
-        const double *Pg = m.P_global.data();
-        double quad = 0, lin = 0;
-        for (int I : in_plane)
-        {
-          quad += sv[I][q] * (Pg[6 * I + 0] * sv[0][q] + Pg[6 * I + 1] * sv[1][q] +
-                              Pg[6 * I + 2] * sv[2][q] + Pg[6 * I + 5] * sv[5][q]);
-          lin += m.p_global[I] * sv[I][q];
-        }
-        quad += sv[3][q] * (Pg[6 * 3 + 3] * sv[3][q] + Pg[6 * 3 + 4] * sv[4][q]) +
-                sv[4][q] * (Pg[6 * 4 + 3] * sv[3][q] + Pg[6 * 4 + 4] * sv[4][q]);
         const double scale = hardening ? 1 + m.hardening * kappa[q] : 1.0;
-        F[q] = 0.5 * quad / (scale * scale) + lin / scale;
+        F[q] = laminate_index(m, sv[0][q], sv[1][q], sv[2][q], sv[3][q], sv[4][q], sv[5][q], scale);
         any = any || F[q] > 1 + m.tolerance;
       }
       if (any)

@@ -69,6 +69,10 @@ make_hoffman_model(const std::array<double, 36> &ply_stiffness,
 double
 hoffman_index(const HoffmanModel &model, const double sigma[6], double s = 1);
 
+/// The quadratic and the linear part of the index at scale 1: 1/2 sigma P sigma, p sigma.
+void
+hoffman_terms(const HoffmanModel &model, const double sigma[6], double &quadratic, double &linear);
+
 /// Outcome of a return mapping.
 struct ReturnStatus
 {
@@ -89,7 +93,9 @@ struct ReturnStatus
  * @p d_eps_p = d lambda (P sigma + p) (eq. 26) and the increment of kappa. Newton on
  * d lambda (eqs. 28-29), safeguarded by bisection; if it does not converge the strain
  * increment is split into 2, 4, ... max_substeps parts. Below yield the trial stress is
- * returned unchanged with status elastic.
+ * returned unchanged with status elastic. @p sigma_start may be null: substeps then
+ * start where the radial path from the unstressed state to the trial stress meets the
+ * current surface (it is only computed when a substep is needed).
  */
 ReturnStatus
 hoffman_return(const HoffmanModel &model,
