@@ -19,6 +19,8 @@ add_library(plydem_lib STATIC ${PLYDEM_SOURCES})
 target_include_directories(plydem_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(plydem_lib Eigen3::Eigen)
 target_compile_options(plydem_lib PRIVATE ${PLYDEM_WARNINGS})
+# INCLUDE in a scene may reach the scenes shipped under prm/.
+target_compile_definitions(plydem_lib PRIVATE PLYDEM_PRM_DIR="${CMAKE_SOURCE_DIR}/prm")
 deal_ii_setup_target(plydem_lib)
 
 # The explicit-step kernels include no deal.II header, so they may be compiled for

@@ -44,3 +44,8 @@ add_test(NAME enf COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/enf.
 add_test(NAME mmb COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mmb.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mmb)
 plydem_test(sliding_interface)
+# Hostile input: seeded mutations of the quick-start scene under --check and short runs
+# (two at a time).
+add_test(NAME fuzz_scene COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scene.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scene)
+set_tests_properties(fuzz_scene PROPERTIES PROCESSORS 2)

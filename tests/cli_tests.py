@@ -79,6 +79,129 @@ BAD = {
                                        "end\nsubsection Laminate\n  set Material = user\nend\n", "Material 'user'"),
 }
 
+# Hostile input (each a case of the project's issue): every one exits 2 naming the file
+# and the entry, writes nothing, under a run and under --check, and shows no deal.II
+# internal error. (extra scene text, modes, strings the message must hold)
+PASSWD_FIRST_LINE = open("/etc/passwd").readline().strip()
+HOSTILE = {
+    "tiny fixed time step": ("subsection Time\n  set Time step = 1e-25\nend\n", "both",
+                             ["Time / Time step' = 1e-25", "steps", "allowed"]),
+    "grading that makes the step tiny": ("subsection Mesh\n  set Cells in x = 100\n  set Cells in y = 100\n"
+                                         "  set Grading = point\n  set Grading exponent = 10\nend\n", "both",
+                                         ["Mesh / Grading exponent' = 10", "100 cells", "steps"]),
+    "density that makes the step tiny": ("subsection User material\n  set Density = 1e-300\nend\n"
+                                         "subsection Laminate\n  set Material = user\nend\n", "both",
+                                         ["User material / Density' = 1e-300", "steps"]),
+    "end time shorter than a step": ("subsection Time\n  set End time = 1e-30\nend\n", "both",
+                                     ["Time / End time' = 1e-30", "do nothing"]),
+    "scene that includes itself": ("INCLUDE scene.prm\n", "both", ["includes itself"]),
+    "length of 1e300": ("subsection Laminate\n  set Length x = 1e300\nend\n", "both", ["Length x", "1e300"]),
+    "lengths of 1e150": ("subsection Laminate\n  set Length x = 1e150\n  set Length y = 1e150\nend\n", "both",
+                         ["Length x", "1e150"]),
+    "nu23 = -1": ("subsection User material\n  set nu23 = -1\nend\nsubsection Laminate\n  set Material = user\nend\n",
+                  "both", ["User material / nu23' = -1", "positive definite"]),
+    "NaN ply angle": ("subsection Laminate\n  set Layup = nan/90\nend\n", "both", ["Layup", "'nan'", "allowed"]),
+    "two billion cells": ("subsection Mesh\n  set Cells in x = 2000000000\nend\n", "both", ["cells", "Cells in x"]),
+    "a model larger than the memory": ("subsection Mesh\n  set Cells in x = 5000\n  set Cells in y = 5000\n"
+                                       "  set Cells per ply thickness = 4\nend\n",
+                                       "both", ["MiB", "MemAvailable", "Cells in x"]),
+    "runaway layup": ("subsection Laminate\n  set Layup = [0/90]100000\nend\n", "both",
+                      ["Layup' = '[0/90]100000'", "at most 1000"]),
+    "INCLUDE /etc/passwd": ("INCLUDE /etc/passwd\n", "both", ["INCLUDE '/etc/passwd'", ".prm"]),
+    "INCLUDE of a file that is no scene": ("INCLUDE notes.prm\n", "both", ["notes.prm", "not a parameter file"]),
+    "INCLUDE outside the scene's directory": ("INCLUDE ../elsewhere.prm\n", "both",
+                                              ["INCLUDE '../elsewhere.prm'", "scene's directory"]),
+    "NaN initial velocity": ("subsection Initial velocity 1\n  set Region = 1\n  set Velocity x = sqrt(-1)\nend\n",
+                             "both", ["Initial velocity 1 / Velocity x' = 'sqrt(-1)'", "nan"]),
+    "infinite time function": ("subsection Load 1\n  set Time function = expr(1/0)\nend\n", "both",
+                               ["Load 1 / Time function' = 'expr(1/0)'", "inf"]),
+    "region that is NaN at some nodes": ("subsection Boundary condition 2\n  set Type = fixed\n"
+                                         "  set Region = abs(x - 0.005) < 1e-9 ? sqrt(-1) : 0\nend\n", "both",
+                                         ["Boundary condition 2 / Region'", "at the node"]),
+    "initial crack with a tied law": ("subsection Interfaces\n  set Initial crack = x < 0.005\nend\n", "both",
+                                      ["Interfaces / Initial crack' = 'x < 0.005'", "'tied'"]),
+    "probe 100 m outside the body": ("subsection Output\n  set Probes = far: 100, 0, 0\nend\n", "both",
+                                     ["Output / Probes", "'far'", "one cell size"]),
+    "probe names given twice": ("subsection Output\n  set Probes = tip: 0, 0, 0; tip: 0.01, 0, 0\nend\n", "both",
+                                ["Output / Probes", "'tip'", "twice"]),
+    "zero modulus": ("subsection User material\n  set E2 = 0\nend\nsubsection Laminate\n  set Material = user\nend\n",
+                     "both", ["User material / E2' = 0"]),
+    "fracture energy too small for the strength": (
+        "subsection Interfaces\n  set Law = benzeggagh-kenane\n  set Normal strength = 80e6\n  set Shear strength = 100e6\n"
+        "  set Mode I fracture energy = 1e-6\n  set Mode II fracture energy = 1719\nend\n", "both",
+        ["Interfaces / Mode I fracture energy' = 1e-06", "Normal strength' = 8e+07", "allowed"]),
+    "binary bytes in a value": ("subsection Laminate\n  set Layup = 0/\x01\xff/90\nend\n", "check", ["Layup", "\\x01"]),
+    "a very long value": ("subsection Boundary condition 2\n  set Type = fixed\n  set Region = x <<< " + "1 + " * 3000 +
+                          "1\nend\n", "check", ["Boundary condition 2 / Region", "..."]),
+}
+
+
+def printable_utf8(data):
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        return False
+    return all(c == "\n" or c.isprintable() for c in text)
+
+
+def hostile_case(tmp, name, extra, mode, needles):
+    d = os.path.join(tmp, "hostile", name.replace(" ", "_").replace("/", "_"))
+    os.makedirs(d)
+    with open(os.path.join(d, "scene.prm"), "wb") as f:
+        f.write((SMALL + extra).encode("latin-1"))
+    with open(os.path.join(d, "notes.prm"), "w") as f:
+        f.write(open("/etc/passwd").read())
+    with open(os.path.join(os.path.dirname(d), "elsewhere.prm"), "w") as f:
+        f.write("subsection Time\n  set End time = 1e-6\nend\n")
+    for args in ([["scene.prm"]] if mode != "check" else []) + [["--check", "scene.prm"]]:
+        p = subprocess.run([plydem] + args, cwd=d, capture_output=True)
+        err = p.stderr.decode("utf-8", "replace")
+        what = f"{name} ({' '.join(args[:-1]) or 'run'})"
+        check(p.returncode == 2, f"{what}: exit code {p.returncode} (expected 2)")
+        missing = [n for n in needles + ["scene.prm"] if n not in err]
+        check(not missing, f"{what}: message names {needles}: {err.strip()[:600]!r}")
+        check("contact the" not in err and "internal error" not in err, f"{what}: no internal error text")
+        check(PASSWD_FIRST_LINE not in err and printable_utf8(p.stderr), f"{what}: no file content or raw bytes echoed")
+        check(len(err) < 3000, f"{what}: message of {len(err)} characters")
+        check(not os.path.exists(os.path.join(d, "out")) and not os.path.exists(os.path.join(d, "output")),
+              f"{what}: nothing written")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    for name, (extra, mode, needles) in HOSTILE.items():
+        hostile_case(tmp, name, extra, mode, needles)
+
+    # A directory given as the scene file is refused, and nothing (./output) is written.
+    d = os.path.join(tmp, "directory")
+    os.makedirs(os.path.join(d, "scene_dir"))
+    for args in (["scene_dir"], ["--check", "scene_dir"]):
+        code, out, err = run(args, d)
+        check(code == 2 and "scene_dir" in err and "directory" in err and not os.path.exists(os.path.join(d, "output")),
+              f"a directory as the scene file ({' '.join(args)}): exit {code}, {err.strip()!r}, nothing written")
+
+    # --check lists overridden entries with their lines, and warns above 1e8 steps.
+    d = os.path.join(tmp, "overrides")
+    os.makedirs(os.path.join(d, "sub"))
+    with open(os.path.join(d, "sub", "common.prm"), "w") as f:
+        f.write("# shared settings\nsubsection Time\n  set End time = 3e-6\nend\n")
+    with open(os.path.join(d, "scene.prm"), "w") as f:
+        f.write(SMALL + "INCLUDE sub/common.prm\nsubsection Time\n  set End time = 4e-6\nend\n")
+    line = SMALL.splitlines().index("  set End time = 2e-6") + 1
+    n = len(SMALL.splitlines())
+    code, out, err = run(["--check", "scene.prm"], d)
+    check(code == 0 and f"overridden: 'Time / End time' = 2e-6 (line {line}) by 3e-6 (sub/common.prm line 3)" in out
+          and f"overridden: 'Time / End time' = 3e-6 (sub/common.prm line 3) by 4e-6 (line {n + 3})" in out
+          and " to 4e-06 s" in out,
+          f"--check lists overridden entries (an INCLUDE below the scene's directory is read): exit {code} {err.strip()}")
+    with open(os.path.join(d, "many.prm"), "w") as f:
+        f.write(SMALL + "subsection Time\n  set Time step = 1e-14\nend\n")
+    code, out, err = run(["--check", "many.prm"], d)
+    check(code == 0 and "WARNING: more than 1e+08 steps" in out, f"--check warns above 1e8 steps: exit {code} {err.strip()}")
+    with open(os.path.join(d, "shipped.prm"), "w") as f:
+        f.write(f"INCLUDE {os.path.join(source, 'prm', 'quickstart.prm')}\n")
+    code, out, err = run(["--check", "shipped.prm"], d)
+    check(code == 0 and "plies            4" in out, f"INCLUDE of a scene under prm/ by its absolute name: exit {code} {err.strip()}")
+
 with tempfile.TemporaryDirectory() as tmp:
     for name, (extra, entry) in BAD.items():
         d = os.path.join(tmp, name.replace(" ", "_"))
@@ -154,14 +277,15 @@ with tempfile.TemporaryDirectory() as tmp:
     vtu = open(os.path.join(o, "ply1_00001.vtu")).read()
     check(all(n in vtu for n in ["displacement", "velocity", "strain_11", "stress_12", "ply"]), "ply VTU fields")
 
-    # Numerical failure: a load amplitude that turns into NaN after 1 us.
+    # Numerical failure: a finite load amplitude that after 1 us is large enough to make
+    # the displacements overflow (a NaN amplitude is refused as input).
     d = os.path.join(tmp, "nan")
     os.makedirs(d)
     with open(os.path.join(d, "scene.prm"), "w") as f:
-        f.write(SMALL + "subsection Load 1\n  set Time function = expr(t < 1e-6 ? 1 : sqrt(-1))\nend\n")
+        f.write(SMALL + "subsection Load 1\n  set Time function = expr(t < 1e-6 ? 1 : 1e300)\nend\n")
     code, out, err = run(["scene.prm"], d)
     check(code == 3, f"NaN load: exit code {code} (expected 3)")
-    check("non-finite" in out and "t = " in out and "ply " in out, "NaN load: the message says what, when and where")
+    check("non-finite" in out and "t = " in out and "in the loads" in out, "NaN load: the message says what, when and where")
     s = json.load(open(os.path.join(d, "out", "summary.json")))
     check(s["status"] == "numerical_failure", "NaN load: summary says numerical_failure")
     good = os.path.join(d, "out", "ply1_last_good.vtu")

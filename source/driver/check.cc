@@ -1,3 +1,4 @@
+#include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
 #include <plydem/scene/parameters.h>
 #include <plydem/solver/model.h>
@@ -13,12 +14,18 @@ namespace plydem
 void
 check_scene(const Scene &scene, std::ostream &out)
 {
-  const Model model(scene);
-  const double dt = choose_time_step(model);
   const auto threads = scene.time.threads > 0 ? scene.time.threads
                                               : std::max(1u, std::thread::hardware_concurrency());
-  out << "scene " << scene.file << ": valid\n"
-      << "  plies            " << model.plies.size() << "\n"
+  // Before the model is built: one that cannot fit is refused, not allocated.
+  const ModelSize size = check_model_size(scene, threads);
+  const Model model(scene);
+  const double dt = choose_time_step(model);
+  const unsigned long n_steps = check_step_count(model, dt);
+  out << "scene " << scene.file << ": valid\n";
+  for (const auto &o : scene.overridden)
+    out << "  overridden: '" << o.entry << "' = " << o.value << " (" << o.place << ") by "
+        << o.new_value << " (" << o.new_place << ")\n";
+  out << "  plies            " << model.plies.size() << "\n"
       << "  cells            " << model.n_cells() << "\n"
       << "  nodes            " << model.n_nodes << " (" << 3 * model.n_nodes
       << " degrees of freedom)\n"
@@ -94,10 +101,17 @@ check_scene(const Scene &scene, std::ostream &out)
       << "  limited by       " << model.stable_step.limited_by << "\n"
       << "  time step        " << dt << " s ("
       << (scene.time.automatic_step ? "automatic" : "fixed") << ")\n"
-      << "  steps            " << static_cast<unsigned long>(std::ceil(scene.time.end_time / dt))
-      << " to " << scene.time.end_time << " s\n"
-      << "  memory estimate  " << std::fixed << std::setprecision(1)
-      << model.memory_estimate(threads) / 1048576.0 << " MiB\n"
+      << "  steps            " << n_steps << " to " << scene.time.end_time << " s\n";
+  if (n_steps > many_steps)
+    out << "  WARNING: more than " << many_steps
+        << " steps; the run will take long (a longer step needs larger or fewer cells, or a "
+           "shorter 'Time / End time')\n";
+  const double available = available_memory();
+  out << "  memory estimate  " << std::fixed << std::setprecision(1) << size.bytes / 1048576.0
+      << " MiB for a run on " << threads << " thread(s) (";
+  if (available > 0)
+    out << available / 1048576.0 << " MiB available; ";
+  out << "the model alone " << model.memory_estimate(threads) / 1048576.0 << " MiB)\n"
       << std::defaultfloat;
 }
 } // namespace plydem

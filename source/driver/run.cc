@@ -1,3 +1,4 @@
+#include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
 #include <plydem/io/output.h>
 #include <plydem/scene/parameters.h>
@@ -38,12 +39,15 @@ run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
 {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  check_model_size(scene, options.threads > 0 ? options.threads
+                          : scene.time.threads > 0
+                              ? scene.time.threads
+                              : std::max(1u, std::thread::hardware_concurrency()));
   const Model model(scene);
   const double dt = choose_time_step(model);
+  const unsigned long n_total = check_step_count(model, dt);
   ExplicitSolver solver(model, dt, options.threads);
   const auto &out_spec = scene.output;
-  const unsigned long n_total =
-      static_cast<unsigned long>(std::ceil(scene.time.end_time / dt - 1e-9));
 
   if (!options.quiet)
     log << "plydem: " << scene.file << ": " << model.plies.size() << " plies, " << model.n_cells()

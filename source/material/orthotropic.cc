@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <sstream>
+#include <tuple>
 
 namespace plydem
 {
@@ -14,13 +16,58 @@ namespace
 constexpr unsigned int voigt[3][3] = {{0, 5, 4}, {5, 1, 3}, {4, 3, 2}};
 } // namespace
 
+void
+check_admissible(const OrthotropicMaterial &m, const std::string &prefix)
+{
+  using dealii::ExcMessage;
+  auto entry = [&](const std::string &name, const double value)
+  {
+    std::ostringstream s;
+    s << (prefix.empty() ? "material '" + m.name + "': " + name : "entry '" + prefix + name + "'")
+      << " = " << value;
+    return s.str();
+  };
+  const std::pair<const char *, double> moduli[6] = {
+      {"E1", m.E1}, {"E2", m.E2}, {"E3", m.E3}, {"G12", m.G12}, {"G13", m.G13}, {"G23", m.G23}};
+  for (const auto &[name, value] : moduli)
+  {
+    std::ostringstream s;
+    s << entry(name, value) << " Pa; allowed: a modulus > 0 and <= " << max_modulus << " Pa";
+    AssertThrow(value > 0 && value <= max_modulus, ExcMessage(s.str()));
+  }
+  AssertThrow(m.density > 0 && std::isfinite(m.density),
+              ExcMessage(entry("Density", m.density) + " kg/m^3; allowed: > 0"));
+  // The compliance scaled to a unit diagonal: its off-diagonal terms are
+  // -nu_ij sqrt(E_j / E_i), and it is positive definite when each is below 1 in
+  // magnitude and its determinant is positive.
+  const double n12 = m.nu12 * std::sqrt(m.E2 / m.E1), n13 = m.nu13 * std::sqrt(m.E3 / m.E1),
+               n23 = m.nu23 * std::sqrt(m.E3 / m.E2);
+  const std::tuple<const char *, double, double, const char *> pairs[3] = {
+      {"nu12", m.nu12, n12, "sqrt(E1/E2)"},
+      {"nu13", m.nu13, n13, "sqrt(E1/E3)"},
+      {"nu23", m.nu23, n23, "sqrt(E2/E3)"}};
+  for (const auto &[name, nu, n, bound] : pairs)
+  {
+    std::ostringstream s;
+    s << entry(name, nu) << ": allowed: |" << name << "| < " << bound << " = " << nu / n
+      << " (a positive definite compliance)";
+    AssertThrow(std::abs(n) < 1, ExcMessage(s.str()));
+  }
+  const double det = 1 - n12 * n12 - n13 * n13 - n23 * n23 - 2 * n12 * n13 * n23;
+  std::ostringstream s;
+  s << (prefix.empty() ? "material '" + m.name + "': nu12, nu13, nu23"
+                       : "entries '" + prefix + "nu12', 'nu13', 'nu23'")
+    << " = " << m.nu12 << ", " << m.nu13 << ", " << m.nu23
+    << " give 1 - nu12 nu21 - nu23 nu32 - nu13 nu31 - 2 nu21 nu32 nu13 = " << det
+    << "; allowed: >= " << min_compliance_determinant << " (a positive definite compliance)";
+  AssertThrow(det >= min_compliance_determinant, ExcMessage(s.str()));
+}
+
 Voigt66
 ply_stiffness(const OrthotropicMaterial &m)
 {
   using dealii::ExcMessage;
-  AssertThrow(m.E1 > 0 && m.E2 > 0 && m.E3 > 0 && m.G12 > 0 && m.G13 > 0 && m.G23 > 0,
-              ExcMessage("material '" + m.name + "': moduli must be positive"));
-  AssertThrow(m.density > 0, ExcMessage("material '" + m.name + "': density must be positive"));
+  check_admissible(m);
   Eigen::Matrix<double, 6, 6> S = Eigen::Matrix<double, 6, 6>::Zero();
   S(0, 0) = 1 / m.E1;
   S(1, 1) = 1 / m.E2;

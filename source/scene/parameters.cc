@@ -1,5 +1,6 @@
 #include <plydem/scene/materials.h>
 #include <plydem/scene/parameters.h>
+#include <plydem/scene/scene_file.h>
 #include <plydem/scene/text.h>
 #include <plydem/scene/time_function.h>
 
@@ -25,6 +26,18 @@ constexpr unsigned int n_bc_slots = 8;
 constexpr unsigned int n_load_slots = 4;
 constexpr unsigned int n_velocity_slots = 2;
 constexpr double max_double = std::numeric_limits<double>::max();
+/// Most plies of a layup: as many as the per-ply lists hold.
+constexpr unsigned long max_plies = 1000;
+/// Ply angles are degrees within one turn either way.
+constexpr double max_angle = 360;
+
+std::string
+too_many_plies(const std::string &layup, const std::size_t n)
+{
+  return "entry 'Laminate / Layup' = '" + printable(layup) + "' has " +
+         (n > max_plies ? "more than " + std::to_string(max_plies) : std::to_string(n)) +
+         " plies; allowed: at most " + std::to_string(max_plies);
+}
 
 /// What --print-parameters shows of one entry.
 struct EntryInfo
@@ -89,20 +102,22 @@ declare_all(Declarations &d)
   const Patterns::Double positive(0, max_double);
   const Patterns::Double any_double;
   const Patterns::Anything anything;
-  const Patterns::List double_list(Patterns::Double(0, max_double), 0, 1000);
   const Patterns::List integer_list(Patterns::Integer(1), 0, 1000);
 
+  // Sizes from a micrometre to a kilometre: beyond them volumes, masses and stiffnesses
+  // leave the range of doubles or the mesh of a ply is degenerate.
+  const Patterns::Double size(1e-6, 1e3);
   d.enter("Laminate");
-  d.add("Length x", "0.1", positive, "m",
-        "In-plane size of the laminate along x (it spans [0, Lx]).");
-  d.add("Length y", "0.1", positive, "m", "In-plane size along y (it spans [0, Ly]).");
+  d.add("Length x", "0.1", size, "m", "In-plane size of the laminate along x (it spans [0, Lx]).");
+  d.add("Length y", "0.1", size, "m", "In-plane size along y (it spans [0, Ly]).");
   d.add("Layup", "[0/90]s", anything, "degrees",
         "Fibre angles from the bottom ply (z = 0) up, separated by '/'. '90_2' repeats an angle, "
         "'+-45' stands for 45/-45, a bracketed group followed by 's' is mirrored "
-        "(symmetric layup) and by a number is repeated: [0/90]s = 0/90/90/0.");
-  d.add("Ply thickness", "0.25e-3", positive, "m",
+        "(symmetric layup) and by a number is repeated: [0/90]s = 0/90/90/0. Angles from -360 "
+        "to 360, at most 1000 plies.");
+  d.add("Ply thickness", "0.25e-3", size, "m",
         "Thickness of every ply not listed in 'Ply thicknesses'.");
-  d.add("Ply thicknesses", "", double_list, "m",
+  d.add("Ply thicknesses", "", Patterns::List(size, 0, 1000), "m",
         "Optional per-ply thicknesses, bottom first; empty or one value per ply.");
   d.add("Material", "T300/976", anything, "",
         "Material of every ply not listed in 'Ply materials': a preset (" + preset_names() +
@@ -338,21 +353,66 @@ get_vector(ParameterHandler &prm, const std::string &name)
   return v;
 }
 
+/// The corners of the laminate: nodes of every mesh, where an expression in x, y, z is
+/// first evaluated (the model evaluates it at every node).
+using Corners = std::vector<std::array<double, 3>>;
+
+Corners
+corners(const Scene &s)
+{
+  double height = 0;
+  for (const auto &p : s.plies)
+    height += p.thickness;
+  Corners c;
+  for (const double z : {0.0, height})
+    for (const double y : {0.0, s.length_y})
+      for (const double x : {0.0, s.length_x})
+        c.push_back({{x, y, z}});
+  return c;
+}
+
 void
-check_expression(const std::string &expr, const std::string &entry)
+check_expression(const std::string &expr, const std::string &entry, const Corners &points)
 {
   AssertThrow(!expr.empty(),
               ExcMessage("entry '" + entry + "' is empty; it needs an expression in x, y, z"));
+  dealii::FunctionParser<3> f;
   try
   {
-    dealii::FunctionParser<3> f;
+    const SilentStderr quiet;
     f.initialize("x,y,z", expr, {{"pi", M_PI}});
     (void)f.value(dealii::Point<3>(0.1, 0.2, 0.3));
   }
   catch (...)
   {
-    AssertThrow(false, ExcMessage("entry '" + entry + "' = '" + expr +
+    AssertThrow(false, ExcMessage("entry '" + entry + "' = '" + printable(expr) +
                                   "' is not a valid expression in x, y, z"));
+  }
+  for (const auto &p : points)
+  {
+    const double v = f.value(dealii::Point<3>(p[0], p[1], p[2]));
+    std::ostringstream m;
+    m << "entry '" << entry << "' = '" << printable(expr) << "' is " << v << " at (" << p[0] << ", "
+      << p[1] << ", " << p[2] << "), a corner of the laminate; allowed: an expression "
+      << "with finite values on the body";
+    AssertThrow(std::isfinite(v), ExcMessage(m.str()));
+  }
+}
+
+/// Parses a time function and evaluates it over the run: an amplitude that is not
+/// finite at some time is refused here rather than ending the run.
+void
+check_time_function(const std::string &text, const std::string &entry, const double end_time)
+{
+  const TimeFunction f(text, entry);
+  constexpr unsigned int n_samples = 64;
+  for (unsigned int i = 0; i <= n_samples; ++i)
+  {
+    const double t = end_time * i / n_samples, v = f(t);
+    std::ostringstream m;
+    m << "entry '" << entry << "' = '" << printable(text) << "' is " << v << " at t = " << t
+      << " s; allowed: finite amplitudes from 0 to 'Time / End time' = " << end_time << " s";
+    AssertThrow(std::isfinite(v), ExcMessage(m.str()));
   }
 }
 
@@ -362,7 +422,8 @@ expand_tokens(const std::string &body, std::vector<double> &out, const std::stri
 {
   for (const auto &tok : split(body, '/'))
   {
-    AssertThrow(!tok.empty(), ExcMessage("layup '" + text + "': empty ply angle"));
+    AssertThrow(!tok.empty(), ExcMessage("entry 'Laminate / Layup' = '" + printable(text) +
+                                         "': empty ply angle"));
     std::string angle = tok;
     unsigned int n = 1;
     if (const auto u = tok.find('_'); u != std::string::npos)
@@ -376,7 +437,9 @@ expand_tokens(const std::string &body, std::vector<double> &out, const std::stri
       {
         n = 0;
       }
-      AssertThrow(n > 0, ExcMessage("layup '" + text + "': bad repeat in '" + tok + "'"));
+      AssertThrow(n > 0, ExcMessage("entry 'Laminate / Layup' = '" + printable(text) +
+                                    "': bad repeat in '" + printable(tok) + "'"));
+      AssertThrow(n <= max_plies, ExcMessage(too_many_plies(text, n)));
     }
     bool pm = false;
     if (angle.rfind("+-", 0) == 0 || angle.rfind("±", 0) == 0)
@@ -385,8 +448,13 @@ expand_tokens(const std::string &body, std::vector<double> &out, const std::stri
       angle = angle.substr(angle[0] == '+' ? 2 : std::string("±").size());
     }
     double a = 0;
-    AssertThrow(parse_number(angle, a),
-                ExcMessage("layup '" + text + "': '" + tok + "' is not an angle in degrees"));
+    AssertThrow(parse_number(angle, a) && std::abs(a) <= max_angle,
+                ExcMessage("entry 'Laminate / Layup' = '" + printable(text) + "': '" +
+                           printable(tok) + "' is not a ply angle; allowed: degrees from -" +
+                           std::to_string(int(max_angle)) + " to " +
+                           std::to_string(int(max_angle))));
+    AssertThrow(out.size() + n * (pm ? 2 : 1) <= max_plies,
+                ExcMessage(too_many_plies(text, out.size() + n * (pm ? 2 : 1))));
     for (unsigned int i = 0; i < n; ++i)
     {
       out.push_back(a);
@@ -504,17 +572,31 @@ build_scene(ParameterHandler &prm, const std::string &file)
   {
     try
     {
+      check_admissible(m, name == user.name ? "User material / " : "");
       (void)ply_stiffness(m);
     }
     catch (dealii::ExceptionBase &e)
     {
       std::ostringstream msg;
       e.print_info(msg);
-      AssertThrow(false,
-                  ExcMessage("Material '" + name + "' (" +
-                             (name == user.name ? "User material" : "preset") + "): " + msg.str()));
+      const auto b = msg.str().find_first_not_of(" ");
+      AssertThrow(false, ExcMessage("Material '" + name + "' (" +
+                                    (name == user.name ? "User material" : "preset") +
+                                    "): " + (b == std::string::npos ? "" : msg.str().substr(b))));
     }
   }
+
+  prm.enter_subsection("Time");
+  s.time.end_time = prm.get_double("End time");
+  s.time.fixed_step = prm.get_double("Time step");
+  s.time.automatic_step = s.time.fixed_step == 0;
+  s.time.safety_factor = prm.get_double("Safety factor");
+  s.time.damping = prm.get_double("Damping");
+  s.time.threads = prm.get_integer("Threads");
+  prm.leave_subsection();
+  AssertThrow(s.time.end_time > 0, ExcMessage("entry 'Time / End time' must be > 0"));
+  // Expressions in x, y, z are evaluated at these points here, at every node by the model.
+  const Corners box = corners(s);
 
   prm.enter_subsection("Interfaces");
   {
@@ -544,7 +626,7 @@ build_scene(ParameterHandler &prm, const std::string &file)
                alpha = values("Penalty factor");
     const std::string crack = prm.get("Initial crack");
     if (!crack.empty())
-      check_expression(crack, "Interfaces / Initial crack");
+      check_expression(crack, "Interfaces / Initial crack", box);
     const bool nodal = prm.get("Quadrature") == "nodal";
     for (std::size_t k = 0; k < n_interfaces; ++k)
     {
@@ -575,6 +657,18 @@ build_scene(ParameterHandler &prm, const std::string &file)
                                "energy' and 'Mode II fracture energy' > 0 there"));
       s.interfaces.push_back(is);
     }
+    const bool debonds = std::any_of(s.interfaces.begin(), s.interfaces.end(),
+                                     [](const InterfaceSpec &i)
+                                     {
+                                       return i.law == InterfaceSpec::Law::mi_crisfield ||
+                                              i.law == InterfaceSpec::Law::benzeggagh_kenane;
+                                     });
+    AssertThrow(crack.empty() || debonds,
+                ExcMessage("entry 'Interfaces / Initial crack' = '" + printable(crack) +
+                           "' needs a debonding interface, but 'Interfaces / Law' = '" +
+                           printable(prm.get("Law")) +
+                           "' has none; allowed: an empty crack, or a law 'mi-crisfield' or "
+                           "'benzeggagh-kenane' at some interface"));
   }
   prm.leave_subsection();
 
@@ -592,7 +686,7 @@ build_scene(ParameterHandler &prm, const std::string &file)
                 : type == "displacement" ? BoundaryConditionSpec::Type::displacement
                                          : BoundaryConditionSpec::Type::velocity;
       bc.region = prm.get("Region");
-      check_expression(bc.region, section + " / Region");
+      check_expression(bc.region, section + " / Region", box);
       const std::string comps = prm.get("Components");
       bc.components = {{comps.find('x') != std::string::npos, comps.find('y') != std::string::npos,
                         comps.find('z') != std::string::npos}};
@@ -606,7 +700,7 @@ build_scene(ParameterHandler &prm, const std::string &file)
                              "normal (x, y or z)"));
       bc.value = get_vector(prm, "Value");
       bc.time_function = prm.get("Time function");
-      (void)TimeFunction(bc.time_function, section + " / Time function");
+      check_time_function(bc.time_function, section + " / Time function", s.time.end_time);
       s.boundary_conditions.push_back(bc);
     }
     prm.leave_subsection();
@@ -625,12 +719,12 @@ build_scene(ParameterHandler &prm, const std::string &file)
                                     : LoadSpec::Type::pressure;
       load.region = prm.get("Region");
       if (load.type != LoadSpec::Type::point)
-        check_expression(load.region, section + " / Region");
+        check_expression(load.region, section + " / Region", box);
       load.point = get_vector(prm, "Point");
       load.force = get_vector(prm, "Force");
       load.pressure = prm.get_double("Pressure");
       load.time_function = prm.get("Time function");
-      (void)TimeFunction(load.time_function, section + " / Time function");
+      check_time_function(load.time_function, section + " / Time function", s.time.end_time);
       s.loads.push_back(load);
     }
     prm.leave_subsection();
@@ -644,12 +738,12 @@ build_scene(ParameterHandler &prm, const std::string &file)
     iv.region = prm.get("Region");
     if (!iv.region.empty())
     {
-      check_expression(iv.region, section + " / Region");
+      check_expression(iv.region, section + " / Region", box);
       const char *names[3] = {"Velocity x", "Velocity y", "Velocity z"};
       for (unsigned int c = 0; c < 3; ++c)
       {
         iv.velocity[c] = prm.get(names[c]);
-        check_expression(iv.velocity[c], section + " / " + names[c]);
+        check_expression(iv.velocity[c], section + " / " + names[c], box);
       }
       s.initial_velocities.push_back(iv);
     }
@@ -677,16 +771,6 @@ build_scene(ParameterHandler &prm, const std::string &file)
         (void)make_hoffman_model(ply_stiffness(m), st, 0, 0, 1e-12, 50, 1, name.c_str());
     }
 
-  prm.enter_subsection("Time");
-  s.time.end_time = prm.get_double("End time");
-  s.time.fixed_step = prm.get_double("Time step");
-  s.time.automatic_step = s.time.fixed_step == 0;
-  s.time.safety_factor = prm.get_double("Safety factor");
-  s.time.damping = prm.get_double("Damping");
-  s.time.threads = prm.get_integer("Threads");
-  prm.leave_subsection();
-  AssertThrow(s.time.end_time > 0, ExcMessage("entry 'Time / End time' must be > 0"));
-
   prm.enter_subsection("Output");
   s.output.directory = prm.get("Directory");
   s.output.write_vtu = prm.get_bool("Write VTU");
@@ -707,19 +791,17 @@ build_scene(ParameterHandler &prm, const std::string &file)
       ProbeSpec probe;
       if (ok)
       {
-        probe.name = item.substr(0, colon);
-        try
-        {
-          for (unsigned int c = 0; c < 3; ++c)
-            probe.point[c] = std::stod(xyz[c]);
-        }
-        catch (...)
-        {
-          ok = false;
-        }
+        probe.name = split(item.substr(0, colon), ';').front();
+        for (unsigned int c = 0; c < 3; ++c)
+          ok = ok && parse_number(xyz[c], probe.point[c]);
       }
-      AssertThrow(ok, ExcMessage("entry 'Output / Probes': '" + item +
+      AssertThrow(ok, ExcMessage("entry 'Output / Probes': '" + printable(item) +
                                  "' is not of the form 'name: x, y, z'"));
+      for (const auto &other : s.output.probes)
+        AssertThrow(other.name != probe.name,
+                    ExcMessage("entry 'Output / Probes': the name '" + printable(probe.name) +
+                               "' is given twice; allowed: a different name for every probe "
+                               "(each names columns of history.csv)"));
       s.output.probes.push_back(probe);
     }
   prm.leave_subsection();
@@ -727,28 +809,36 @@ build_scene(ParameterHandler &prm, const std::string &file)
 }
 
 Scene
-read_with(const std::function<void(ParameterHandler &)> &parse, const std::string &name)
+read_text(const SceneText &text)
 {
   ParameterHandler prm;
   Declarations d(prm);
   declare_all(d);
+  const std::string &name = text.name;
   try
   {
-    parse(prm);
-    return build_scene(prm, name);
+    std::istringstream in(text.text);
+    prm.parse_input(in, name, "", false);
+    Scene s = build_scene(prm, name);
+    s.overridden = text.overridden;
+    return s;
+  }
+  catch (InputError &)
+  {
+    throw;
   }
   catch (dealii::ExceptionBase &e)
   {
     std::ostringstream msg;
     e.print_info(msg);
-    std::string text = msg.str();
-    while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-      text.pop_back();
-    throw InputError("bad input in " + name + ":\n" + text);
+    std::string m = printable_message(text.map_line_numbers(msg.str()));
+    while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+      m.pop_back();
+    throw InputError("bad input in " + printable(name) + ":\n" + m);
   }
   catch (std::exception &e)
   {
-    throw InputError("bad input in " + name + ": " + e.what());
+    throw InputError("bad input in " + printable(name) + ": " + printable_message(e.what()));
   }
 }
 } // namespace
@@ -773,15 +863,19 @@ parse_layup(const std::string &text)
     if (rest[pos] == '[')
     {
       const auto close = rest.find(']', pos);
-      AssertThrow(close != std::string::npos, ExcMessage("layup '" + text + "': missing ']'"));
+      AssertThrow(close != std::string::npos,
+                  ExcMessage("entry 'Laminate / Layup' = '" + printable(text) + "': missing ']'"));
       std::vector<double> group;
       expand_tokens(rest.substr(pos + 1, close - pos - 1), group, text);
       std::size_t q = close + 1;
-      unsigned int n = 0;
+      unsigned long n = 0;
+      // The count is capped while it is read: a long run of digits must not wrap round.
       while (q < rest.size() && std::isdigit(static_cast<unsigned char>(rest[q])))
-        n = 10 * n + (rest[q++] - '0');
+        n = std::min<unsigned long>(10 * n + (rest[q++] - '0'), max_plies + 1);
+      AssertThrow(group.size() * std::max(1ul, n) <= max_plies,
+                  ExcMessage(too_many_plies(text, group.size() * std::max(1ul, n))));
       std::vector<double> repeated;
-      for (unsigned int i = 0; i < std::max(1u, n); ++i)
+      for (unsigned long i = 0; i < std::max(1ul, n); ++i)
         repeated.insert(repeated.end(), group.begin(), group.end());
       if (q < rest.size() && rest[q] == 's')
       {
@@ -789,6 +883,7 @@ parse_layup(const std::string &text)
         ++q;
       }
       angles.insert(angles.end(), repeated.begin(), repeated.end());
+      AssertThrow(angles.size() <= max_plies, ExcMessage(too_many_plies(text, angles.size())));
       pos = q;
     }
     else
@@ -799,6 +894,7 @@ parse_layup(const std::string &text)
       if (!body.empty() && body.back() == '/')
         body.pop_back();
       expand_tokens(body, angles, text);
+      AssertThrow(angles.size() <= max_plies, ExcMessage(too_many_plies(text, angles.size())));
       pos = next == std::string::npos ? rest.size() : next;
     }
   }
@@ -810,20 +906,13 @@ parse_layup(const std::string &text)
 Scene
 read_scene(const std::string &filename)
 {
-  {
-    std::ifstream in(filename);
-    if (!in)
-      throw InputError("cannot open the scene file '" + filename + "'");
-  }
-  return read_with([&](ParameterHandler &prm) { prm.parse_input(filename, "", false, true); },
-                   filename);
+  return read_text(expand_scene_file(filename));
 }
 
 Scene
 read_scene_from_string(const std::string &text, const std::string &name)
 {
-  return read_with([&](ParameterHandler &prm) { prm.parse_input_from_string(text, "", false); },
-                   name);
+  return read_text(expand_scene_text(text, name));
 }
 
 void

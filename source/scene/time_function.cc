@@ -36,8 +36,8 @@ double
 to_number(const std::string &s, const std::string &entry, const std::string &text)
 {
   double v = 0;
-  AssertThrow(parse_number(s, v), dealii::ExcMessage("entry '" + entry + "' = '" + text + "': '" +
-                                                     s + "' is not a number"));
+  AssertThrow(parse_number(s, v), dealii::ExcMessage("entry '" + entry + "' = '" + printable(text) +
+                                                     "': '" + printable(s) + "' is not a number"));
   return v;
 }
 } // namespace
@@ -52,8 +52,9 @@ TimeFunction::TimeFunction(const std::string &text_in, const std::string &entry)
   std::string args;
   if (open != std::string::npos)
   {
-    AssertThrow(text.back() == ')', dealii::ExcMessage("entry '" + entry + "' = '" + text +
-                                                       "': missing closing ')'" + usage));
+    AssertThrow(text.back() == ')',
+                dealii::ExcMessage("entry '" + entry + "' = '" + printable(text) +
+                                   "': missing closing ')'" + usage));
     args = text.substr(open + 1, text.size() - open - 2);
   }
   if (name == "constant" && open == std::string::npos)
@@ -65,7 +66,7 @@ TimeFunction::TimeFunction(const std::string &text_in, const std::string &entry)
       times.push_back(to_number(a, entry, text));
     const std::size_t n = kind == Kind::ramp ? 1 : 2;
     AssertThrow(times.size() == n && times[0] > 0 && (n == 1 || times[1] > times[0]),
-                dealii::ExcMessage("entry '" + entry + "' = '" + text +
+                dealii::ExcMessage("entry '" + entry + "' = '" + printable(text) +
                                    "': ramp needs one time t1 > 0, triangle two times "
                                    "0 < tp < te"));
   }
@@ -75,13 +76,13 @@ TimeFunction::TimeFunction(const std::string &text_in, const std::string &entry)
     for (const auto &pair : split(args, ','))
     {
       const auto tv = split(pair, ':');
-      AssertThrow(tv.size() == 2, dealii::ExcMessage("entry '" + entry + "' = '" + text +
+      AssertThrow(tv.size() == 2, dealii::ExcMessage("entry '" + entry + "' = '" + printable(text) +
                                                      "': table items are time:value pairs"));
       times.push_back(to_number(tv[0], entry, text));
       values.push_back(to_number(tv[1], entry, text));
     }
     AssertThrow(!times.empty() && std::is_sorted(times.begin(), times.end()),
-                dealii::ExcMessage("entry '" + entry + "' = '" + text +
+                dealii::ExcMessage("entry '" + entry + "' = '" + printable(text) +
                                    "': table needs at least one pair, times increasing"));
   }
   else if (name == "expr")
@@ -90,17 +91,18 @@ TimeFunction::TimeFunction(const std::string &text_in, const std::string &entry)
     parser = std::make_unique<Parser>();
     try
     {
+      const SilentStderr quiet;
       parser->function.initialize("t", args, {{"pi", M_PI}});
       (void)parser->function.value(dealii::Point<1>(0.0));
     }
     catch (std::exception &e)
     {
-      AssertThrow(false, dealii::ExcMessage("entry '" + entry + "' = '" + text +
+      AssertThrow(false, dealii::ExcMessage("entry '" + entry + "' = '" + printable(text) +
                                             "': cannot parse the expression in t"));
     }
   }
   else
-    AssertThrow(false, dealii::ExcMessage("entry '" + entry + "' = '" + text +
+    AssertThrow(false, dealii::ExcMessage("entry '" + entry + "' = '" + printable(text) +
                                           "': unknown time function" + usage));
 }
 

@@ -1,4 +1,5 @@
 #include <plydem/scene/parameters.h>
+#include <plydem/scene/text.h>
 #include <plydem/solver/model.h>
 
 #include <deal.II/base/function_parser.h>
@@ -7,6 +8,7 @@
 #include <deal.II/fe/fe.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping.h>
+#include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/hp/q_collection.h>
 
@@ -32,6 +34,56 @@ format_point(const double *p)
   std::ostringstream s;
   s << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
   return s.str();
+}
+
+/// The value of @p f at @p x; InputError naming @p entry if it is not finite (a NaN
+/// region would select every node, a NaN velocity would end the run at its first step).
+double
+finite_value(const dealii::FunctionParser<3> &f,
+             const dealii::Point<3> &x,
+             const Scene &scene,
+             const std::string &entry,
+             const std::string &expression)
+{
+  const double v = f.value(x);
+  if (!std::isfinite(v))
+  {
+    const double p[3] = {x[0], x[1], x[2]};
+    std::ostringstream s;
+    s << "bad input in " << printable(scene.file) << ": entry '" << entry << "' = '"
+      << printable(expression) << "' is " << v << " at the node " << format_point(p)
+      << "; allowed: an expression with finite values at every node";
+    throw InputError(s.str());
+  }
+  return v;
+}
+/// Which fracture energy is too small for its strength and penalty stiffness: the
+/// bilinear law needs the final gap 2 G_c / strength beyond the onset gap
+/// strength / stiffness.
+std::string
+cohesive_input_error(const Scene &scene,
+                     const InterfaceSpec &is,
+                     const CohesiveParameters &c,
+                     const unsigned int k)
+{
+  std::ostringstream m;
+  m.precision(3);
+  m << "bad input in " << printable(scene.file) << ": interface " << k + 1 << " (plies " << k + 1
+    << "/" << k + 2 << "): ";
+  const bool mode_one = 2 * c.G_Ic / c.strength_normal <= c.strength_normal / c.stiffness_normal;
+  const double G = mode_one ? c.G_Ic : c.G_IIc,
+               tau = mode_one ? c.strength_normal : c.strength_shear,
+               K = mode_one ? c.stiffness_normal : c.stiffness_shear;
+  m << "entry 'Interfaces / Mode " << (mode_one ? "I" : "II") << " fracture energy' = " << G
+    << " J/m^2 is too small for 'Interfaces / " << (mode_one ? "Normal" : "Shear")
+    << " strength' = " << tau << " Pa and the " << (mode_one ? "normal" : "tangential")
+    << " penalty stiffness " << K << " N/m^3"
+    << (is.normal_stiffness > 0 ? "" : " ('Penalty factor' x E / t)")
+    << ": the final gap 2 G_c / strength = " << 2 * G / tau
+    << " m must exceed the onset gap strength / stiffness = " << tau / K
+    << " m; allowed: a fracture energy > strength^2 / (2 stiffness) = " << tau * tau / (2 * K)
+    << " J/m^2, a lower strength or a stiffer penalty";
+  return m.str();
 }
 } // namespace
 
@@ -95,12 +147,9 @@ Model::Model(const Scene &s) : scene(s)
         {
           c.finalise();
         }
-        catch (dealii::ExceptionBase &e)
+        catch (dealii::ExceptionBase &)
         {
-          std::ostringstream m;
-          e.print_info(m);
-          throw InputError("bad input in " + scene.file + ": section 'Interfaces', interface " +
-                           std::to_string(p + 1) + ": " + m.str());
+          throw InputError(cohesive_input_error(scene, is, c, p));
         }
         // The pre-crack: points whose reference position lies in the region.
         mi.initially_debonded.assign(mi.paired.points.n_points, false);
@@ -115,7 +164,8 @@ Model::Model(const Scene &s) : scene(s)
               for (unsigned int d = 0; d < 3; ++d)
                 x[d] += ip.slave_values[q * ip.slave_per_point + a] *
                         X[3 * ip.slave_nodes[q * ip.slave_per_point + a] + d];
-            mi.initially_debonded[q] = crack->value(x) != 0;
+            mi.initially_debonded[q] =
+                finite_value(*crack, x, scene, "Interfaces / Initial crack", is.initial_crack) != 0;
           }
         }
         // The contact penalty may be stiffer than the tie: the stable step sees the larger.
@@ -129,9 +179,26 @@ Model::Model(const Scene &s) : scene(s)
   build_constraints();
   build_loads();
   build_initial_velocity();
+  // A probe reads its nearest node: one farther than a cell from every node is not on
+  // the body.
+  double cell_size = 0;
+  for (const auto &ply : plies)
+    cell_size = std::max(cell_size, dealii::GridTools::maximal_cell_diameter(ply->triangulation()));
   for (const auto &ps : scene.output.probes)
   {
-    probes.push_back({ps.name, nearest_node(ps.point), ps.point});
+    const unsigned int node = nearest_node(ps.point);
+    const double d = std::hypot(X[3 * node] - ps.point[0], X[3 * node + 1] - ps.point[1],
+                                X[3 * node + 2] - ps.point[2]);
+    if (!(d <= cell_size))
+    {
+      std::ostringstream m;
+      m << "bad input in " << printable(scene.file) << ": entry 'Output / Probes': probe '"
+        << printable(ps.name) << "' at " << format_point(ps.point.data()) << " is " << d
+        << " m from the nearest node " << format_point(&X[3 * node])
+        << "; allowed: a point within one cell size (" << cell_size << " m) of a node";
+      throw InputError(m.str());
+    }
+    probes.push_back({ps.name, node, ps.point});
   }
   compute_stable_step();
 }
@@ -151,7 +218,8 @@ Model::build_constraints()
     unsigned int selected = 0;
     for (unsigned int n = 0; n < n_nodes; ++n)
     {
-      if (region->value(dealii::Point<3>(X[3 * n], X[3 * n + 1], X[3 * n + 2])) == 0)
+      if (finite_value(*region, dealii::Point<3>(X[3 * n], X[3 * n + 1], X[3 * n + 2]), scene,
+                       bc.section + " / Region", bc.region) == 0)
         continue;
       ++selected;
       for (unsigned int c = 0; c < 3; ++c)
@@ -235,7 +303,7 @@ Model::build_loads()
             if (!cell->face(f)->at_boundary())
               continue;
             const Point<3> c = cell->face(f)->center();
-            if (region->value(c) == 0)
+            if (finite_value(*region, c, scene, ls.section + " / Region", ls.region) == 0)
               continue;
             fv.reinit(cell, f);
             const unsigned int ci = cell->active_cell_index();
@@ -285,11 +353,13 @@ Model::build_initial_velocity()
     for (unsigned int n = 0; n < n_nodes; ++n)
     {
       const dealii::Point<3> p(X[3 * n], X[3 * n + 1], X[3 * n + 2]);
-      if (region->value(p) == 0)
+      if (finite_value(*region, p, scene, iv.section + " / Region", iv.region) == 0)
         continue;
       ++selected;
+      const char *names[3] = {" / Velocity x", " / Velocity y", " / Velocity z"};
       for (unsigned int c = 0; c < 3; ++c)
-        initial_velocity[3 * n + c] = v[c]->value(p);
+        initial_velocity[3 * n + c] =
+            finite_value(*v[c], p, scene, iv.section + names[c], iv.velocity[c]);
     }
     if (selected == 0)
       throw InputError("bad input in " + scene.file + ": entry '" + iv.section + " / Region' = '" +

@@ -31,6 +31,18 @@ enum ExitCode : int
 double
 choose_time_step(const Model &model);
 
+/// Most steps a run accepts, and the count above which `--check` warns.
+constexpr double max_steps = 1e9;
+constexpr double many_steps = 1e8;
+
+/// The number of steps of @p dt to the scene's end time, counted as the run counts
+/// them. Throws InputError when @p dt is not a positive finite number, or the count
+/// is zero or above max_steps; the message names the step, the count and what makes
+/// the step small (the fixed step; the material's density and wave speed, the
+/// grading, the cells; the interface stiffness). source/driver/time_step.cc.
+unsigned long
+check_step_count(const Model &model, double dt);
+
 /// Runs the scene; writes its output; returns an ExitCode. InputError propagates.
 int
 run_scene(const Scene &scene, const RunOptions &options, std::ostream &log);

@@ -32,8 +32,25 @@ struct OrthotropicMaterial
   std::string source;
 };
 
+/// Largest modulus accepted (Pa): a thousand times diamond's; beyond it the stiffness
+/// and the element eigenvalues overflow.
+constexpr double max_modulus = 1e15;
+/// Smallest determinant 1 - nu12 nu21 - nu23 nu32 - nu13 nu31 - 2 nu21 nu32 nu13 of the
+/// normalised compliance accepted: an isotropic nu = 0.4999995 has it.
+constexpr double min_compliance_determinant = 1e-6;
+
+/**
+ * Throws ExcMessage unless @p material is thermodynamically admissible: moduli in
+ * (0, max_modulus], density > 0, and a positive definite compliance, i.e.
+ * |nu12| < sqrt(E1/E2), |nu13| < sqrt(E1/E3), |nu23| < sqrt(E2/E3) and the determinant
+ * above at least min_compliance_determinant. The message names each constant with
+ * @p entry_prefix before it ("User material / " gives "entry 'User material / nu23'").
+ */
+void
+check_admissible(const OrthotropicMaterial &material, const std::string &entry_prefix = "");
+
 /// Stiffness in the ply frame, the inverse of the orthotropic compliance.
-/// Throws (ExcMessage) when the constants do not give a positive definite stiffness.
+/// Throws (ExcMessage, check_admissible()) when the constants are not admissible.
 Voigt66
 ply_stiffness(const OrthotropicMaterial &material);
 

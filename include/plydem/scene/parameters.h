@@ -8,18 +8,12 @@
 #include <plydem/scene/scene.h>
 
 #include <iosfwd>
-#include <stdexcept>
 #include <string>
 
 namespace plydem
 {
-/// Bad input: the message names the file, the entry, its value and what is allowed.
-struct InputError : std::runtime_error
-{
-  using std::runtime_error::runtime_error;
-};
-
-/// Reads and validates a scene file. Throws InputError.
+/// Reads and validates a scene file (INCLUDE lines as scene/scene_file.h says).
+/// Throws InputError (scene/input_error.h).
 Scene
 read_scene(const std::string &filename);
 

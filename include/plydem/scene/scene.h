@@ -6,6 +6,7 @@
  * SI units throughout.
  */
 #include <plydem/material/orthotropic.h>
+#include <plydem/scene/input_error.h>
 
 #include <array>
 #include <map>
@@ -160,9 +161,22 @@ struct OutputSpec
   std::vector<ProbeSpec> probes;
 };
 
+/// An entry set more than once: the last value counts (appending overrides to a
+/// scene is allowed); `--check` lists them.
+struct OverriddenEntry
+{
+  std::string entry;     ///< "Time / End time"
+  std::string value;     ///< the value that was overridden
+  std::string place;     ///< where it was set: "line 12" or "common.prm line 3"
+  std::string new_value; ///< the value that replaced it
+  std::string new_place;
+};
+
 struct Scene
 {
   std::string file; ///< where it was read from
+  /// Entries of the file set more than once, in the order of the overriding lines.
+  std::vector<OverriddenEntry> overridden;
   double length_x = 0, length_y = 0;
   std::vector<PlySpec> plies;
   std::map<std::string, OrthotropicMaterial> materials;

@@ -1,0 +1,59 @@
+#pragma once
+/**
+ * @file
+ * The text of a scene file before ParameterHandler sees it: INCLUDE lines replaced by
+ * the files they name (under the rules of README.md, "INCLUDE"), every line traced to
+ * the file and line it came from, entries set more than once recorded, and lines that
+ * are no parameter-file statement refused without echoing a file that is no scene.
+ */
+#include <plydem/scene/scene.h>
+
+#include <string>
+#include <vector>
+
+namespace plydem
+{
+/// Where a line of the expanded text was read.
+struct SourceLine
+{
+  std::string file;  ///< as named on the command line or in the INCLUDE line
+  unsigned int line; ///< 1-based
+};
+
+/// A scene's text with its INCLUDE lines expanded.
+struct SceneText
+{
+  /// The top-level file (as given); deal.II's messages name it.
+  std::string name;
+  std::string text;
+  /// One per line of @p text.
+  std::vector<SourceLine> origin;
+  std::vector<OverriddenEntry> overridden;
+
+  /// "line 12" in the top-level file, "common.prm line 3" in an included one.
+  std::string
+  place(unsigned int text_line) const;
+
+  /// Rewrites deal.II's "Line <N> of file <name>" to the file and line N came from.
+  std::string
+  map_line_numbers(const std::string &message) const;
+};
+
+/// Deepest chain of INCLUDEs accepted.
+constexpr unsigned int max_include_depth = 8;
+/// Largest scene text accepted (bytes, after expansion).
+constexpr std::size_t max_scene_bytes = 16u << 20;
+
+/// Reads @p filename (a regular file) and expands its INCLUDE lines: a relative name
+/// is taken from the including file's directory; the file must end in .prm and lie
+/// in the top-level scene's directory or below it, or under the prm/ tree of the
+/// plydem sources; at most max_include_depth levels; no file may include itself.
+/// Throws InputError.
+SceneText
+expand_scene_file(const std::string &filename);
+
+/// The same for a text held in memory; INCLUDE names are taken from the current
+/// directory, which is then the scene's directory.
+SceneText
+expand_scene_text(const std::string &text, const std::string &name);
+} // namespace plydem

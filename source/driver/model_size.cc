@@ -1,0 +1,120 @@
+#include <plydem/driver/model_size.h>
+#include <plydem/scene/text.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace plydem
+{
+namespace
+{
+struct PlyCounts
+{
+  double cells, nodes, face_cells, face_nodes;
+};
+
+PlyCounts
+ply_counts(const Scene &scene, const PlySpec &p)
+{
+  const double d = scene.mesh.degree;
+  const double per_quad = scene.mesh.cell_type == CellType::wedge ? 2 : 1;
+  const double nx = p.cells_x, ny = p.cells_y, nz = p.cells_z;
+  // Wedges split each hexahedron and keep its lattice of nodes, degree 2 included
+  // (the diagonal's midpoint is a node of both halves).
+  return {per_quad * nx * ny * nz, (d * nx + 1) * (d * ny + 1) * (d * nz + 1), per_quad * nx * ny,
+          (d * nx + 1) * (d * ny + 1)};
+}
+
+std::string
+mib(const double bytes)
+{
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(0);
+  s << bytes / 1048576.0 << " MiB";
+  return s.str();
+}
+} // namespace
+
+ModelSize
+estimate_model_size(const Scene &scene, const unsigned int threads)
+{
+  ModelSize m;
+  const bool wedge = scene.mesh.cell_type == CellType::wedge;
+  const unsigned int d = scene.mesh.degree;
+  const double nodes_per_cell = wedge ? (d == 1 ? 6 : 18) : (d == 1 ? 8 : 27);
+  const double qp_per_cell = nodes_per_cell; // Gauss rules of degree + 1 points a direction
+  for (std::size_t k = 0; k < scene.plies.size(); ++k)
+  {
+    const PlyCounts c = ply_counts(scene, scene.plies[k]);
+    m.cells += c.cells;
+    m.nodes += c.nodes;
+    m.largest_ply_values = std::max(m.largest_ply_values, c.cells * nodes_per_cell);
+    const auto &mat = scene.materials.at(scene.plies[k].material);
+    if (scene.plasticity.enabled && mat.strengths.set())
+      m.plastic_points += c.cells * qp_per_cell;
+    if (k + 1 == scene.plies.size() || k >= scene.interfaces.size() ||
+        scene.interfaces[k].law == InterfaceSpec::Law::free)
+      continue;
+    // The slave is the ply with more faces at the interface.
+    const PlyCounts a = c, b = ply_counts(scene, scene.plies[k + 1]);
+    const PlyCounts &slave = a.face_cells >= b.face_cells ? a : b;
+    const bool nodal = scene.interfaces[k].nodal_quadrature && !(wedge && d == 2);
+    const double face_points = wedge ? (d == 1 ? 3 : 7) : (d + 1) * (d + 1);
+    const double points = nodal ? slave.face_nodes : slave.face_cells * face_points;
+    m.interface_points += points;
+    if (scene.interfaces[k].law != InterfaceSpec::Law::tied)
+      m.debonding_points += points;
+  }
+  m.bytes = 160.0 * 1048576 + 720 * m.cells + 405 * m.nodes + 215 * m.interface_points +
+            500 * m.debonding_points + 90 * m.plastic_points + 24.0 * threads * m.nodes +
+            274 * m.largest_ply_values;
+  return m;
+}
+
+double
+available_memory()
+{
+  std::ifstream in("/proc/meminfo");
+  for (std::string key; in >> key;)
+  {
+    double kb = 0;
+    in >> kb;
+    if (key == "MemAvailable:")
+      return kb * 1024;
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+ModelSize
+check_model_size(const Scene &scene, const unsigned int threads)
+{
+  const ModelSize m = estimate_model_size(scene, threads);
+  std::ostringstream s;
+  s.precision(3);
+  s << "bad input in " << printable(scene.file) << ": the model has " << m.cells << " cells, "
+    << m.nodes << " nodes and " << m.interface_points << " interface points";
+  const std::string what =
+      "; allowed: fewer cells ('Mesh / Cells in x', 'Cells in y', 'Ply cells in x', 'Ply cells "
+      "in y', 'Cells per ply thickness', 'Polynomial degree') or fewer plies ('Laminate / "
+      "Layup')";
+  // Degrees of freedom and cells are numbered with unsigned int.
+  const double index_limit = std::numeric_limits<unsigned int>::max();
+  if (3 * m.nodes > index_limit || m.cells > index_limit)
+    throw InputError(s.str() + ", more than the " + std::to_string(index_limit / 1e9).substr(0, 4) +
+                     " billion cells or degrees of freedom (3 per node) an index can number" +
+                     what);
+  const double available = available_memory();
+  if (available > 0 && m.bytes > available)
+    throw InputError(s.str() + "; a run needs about " + mib(m.bytes) +
+                     " (about 2.25 kB per cell), more than the " + mib(available) +
+                     " of memory this machine has available (MemAvailable in /proc/meminfo)" +
+                     what);
+  return m;
+}
+} // namespace plydem
