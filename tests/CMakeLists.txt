@@ -46,6 +46,10 @@ add_test(NAME mmb COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mmb.
 plydem_test(sliding_interface)
 # Hostile input: seeded mutations of the quick-start scene under --check and short runs
 # (two at a time).
+add_executable(test_fuzz_check fuzz_check.cc)
+target_link_libraries(test_fuzz_check plydem_lib)
+deal_ii_setup_target(test_fuzz_check)
 add_test(NAME fuzz_scene COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scene.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scene)
+         $<TARGET_FILE:plydem> $<TARGET_FILE:test_fuzz_check> ${CMAKE_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scene)
 set_tests_properties(fuzz_scene PROPERTIES PROCESSORS 2)

@@ -1,12 +1,18 @@
 #!/usr/bin/env python3
 """Hostile input: seeded mutations of prm/quickstart.prm (numbers replaced by extremes,
 NaN, negative and huge values; entries deleted, duplicated, misspelt; sections dropped or
-unbalanced; truncations; byte flips and insertions; INCLUDE lines) each checked with
+unbalanced; truncations; byte flips and insertions; INCLUDE lines), each checked as by
 `plydem --check`, and a subset run for a few steps on one thread. Every case must exit
 0, 2 or 3, never by a signal, never with a deal.II internal error, and on exit 2 (and
-for every --check) write nothing.
+for every check) write nothing.
 
-usage: fuzz_scene.py PLYDEM SOURCE_DIR WORK_DIR [SEED] [N_MUTATIONS]"""
+Starting plydem costs about half a second of the dynamic loader on this machine (its
+deal.II dependencies bind some 320 000 symbols at load), so the cases go through
+test_fuzz_check (tests/fuzz_check.cc), which forks a child per case that does what
+plydem's command line does; one case in ten is also given to the plydem binary itself,
+which must exit with the same code.
+
+usage: fuzz_scene.py PLYDEM FUZZ_CHECK SOURCE_DIR WORK_DIR [SEED] [N_MUTATIONS]"""
 import collections
 import concurrent.futures
 import os
@@ -17,10 +23,12 @@ import subprocess
 import sys
 import time
 
-plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
-seed = int(sys.argv[4]) if len(sys.argv) > 4 else 20240611
-n_mutations = int(sys.argv[5]) if len(sys.argv) > 5 else 240
-# One in this many cases is also run (End time of a few steps).
+plydem, fuzz_check, source, work = (os.path.abspath(a) for a in sys.argv[1:5])
+seed = int(sys.argv[5]) if len(sys.argv) > 5 else 20240611
+n_mutations = int(sys.argv[6]) if len(sys.argv) > 6 else 240
+# One in this many cases is also given to the plydem binary.
+binary_every = 10
+# One in this many cases is run (End time of a few steps) whatever its check said.
 run_every = 6
 timeout = 30
 
@@ -140,69 +148,112 @@ MUTATIONS = [numeric_extreme, numeric_extreme, value_replace, delete_entry, dupl
              misspell_entry, drop_section, unbalance, truncate, flip_bytes, insert_bytes, include_line]
 
 
-def run_case(index, kind, text, do_run):
-    d = os.path.join(work, f"case{index:03d}")
-    os.makedirs(d)
-    # Output goes to a fresh directory of the case; appended last, it overrides the scene's.
-    tail = b"\nsubsection Output\n  set Directory = " + os.path.join(d, "out").encode() + b"\nend\n"
-    with open(os.path.join(d, "scene.prm"), "wb") as f:
-        f.write(text + tail)
-    results = []
-    modes = [["--check"]]
-    if do_run:
-        with open(os.path.join(d, "run.prm"), "wb") as f:
-            f.write(text + tail + b"\nsubsection Time\n  set End time = 3e-7\nend\n")
-        modes.append(["--quiet", "--threads", "1"])
-    for args in modes:
-        scene = "run.prm" if args[0] == "--quiet" else "scene.prm"
-        try:
-            p = subprocess.run([plydem] + args + [scene], cwd=d, capture_output=True, timeout=timeout)
-            code, err = p.returncode, p.stderr.decode("utf-8", "replace")
-        except subprocess.TimeoutExpired:
-            code, err = "timeout", ""
-        written = sorted(set(os.listdir(d)) - {"scene.prm", "run.prm"})
-        problems = []
-        if code not in (0, 2, 3):
-            problems.append(f"exit {code}")
-        if "contact the" in err or "internal error" in err:
-            problems.append("internal error text")
-        if (code == 2 or args[0] == "--check") and written:
-            problems.append(f"wrote {written}")
-        results.append((args[0], code, problems, err))
-        shutil.rmtree(os.path.join(d, "out"), ignore_errors=True)
-    return index, kind, text, results
+def write_case(d, name, out, text, more=b""):
+    """@p name in the case's directory @p d: the mutated scene with its output to @p out
+    (appended last, it overrides what the scene says), and @p more."""
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(text + b"\nsubsection Output\n  set Directory = " + os.path.join(d, out).encode() + b"\nend\n" + more)
+
+
+def through_helper(jobs):
+    """Runs (mode, directory, scene, log) jobs in one test_fuzz_check; their exit codes
+    and signals."""
+    lines = "".join(f"{m} {d} {s} {log}\n" for m, d, s, log in jobs)
+    p = subprocess.run([fuzz_check], input=lines, capture_output=True, text=True)
+    return [tuple(int(v) for v in l.split()) for l in p.stdout.splitlines()]
+
+
+def judge(mode, directory, code, signal, err):
+    """What is wrong with one result."""
+    problems = []
+    if signal != 0 or code not in (0, 2, 3):
+        problems.append(f"exit {code}, signal {signal}" + (" (time limit)" if signal == 14 else ""))
+    if "contact the" in err or "internal error" in err:
+        problems.append("internal error text")
+    out = "out" if mode == "check" else "run_out"
+    if (code == 2 or mode == "check") and os.path.exists(os.path.join(directory, out)):
+        problems.append(f"wrote {out}/")
+    stray = set(os.listdir(directory)) - {"scene.prm", "run.prm", "out", "run_out", "logs"}
+    if stray:
+        problems.append(f"wrote {sorted(stray)}")
+    return problems
+
+
+def through_helpers(jobs):
+    """Two helpers side by side, each with every other case (a case's jobs stay
+    together); the results by (case, mode), failures printed and counted."""
+    halves = [[j for j in jobs if j[0] % 2 == h] for h in (0, 1)]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(lambda h: through_helper([j[1:] for j in h]), halves))
+    codes, failures = {}, 0
+    for half, result in zip(halves, results):
+        if len(result) != len(half):
+            print(f"FAIL: test_fuzz_check answered {len(result)} of {len(half)} cases")
+            failures += 1
+        for (i, mode, d, scene, log), (code, signal) in zip(half, result):
+            err = open(log + ".err", errors="replace").read()
+            codes[(i, mode)] = code if signal == 0 else f"signal {signal}"
+            problems = judge(mode, d, code, signal, err)
+            if problems:
+                failures += 1
+                print(f"FAIL: case {i} ({mode}): {', '.join(problems)}\n  scene: {os.path.join(d, scene)}\n"
+                      f"  stderr: {err.strip()[:800]!r}", flush=True)
+    return codes, failures
 
 
 def main():
     rng = random.Random(seed)
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    cases = []
+    kinds = collections.Counter()
+    texts, jobs = [], []
     for i in range(n_mutations):
         mutate = rng.choice(MUTATIONS)
-        cases.append((i, mutate.__name__, mutate(rng, base), i % run_every == 0))
+        kinds[mutate.__name__] += 1
+        texts.append(mutate(rng, base))
+        d = os.path.join(work, f"case{i:03d}")
+        os.makedirs(os.path.join(d, "logs"))
+        write_case(d, "scene.prm", "out", texts[-1])
+        jobs.append((i, "check", d, "scene.prm", os.path.join(d, "logs", "check")))
     start = time.time()
-    histogram = collections.Counter()
-    kinds = collections.Counter()
-    failures = 0
-    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-        for index, kind, text, results in pool.map(lambda c: run_case(*c), cases):
-            kinds[kind] += 1
-            for mode, code, problems, err in results:
-                histogram[("check" if mode == "--check" else "run", code)] += 1
-                if problems:
-                    failures += 1
-                    print(f"FAIL: case {index} ({kind}, {mode}): {', '.join(problems)}\n  scene: "
-                          f"{os.path.join(work, f'case{index:03d}')}\n  stderr: {err.strip()[:800]!r}", flush=True)
+    codes, failures = through_helpers(jobs)
+    # Runs of a few steps: every other case that passed the check, and one in six of all
+    # (most of them refused: a run must write nothing either).
+    runs = []
+    for i, _, d, _, _ in jobs:
+        if (codes[(i, "check")] == 0 and i % 2 == 0) or i % run_every == 0:
+            write_case(d, "run.prm", "run_out", texts[i], b"\nsubsection Time\n  set End time = 3e-7\nend\n")
+            runs.append((i, "run", d, "run.prm", os.path.join(d, "logs", "run")))
+    run_codes, run_failures = through_helpers(runs)
+    codes.update(run_codes)
+    failures += run_failures
+    jobs += runs
+    histogram = collections.Counter((mode, code) for (i, mode), code in codes.items())
+    # The binary itself on one case in ten: the same exit code, nothing written on exit 2.
+    binary = [j for j in jobs if j[0] % binary_every == 0]
+    agree = 0
+    for i, mode, d, scene, log in binary:
+        shutil.rmtree(os.path.join(d, "out" if mode == "check" else "run_out"), ignore_errors=True)
+        args = ["--check"] if mode == "check" else ["--quiet", "--threads", "1"]
+        p = subprocess.run([plydem] + args + [scene], cwd=d, capture_output=True, timeout=60)
+        problems = judge(mode, d, p.returncode, 0, p.stderr.decode("utf-8", "replace"))
+        if p.returncode != codes[(i, mode)]:
+            problems.append(f"plydem exits {p.returncode}, test_fuzz_check {codes[(i, mode)]}")
+        if problems:
+            failures += 1
+            print(f"FAIL: case {i} ({mode}, plydem): {', '.join(problems)}", flush=True)
+        else:
+            agree += 1
     wall = time.time() - start
     n_runs = sum(v for (m, _), v in histogram.items() if m == "run")
-    print(f"fuzz_scene: seed {seed}, {n_mutations} mutations of prm/quickstart.prm, {n_runs} of them also run, "
-          f"{wall:.1f} s")
+    print(f"fuzz_scene: seed {seed}, {n_mutations} mutations of prm/quickstart.prm checked, {n_runs} of them also "
+          f"run (End time 3e-7 s, one thread), {len(binary)} of these cases also through the plydem binary "
+          f"({agree} agree); {wall:.1f} s")
     print("  mutations: " + ", ".join(f"{k} {v}" for k, v in sorted(kinds.items())))
     for mode in ("check", "run"):
-        codes = sorted((c for m, c in histogram if m == mode), key=str)
-        print(f"  {mode:5s} exit codes: " + ", ".join(f"{c}: {histogram[(mode, c)]}" for c in codes))
-    total = sum(histogram.values())
+        keys = sorted((c for m, c in histogram if m == mode), key=str)
+        print(f"  {mode:5s} exit codes: " + ", ".join(f"{c}: {histogram[(mode, c)]}" for c in keys))
+    total = sum(histogram.values()) + len(binary)
     print(f"{total - failures} passed, {failures} failed")
     if failures == 0:
         shutil.rmtree(work, ignore_errors=True)
