@@ -8,10 +8,11 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <iomanip>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 namespace plydem
@@ -31,13 +32,48 @@ constexpr unsigned long max_plies = 1000;
 /// Ply angles are degrees within one turn either way.
 constexpr double max_angle = 360;
 
-std::string
-too_many_plies(const std::string &layup, const std::size_t n)
+/// A value as read, with the name of its entry ("Section / Entry") for messages.
+template <typename T> struct Entry
 {
-  return "entry 'Laminate / Layup' = '" + printable(layup) + "' has " +
-         (n > max_plies ? "more than " + std::to_string(max_plies) : std::to_string(n)) +
-         " plies; allowed: at most " + std::to_string(max_plies);
-}
+  T value{};
+  std::string name;
+};
+
+/// One numbered slot (a boundary condition, a load or an initial velocity) as read.
+struct SlotInput
+{
+  std::string section; ///< "Boundary condition 2"
+  std::string type;
+  Entry<std::string> region, components, time_function;
+  std::array<double, 3> value{}, point{}, force{};
+  double pressure = 0;
+  std::array<Entry<std::string>, 3> velocity;
+};
+
+/// The entries of 'Interfaces' that take one value for all interfaces or one each.
+struct InterfaceLists
+{
+  Entry<std::string> law, normal_stiffness, tangential_stiffness, penalty_factor, normal_strength,
+      shear_strength, G_Ic, G_IIc, eta, friction, contact;
+};
+
+/// What the file says, entry by entry, before it is checked and combined: entries that
+/// need no conversion are bound straight to their place in the Scene.
+struct SceneInput
+{
+  Scene scene;
+  OrthotropicMaterial user;
+  Entry<std::string> layup, thicknesses, material, materials, ply_cells_x, ply_cells_y;
+  double thickness = 0;
+  unsigned int cells_x = 0, cells_y = 0, cells_z = 0;
+  InterfaceLists lists;
+  Entry<std::string> crack;
+  bool nodal = true;
+  std::array<SlotInput, n_bc_slots> bcs;
+  std::array<SlotInput, n_load_slots> loads;
+  std::array<SlotInput, n_velocity_slots> velocities;
+  Entry<std::string> directory, probes;
+};
 
 /// What --print-parameters shows of one entry.
 struct EntryInfo
@@ -45,10 +81,30 @@ struct EntryInfo
   std::string section, name, default_value, allowed, unit, doc;
 };
 
-/// Declares every entry in one place; records it for the Markdown listing.
+std::vector<std::string>
+split(const std::string &s, const char sep)
+{
+  return split_trimmed(s, sep);
+}
+
+/// "x, y, z" (matched by its pattern) as three numbers.
+std::array<double, 3>
+to_vector(const std::string &text)
+{
+  const auto items = split(text, ',');
+  return {{std::stod(items[0]), std::stod(items[1]), std::stod(items[2])}};
+}
+
+/**
+ * Declares every entry once (default, pattern, unit, documentation) and binds it to
+ * the field it is read into: read() puts each value of a parsed file into its field.
+ * The same declarations give the Markdown listing of --print-parameters.
+ */
 class Declarations
 {
 public:
+  using Setter = std::function<void(const std::string &)>;
+
   explicit Declarations(ParameterHandler &prm) : prm(prm)
   {
   }
@@ -66,25 +122,114 @@ public:
     path.pop_back();
   }
 
+  /// Declares entry @p name of the current section; @p set stores a value.
   void
   add(const std::string &name,
       const std::string &default_value,
       const Patterns::PatternBase &pattern,
       const std::string &unit,
-      const std::string &doc)
+      const std::string &doc,
+      Setter set)
   {
     prm.declare_entry(name, default_value, pattern, (unit.empty() ? "" : "[" + unit + "] ") + doc);
-    std::string section;
-    for (const auto &p : path)
-      section += (section.empty() ? "" : " / ") + p;
-    entries.push_back({section, name, default_value, pattern.description(), unit, doc});
+    entries.push_back({section(), name, default_value, pattern.description(), unit, doc});
+    bindings.push_back({path, name, pattern.clone(), std::move(set)});
+  }
+
+  /// The same, stored as it is (text, a number, a flag).
+  template <typename T>
+  void
+  add(const std::string &name,
+      const std::string &default_value,
+      const Patterns::PatternBase &pattern,
+      const std::string &unit,
+      const std::string &doc,
+      T &field)
+  {
+    add(name, default_value, pattern, unit, doc,
+        [&field](const std::string &v) { store(v, field); });
+  }
+
+  /// The same, with the entry's name kept for messages.
+  template <typename T>
+  void
+  add(const std::string &name,
+      const std::string &default_value,
+      const Patterns::PatternBase &pattern,
+      const std::string &unit,
+      const std::string &doc,
+      Entry<T> &field)
+  {
+    field.name = section() + " / " + name;
+    add(name, default_value, pattern, unit, doc, field.value);
+  }
+
+  /// Stores every value of the parsed @p file in its field, each matched against its
+  /// pattern once more: ParameterHandler leaves a value that holds '{' unmatched.
+  void
+  read(const ParameterHandler &file) const
+  {
+    for (const auto &b : bindings)
+    {
+      const std::string v = file.get(b.path, b.name);
+      std::string entry;
+      for (const auto &p : b.path)
+        entry += p + " / ";
+      AssertThrow(b.pattern->match(v),
+                  ExcMessage("entry '" + entry + b.name + "' = '" + printable(v) +
+                             "' does not match the pattern " + b.pattern->description()));
+      b.set(v);
+    }
   }
 
   std::vector<EntryInfo> entries;
 
 private:
+  static void
+  store(const std::string &v, std::string &field)
+  {
+    field = v;
+  }
+  static void
+  store(const std::string &v, double &field)
+  {
+    field = std::stod(v);
+  }
+  static void
+  store(const std::string &v, unsigned int &field)
+  {
+    field = static_cast<unsigned int>(std::stoul(v));
+  }
+  static void
+  store(const std::string &v, bool &field)
+  {
+    field = v == "true" || v == "yes";
+  }
+  static void
+  store(const std::string &v, std::array<double, 3> &field)
+  {
+    field = to_vector(v);
+  }
+
+  std::string
+  section() const
+  {
+    std::string s;
+    for (const auto &p : path)
+      s += (s.empty() ? "" : " / ") + p;
+    return s;
+  }
+
+  struct Binding
+  {
+    std::vector<std::string> path;
+    std::string name;
+    std::unique_ptr<Patterns::PatternBase> pattern;
+    Setter set;
+  };
   ParameterHandler &prm;
   std::vector<std::string> path;
+  std::vector<Binding> bindings;
 };
 
 std::string
@@ -96,102 +241,141 @@ preset_names()
   return s;
 }
 
-void
-declare_all(Declarations &d)
-{
-  const Patterns::Double positive(0, max_double);
-  const Patterns::Double any_double;
-  const Patterns::Anything anything;
-  const Patterns::List integer_list(Patterns::Integer(1), 0, 1000);
+/// Allowed physical sizes: from a micrometre to a kilometre; beyond them volumes,
+/// masses and stiffnesses leave the range of doubles or a ply's mesh degenerates.
+const Patterns::Double size_pattern(1e-6, 1e3);
+const Patterns::Double positive(0, max_double);
+const Patterns::Anything anything;
+const Patterns::List vector_pattern(Patterns::Double(), 3, 3);
 
-  // Sizes from a micrometre to a kilometre: beyond them volumes, masses and stiffnesses
-  // leave the range of doubles or the mesh of a ply is degenerate.
-  const Patterns::Double size(1e-6, 1e3);
+void
+declare_laminate(Declarations &d, SceneInput &in)
+{
+  Scene &s = in.scene;
   d.enter("Laminate");
-  d.add("Length x", "0.1", size, "m", "In-plane size of the laminate along x (it spans [0, Lx]).");
-  d.add("Length y", "0.1", size, "m", "In-plane size along y (it spans [0, Ly]).");
+  d.add("Length x", "0.1", size_pattern, "m",
+        "In-plane size of the laminate along x (it spans [0, Lx]).", s.length_x);
+  d.add("Length y", "0.1", size_pattern, "m", "In-plane size along y (it spans [0, Ly]).",
+        s.length_y);
   d.add("Layup", "[0/90]s", anything, "degrees",
         "Fibre angles from the bottom ply (z = 0) up, separated by '/'. '90_2' repeats an angle, "
         "'+-45' stands for 45/-45, a bracketed group followed by 's' is mirrored "
         "(symmetric layup) and by a number is repeated: [0/90]s = 0/90/90/0. Angles from -360 "
-        "to 360, at most 1000 plies.");
-  d.add("Ply thickness", "0.25e-3", size, "m",
-        "Thickness of every ply not listed in 'Ply thicknesses'.");
-  d.add("Ply thicknesses", "", Patterns::List(size, 0, 1000), "m",
-        "Optional per-ply thicknesses, bottom first; empty or one value per ply.");
+        "to 360, at most 1000 plies.",
+        in.layup);
+  d.add("Ply thickness", "0.25e-3", size_pattern, "m",
+        "Thickness of every ply not listed in 'Ply thicknesses'.", in.thickness);
+  d.add("Ply thicknesses", "", Patterns::List(size_pattern, 0, 1000), "m",
+        "Optional per-ply thicknesses, bottom first; empty or one value per ply.", in.thicknesses);
   d.add("Material", "T300/976", anything, "",
         "Material of every ply not listed in 'Ply materials': a preset (" + preset_names() +
-            ") or the Name of the 'User material'.");
+            ") or the Name of the 'User material'.",
+        in.material);
   d.add("Ply materials", "", Patterns::List(anything, 0, 1000), "",
-        "Optional per-ply material names, bottom first; empty or one per ply.");
+        "Optional per-ply material names, bottom first; empty or one per ply.", in.materials);
   d.leave();
+}
 
+void
+declare_user_material(Declarations &d, OrthotropicMaterial &m)
+{
   d.enter("User material");
-  d.add("Name", "user", anything, "", "Name by which plies refer to this material.");
-  d.add("E1", "139.3e9", positive, "Pa", "Young's modulus along the fibres.");
-  d.add("E2", "9.7e9", positive, "Pa", "Young's modulus in-plane, transverse to the fibres.");
-  d.add("E3", "9.7e9", positive, "Pa", "Young's modulus through the thickness.");
-  d.add("G12", "5.58e9", positive, "Pa", "In-plane shear modulus.");
-  d.add("G13", "5.58e9", positive, "Pa", "Transverse shear modulus in the 1-3 plane.");
-  d.add("G23", "3.46e9", positive, "Pa", "Transverse shear modulus in the 2-3 plane.");
+  d.add("Name", "user", anything, "", "Name by which plies refer to this material.", m.name);
+  d.add("E1", "139.3e9", positive, "Pa", "Young's modulus along the fibres.", m.E1);
+  d.add("E2", "9.7e9", positive, "Pa", "Young's modulus in-plane, transverse to the fibres.", m.E2);
+  d.add("E3", "9.7e9", positive, "Pa", "Young's modulus through the thickness.", m.E3);
+  d.add("G12", "5.58e9", positive, "Pa", "In-plane shear modulus.", m.G12);
+  d.add("G13", "5.58e9", positive, "Pa", "Transverse shear modulus in the 1-3 plane.", m.G13);
+  d.add("G23", "3.46e9", positive, "Pa", "Transverse shear modulus in the 2-3 plane.", m.G23);
   d.add("nu12", "0.3", Patterns::Double(-1, 1), "",
-        "Poisson ratio nu12 (strain in 2 from stress in 1).");
-  d.add("nu13", "0.3", Patterns::Double(-1, 1), "", "Poisson ratio nu13.");
-  d.add("nu23", "0.4", Patterns::Double(-1, 1), "", "Poisson ratio nu23.");
-  d.add("Density", "1540", positive, "kg/m^3", "Mass density.");
-  const char *strength_names[9][2] = {
-      {"Xt", "tensile strength along the fibres"},
-      {"Xc", "compressive strength along the fibres (magnitude)"},
-      {"Yt", "in-plane transverse tensile strength"},
-      {"Yc", "in-plane transverse compressive strength (magnitude)"},
-      {"Zt", "through-thickness tensile strength"},
-      {"Zc", "through-thickness compressive strength (magnitude)"},
-      {"S12", "in-plane shear strength"},
-      {"S13", "transverse shear strength in the 1-3 plane"},
-      {"S23", "transverse shear strength in the 2-3 plane"}};
-  for (const auto &sn : strength_names)
-    d.add(sn[0], "0", Patterns::Double(0, max_double), "Pa",
-          std::string("Hoffman ") + sn[1] + "; 0 for all nine: no plasticity for this material.");
+        "Poisson ratio nu12 (strain in 2 from stress in 1).", m.nu12);
+  d.add("nu13", "0.3", Patterns::Double(-1, 1), "", "Poisson ratio nu13.", m.nu13);
+  d.add("nu23", "0.4", Patterns::Double(-1, 1), "", "Poisson ratio nu23.", m.nu23);
+  d.add("Density", "1540", positive, "kg/m^3", "Mass density.", m.density);
+  auto &st = m.strengths;
+  const std::tuple<const char *, const char *, double &> strengths[9] = {
+      {"Xt", "tensile strength along the fibres", st.Xt},
+      {"Xc", "compressive strength along the fibres (magnitude)", st.Xc},
+      {"Yt", "in-plane transverse tensile strength", st.Yt},
+      {"Yc", "in-plane transverse compressive strength (magnitude)", st.Yc},
+      {"Zt", "through-thickness tensile strength", st.Zt},
+      {"Zc", "through-thickness compressive strength (magnitude)", st.Zc},
+      {"S12", "in-plane shear strength", st.S12},
+      {"S13", "transverse shear strength in the 1-3 plane", st.S13},
+      {"S23", "transverse shear strength in the 2-3 plane", st.S23}};
+  for (const auto &[name, what, field] : strengths)
+    d.add(name, "0", Patterns::Double(0, max_double), "Pa",
+          std::string("Hoffman ") + what + "; 0 for all nine: no plasticity for this material.",
+          field);
   d.leave();
+}
 
+void
+declare_mesh(Declarations &d, SceneInput &in)
+{
+  MeshSpec &m = in.scene.mesh;
+  const Patterns::List integer_list(Patterns::Integer(1), 0, 1000);
   d.enter("Mesh");
   d.add("Cell type", "hexahedron", Patterns::Selection("hexahedron|wedge"), "",
         "Cell shape of every ply: hexahedra, or wedges (prisms) from splitting each hexahedron "
-        "in-plane along a diagonal.");
+        "in-plane along a diagonal.",
+        [&m](const std::string &v)
+        { m.cell_type = v == "wedge" ? CellType::wedge : CellType::hexahedron; });
   d.add("Polynomial degree", "1", Patterns::Integer(1, 2), "",
-        "Degree of the Lagrange elements (FE_Q or FE_WedgeP).");
+        "Degree of the Lagrange elements (FE_Q or FE_WedgeP).", m.degree);
   d.add("Cells in x", "10", Patterns::Integer(1), "",
-        "Cells along x in every ply not listed in 'Ply cells in x'.");
+        "Cells along x in every ply not listed in 'Ply cells in x'.", in.cells_x);
   d.add("Cells in y", "10", Patterns::Integer(1), "",
-        "Cells along y in every ply not listed in 'Ply cells in y'.");
+        "Cells along y in every ply not listed in 'Ply cells in y'.", in.cells_y);
   d.add("Cells per ply thickness", "1", Patterns::Integer(1), "",
-        "Cells through the thickness of each ply.");
+        "Cells through the thickness of each ply.", in.cells_z);
   d.add("Ply cells in x", "", integer_list, "",
         "Optional per-ply cells along x, bottom first (adjacent plies may differ: non-matching "
-        "meshes).");
-  d.add("Ply cells in y", "", integer_list, "", "Optional per-ply cells along y, bottom first.");
+        "meshes).",
+        in.ply_cells_x);
+  d.add("Ply cells in y", "", integer_list, "", "Optional per-ply cells along y, bottom first.",
+        in.ply_cells_y);
   d.add("Grading", "none", Patterns::Selection("none|point|line x|line y"), "",
         "In-plane grading: towards the 'Grading point' in x and y, or in x only towards the line "
-        "x = x0 ('line x'), or in y only ('line y').");
+        "x = x0 ('line x'), or in y only ('line y').",
+        [&m](const std::string &v)
+        {
+          m.grading.kind = v == "point"    ? GradingSpec::Kind::point
+                           : v == "line x" ? GradingSpec::Kind::line_x
+                           : v == "line y" ? GradingSpec::Kind::line_y
+                                           : GradingSpec::Kind::none;
+        });
   d.add("Grading point", "0, 0", Patterns::List(Patterns::Double(), 2, 2), "m",
-        "x0, y0 of the grading.");
+        "x0, y0 of the grading.",
+        [&m](const std::string &v)
+        {
+          const auto xy = split(v, ',');
+          m.grading.point = {{std::stod(xy[0]), std::stod(xy[1])}};
+        });
   d.add("Grading exponent", "1", Patterns::Double(1, 10), "",
         "p in x = x0 + L s^p (s uniform in [0,1] on each side of x0): 1 is uniform, larger values "
-        "concentrate cells at x0 (the smallest cell is about (1/n)^p of the side).");
+        "concentrate cells at x0 (the smallest cell is about (1/n)^p of the side).",
+        m.grading.exponent);
   d.add(
       "Random distortion", "0", Patterns::Double(0, 0.3), "",
       "Moves every vertex by a reproducible random amount up to this fraction of the neighbouring "
       "cell size, along the directions that keep the outer faces and the ply faces plane (for "
-      "robustness studies of distorted meshes).");
+      "robustness studies of distorted meshes).",
+      m.distortion);
   d.leave();
+}
 
-  d.enter("Interfaces");
+void
+declare_interfaces(Declarations &d, SceneInput &in)
+{
+  InterfaceLists &l = in.lists;
   // Every entry but the last two takes one value for all interfaces or one per interface,
   // bottom first (interface k joins plies k and k + 1).
   const std::string per = " One value for every interface, or one per interface, bottom first "
                           "(interface k joins plies k and k + 1).";
   auto list_of_doubles = [](double lo, double hi)
   { return Patterns::List(Patterns::Double(lo, hi), 1, 1000); };
+  d.enter("Interfaces");
   d.add("Law", "tied",
         Patterns::List(Patterns::Selection("tied|free|mi-crisfield|benzeggagh-kenane"), 1, 1000),
         "",
@@ -202,155 +386,219 @@ declare_all(Declarations &d)
         "once debonded. The penalty stiffnesses below are the undamaged stiffnesses of the laws." +
             per +
             " E.g. 'tied, benzeggagh-kenane, tied': only the middle interface of four plies "
-            "can delaminate, and only it pays for a debonding law.");
+            "can delaminate, and only it pays for a debonding law.",
+        l.law);
   d.add("Normal stiffness", "0", list_of_doubles(0, max_double), "N/m^3",
         "Penalty stiffness normal to the interface; 0 takes 'Penalty factor' x E3 / t with t the "
         "thinner of the two plies." +
-            per);
+            per,
+        l.normal_stiffness);
   d.add("Tangential stiffness", "0", list_of_doubles(0, max_double), "N/m^3",
-        "Penalty stiffness tangential to the interface; 0 takes 'Penalty factor' x G13 / t." + per);
+        "Penalty stiffness tangential to the interface; 0 takes 'Penalty factor' x G13 / t." + per,
+        l.tangential_stiffness);
   d.add("Penalty factor", "50", list_of_doubles(1, max_double), "",
         "alpha in K = alpha E / t (Turon et al. 2007: alpha >= 50 keeps the added compliance "
         "near 2 %)." +
-            per);
+            per,
+        l.penalty_factor);
   d.add("Normal strength", "0", list_of_doubles(0, max_double), "Pa",
-        "Interlaminar tensile strength sigma_N (debonding laws)." + per);
+        "Interlaminar tensile strength sigma_N (debonding laws)." + per, l.normal_strength);
   d.add("Shear strength", "0", list_of_doubles(0, max_double), "Pa",
-        "Interlaminar shear strength sigma_T (debonding laws)." + per);
+        "Interlaminar shear strength sigma_T (debonding laws)." + per, l.shear_strength);
   d.add("Mode I fracture energy", "0", list_of_doubles(0, max_double), "J/m^2",
-        "G_Ic (debonding laws)." + per);
+        "G_Ic (debonding laws)." + per, l.G_Ic);
   d.add("Mode II fracture energy", "0", list_of_doubles(0, max_double), "J/m^2",
-        "G_IIc (debonding laws)." + per);
+        "G_IIc (debonding laws)." + per, l.G_IIc);
   d.add("BK exponent", "2", list_of_doubles(0.1, 100), "",
-        "eta of the Benzeggagh-Kenane criterion." + per);
+        "eta of the Benzeggagh-Kenane criterion." + per, l.eta);
   d.add("Friction coefficient", "0.3", list_of_doubles(0, 10), "",
-        "Coulomb coefficient mu of debonded plies in contact (paper eq. 10)." + per);
+        "Coulomb coefficient mu of debonded plies in contact (paper eq. 10)." + per, l.friction);
   d.add("Contact stiffness", "0", list_of_doubles(0, max_double), "N/m^3",
         "Penalty alpha_N against interpenetration and alpha_T of the stick predictor after "
         "debonding; 0 takes the normal and the tangential stiffness." +
-            per);
+            per,
+        l.contact);
   d.add("Initial crack", "", anything, "",
         "Expression in x, y, z (reference coordinates): the interface points where it is non-zero "
         "start debonded (a pre-crack, e.g. 'x < 0.0329' for a DCB); empty: none. Debonding laws "
-        "only.");
+        "only.",
+        in.crack);
   d.add("Quadrature", "nodal", Patterns::Selection("nodal|gauss"), "",
         "Integration of the interface over the faces of the finer ply: 'nodal' (Newton-Cotes / "
         "Gauss-Lobatto points at the face nodes, one point per node; free of the traction "
         "oscillations of Gauss integration, Schellekens & de Borst 1993) or 'gauss'. Degree-2 "
-        "wedge faces always use Gauss points.");
+        "wedge faces always use Gauss points.",
+        [&in](const std::string &v) { in.nodal = v == "nodal"; });
   d.leave();
+}
 
-  for (unsigned int i = 1; i <= n_bc_slots; ++i)
-  {
-    d.enter("Boundary condition " + std::to_string(i));
-    d.add("Type", "none", Patterns::Selection("none|fixed|symmetry|displacement|velocity"), "",
-          "none; fixed (selected components zero); symmetry (the component normal to the "
-          "plane named in Components is zero); displacement or velocity (selected components "
-          "follow Value x Time function).");
-    d.add("Region", "", anything, "",
-          "Expression in x, y, z (reference coordinates, m); the condition applies to every "
-          "node where it is non-zero, e.g. 'x < 1e-9' or 'abs(y - 0.05) < 1e-9 && z > 0'.");
-    d.add("Components", "x, y, z", Patterns::MultipleSelection("x|y|z"), "",
-          "Constrained components; for 'symmetry' exactly one: the normal of the plane.");
-    d.add("Value", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "m or m/s",
-          "Prescribed displacement or velocity vector (only the selected components are used).");
-    d.add("Time function", "constant", anything, "",
-          "Amplitude: constant, ramp(t1), triangle(tp, te), table(t0:a0, t1:a1, ...) or "
-          "expr(EXPRESSION in t).");
-    d.leave();
-  }
-  for (unsigned int i = 1; i <= n_load_slots; ++i)
-  {
-    d.enter("Load " + std::to_string(i));
-    d.add("Type", "none", Patterns::Selection("none|point|patch|pressure"), "",
-          "none; point (Force at the node nearest Point); patch (total Force spread over the "
-          "boundary faces in Region in proportion to area); pressure (Pressure on the "
-          "boundary faces in Region, along the inward reference normal).");
-    d.add("Region", "", anything, "",
-          "Expression in x, y, z selecting boundary faces by their centres.");
-    d.add("Point", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "m",
-          "Where a point load acts.");
-    d.add("Force", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "N",
-          "Force vector of a point or patch load, times the time function.");
-    d.add("Pressure", "0", any_double, "Pa",
-          "Pressure of a pressure load, times the time function.");
-    d.add("Time function", "constant", anything, "",
-          "Amplitude: constant, ramp(t1), triangle(tp, te), table(t0:a0, t1:a1, ...) or "
-          "expr(EXPRESSION in t).");
-    d.leave();
-  }
-  for (unsigned int i = 1; i <= n_velocity_slots; ++i)
-  {
-    d.enter("Initial velocity " + std::to_string(i));
-    d.add("Region", "", anything, "",
-          "Expression in x, y, z; empty: this initial velocity is unused.");
-    d.add("Velocity x", "0", anything, "m/s", "x component: an expression in x, y, z.");
-    d.add("Velocity y", "0", anything, "m/s", "y component: an expression in x, y, z.");
-    d.add("Velocity z", "0", anything, "m/s", "z component: an expression in x, y, z.");
-    d.leave();
-  }
+const char *const time_function_doc =
+    "Amplitude: constant, ramp(t1), triangle(tp, te), table(t0:a0, t1:a1, ...) or "
+    "expr(EXPRESSION in t).";
+
+void
+declare_boundary_condition(Declarations &d, SlotInput &bc)
+{
+  d.enter(bc.section);
+  d.add("Type", "none", Patterns::Selection("none|fixed|symmetry|displacement|velocity"), "",
+        "none; fixed (selected components zero); symmetry (the component normal to the "
+        "plane named in Components is zero); displacement or velocity (selected components "
+        "follow Value x Time function).",
+        bc.type);
+  d.add("Region", "", anything, "",
+        "Expression in x, y, z (reference coordinates, m); the condition applies to every "
+        "node where it is non-zero, e.g. 'x < 1e-9' or 'abs(y - 0.05) < 1e-9 && z > 0'.",
+        bc.region);
+  d.add("Components", "x, y, z", Patterns::MultipleSelection("x|y|z"), "",
+        "Constrained components; for 'symmetry' exactly one: the normal of the plane.",
+        bc.components);
+  d.add("Value", "0, 0, 0", vector_pattern, "m or m/s",
+        "Prescribed displacement or velocity vector (only the selected components are used).",
+        bc.value);
+  d.add("Time function", "constant", anything, "", time_function_doc, bc.time_function);
+  d.leave();
+}
+
+void
+declare_load(Declarations &d, SlotInput &load)
+{
+  d.enter(load.section);
+  d.add("Type", "none", Patterns::Selection("none|point|patch|pressure"), "",
+        "none; point (Force at the node nearest Point); patch (total Force spread over the "
+        "boundary faces in Region in proportion to area); pressure (Pressure on the "
+        "boundary faces in Region, along the inward reference normal).",
+        load.type);
+  d.add("Region", "", anything, "",
+        "Expression in x, y, z selecting boundary faces by their centres.", load.region);
+  d.add("Point", "0, 0, 0", vector_pattern, "m", "Where a point load acts.", load.point);
+  d.add("Force", "0, 0, 0", vector_pattern, "N",
+        "Force vector of a point or patch load, times the time function.", load.force);
+  d.add("Pressure", "0", Patterns::Double(), "Pa",
+        "Pressure of a pressure load, times the time function.", load.pressure);
+  d.add("Time function", "constant", anything, "", time_function_doc, load.time_function);
+  d.leave();
+}
+
+void
+declare_initial_velocity(Declarations &d, SlotInput &iv)
+{
+  d.enter(iv.section);
+  d.add("Region", "", anything, "",
+        "Expression in x, y, z; empty: this initial velocity is unused.", iv.region);
+  d.add("Velocity x", "0", anything, "m/s", "x component: an expression in x, y, z.",
+        iv.velocity[0]);
+  d.add("Velocity y", "0", anything, "m/s", "y component: an expression in x, y, z.",
+        iv.velocity[1]);
+  d.add("Velocity z", "0", anything, "m/s", "z component: an expression in x, y, z.",
+        iv.velocity[2]);
+  d.leave();
+}
+
+void
+declare_plasticity(Declarations &d, PlasticitySpec &p)
+{
   d.enter("Plasticity");
   d.add("Model", "elastic", Patterns::Selection("elastic|hoffman"), "",
         "'hoffman': Hoffman anisotropic plasticity (backward Euler return mapping) in every ply "
         "whose material has strengths; 'elastic': none (a ply without strengths is always elastic "
-        "and costs nothing extra).");
+        "and costs nothing extra).",
+        [&p](const std::string &v) { p.enabled = v == "hoffman"; });
   d.add("Tolerance", "1e-12", Patterns::Double(1e-15, 1e-3), "",
-        "Newton tolerance on |Phi|, the Hoffman function minus one (dimensionless).");
+        "Newton tolerance on |Phi|, the Hoffman function minus one (dimensionless).", p.tolerance);
   d.add("Maximum iterations", "50", Patterns::Integer(1, 1000), "",
-        "Newton iterations on the plastic multiplier before the increment is split.");
+        "Newton iterations on the plastic multiplier before the increment is split.",
+        p.max_iterations);
   d.add("Maximum substeps", "64", Patterns::Integer(1, 65536), "",
         "The strain increment is split into 2, 4, ... up to this many parts when Newton fails; "
-        "a point that still fails stops the run (exit code 3).");
+        "a point that still fails stops the run (exit code 3).",
+        p.max_substeps);
   d.add("Hardening", "0", Patterns::Double(0, max_double), "",
         "h of linear isotropic hardening: all nine strengths are multiplied by 1 + h kappa, kappa "
-        "the equivalent plastic strain; 0 is perfect plasticity.");
+        "the equivalent plastic strain; 0 is perfect plasticity.",
+        p.hardening);
   d.leave();
+}
 
+void
+declare_time(Declarations &d, TimeSpec &t)
+{
   d.enter("Time");
-  d.add("End time", "1e-5", positive, "s", "Simulated time at which the run stops.");
+  d.add("End time", "1e-5", positive, "s", "Simulated time at which the run stops.", t.end_time);
   d.add("Time step", "0", Patterns::Double(0, max_double), "s",
         "0: automatic (Safety factor x the stable step of elements and interface springs); "
-        "otherwise this fixed step, which must not exceed the stable one.");
+        "otherwise this fixed step, which must not exceed the stable one.",
+        [&t](const std::string &v)
+        {
+          t.fixed_step = std::stod(v);
+          t.automatic_step = t.fixed_step == 0;
+        });
   d.add("Safety factor", "0.9", Patterns::Double(0.01, 1), "",
-        "Fraction of the stable time step used by the automatic step.");
+        "Fraction of the stable time step used by the automatic step.", t.safety_factor);
   d.add("Damping", "0", Patterns::Double(0, max_double), "1/s",
         "Mass-proportional damping coefficient c (force -c M v), for quasi-static runs; "
-        "critical damping of a mode of angular frequency w is c = 2 w.");
+        "critical damping of a mode of angular frequency w is c = 2 w.",
+        t.damping);
   d.add("Threads", "0", Patterns::Integer(0, 256), "",
-        "Threads of the explicit step; 0: all cores.");
+        "Threads of the explicit step; 0: all cores.", t.threads);
   d.leave();
+}
 
+void
+declare_output(Declarations &d, SceneInput &in)
+{
+  OutputSpec &o = in.scene.output;
   d.enter("Output");
   d.add("Directory", "output", anything, "",
-        "Where VTU/PVD, history.csv and summary.json are written.");
+        "Where VTU/PVD, history.csv and summary.json are written.", in.directory);
   d.add("Write VTU", "true", Patterns::Bool(), "",
-        "Write VTU/PVD fields of the plies and interfaces.");
+        "Write VTU/PVD fields of the plies and interfaces.", o.write_vtu);
   d.add("VTU interval", "0", Patterns::Double(0, max_double), "s",
-        "Simulated time between VTU frames; 0: the first and the last state only.");
+        "Simulated time between VTU frames; 0: the first and the last state only.", o.vtu_interval);
   d.add("History interval", "0", Patterns::Double(0, max_double), "s",
-        "Simulated time between history.csv rows; 0: every step.");
+        "Simulated time between history.csv rows; 0: every step.", o.history_interval);
   d.add("Progress interval", "2", Patterns::Double(0, max_double), "s (wall clock)",
-        "Wall-clock time between progress lines.");
+        "Wall-clock time between progress lines.", o.progress_seconds);
   d.add("Probes", "", anything, "m",
         "Named probe points whose displacement goes into history.csv: "
-        "'name: x, y, z; name2: x, y, z'. Each reads the node nearest the point.");
+        "'name: x, y, z; name2: x, y, z'. Each reads the node nearest the point.",
+        in.probes);
   d.leave();
 }
 
-std::vector<std::string>
-split(const std::string &s, const char sep)
+/// Every entry, in the order of doc/parameters.md.
+void
+declare_all(Declarations &d, SceneInput &in)
 {
-  return split_trimmed(s, sep);
+  declare_laminate(d, in);
+  declare_user_material(d, in.user);
+  declare_mesh(d, in);
+  declare_interfaces(d, in);
+  for (unsigned int i = 0; i < n_bc_slots; ++i)
+  {
+    in.bcs[i].section = "Boundary condition " + std::to_string(i + 1);
+    declare_boundary_condition(d, in.bcs[i]);
+  }
+  for (unsigned int i = 0; i < n_load_slots; ++i)
+  {
+    in.loads[i].section = "Load " + std::to_string(i + 1);
+    declare_load(d, in.loads[i]);
+  }
+  for (unsigned int i = 0; i < n_velocity_slots; ++i)
+  {
+    in.velocities[i].section = "Initial velocity " + std::to_string(i + 1);
+    declare_initial_velocity(d, in.velocities[i]);
+  }
+  declare_plasticity(d, in.scene.plasticity);
+  declare_time(d, in.scene.time);
+  declare_output(d, in);
 }
 
-std::array<double, 3>
-get_vector(ParameterHandler &prm, const std::string &name)
+std::string
+too_many_plies(const std::string &layup, const std::size_t n)
 {
-  const auto items = split(prm.get(name), ',');
-  std::array<double, 3> v{};
-  for (unsigned int i = 0; i < 3; ++i)
-    v[i] = std::stod(items[i]);
-  return v;
+  return "entry 'Laminate / Layup' = '" + printable(layup) + "' has " +
+         (n > max_plies ? "more than " + std::to_string(max_plies) : std::to_string(n)) +
+         " plies; allowed: at most " + std::to_string(max_plies);
 }
 
 /// The corners of the laminate: nodes of every mesh, where an expression in x, y, z is
@@ -464,348 +712,287 @@ expand_tokens(const std::string &body, std::vector<double> &out, const std::stri
   }
 }
 
-Scene
-build_scene(ParameterHandler &prm, const std::string &file)
+/// The user material and the presets by name.
+std::map<std::string, OrthotropicMaterial>
+known_materials(SceneInput &in)
 {
-  Scene s;
-  s.file = file;
-
-  prm.enter_subsection("User material");
-  OrthotropicMaterial user;
-  user.name = prm.get("Name");
-  user.E1 = prm.get_double("E1");
-  user.E2 = prm.get_double("E2");
-  user.E3 = prm.get_double("E3");
-  user.G12 = prm.get_double("G12");
-  user.G13 = prm.get_double("G13");
-  user.G23 = prm.get_double("G23");
-  user.nu12 = prm.get_double("nu12");
-  user.nu13 = prm.get_double("nu13");
-  user.nu23 = prm.get_double("nu23");
-  user.density = prm.get_double("Density");
-  user.strengths.Xt = prm.get_double("Xt");
-  user.strengths.Xc = prm.get_double("Xc");
-  user.strengths.Yt = prm.get_double("Yt");
-  user.strengths.Yc = prm.get_double("Yc");
-  user.strengths.Zt = prm.get_double("Zt");
-  user.strengths.Zc = prm.get_double("Zc");
-  user.strengths.S12 = prm.get_double("S12");
-  user.strengths.S13 = prm.get_double("S13");
-  user.strengths.S23 = prm.get_double("S23");
-  user.source = "user material in " + file;
-  prm.leave_subsection();
+  in.user.source = "user material in " + in.scene.file;
   std::map<std::string, OrthotropicMaterial> known;
   for (const auto &m : material_presets())
     known[m.name] = m;
-  known[user.name] = user;
+  known[in.user.name] = in.user;
+  return known;
+}
 
-  prm.enter_subsection("Laminate");
-  s.length_x = prm.get_double("Length x");
-  s.length_y = prm.get_double("Length y");
-  AssertThrow(s.length_x > 0 && s.length_y > 0,
-              ExcMessage("entries 'Laminate / Length x' and 'Length y' = " + prm.get("Length x") +
-                         ", " + prm.get("Length y") + " must be > 0"));
-  const std::string layup = prm.get("Layup");
-  const auto angles = parse_layup(layup);
-  const double thickness = prm.get_double("Ply thickness");
-  const auto thick = split(prm.get("Ply thicknesses"), ',');
-  const std::string material = prm.get("Material");
-  const auto mats = split(prm.get("Ply materials"), ',');
-  prm.leave_subsection();
-
-  prm.enter_subsection("Mesh");
-  s.mesh.cell_type = prm.get("Cell type") == "wedge" ? CellType::wedge : CellType::hexahedron;
-  s.mesh.degree = prm.get_integer("Polynomial degree");
-  const unsigned int nx = prm.get_integer("Cells in x"), ny = prm.get_integer("Cells in y");
-  const unsigned int nz = prm.get_integer("Cells per ply thickness");
-  const auto pnx = split(prm.get("Ply cells in x"), ',');
-  const auto pny = split(prm.get("Ply cells in y"), ',');
-  const std::string grading = prm.get("Grading");
-  s.mesh.grading.kind = grading == "point"    ? GradingSpec::Kind::point
-                        : grading == "line x" ? GradingSpec::Kind::line_x
-                        : grading == "line y" ? GradingSpec::Kind::line_y
-                                              : GradingSpec::Kind::none;
-  const auto gp = split(prm.get("Grading point"), ',');
-  s.mesh.grading.point = {{std::stod(gp[0]), std::stod(gp[1])}};
-  s.mesh.grading.exponent = prm.get_double("Grading exponent");
-  s.mesh.distortion = prm.get_double("Random distortion");
-  prm.leave_subsection();
-
+/// The plies from the layup and the per-ply lists, with admissible materials.
+void
+build_plies(SceneInput &in)
+{
+  Scene &s = in.scene;
+  const auto known = known_materials(in);
+  const auto angles = parse_layup(in.layup.value);
   const std::size_t n_plies = angles.size();
-  auto check_list = [&](const std::vector<std::string> &list, const std::string &entry)
+  // A per-ply list is empty or has one value per ply.
+  auto per_ply = [&](const Entry<std::string> &list)
   {
-    const std::size_t n = (list.size() == 1 && list[0].empty()) ? 0 : list.size();
-    AssertThrow(n == 0 || n == n_plies,
-                ExcMessage("entry '" + entry + "' has " + std::to_string(n) +
-                           " values but the layup '" + layup + "' has " + std::to_string(n_plies) +
-                           " plies; give none or one per ply"));
-    return n > 0;
+    auto items = split(list.value, ',');
+    if (items.size() == 1 && items[0].empty())
+      items.clear();
+    AssertThrow(items.empty() || items.size() == n_plies,
+                ExcMessage("entry '" + list.name + "' has " + std::to_string(items.size()) +
+                           " values but the layup '" + printable(in.layup.value) + "' has " +
+                           std::to_string(n_plies) + " plies; give none or one per ply"));
+    return items;
   };
-  const bool has_thick = check_list(thick, "Laminate / Ply thicknesses");
-  const bool has_mats = check_list(mats, "Laminate / Ply materials");
-  const bool has_nx = check_list(pnx, "Mesh / Ply cells in x");
-  const bool has_ny = check_list(pny, "Mesh / Ply cells in y");
+  const auto thick = per_ply(in.thicknesses), mats = per_ply(in.materials),
+             pnx = per_ply(in.ply_cells_x), pny = per_ply(in.ply_cells_y);
   for (std::size_t p = 0; p < n_plies; ++p)
   {
     PlySpec ply;
     ply.angle_degrees = angles[p];
-    ply.thickness = has_thick ? std::stod(thick[p]) : thickness;
-    AssertThrow(ply.thickness > 0,
-                ExcMessage("entry 'Laminate / Ply thicknesses': ply " + std::to_string(p + 1) +
-                           " has thickness " + (has_thick ? thick[p] : std::to_string(thickness)) +
-                           "; it must be > 0"));
-    ply.material = has_mats ? mats[p] : material;
+    ply.thickness = thick.empty() ? in.thickness : std::stod(thick[p]);
+    ply.material = mats.empty() ? in.material.value : mats[p];
     const auto it = known.find(ply.material);
-    AssertThrow(
-        it != known.end(),
-        ExcMessage(
-            "entry '" + std::string(has_mats ? "Laminate / Ply materials" : "Laminate / Material") +
-            "' = '" + ply.material + "' is not a known material; allowed: " + preset_names() +
-            ", " + user.name + " (User material / Name)"));
+    AssertThrow(it != known.end(),
+                ExcMessage("entry '" + (mats.empty() ? in.material.name : in.materials.name) +
+                           "' = '" + printable(ply.material) +
+                           "' is not a known material; allowed: " + preset_names() + ", " +
+                           printable(in.user.name) + " (User material / Name)"));
     s.materials[ply.material] = it->second;
-    ply.cells_x = has_nx ? std::stoul(pnx[p]) : nx;
-    ply.cells_y = has_ny ? std::stoul(pny[p]) : ny;
-    ply.cells_z = nz;
+    ply.cells_x = pnx.empty() ? in.cells_x : std::stoul(pnx[p]);
+    ply.cells_y = pny.empty() ? in.cells_y : std::stoul(pny[p]);
+    ply.cells_z = in.cells_z;
     s.plies.push_back(ply);
   }
   for (const auto &[name, m] : s.materials)
   {
     try
     {
-      check_admissible(m, name == user.name ? "User material / " : "");
+      check_admissible(m, name == in.user.name ? "User material / " : "");
       (void)ply_stiffness(m);
     }
     catch (dealii::ExceptionBase &e)
     {
       std::ostringstream msg;
       e.print_info(msg);
-      const auto b = msg.str().find_first_not_of(" ");
-      AssertThrow(false, ExcMessage("Material '" + name + "' (" +
-                                    (name == user.name ? "User material" : "preset") +
+      const auto b = msg.str().find_first_not_of(' ');
+      AssertThrow(false, ExcMessage("Material '" + printable(name) + "' (" +
+                                    (name == in.user.name ? "User material" : "preset") +
                                     "): " + (b == std::string::npos ? "" : msg.str().substr(b))));
     }
   }
+}
 
-  prm.enter_subsection("Time");
-  s.time.end_time = prm.get_double("End time");
-  s.time.fixed_step = prm.get_double("Time step");
-  s.time.automatic_step = s.time.fixed_step == 0;
-  s.time.safety_factor = prm.get_double("Safety factor");
-  s.time.damping = prm.get_double("Damping");
-  s.time.threads = prm.get_integer("Threads");
-  prm.leave_subsection();
+/// One interface from the per-interface lists; a debonding law needs its four data.
+InterfaceSpec
+interface_spec(const SceneInput &in, const std::size_t k, const std::size_t n_interfaces)
+{
+  const InterfaceLists &l = in.lists;
+  auto item = [&](const Entry<std::string> &list)
+  {
+    const std::vector<std::string> v = split(list.value, ',');
+    AssertThrow(v.size() == 1 || v.size() == n_interfaces,
+                ExcMessage("entry '" + list.name + "' has " + std::to_string(v.size()) +
+                           " values but the layup '" + printable(in.layup.value) + "' has " +
+                           std::to_string(n_interfaces) +
+                           " interfaces; give one value for all or one per interface"));
+    return v[v.size() == 1 ? 0 : k];
+  };
+  auto number = [&](const Entry<std::string> &list) { return std::stod(item(list)); };
+  InterfaceSpec is;
+  const std::string law = item(l.law);
+  is.law = law == "free"                ? InterfaceSpec::Law::free
+           : law == "mi-crisfield"      ? InterfaceSpec::Law::mi_crisfield
+           : law == "benzeggagh-kenane" ? InterfaceSpec::Law::benzeggagh_kenane
+                                        : InterfaceSpec::Law::tied;
+  is.normal_strength = number(l.normal_strength);
+  is.shear_strength = number(l.shear_strength);
+  is.G_Ic = number(l.G_Ic);
+  is.G_IIc = number(l.G_IIc);
+  is.bk_exponent = number(l.eta);
+  is.friction = number(l.friction);
+  is.contact_stiffness = number(l.contact);
+  is.normal_stiffness = number(l.normal_stiffness);
+  is.tangential_stiffness = number(l.tangential_stiffness);
+  is.penalty_factor = number(l.penalty_factor);
+  is.initial_crack = in.crack.value;
+  is.nodal_quadrature = in.nodal;
+  if (is.law == InterfaceSpec::Law::mi_crisfield || is.law == InterfaceSpec::Law::benzeggagh_kenane)
+    AssertThrow(is.normal_strength > 0 && is.shear_strength > 0 && is.G_Ic > 0 && is.G_IIc > 0,
+                ExcMessage("entry '" + l.law.name + "' = '" + law + "' (interface " +
+                           std::to_string(k + 1) +
+                           ") needs 'Normal strength', 'Shear strength', 'Mode I fracture "
+                           "energy' and 'Mode II fracture energy' > 0 there"));
+  return is;
+}
+
+void
+build_interfaces(SceneInput &in, const Corners &box)
+{
+  Scene &s = in.scene;
+  if (!in.crack.value.empty())
+    check_expression(in.crack.value, in.crack.name, box);
+  const std::size_t n_interfaces = s.plies.empty() ? 0 : s.plies.size() - 1;
+  for (std::size_t k = 0; k < n_interfaces; ++k)
+    s.interfaces.push_back(interface_spec(in, k, n_interfaces));
+  const bool debonds = std::any_of(s.interfaces.begin(), s.interfaces.end(),
+                                   [](const InterfaceSpec &i)
+                                   {
+                                     return i.law == InterfaceSpec::Law::mi_crisfield ||
+                                            i.law == InterfaceSpec::Law::benzeggagh_kenane;
+                                   });
+  AssertThrow(in.crack.value.empty() || debonds,
+              ExcMessage("entry '" + in.crack.name + "' = '" + printable(in.crack.value) +
+                         "' needs a debonding interface, but '" + in.lists.law.name + "' = '" +
+                         printable(in.lists.law.value) +
+                         "' has none; allowed: an empty crack, or a law 'mi-crisfield' or "
+                         "'benzeggagh-kenane' at some interface"));
+}
+
+void
+build_boundary_conditions(SceneInput &in, const Corners &box)
+{
+  Scene &s = in.scene;
+  for (const SlotInput &slot : in.bcs)
+  {
+    if (slot.type == "none")
+      continue;
+    BoundaryConditionSpec bc;
+    bc.section = slot.section;
+    bc.type = slot.type == "fixed"          ? BoundaryConditionSpec::Type::fixed
+              : slot.type == "symmetry"     ? BoundaryConditionSpec::Type::symmetry
+              : slot.type == "displacement" ? BoundaryConditionSpec::Type::displacement
+                                            : BoundaryConditionSpec::Type::velocity;
+    bc.region = slot.region.value;
+    check_expression(bc.region, slot.region.name, box);
+    const std::string &comps = slot.components.value;
+    bc.components = {{comps.find('x') != std::string::npos, comps.find('y') != std::string::npos,
+                      comps.find('z') != std::string::npos}};
+    const unsigned int n_comp = bc.components[0] + bc.components[1] + bc.components[2];
+    AssertThrow(n_comp > 0, ExcMessage("entry '" + slot.components.name +
+                                       "' is empty; allowed: a selection of x, y, z"));
+    AssertThrow(bc.type != BoundaryConditionSpec::Type::symmetry || n_comp == 1,
+                ExcMessage("entry '" + slot.components.name + "' = '" + comps +
+                           "': a symmetry condition needs exactly one component, the plane "
+                           "normal (x, y or z)"));
+    bc.value = slot.value;
+    bc.time_function = slot.time_function.value;
+    check_time_function(bc.time_function, slot.time_function.name, s.time.end_time);
+    s.boundary_conditions.push_back(bc);
+  }
+}
+
+void
+build_loads(SceneInput &in, const Corners &box)
+{
+  Scene &s = in.scene;
+  for (const SlotInput &slot : in.loads)
+  {
+    if (slot.type == "none")
+      continue;
+    LoadSpec load;
+    load.section = slot.section;
+    load.type = slot.type == "point"   ? LoadSpec::Type::point
+                : slot.type == "patch" ? LoadSpec::Type::patch
+                                       : LoadSpec::Type::pressure;
+    load.region = slot.region.value;
+    if (load.type != LoadSpec::Type::point)
+      check_expression(load.region, slot.region.name, box);
+    load.point = slot.point;
+    load.force = slot.force;
+    load.pressure = slot.pressure;
+    load.time_function = slot.time_function.value;
+    check_time_function(load.time_function, slot.time_function.name, s.time.end_time);
+    s.loads.push_back(load);
+  }
+  for (const SlotInput &slot : in.velocities)
+  {
+    if (slot.region.value.empty())
+      continue;
+    InitialVelocitySpec iv;
+    iv.section = slot.section;
+    iv.region = slot.region.value;
+    check_expression(iv.region, slot.region.name, box);
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      iv.velocity[c] = slot.velocity[c].value;
+      check_expression(iv.velocity[c], slot.velocity[c].name, box);
+    }
+    s.initial_velocities.push_back(iv);
+  }
+}
+
+/// Plastic plies need all nine strengths of their material (or none: elastic).
+void
+check_plasticity(const Scene &s)
+{
+  if (!s.plasticity.enabled)
+    return;
+  for (const auto &[name, m] : s.materials)
+  {
+    const auto &st = m.strengths;
+    const int n_set = (st.Xt > 0) + (st.Xc > 0) + (st.Yt > 0) + (st.Yc > 0) + (st.Zt > 0) +
+                      (st.Zc > 0) + (st.S12 > 0) + (st.S13 > 0) + (st.S23 > 0);
+    AssertThrow(
+        n_set == 0 || n_set == 9,
+        ExcMessage("Material '" + printable(name) + "': " + std::to_string(n_set) +
+                   " of the nine Hoffman strengths are set; set all nine (User material / Xt ... "
+                   "S23) or none"));
+    if (n_set == 9)
+      (void)make_hoffman_model(ply_stiffness(m), st, 0, 0, 1e-12, 50, 1, name.c_str());
+  }
+}
+
+/// The probes: 'name: x, y, z' items, each name once.
+void
+build_probes(SceneInput &in)
+{
+  OutputSpec &o = in.scene.output;
+  for (const auto &item : split(in.probes.value, ';'))
+  {
+    if (item.empty())
+      continue;
+    const auto colon = item.find(':');
+    const auto xyz = colon == std::string::npos ? std::vector<std::string>()
+                                                : split(item.substr(colon + 1), ',');
+    bool ok = colon != std::string::npos && colon > 0 && xyz.size() == 3;
+    ProbeSpec probe;
+    if (ok)
+    {
+      probe.name = split(item.substr(0, colon), ';').front();
+      for (unsigned int c = 0; c < 3; ++c)
+        ok = ok && parse_number(xyz[c], probe.point[c]);
+    }
+    AssertThrow(ok, ExcMessage("entry '" + in.probes.name + "': '" + printable(item) +
+                               "' is not of the form 'name: x, y, z'"));
+    for (const auto &other : o.probes)
+      AssertThrow(other.name != probe.name,
+                  ExcMessage("entry '" + in.probes.name + "': the name '" + printable(probe.name) +
+                             "' is given twice; allowed: a different name for every probe "
+                             "(each names columns of history.csv)"));
+    o.probes.push_back(probe);
+  }
+}
+
+/// The scene from what the file says: each section checked, then combined.
+Scene
+build_scene(SceneInput &in, const std::string &file)
+{
+  Scene &s = in.scene;
+  s.file = file;
+  build_plies(in);
   AssertThrow(s.time.end_time > 0, ExcMessage("entry 'Time / End time' must be > 0"));
   // Expressions in x, y, z are evaluated at these points here, at every node by the model.
   const Corners box = corners(s);
-
-  prm.enter_subsection("Interfaces");
-  {
-    // One value for all interfaces or one per interface.
-    const std::size_t n_interfaces = n_plies > 0 ? n_plies - 1 : 0;
-    auto values = [&](const std::string &entry)
-    {
-      std::vector<std::string> v = split_trimmed(prm.get(entry), ',');
-      AssertThrow(v.size() == 1 || v.size() == n_interfaces,
-                  ExcMessage("entry 'Interfaces / " + entry + "' has " + std::to_string(v.size()) +
-                             " values but the layup '" + layup + "' has " +
-                             std::to_string(n_interfaces) +
-                             " interfaces; give one value for all or one per interface"));
-      return v;
-    };
-    auto number = [&](const std::vector<std::string> &v, std::size_t k)
-    {
-      double x = 0;
-      parse_number(v[v.size() == 1 ? 0 : k], x);
-      return x;
-    };
-    const auto laws = values("Law"), normal_strength = values("Normal strength"),
-               shear_strength = values("Shear strength"), G_Ic = values("Mode I fracture energy"),
-               G_IIc = values("Mode II fracture energy"), eta = values("BK exponent"),
-               mu = values("Friction coefficient"), contact = values("Contact stiffness"),
-               k_n = values("Normal stiffness"), k_t = values("Tangential stiffness"),
-               alpha = values("Penalty factor");
-    const std::string crack = prm.get("Initial crack");
-    if (!crack.empty())
-      check_expression(crack, "Interfaces / Initial crack", box);
-    const bool nodal = prm.get("Quadrature") == "nodal";
-    for (std::size_t k = 0; k < n_interfaces; ++k)
-    {
-      InterfaceSpec is;
-      const std::string &law = laws[laws.size() == 1 ? 0 : k];
-      is.law = law == "free"                ? InterfaceSpec::Law::free
-               : law == "mi-crisfield"      ? InterfaceSpec::Law::mi_crisfield
-               : law == "benzeggagh-kenane" ? InterfaceSpec::Law::benzeggagh_kenane
-                                            : InterfaceSpec::Law::tied;
-      is.normal_strength = number(normal_strength, k);
-      is.shear_strength = number(shear_strength, k);
-      is.G_Ic = number(G_Ic, k);
-      is.G_IIc = number(G_IIc, k);
-      is.bk_exponent = number(eta, k);
-      is.friction = number(mu, k);
-      is.contact_stiffness = number(contact, k);
-      is.normal_stiffness = number(k_n, k);
-      is.tangential_stiffness = number(k_t, k);
-      is.penalty_factor = number(alpha, k);
-      is.initial_crack = crack;
-      is.nodal_quadrature = nodal;
-      if (is.law == InterfaceSpec::Law::mi_crisfield ||
-          is.law == InterfaceSpec::Law::benzeggagh_kenane)
-        AssertThrow(is.normal_strength > 0 && is.shear_strength > 0 && is.G_Ic > 0 && is.G_IIc > 0,
-                    ExcMessage("entry 'Interfaces / Law' = '" + law + "' (interface " +
-                               std::to_string(k + 1) +
-                               ") needs 'Normal strength', 'Shear strength', 'Mode I fracture "
-                               "energy' and 'Mode II fracture energy' > 0 there"));
-      s.interfaces.push_back(is);
-    }
-    const bool debonds = std::any_of(s.interfaces.begin(), s.interfaces.end(),
-                                     [](const InterfaceSpec &i)
-                                     {
-                                       return i.law == InterfaceSpec::Law::mi_crisfield ||
-                                              i.law == InterfaceSpec::Law::benzeggagh_kenane;
-                                     });
-    AssertThrow(crack.empty() || debonds,
-                ExcMessage("entry 'Interfaces / Initial crack' = '" + printable(crack) +
-                           "' needs a debonding interface, but 'Interfaces / Law' = '" +
-                           printable(prm.get("Law")) +
-                           "' has none; allowed: an empty crack, or a law 'mi-crisfield' or "
-                           "'benzeggagh-kenane' at some interface"));
-  }
-  prm.leave_subsection();
-
-  for (unsigned int i = 1; i <= n_bc_slots; ++i)
-  {
-    const std::string section = "Boundary condition " + std::to_string(i);
-    prm.enter_subsection(section);
-    const std::string type = prm.get("Type");
-    if (type != "none")
-    {
-      BoundaryConditionSpec bc;
-      bc.section = section;
-      bc.type = type == "fixed"          ? BoundaryConditionSpec::Type::fixed
-                : type == "symmetry"     ? BoundaryConditionSpec::Type::symmetry
-                : type == "displacement" ? BoundaryConditionSpec::Type::displacement
-                                         : BoundaryConditionSpec::Type::velocity;
-      bc.region = prm.get("Region");
-      check_expression(bc.region, section + " / Region", box);
-      const std::string comps = prm.get("Components");
-      bc.components = {{comps.find('x') != std::string::npos, comps.find('y') != std::string::npos,
-                        comps.find('z') != std::string::npos}};
-      const unsigned int n_comp = bc.components[0] + bc.components[1] + bc.components[2];
-      AssertThrow(n_comp > 0, ExcMessage("entry '" + section +
-                                         " / Components' is empty; "
-                                         "allowed: a selection of x, y, z"));
-      AssertThrow(bc.type != BoundaryConditionSpec::Type::symmetry || n_comp == 1,
-                  ExcMessage("entry '" + section + " / Components' = '" + comps +
-                             "': a symmetry condition needs exactly one component, the plane "
-                             "normal (x, y or z)"));
-      bc.value = get_vector(prm, "Value");
-      bc.time_function = prm.get("Time function");
-      check_time_function(bc.time_function, section + " / Time function", s.time.end_time);
-      s.boundary_conditions.push_back(bc);
-    }
-    prm.leave_subsection();
-  }
-  for (unsigned int i = 1; i <= n_load_slots; ++i)
-  {
-    const std::string section = "Load " + std::to_string(i);
-    prm.enter_subsection(section);
-    const std::string type = prm.get("Type");
-    if (type != "none")
-    {
-      LoadSpec load;
-      load.section = section;
-      load.type = type == "point"   ? LoadSpec::Type::point
-                  : type == "patch" ? LoadSpec::Type::patch
-                                    : LoadSpec::Type::pressure;
-      load.region = prm.get("Region");
-      if (load.type != LoadSpec::Type::point)
-        check_expression(load.region, section + " / Region", box);
-      load.point = get_vector(prm, "Point");
-      load.force = get_vector(prm, "Force");
-      load.pressure = prm.get_double("Pressure");
-      load.time_function = prm.get("Time function");
-      check_time_function(load.time_function, section + " / Time function", s.time.end_time);
-      s.loads.push_back(load);
-    }
-    prm.leave_subsection();
-  }
-  for (unsigned int i = 1; i <= n_velocity_slots; ++i)
-  {
-    const std::string section = "Initial velocity " + std::to_string(i);
-    prm.enter_subsection(section);
-    InitialVelocitySpec iv;
-    iv.section = section;
-    iv.region = prm.get("Region");
-    if (!iv.region.empty())
-    {
-      check_expression(iv.region, section + " / Region", box);
-      const char *names[3] = {"Velocity x", "Velocity y", "Velocity z"};
-      for (unsigned int c = 0; c < 3; ++c)
-      {
-        iv.velocity[c] = prm.get(names[c]);
-        check_expression(iv.velocity[c], section + " / " + names[c], box);
-      }
-      s.initial_velocities.push_back(iv);
-    }
-    prm.leave_subsection();
-  }
-  prm.enter_subsection("Plasticity");
-  s.plasticity.enabled = prm.get("Model") == "hoffman";
-  s.plasticity.tolerance = prm.get_double("Tolerance");
-  s.plasticity.max_iterations = prm.get_integer("Maximum iterations");
-  s.plasticity.max_substeps = prm.get_integer("Maximum substeps");
-  s.plasticity.hardening = prm.get_double("Hardening");
-  prm.leave_subsection();
-  if (s.plasticity.enabled)
-    for (const auto &[name, m] : s.materials)
-    {
-      const auto &st = m.strengths;
-      const int n_set = (st.Xt > 0) + (st.Xc > 0) + (st.Yt > 0) + (st.Yc > 0) + (st.Zt > 0) +
-                        (st.Zc > 0) + (st.S12 > 0) + (st.S13 > 0) + (st.S23 > 0);
-      AssertThrow(
-          n_set == 0 || n_set == 9,
-          ExcMessage("Material '" + name + "': " + std::to_string(n_set) +
-                     " of the nine Hoffman strengths are set; set all nine (User material / Xt ... "
-                     "S23) or none"));
-      if (n_set == 9)
-        (void)make_hoffman_model(ply_stiffness(m), st, 0, 0, 1e-12, 50, 1, name.c_str());
-    }
-
-  prm.enter_subsection("Output");
-  s.output.directory = prm.get("Directory");
-  s.output.write_vtu = prm.get_bool("Write VTU");
-  s.output.vtu_interval = prm.get_double("VTU interval");
-  s.output.history_interval = prm.get_double("History interval");
-  s.output.progress_seconds = prm.get_double("Progress interval");
-  AssertThrow(!s.output.directory.empty(), ExcMessage("entry 'Output / Directory' is empty"));
-  const std::string probes = prm.get("Probes");
-  if (!probes.empty())
-    for (const auto &item : split(probes, ';'))
-    {
-      if (item.empty())
-        continue;
-      const auto colon = item.find(':');
-      const auto xyz = colon == std::string::npos ? std::vector<std::string>()
-                                                  : split(item.substr(colon + 1), ',');
-      bool ok = colon != std::string::npos && colon > 0 && xyz.size() == 3;
-      ProbeSpec probe;
-      if (ok)
-      {
-        probe.name = split(item.substr(0, colon), ';').front();
-        for (unsigned int c = 0; c < 3; ++c)
-          ok = ok && parse_number(xyz[c], probe.point[c]);
-      }
-      AssertThrow(ok, ExcMessage("entry 'Output / Probes': '" + printable(item) +
-                                 "' is not of the form 'name: x, y, z'"));
-      for (const auto &other : s.output.probes)
-        AssertThrow(other.name != probe.name,
-                    ExcMessage("entry 'Output / Probes': the name '" + printable(probe.name) +
-                               "' is given twice; allowed: a different name for every probe "
-                               "(each names columns of history.csv)"));
-      s.output.probes.push_back(probe);
-    }
-  prm.leave_subsection();
-  return s;
+  build_interfaces(in, box);
+  build_boundary_conditions(in, box);
+  build_loads(in, box);
+  check_plasticity(s);
+  s.output.directory = in.directory.value;
+  AssertThrow(!s.output.directory.empty(),
+              ExcMessage("entry '" + in.directory.name + "' is empty"));
+  build_probes(in);
+  return std::move(s);
 }
 
 Scene
@@ -813,13 +1000,15 @@ read_text(const SceneText &text)
 {
   ParameterHandler prm;
   Declarations d(prm);
-  declare_all(d);
+  SceneInput in;
+  declare_all(d, in);
   const std::string &name = text.name;
   try
   {
-    std::istringstream in(text.text);
-    prm.parse_input(in, name, "", false);
-    Scene s = build_scene(prm, name);
+    std::istringstream stream(text.text);
+    prm.parse_input(stream, name, "", false);
+    d.read(prm);
+    Scene s = build_scene(in, name);
     s.overridden = text.overridden;
     return s;
   }
@@ -920,7 +1109,8 @@ print_parameters(std::ostream &out)
 {
   ParameterHandler prm;
   Declarations d(prm);
-  declare_all(d);
+  SceneInput in;
+  declare_all(d, in);
   out << "# plydem scene parameters\n\n"
       << "Generated by `plydem --print-parameters`; do not edit by hand "
          "(`scripts/gen-parameters.sh` rewrites this file).\n\n"
