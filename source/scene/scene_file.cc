@@ -68,9 +68,16 @@ read_file_text(const fs::path &path, const std::string &name)
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError("cannot open the scene file '" + printable(name) + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // Read no more than the limit: files under /proc report a size of 0.
+  std::string text;
+  char chunk[65536];
+  while (text.size() <= max_scene_bytes && in.read(chunk, sizeof(chunk)).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (text.size() > max_scene_bytes)
+    throw InputError("the scene file '" + printable(name) + "' has more than " +
+                     std::to_string(max_scene_bytes) + " bytes; allowed: at most " +
+                     std::to_string(max_scene_bytes));
+  return text;
 }
 
 /// Expands one file after the other, depth first, keeping the subsection path and
