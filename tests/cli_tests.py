@@ -108,6 +108,7 @@ HOSTILE = {
     "runaway layup": ("subsection Laminate\n  set Layup = [0/90]100000\nend\n", "both",
                       ["Layup' = '[0/90]100000'", "at most 1000"]),
     "INCLUDE /etc/passwd": ("INCLUDE /etc/passwd\n", "both", ["INCLUDE '/etc/passwd'", ".prm"]),
+    "INCLUDE /etc/shadow": ("INCLUDE /etc/shadow\n", "check", ["INCLUDE '/etc/shadow'", ".prm"]),
     "INCLUDE of a file that is no scene": ("INCLUDE notes.prm\n", "both", ["notes.prm", "not a parameter file"]),
     "INCLUDE outside the scene's directory": ("INCLUDE ../elsewhere.prm\n", "both",
                                               ["INCLUDE '../elsewhere.prm'", "scene's directory"]),
@@ -160,7 +161,8 @@ def hostile_case(tmp, name, extra, mode, needles):
         check(p.returncode == 2, f"{what}: exit code {p.returncode} (expected 2)")
         missing = [n for n in needles + ["scene.prm"] if n not in err]
         check(not missing, f"{what}: message names {needles}: {err.strip()[:600]!r}")
-        check("contact the" not in err and "internal error" not in err, f"{what}: no internal error text")
+        check("contact the" not in err and "internal error" not in err and "Formula:" not in err,
+              f"{what}: no internal error text or muParser report")
         check(PASSWD_FIRST_LINE not in err and printable_utf8(p.stderr), f"{what}: no file content or raw bytes echoed")
         check(len(err) < 3000, f"{what}: message of {len(err)} characters")
         check(not os.path.exists(os.path.join(d, "out")) and not os.path.exists(os.path.join(d, "output")),

@@ -279,14 +279,15 @@ declare_laminate(Declarations &d, SceneInput &in)
 void
 declare_user_material(Declarations &d, OrthotropicMaterial &m)
 {
+  const Patterns::Double modulus(0, max_modulus);
   d.enter("User material");
   d.add("Name", "user", anything, "", "Name by which plies refer to this material.", m.name);
-  d.add("E1", "139.3e9", positive, "Pa", "Young's modulus along the fibres.", m.E1);
-  d.add("E2", "9.7e9", positive, "Pa", "Young's modulus in-plane, transverse to the fibres.", m.E2);
-  d.add("E3", "9.7e9", positive, "Pa", "Young's modulus through the thickness.", m.E3);
-  d.add("G12", "5.58e9", positive, "Pa", "In-plane shear modulus.", m.G12);
-  d.add("G13", "5.58e9", positive, "Pa", "Transverse shear modulus in the 1-3 plane.", m.G13);
-  d.add("G23", "3.46e9", positive, "Pa", "Transverse shear modulus in the 2-3 plane.", m.G23);
+  d.add("E1", "139.3e9", modulus, "Pa", "Young's modulus along the fibres.", m.E1);
+  d.add("E2", "9.7e9", modulus, "Pa", "Young's modulus in-plane, transverse to the fibres.", m.E2);
+  d.add("E3", "9.7e9", modulus, "Pa", "Young's modulus through the thickness.", m.E3);
+  d.add("G12", "5.58e9", modulus, "Pa", "In-plane shear modulus.", m.G12);
+  d.add("G13", "5.58e9", modulus, "Pa", "Transverse shear modulus in the 1-3 plane.", m.G13);
+  d.add("G23", "3.46e9", modulus, "Pa", "Transverse shear modulus in the 2-3 plane.", m.G23);
   d.add("nu12", "0.3", Patterns::Double(-1, 1), "",
         "Poisson ratio nu12 (strain in 2 from stress in 1).", m.nu12);
   d.add("nu13", "0.3", Patterns::Double(-1, 1), "", "Poisson ratio nu13.", m.nu13);

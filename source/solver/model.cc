@@ -43,7 +43,8 @@ finite_value(const dealii::FunctionParser<3> &f,
              const dealii::Point<3> &x,
              const Scene &scene,
              const std::string &entry,
-             const std::string &expression)
+             const std::string &expression,
+             const char *where = "the node")
 {
   const double v = f.value(x);
   if (!std::isfinite(v))
@@ -51,8 +52,8 @@ finite_value(const dealii::FunctionParser<3> &f,
     const double p[3] = {x[0], x[1], x[2]};
     std::ostringstream s;
     s << "bad input in " << printable(scene.file) << ": entry '" << entry << "' = '"
-      << printable(expression) << "' is " << v << " at the node " << format_point(p)
-      << "; allowed: an expression with finite values at every node";
+      << printable(expression) << "' is " << v << " at " << where << " " << format_point(p)
+      << "; allowed: an expression with finite values on the body";
     throw InputError(s.str());
   }
   return v;
@@ -164,8 +165,8 @@ Model::Model(const Scene &s) : scene(s)
               for (unsigned int d = 0; d < 3; ++d)
                 x[d] += ip.slave_values[q * ip.slave_per_point + a] *
                         X[3 * ip.slave_nodes[q * ip.slave_per_point + a] + d];
-            mi.initially_debonded[q] =
-                finite_value(*crack, x, scene, "Interfaces / Initial crack", is.initial_crack) != 0;
+            mi.initially_debonded[q] = finite_value(*crack, x, scene, "Interfaces / Initial crack",
+                                                    is.initial_crack, "the interface point") != 0;
           }
         }
         // The contact penalty may be stiffer than the tie: the stable step sees the larger.
@@ -303,7 +304,8 @@ Model::build_loads()
             if (!cell->face(f)->at_boundary())
               continue;
             const Point<3> c = cell->face(f)->center();
-            if (finite_value(*region, c, scene, ls.section + " / Region", ls.region) == 0)
+            if (finite_value(*region, c, scene, ls.section + " / Region", ls.region,
+                             "the boundary face centre") == 0)
               continue;
             fv.reinit(cell, f);
             const unsigned int ci = cell->active_cell_index();
