@@ -17,7 +17,12 @@ set(PLYDEM_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 file(GLOB_RECURSE PLYDEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*/*.cc)
 add_library(plydem_lib STATIC ${PLYDEM_SOURCES})
 target_include_directories(plydem_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(plydem_lib Eigen3::Eigen)
+# Checkpoints are HDF5 files written with the high-level API of the HDF5 that deal.II
+# is built with (its include directory comes with deal.II's target).
+find_library(PLYDEM_HDF5_HL NAMES hdf5_hl
+             HINTS /usr/lib/x86_64-linux-gnu/hdf5/openmpi/lib /usr/lib/x86_64-linux-gnu/hdf5/openmpi
+             REQUIRED)
+target_link_libraries(plydem_lib Eigen3::Eigen ${PLYDEM_HDF5_HL})
 target_compile_options(plydem_lib PRIVATE ${PLYDEM_WARNINGS})
 deal_ii_setup_target(plydem_lib)
 

@@ -64,18 +64,19 @@ main(int argc, char **argv)
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
   // The reference's time step (1e-8 s), or the stable one where the interface springs
   // need less; the cost of a step does not depend on it.
-  ExplicitSolver solver(model, std::min(1e-8, 0.9 * model.stable_step.combined), threads);
+  ExplicitSolver solver(model, threads);
+  State state = initial_state(model, std::min(1e-8, 0.9 * model.stable_step.combined));
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> random_velocity(-1e-3, 1e-3);
-  std::vector<double> v0(solver.v.size());
+  std::vector<double> v0(state.v.size());
   for (double &x : v0)
     x = random_velocity(rng);
-  solver.set_initial_velocity(v0);
-  solver.step(); // first (half) step and warm-up
+  set_initial_velocity(model, state, v0);
+  solver.step(state); // first (half) step and warm-up
 
   const auto start = std::chrono::steady_clock::now();
   for (unsigned int s = 0; s < steps; ++s)
-    solver.step();
+    solver.step(state);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cells = model.n_cells();
@@ -83,25 +84,25 @@ main(int argc, char **argv)
               "setup %.2f s, "
               "kinetic energy %.6e J\n",
               model.n_cells(), model.n_interface_points(), steps, solver.n_threads(), law.c_str(),
-              setup, solver.energies.kinetic);
+              setup, state.energies.kinetic);
   std::printf("%.4f us per element-step\n", seconds / cells / steps * 1e6);
 
   if (!model.interfaces.empty())
   {
     // The interface forces alone, single-threaded, against the single-threaded step.
-    std::vector<double> f(solver.u.size(), 0.0);
+    std::vector<double> f(state.u.size(), 0.0);
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<std::vector<CohesiveState>> state = solver.interface_state;
+    State copy = state;
     for (unsigned int s = 0; s < steps; ++s)
       for (unsigned int k = 0; k < model.interfaces.size(); ++k)
       {
         const auto &mi = model.interfaces[k];
-        const auto &ip = solver.interface_points(k);
+        const auto &ip = interface_points(model, copy, k);
         if (mi.debonding)
-          add_debonding_interface_forces(ip, mi.cohesive, state[k].data(), 0, ip.n_points,
-                                         solver.u.data(), f.data());
+          add_debonding_interface_forces(ip, mi.cohesive, copy.interfaces[k].points.data(), 0,
+                                         ip.n_points, state.u.data(), f.data());
         else
-          add_interface_forces(ip, mi.law, 0, ip.n_points, solver.u.data(), f.data());
+          add_interface_forces(ip, mi.law, 0, ip.n_points, state.u.data(), f.data());
       }
     const double t_if =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

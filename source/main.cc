@@ -1,5 +1,6 @@
 // plydem command line: run a scene, check it, or print the parameters.
 #include <plydem/driver/run.h>
+#include <plydem/io/checkpoint.h>
 #include <plydem/scene/parameters.h>
 
 #include <cstring>
@@ -16,13 +17,22 @@ usage(std::ostream &out)
          "size,\n"
          "                                                  stable time step and memory, without "
          "running\n"
+         "       plydem --restart DIR [SCENE.prm]           continue the run whose output "
+         "directory\n"
+         "                                                  DIR holds a checkpoint (the scene "
+         "may change\n"
+         "                                                  only its end time, threads and "
+         "output)\n"
          "       plydem --print-parameters                  every parameter with its default, "
          "allowed\n"
          "                                                  values, unit and documentation "
          "(Markdown)\n"
          "       plydem --help\n"
          "exit codes: 0 success, 2 bad input, 3 numerical failure (the last good state is "
-         "written)\n";
+         "written),\n"
+         "            4 an output file could not be written, 130/143 interrupted by "
+         "SIGINT/SIGTERM\n"
+         "            (a checkpoint is written)\n";
 }
 } // namespace
 
@@ -50,6 +60,8 @@ main(int argc, char **argv)
       check = true;
     else if (a == "--quiet")
       options.quiet = true;
+    else if (a == "--restart" && i + 1 < argc)
+      options.restart_directory = argv[++i];
     else if (a == "--threads" && i + 1 < argc)
     {
       const std::string n = argv[++i];
@@ -76,13 +88,15 @@ main(int argc, char **argv)
       return exit_bad_input;
     }
   }
-  if (scene_file.empty())
+  if (scene_file.empty() && options.restart_directory.empty())
   {
     usage(std::cerr);
     return exit_bad_input;
   }
   try
   {
+    if (scene_file.empty())
+      scene_file = read_checkpoint(checkpoint_path(options.restart_directory)).scene_file;
     const Scene scene = read_scene(scene_file);
     if (check)
     {

@@ -39,25 +39,26 @@ main()
                 std::abs(model.loads[1].total[0]) + std::abs(model.loads[1].total[1]), 1e-14);
     check_relative("patch load on the end face: total force (N)", model.loads[2].total[0], 0.5,
                    1e-10);
-    ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
-    while (solver.time < 1.5e-3)
-      solver.step();
+    ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
+    while (state.time < 1.5e-3)
+      solver.step(state);
     const double applied = -2 - 0.08;
-    check_relative("quasi-static cantilever: applied z force (N)", solver.applied_force[2], applied,
+    check_relative("quasi-static cantilever: applied z force (N)", state.applied_force[2], applied,
                    1e-12);
     // Equilibrium within 0.1 %: the remaining motion of the damped relaxation.
-    check_relative("quasi-static cantilever: reaction z = -applied (N)", solver.reaction_force[2],
+    check_relative("quasi-static cantilever: reaction z = -applied (N)", state.reaction_force[2],
                    -applied, 1e-3);
     check_relative("quasi-static cantilever: reaction x = -patch load (N)",
-                   solver.reaction_force[0], -0.5, 1e-3);
+                   state.reaction_force[0], -0.5, 1e-3);
     bool symmetry_ok = true;
     for (const auto &c : model.constraints)
       if (c.kind == Constraint::Kind::zero && model.X[3 * (c.dof / 3)] > 1e-9)
-        symmetry_ok = symmetry_ok && c.dof % 3 == 1 && std::abs(solver.u[c.dof]) == 0;
+        symmetry_ok = symmetry_ok && c.dof % 3 == 1 && std::abs(state.u[c.dof]) == 0;
     check(symmetry_ok, "symmetry plane y = 0: only u_y is held, and it stays zero");
-    std::printf("energy balance error %.3g\n", solver.energies.balance_fraction());
+    std::printf("energy balance error %.3g\n", state.energies.balance_fraction());
     check_below("quasi-static cantilever: energy balance error (fraction)",
-                solver.energies.balance_fraction(), 0.01);
+                state.energies.balance_fraction(), 0.01);
   }
   {
     // Prescribed displacement d(t) = 1e-5 m * ramp(1e-4) along x on the end face.
@@ -68,18 +69,19 @@ main()
         " set Components = x\n set Value = 1e-5, 0, 0\n set Time function = ramp(1e-4)\nend\n";
     const Scene scene = read_scene_from_string(text, "displacement");
     const Model model(scene);
-    ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+    ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
     double err = 0;
-    while (solver.time < 1.5e-4)
+    while (state.time < 1.5e-4)
     {
-      solver.step();
+      solver.step(state);
       for (const auto &c : model.constraints)
         if (c.kind == Constraint::Kind::displacement)
-          err = std::max(err, std::abs(solver.u[c.dof] - 1e-5 * std::min(1.0, solver.time / 1e-4)));
+          err = std::max(err, std::abs(state.u[c.dof] - 1e-5 * std::min(1.0, state.time / 1e-4)));
     }
     check_below("prescribed displacement: largest deviation from d(t) (m)", err, 1e-18);
     check_below("prescribed displacement: energy balance error (fraction)",
-                solver.energies.balance_fraction(), 0.01);
+                state.energies.balance_fraction(), 0.01);
   }
   return finish();
 }

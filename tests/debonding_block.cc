@@ -51,7 +51,8 @@ pull(const std::string &law,
       interface + motion;
   const Scene scene = read_scene_from_string(text, "debonding block");
   const Model model(scene);
-  ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
   // A pre-crack x < 1e-3 holds the nodal points of the edge x = 0: a quarter of the area.
   const double area = crack.empty() ? 4e-6 : 3e-6, G = mode_two ? 1719 : 969;
   const double strength =
@@ -63,40 +64,40 @@ pull(const std::string &law,
   const double final_gap = 2 * (mode_two ? 1719 : 969) / strength,
                stretch = 2 * strength / 10.1e9 * 1e-3;
   const double t_end = std::max(6e-5, 1.5 * (final_gap + stretch) / speed);
-  while (solver.time < t_end)
+  while (state.time < t_end)
   {
-    solver.step();
+    solver.step(state);
     // Mean traction over the interface, from the points (the reaction would also
     // carry the plies' inertia once the interface lets go).
     const auto &mi = model.interfaces[0];
     double mean = 0;
     for (unsigned int q = 0; q < mi.paired.points.n_points; ++q)
     {
-      const auto st = interface_point_state(solver.interface_points(0), mi.cohesive,
-                                            solver.interface_state[0][q], q, solver.u.data());
+      const auto st = interface_point_state(interface_points(model, state, 0), mi.cohesive,
+                                            state.interfaces[0].points[q], q, state.u.data());
       mean += mi.paired.points.weight[q] *
               std::hypot(st.traction[0], std::hypot(st.traction[1], st.traction[2]));
     }
     peak = std::max(peak, mean / area);
-    max_balance = std::max(max_balance, std::abs(solver.energies.balance()));
+    max_balance = std::max(max_balance, std::abs(state.energies.balance()));
   }
   // In mode I the normal traction is gone at the final normal gap; full debonding also
   // waits for the shear mode when its ratio of final to onset gap is larger (doc/theory.md).
   unsigned int debonded = 0;
-  for (const auto &s : solver.interface_state[0])
+  for (const auto &s : state.interfaces[0].points)
     debonded += mode_two ? s.debonded : damage_of(model.interfaces[0].cohesive, s) >= 1;
   const std::string what =
       law + (mode_two ? ", mode II" : ", mode I") + " block" +
       (crack.empty() ? std::string() : ", pre-crack " + crack) +
       (stiffness != 1e15 ? fmt(", penalty %.0e N/m^3", stiffness) : std::string());
-  std::printf("%s: %lu steps of %.3g s\n", what.c_str(), solver.n_steps, solver.dt);
+  std::printf("%s: %lu steps of %.3g s\n", what.c_str(), state.n_steps, state.dt);
   check(debonded == model.interfaces[0].paired.points.n_points,
         what + ": every interface point lost its " + (mode_two ? "bond" : "normal stiffness") +
             " (" + std::to_string(debonded) + ")");
   // 1 %: the release is recorded at the end gap of each step (first order in the step)
   // and the plies' stress waves add a little dynamic opening.
   check_relative(what + ": released fracture energy per area (J/m^2)",
-                 solver.energies.fracture / area, G, 0.01);
+                 state.energies.fracture / area, G, 0.01);
   // (With a pre-crack the stress over the rest is not uniform: no peak check.)
   if (crack.empty() && !mode_two)
     // Uniform uniaxial stress, every point at its peak together; sampled at the steps,
@@ -109,7 +110,7 @@ pull(const std::string &law,
           what + fmt(": peak mean shear traction %.4g Pa between 0.9 and 1.02 times the strength",
                      peak));
   check_below(what + ": energy balance error over the run (fraction)",
-              max_balance / solver.energies.largest, 0.01);
+              max_balance / state.energies.largest, 0.01);
 }
 } // namespace
 

@@ -24,8 +24,9 @@ main(int argc, char **argv)
       "subsection Plasticity\n set Model = hoffman\nend\n";
   const Scene scene = read_scene_from_string(text, "cyclic shear");
   const Model model(scene);
-  ExplicitSolver solver(model, 1e-9, 1);
-  check(model.plies[0]->plastic != nullptr, "the T300/976 ply has Hoffman plasticity");
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 1e-9);
+  check(model.plies[0]->hoffman != nullptr, "the T300/976 ply has Hoffman plasticity");
 
   const double gamma_y = 100e6 / 5.58e9; // S12 / G12
   const double amplitude = 2.5 * gamma_y;
@@ -49,32 +50,35 @@ main(int argc, char **argv)
     csv.open(argv[1]);
     csv << "gamma,sigma_12,sigma_22,sigma_33\n";
   }
-  std::vector<double> f(solver.u.size()), f_prev(solver.u.size(), 0.0),
-      u_prev(solver.u.size(), 0.0);
+  std::vector<double> f(state.u.size()), f_prev(state.u.size(), 0.0),
+      u_prev(state.u.size(), 0.0);
   double work = 0, dissipation = 0, se = 0, ie = 0, tau_max = 0, tau_min = 0, worst_index = 0;
   const double volume = 1e-9;
   for (const double gamma : path)
   {
     for (unsigned int k = 0; k < model.n_nodes; ++k)
     {
-      solver.u[3 * k] = gamma * model.X[3 * k + 1];
-      solver.u[3 * k + 1] = solver.u[3 * k + 2] = 0;
+      state.u[3 * k] = gamma * model.X[3 * k + 1];
+      state.u[3 * k + 1] = state.u[3 * k + 2] = 0;
     }
-    solver.compute_forces(f, se, ie);
-    dissipation += solver.plastic_increment;
+    const ForceTotals ft = solver.compute_forces(state, f);
+    se = ft.strain;
+    ie = ft.interface;
+    (void)ie;
+    dissipation += ft.plastic;
     // Work of the nodal forces that impose the motion (the internal forces), trapezoid.
     for (std::size_t i = 0; i < f.size(); ++i)
-      work += 0.5 * (f[i] + f_prev[i]) * (solver.u[i] - u_prev[i]);
+      work += 0.5 * (f[i] + f_prev[i]) * (state.u[i] - u_prev[i]);
     f_prev = f;
-    u_prev = solver.u;
+    u_prev = state.u;
     std::array<double, 6> e, s;
     const auto &b = model.plies[0]->block;
     for (unsigned int q = 0; q < b.n_qp; ++q)
     {
-      point_strain_stress(b, 0, q, solver.u.data(), e, s);
-      worst_index = std::max(worst_index, hoffman_index(b.plastic->model, s.data()));
+      point_strain_stress(b, state.plastic_of(0), 0, q, state.u.data(), e, s);
+      worst_index = std::max(worst_index, hoffman_index(*b.hoffman, s.data()));
     }
-    cell_average_strain_stress(b, 0, solver.u.data(), e, s);
+    cell_average_strain_stress(b, state.plastic_of(0), 0, state.u.data(), e, s);
     tau_max = std::max(tau_max, s[5]);
     tau_min = std::min(tau_min, s[5]);
     if (csv)

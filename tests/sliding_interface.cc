@@ -45,23 +45,24 @@ slide(const unsigned int degree, const bool matching)
       "subsection Time\n set Damping = 1e5\nend\n";
   const Scene scene = read_scene_from_string(text, "sliding plies");
   const Model model(scene);
-  ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
   double max_balance = 0, normal_sum = 0, friction_sum = 0;
   unsigned long n_sum = 0;
   const auto &law = model.interfaces[0].cohesive;
-  while (solver.time < t_end)
+  while (state.time < t_end)
   {
-    solver.step();
-    max_balance = std::max(max_balance, std::abs(solver.energies.balance()));
+    solver.step(state);
+    max_balance = std::max(max_balance, std::abs(state.energies.balance()));
     // Steady sliding (after the start, 0.3 ms), every 20 steps: the normal and the
     // x friction force through the points in contact.
-    if (solver.time < 0.3e-3 || solver.n_steps % 20 != 0)
+    if (state.time < 0.3e-3 || state.n_steps % 20 != 0)
       continue;
-    const auto &ip = solver.interface_points(0);
+    const auto &ip = interface_points(model, state, 0);
     for (unsigned int p = 0; p < ip.n_points; ++p)
     {
       const auto st =
-          interface_point_state(ip, law, solver.interface_state[0][p], p, solver.u.data());
+          interface_point_state(ip, law, state.interfaces[0].points[p], p, state.u.data());
       if (st.traction[0] < 0)
       {
         normal_sum += -st.traction[0] * ip.weight[p];
@@ -74,10 +75,10 @@ slide(const unsigned int degree, const bool matching)
   const double normal = 1e6 * 0.01 * 2e-3; // pressure x area
   const std::string what = std::string("degree ") + std::to_string(degree) + ", " +
                            (matching ? "matching" : "non-matching") + " meshes";
-  std::printf("%s: %lu steps, %lu re-pairings\n", what.c_str(), solver.n_steps, solver.n_repaired);
+  std::printf("%s: %lu steps, %lu re-pairings\n", what.c_str(), state.n_steps, state.n_repaired);
   // Every point slides three faces: at a tenth of a face per re-pairing, tens each.
-  check(solver.n_repaired > 10 * model.interfaces[0].paired.points.n_points,
-        what + ": points re-paired as they slide (" + std::to_string(solver.n_repaired) + ")");
+  check(state.n_repaired > 10 * model.interfaces[0].paired.points.n_points,
+        what + ": points re-paired as they slide (" + std::to_string(state.n_repaired) + ")");
   // 2 %: the mean over the slide of a ringing contact (the top ply's vertical
   // vibration is damped, not gone).
   check_relative(what + ": mean normal force through the contact / applied",
@@ -87,9 +88,9 @@ slide(const unsigned int degree, const bool matching)
   check_relative(what + ": mean friction force / (mu x mean normal force)",
                  friction_sum / normal_sum / mu, 1.0, 0.03);
   check_below(what + ": energy balance error over the run (fraction)",
-              max_balance / solver.energies.largest, 0.01);
-  check(solver.energies.friction > 0,
-        what + fmt(": frictional work %.4g J", solver.energies.friction));
+              max_balance / state.energies.largest, 0.01);
+  check(state.energies.friction > 0,
+        what + fmt(": frictional work %.4g J", state.energies.friction));
 }
 } // namespace
 

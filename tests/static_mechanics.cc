@@ -46,13 +46,20 @@ patch_test(const std::string &cell, unsigned int degree)
   // One ply at 30 degrees so that the stiffness is fully populated in-plane.
   const Scene scene = read_scene_from_string(scene_text(cell, degree, "30", 0.25), "patch");
   const Model model(scene);
-  ExplicitSolver solver(model, 1e-9, 1);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 1e-9);
   const double A[3][3] = {
       {1.0e-3, 2.0e-4, -3.0e-4}, {-1.5e-4, -6.0e-4, 2.5e-4}, {4.0e-4, 1.0e-4, 8.0e-4}};
-  set_affine(model, solver.u, A);
-  std::vector<double> f(solver.u.size());
+  set_affine(model, state.u, A);
+  std::vector<double> f(state.u.size());
   double se, ie;
-  solver.compute_forces(f, se, ie);
+  {
+    const ForceTotals ft = solver.compute_forces(state, f);
+    se = ft.strain;
+    ie = ft.interface;
+  }
+  (void)se;
+  (void)ie;
 
   // Exact stress: E = (H + H^T + H^T H) / 2 with H = A.
   double E[3][3];
@@ -75,7 +82,7 @@ patch_test(const std::string &cell, unsigned int degree)
     for (unsigned int q = 0; q < b.n_qp; ++q)
     {
       std::array<double, 6> es, ss;
-      point_strain_stress(b, c, q, solver.u.data(), es, ss);
+      point_strain_stress(b, nullptr, c, q, state.u.data(), es, ss);
       for (unsigned int I = 0; I < 6; ++I)
         err = std::max(err, std::abs(ss[I] - S[I]) / smax);
     }
@@ -106,7 +113,8 @@ rigid_rotation(const std::string &cell, unsigned int degree)
   // Two tied plies: neither the plies nor the interface may store energy.
   const Scene scene = read_scene_from_string(scene_text(cell, degree, "0/45", 0.2), "rotation");
   const Model model(scene);
-  ExplicitSolver solver(model, 1e-9, 1);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 1e-9);
   // 90 degrees about (1, 1, 1) / sqrt(3): R = n n^T + [n]x (sin = 1, cos = 0).
   const double k = 1 / std::sqrt(3.0);
   const double R[3][3] = {
@@ -115,10 +123,16 @@ rigid_rotation(const std::string &cell, unsigned int degree)
   for (unsigned int i = 0; i < 3; ++i)
     for (unsigned int j = 0; j < 3; ++j)
       A[i][j] = R[i][j] - (i == j);
-  set_affine(model, solver.u, A);
-  std::vector<double> f(solver.u.size());
+  set_affine(model, state.u, A);
+  std::vector<double> f(state.u.size());
   double se, ie;
-  solver.compute_forces(f, se, ie);
+  {
+    const ForceTotals ft = solver.compute_forces(state, f);
+    se = ft.strain;
+    ie = ft.interface;
+  }
+  (void)se;
+  (void)ie;
   // Reference: the strain energy of a 0.1 % stretch along the fibres of the same volume.
   const double volume = 0.003 * 0.002 * 1e-3;
   const double e_ref = 0.5 * model.plies[0]->block.C[0] * 1e-6 * volume;
@@ -145,13 +159,20 @@ ply_rotation(const double angle,
   const Scene scene =
       read_scene_from_string(scene_text("hexahedron", 1, std::to_string(angle), 0.0), "rotation");
   const Model model(scene);
-  ExplicitSolver solver(model, 1e-9, 1);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 1e-9);
   const double eps = 1e-7;
   const double A[3][3] = {{eps, 0, 0}, {0, -nu_a * eps, 0}, {0, 0, -nu_b * eps}};
-  set_affine(model, solver.u, A);
-  std::vector<double> f(solver.u.size());
+  set_affine(model, state.u, A);
+  std::vector<double> f(state.u.size());
   double se, ie;
-  solver.compute_forces(f, se, ie);
+  {
+    const ForceTotals ft = solver.compute_forces(state, f);
+    se = ft.strain;
+    ie = ft.interface;
+  }
+  (void)se;
+  (void)ie;
   double force = 0, lateral = 0;
   for (unsigned int n = 0; n < model.n_nodes; ++n)
   {

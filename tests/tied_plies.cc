@@ -29,14 +29,15 @@ deflection(const std::string &layup_and_mesh, const std::string &label, double &
                            "subsection Output\n set Probes = midspan: 0.025, 0, 1e-3\nend\n";
   const Scene scene = read_scene_from_string(text, label);
   const Model model(scene);
-  ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
   const unsigned int probe = model.probes[0].node;
-  while (solver.time < 1.2e-3)
-    solver.step();
-  kinetic_fraction = solver.energies.kinetic / solver.energies.strain;
-  std::printf("%s: %lu steps, %u interface points\n", label.c_str(), solver.n_steps,
+  while (state.time < 1.2e-3)
+    solver.step(state);
+  kinetic_fraction = state.energies.kinetic / state.energies.strain;
+  std::printf("%s: %lu steps, %u interface points\n", label.c_str(), state.n_steps,
               model.n_interface_points());
-  return -(solver.u[3 * probe + 2] - solver.dt * solver.v[3 * probe + 2]);
+  return -(state.u[3 * probe + 2] - state.dt * state.v[3 * probe + 2]);
 }
 } // namespace
 

@@ -38,20 +38,21 @@ run(const std::string &overrides, double omega_guess, unsigned int steps)
 {
   const Scene scene = read_scene_from_string(base_text + overrides, "ss_beam_vibration.prm");
   const Model model(scene);
-  ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
   const unsigned int probe = model.probes[0].node;
   const unsigned int n =
-      steps > 0 ? steps : static_cast<unsigned int>(2.2 * 2 * M_PI / omega_guess / solver.dt);
+      steps > 0 ? steps : static_cast<unsigned int>(2.2 * 2 * M_PI / omega_guess / state.dt);
   std::vector<double> crossings;
   double prev = 0, max_abs_balance = 0;
   for (unsigned int s = 0; s < n; ++s)
   {
-    solver.step();
-    max_abs_balance = std::max(max_abs_balance, std::abs(solver.energies.balance()));
-    const double w = solver.u[3 * probe + 2] - solver.dt * solver.v[3 * probe + 2];
+    solver.step(state);
+    max_abs_balance = std::max(max_abs_balance, std::abs(state.energies.balance()));
+    const double w = state.u[3 * probe + 2] - state.dt * state.v[3 * probe + 2];
     // Downward zero crossings of the displacement (it starts upwards), interpolated.
     if (s > 0 && prev > 0 && w <= 0)
-      crossings.push_back(solver.energy_time - solver.dt * w / (w - prev));
+      crossings.push_back(state.energy_time - state.dt * w / (w - prev));
     prev = w;
   }
   Result r;
@@ -59,7 +60,7 @@ run(const std::string &overrides, double omega_guess, unsigned int steps)
   r.omega = crossings.size() >= 2
                 ? 2 * M_PI * (crossings.size() - 1) / (crossings.back() - crossings.front())
                 : 0;
-  r.max_balance = max_abs_balance / solver.energies.largest;
+  r.max_balance = max_abs_balance / state.energies.largest;
   return r;
 }
 } // namespace

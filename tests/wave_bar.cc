@@ -21,7 +21,8 @@ wave(const std::string &cell, unsigned int degree, unsigned int cells)
                            "\n set Cells in x = " + std::to_string(cells) + "\nend\n";
   const Scene scene = read_scene_from_string(text, "wave");
   const Model model(scene);
-  ExplicitSolver solver(model, 0.9 * model.stable_step.combined, 1);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
   const double rho = model.plies[0]->material.density, C11 = model.plies[0]->block.C[0];
   const double c = std::sqrt(C11 / rho), sigma = rho * c * v0;
   const double area = 1e-3 * 1e-3;
@@ -38,11 +39,11 @@ wave(const std::string &cell, unsigned int degree, unsigned int cells)
   double reaction_sum = 0;
   unsigned int reaction_n = 0;
   const double t_cross = L / cells / c;
-  while (solver.time < 1.5 * L / c)
+  while (state.time < 1.5 * L / c)
   {
-    solver.step();
-    const double t = solver.energy_time;
-    const double u = solver.u[3 * probe] - solver.dt * solver.v[3 * probe];
+    solver.step(state);
+    const double t = state.energy_time;
+    const double u = state.u[3 * probe] - state.dt * state.v[3 * probe];
     if (u > 5 * v0 * t_cross)
     {
       ts.push_back(t);
@@ -51,7 +52,7 @@ wave(const std::string &cell, unsigned int degree, unsigned int cells)
     if (t > 0.2 * L / c && t < 1.8 * L / c)
     {
       // The support pushes the bar along +x: compressive stress rho c v0.
-      reaction_sum += solver.reaction_force[0];
+      reaction_sum += state.reaction_force[0];
       ++reaction_n;
     }
   }

@@ -1,12 +1,16 @@
 #include <plydem/driver/run.h>
+#include <plydem/io/atomic_file.h>
+#include <plydem/io/checkpoint.h>
 #include <plydem/io/output.h>
 #include <plydem/scene/parameters.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <iomanip>
+#include <iostream>
 #include <limits>
 #include <ostream>
 #include <sstream>
@@ -33,108 +37,297 @@ choose_time_step(const Model &model)
   return t.fixed_step;
 }
 
-int
-run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
+std::string
+checkpoint_path(const std::string &directory)
 {
-  using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  const Model model(scene);
-  const double dt = choose_time_step(model);
-  ExplicitSolver solver(model, dt, options.threads);
-  const auto &out_spec = scene.output;
-  const unsigned long n_total =
-      static_cast<unsigned long>(std::ceil(scene.time.end_time / dt - 1e-9));
+  return directory + "/checkpoint.h5";
+}
 
+namespace
+{
+volatile std::sig_atomic_t received_signal = 0;
+
+extern "C" void
+on_signal(const int signal)
+{
+  received_signal = signal;
+}
+
+/// SIGINT and SIGTERM end the run at the next step boundary (with a checkpoint) while
+/// it lives; the previous handlers come back after.
+class SignalGuard
+{
+public:
+  SignalGuard()
+  {
+    received_signal = 0;
+    struct sigaction sa = {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard()
+  {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+
+private:
+  struct sigaction old_int = {}, old_term = {};
+};
+
+using Clock = std::chrono::steady_clock;
+
+double
+seconds_since(const Clock::time_point t)
+{
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// One run of a scene, new or continued from a checkpoint.
+class Run
+{
+public:
+  Run(const Scene &scene, const RunOptions &options, std::ostream &log)
+      : scene(scene), options(options), log(log), out(scene.output), start(Clock::now())
+  {
+  }
+  int
+  execute();
+
+private:
+  const Scene &scene;
+  const RunOptions &options;
+  std::ostream &log;
+  const OutputSpec &out;
+  const Clock::time_point start;
+  Clock::time_point last_progress, last_checkpoint;
+  std::unique_ptr<Model> model;
+  State state;
+  std::unique_ptr<ExplicitSolver> solver;
+  std::unique_ptr<OutputWriter> writer;
+  std::unique_ptr<HistoryWriter> history;
+  /// The last state known to be good, for a failure report.
+  State good;
+  bool resumed = false;
+
+  void
+  set_up();
+  bool
+  done() const
+  {
+    return state.time >= scene.time.end_time - 1e-9 * state.dt;
+  }
+  void
+  write_due_output();
+  void
+  maybe_checkpoint();
+  void
+  keep_good();
+  void
+  progress();
+  int
+  numerical_failure(const NumericalFailure &f);
+  int
+  finish(int code, const std::string &status, const std::string &message);
+};
+
+void
+Run::set_up()
+{
+  resumed = !options.restart_directory.empty();
+  if (resumed)
+  {
+    const std::string path = checkpoint_path(options.restart_directory);
+    Checkpoint c = read_checkpoint(path);
+    check_scene_unchanged(scene, c);
+    model = std::make_unique<Model>(scene, c.topology);
+    check_state_fits(*model, c.state, path);
+    state = std::move(c.state);
+  }
+  else
+  {
+    model = std::make_unique<Model>(scene);
+    state = initial_state(*model, choose_time_step(*model));
+    state.output.next_vtu = out.vtu_interval;
+    state.output.next_checkpoint = out.checkpoint_interval;
+  }
+  solver = std::make_unique<ExplicitSolver>(*model, options.threads);
+  writer = std::make_unique<OutputWriter>(out.directory);
+  history = std::make_unique<HistoryWriter>(*model, out.directory + "/history.csv", state, resumed);
+  const double steps = state.n_steps + std::ceil((scene.time.end_time - state.time) / state.dt - 1e-9);
   if (!options.quiet)
-    log << "plydem: " << scene.file << ": " << model.plies.size() << " plies, " << model.n_cells()
-        << " cells, " << model.n_nodes << " nodes, " << model.n_interface_points()
-        << " interface points; dt = " << dt << " s (limited by " << model.stable_step.limited_by
-        << "), " << n_total << " steps, " << solver.n_threads() << " thread(s)" << std::endl;
+  {
+    log << "plydem: " << scene.file << ": " << model->plies.size() << " plies, "
+        << model->n_cells() << " cells, " << model->n_nodes << " nodes, "
+        << model->n_interface_points() << " interface points; dt = " << format_number(state.dt)
+        << " s (limited by " << model->stable_step.limited_by << "), " << steps << " steps, "
+        << solver->n_threads() << " thread(s)" << std::endl;
+    if (resumed)
+      log << "plydem: continuing from " << checkpoint_path(options.restart_directory)
+          << " at step " << state.n_steps << ", t = " << format_number(state.time) << " s"
+          << std::endl;
+  }
+  if (!resumed && out.write_vtu)
+    writer->write_frame(*model, state);
+  good = state;
+  last_progress = last_checkpoint = Clock::now();
+}
 
-  OutputWriter writer(model, out_spec.directory);
-  HistoryWriter history(model, out_spec.directory + "/history.csv");
-  if (out_spec.write_vtu)
-    writer.write_frame(solver);
+void
+Run::write_due_output()
+{
+  OutputSchedule &o = state.output;
+  const double dt = state.dt_previous;
+  if (state.energy_time >= o.next_history - 1e-12 * dt || done())
+  {
+    history->write_row(*model, state);
+    o.next_history = out.history_interval > 0 ? o.next_history + out.history_interval : 0;
+    while (out.history_interval > 0 && o.next_history <= state.energy_time)
+      o.next_history += out.history_interval;
+  }
+  if (out.write_vtu && out.vtu_interval > 0 && state.time >= o.next_vtu - 1e-9 * dt && !done())
+  {
+    writer->write_frame(*model, state);
+    o.next_vtu += out.vtu_interval;
+  }
+}
 
-  // The last state known to be good, kept every few steps for a failure report.
-  std::vector<double> good_u = solver.u, good_v = solver.v;
-  Energies good_energies = solver.energies;
-  double good_time = 0, max_balance_abs = 0;
-  double next_vtu = out_spec.vtu_interval, next_history = 0;
-  auto last_progress = clock::now();
+void
+Run::maybe_checkpoint()
+{
+  OutputSchedule &o = state.output;
+  const bool by_time =
+      out.checkpoint_interval > 0 && state.time >= o.next_checkpoint - 1e-9 * state.dt_previous;
+  const bool by_wall =
+      out.checkpoint_wall_seconds > 0 && seconds_since(last_checkpoint) >= out.checkpoint_wall_seconds;
+  if (done() || !(by_time || by_wall))
+    return;
+  if (by_time)
+    while (o.next_checkpoint <= state.time + 1e-9 * state.dt_previous)
+      o.next_checkpoint += out.checkpoint_interval;
+  write_checkpoint(checkpoint_path(out.directory), *model, state);
+  last_checkpoint = Clock::now();
+}
+
+void
+Run::keep_good()
+{
+  // Every step at first (a blow-up in the first steps reports the state just before
+  // it), then every 16 steps: a copy of u and v costs a few per cent of a step.
+  if (state.n_steps > 256 && state.n_steps % 16 != 0)
+    return;
+  good.u = state.u;
+  good.v = state.v;
+  good.time = state.time;
+  good.n_steps = state.n_steps;
+  good.energies = state.energies;
+}
+
+void
+Run::progress()
+{
+  if (options.quiet || seconds_since(last_progress) < out.progress_seconds)
+    return;
+  last_progress = Clock::now();
+  const double wall = seconds_since(start);
+  const double left_steps = std::ceil((scene.time.end_time - state.time) / state.dt);
+  const double remain = wall / state.n_steps * left_steps;
+  const auto &e = state.energies;
+  log << std::setprecision(4) << "step " << state.n_steps << "/"
+      << state.n_steps + static_cast<unsigned long>(left_steps) << "  t = " << state.time
+      << " s  dt = " << state.dt << " s  kinetic " << e.kinetic << " J  strain " << e.strain
+      << " J  interface " << e.interface << " J  balance " << 100 * e.balance_fraction()
+      << " %  about " << std::setprecision(3) << remain << " s left" << std::endl;
+}
+
+int
+Run::numerical_failure(const NumericalFailure &f)
+{
+  log << "plydem: numerical failure: " << f.what() << "; writing the last good state (step "
+      << good.n_steps << ", t = " << format_number(good.time) << " s) as frame 'last_good'"
+      << std::endl;
+  state.u = good.u;
+  state.v = good.v;
+  state.time = good.time;
+  state.n_steps = good.n_steps;
+  state.energies = good.energies;
+  if (out.write_vtu)
+    writer->write_frame(*model, state, "last_good");
+  return finish(exit_numerical_failure, "numerical_failure", f.what());
+}
+
+int
+Run::finish(const int code, const std::string &status, const std::string &message)
+{
+  if (code == exit_success && out.write_vtu)
+    writer->write_frame(*model, state);
   RunFacts facts;
-  facts.status = "completed";
-  int code = exit_success;
+  facts.status = status;
+  facts.message = message;
+  facts.wall_seconds = seconds_since(start);
+  // The largest imbalance of the run against the largest energy of the run.
+  facts.max_balance_fraction =
+      state.energies.largest > 0 ? state.max_balance_abs / state.energies.largest : 0.0;
+  write_summary(out.directory + "/summary.json", *model, state, solver->n_threads(), facts);
+  if (!options.quiet)
+    log << "plydem: " << status << ": " << state.n_steps << " steps in "
+        << format_number(facts.wall_seconds) << " s; energy balance error "
+        << format_number(100 * state.energies.balance_fraction()) << " % (max "
+        << format_number(100 * facts.max_balance_fraction) << " %); output in " << out.directory
+        << "/" << std::endl;
+  return code;
+}
+
+int
+Run::execute()
+{
+  set_up();
+  SignalGuard signals;
   try
   {
-    while (solver.n_steps < n_total)
+    while (!done())
     {
-      solver.step();
-      max_balance_abs = std::max(max_balance_abs, std::abs(solver.energies.balance()));
-      if (solver.energy_time >= next_history - 1e-12 * dt || solver.n_steps == n_total)
+      solver->step(state);
+      write_due_output();
+      keep_good();
+      maybe_checkpoint();
+      progress();
+      if (received_signal != 0)
       {
-        history.write_row(solver);
-        next_history = out_spec.history_interval > 0 ? next_history + out_spec.history_interval : 0;
-        while (out_spec.history_interval > 0 && next_history <= solver.energy_time)
-          next_history += out_spec.history_interval;
-      }
-      if (solver.n_steps % 64 == 0)
-      {
-        good_u = solver.u;
-        good_v = solver.v;
-        good_time = solver.time;
-        good_energies = solver.energies;
-      }
-      if (out_spec.write_vtu && out_spec.vtu_interval > 0 && solver.time >= next_vtu - 1e-9 * dt &&
-          solver.n_steps < n_total)
-      {
-        writer.write_frame(solver);
-        next_vtu += out_spec.vtu_interval;
-      }
-      const auto now = clock::now();
-      if (!options.quiet &&
-          std::chrono::duration<double>(now - last_progress).count() >= out_spec.progress_seconds)
-      {
-        last_progress = now;
-        const double wall = std::chrono::duration<double>(now - start).count();
-        const double remain = wall / solver.n_steps * (n_total - solver.n_steps);
-        const auto &e = solver.energies;
-        log << std::setprecision(4) << "step " << solver.n_steps << "/" << n_total
-            << "  t = " << solver.time << " s  dt = " << dt << " s  kinetic " << e.kinetic
-            << " J  strain " << e.strain << " J  interface " << e.interface << " J  balance "
-            << 100 * e.balance_fraction() << " %  about " << std::setprecision(3) << remain
-            << " s left" << std::endl;
+        const int signal = received_signal;
+        write_checkpoint(checkpoint_path(out.directory), *model, state);
+        log << "plydem: interrupted by signal " << signal << " at step " << state.n_steps
+            << ", t = " << format_number(state.time) << " s; checkpoint written to "
+            << checkpoint_path(out.directory) << " (continue with plydem --restart "
+            << out.directory << ")" << std::endl;
+        return finish(signal == SIGINT ? exit_interrupted_int : exit_interrupted_term,
+                      "interrupted", "interrupted by signal " + std::to_string(signal));
       }
     }
   }
   catch (NumericalFailure &f)
   {
-    code = exit_numerical_failure;
-    facts.status = "numerical_failure";
-    facts.message = f.what();
-    log << "plydem: numerical failure: " << f.what()
-        << "; writing the last good state (t = " << good_time << " s) as frame 'last_good'"
-        << std::endl;
-    solver.u = good_u;
-    solver.v = good_v;
-    solver.time = good_time;
-    solver.energies = good_energies;
-    if (out_spec.write_vtu)
-      writer.write_frame(solver, "last_good");
+    return numerical_failure(f);
   }
-  if (code == exit_success && out_spec.write_vtu)
-    writer.write_frame(solver);
-  facts.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
-  // The largest imbalance of the run against the largest energy of the run.
-  const double max_balance =
-      solver.energies.largest > 0 ? max_balance_abs / solver.energies.largest : 0.0;
-  facts.max_balance_fraction = max_balance;
-  write_summary(out_spec.directory + "/summary.json", model, solver, facts);
-  if (!options.quiet)
-    log << "plydem: " << facts.status << ": " << solver.n_steps << " steps in "
-        << facts.wall_seconds << " s; energy balance error "
-        << 100 * solver.energies.balance_fraction() << " % (max " << 100 * max_balance
-        << " %); output in " << out_spec.directory << "/" << std::endl;
-  return code;
+  return finish(exit_success, "completed", "");
+}
+} // namespace
+
+int
+run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)
+{
+  try
+  {
+    Run run(scene, options, log);
+    return run.execute();
+  }
+  catch (OutputError &e)
+  {
+    log << std::flush;
+    std::cerr << "plydem: output failure: " << e.what() << std::endl;
+    return exit_output_failure;
+  }
 }
 } // namespace plydem

@@ -1,3 +1,4 @@
+#include <plydem/io/atomic_file.h>
 #include <plydem/io/output.h>
 #include <plydem/solver/explicit_solver.h>
 
@@ -13,14 +14,19 @@
 #include <iomanip>
 #include <sstream>
 
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
+
 namespace plydem
 {
 std::array<double, 3>
-interface_totals(const Model &model, const ExplicitSolver &solver, const unsigned int k)
+interface_totals(const Model &model, const State &s, const unsigned int k)
 {
   std::array<double, 3> t{{0, 0, 0}};
   const auto &w = model.interfaces[k].paired.points.weight;
-  const auto &state = solver.interface_state[k];
+  const auto &state = s.interfaces[k].points;
   for (std::size_t p = 0; p < state.size(); ++p)
   {
     t[0] += state[p].debonded ? w[p] : 0.0;
@@ -30,23 +36,55 @@ interface_totals(const Model &model, const ExplicitSolver &solver, const unsigne
   return t;
 }
 
-OutputWriter::OutputWriter(const Model &m, const std::string &dir) : model(m), directory(dir)
+OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
 {
-  std::filesystem::create_directories(directory);
+  ensure_writable_directory(directory);
 }
 
 void
-OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_in)
+OutputWriter::write_frame(const Model &model, State &state, const std::string &tag_in)
+{
+  std::string tag = tag_in;
+  if (tag.empty())
+  {
+    std::ostringstream s;
+    s << std::setw(5) << std::setfill('0') << state.output.frames;
+    tag = s.str();
+  }
+  write_plies(model, state, tag);
+  auto &records = state.output;
+  // A frame written again (a restart repeats the frame its checkpoint was taken
+  // before) replaces its record rather than doubling it.
+  const auto record = [&](std::vector<std::pair<double, std::string>> &list, const std::string &f)
+  {
+    list.erase(std::remove_if(list.begin(), list.end(), [&](const auto &r) { return r.second == f; }),
+               list.end());
+    list.emplace_back(state.time, f);
+  };
+  record(records.ply_records, "plies_" + tag + ".pvtu");
+  {
+    AtomicFile pvd(directory + "/plies.pvd");
+    dealii::DataOutBase::write_pvd_record(pvd.stream(), records.ply_records);
+    pvd.commit();
+  }
+  if (!model.interfaces.empty())
+  {
+    const std::string name = "interfaces_" + tag + ".vtu";
+    write_interfaces(model, state, name);
+    record(records.interface_records, name);
+    AtomicFile pvd(directory + "/interfaces.pvd");
+    dealii::DataOutBase::write_pvd_record(pvd.stream(), records.interface_records);
+    pvd.commit();
+  }
+  if (tag_in.empty())
+    ++records.frames;
+}
+
+void
+OutputWriter::write_plies(const Model &model, const State &state, const std::string &tag) const
 {
   using namespace dealii;
-  const std::string tag = tag_in.empty() ? [&] {
-    std::ostringstream s;
-    s << std::setw(5) << std::setfill('0') << frames;
-    return s.str();
-  }() :
-                                           tag_in;
   std::vector<std::string> pieces;
-  DataOut<3> last;
   for (const auto &ply : model.plies)
   {
     const auto &b = ply->block;
@@ -55,8 +93,8 @@ OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_i
     Vector<double> disp(n), vel(n);
     for (unsigned int i = 0; i < n; ++i)
     {
-      disp[i] = solver.u[o + i];
-      vel[i] = solver.v[o + i];
+      disp[i] = state.u[o + i];
+      vel[i] = state.v[o + i];
     }
     // Cell averages of strain and stress, rotated to the ply frame.
     const char *names[6] = {"11", "22", "33", "23", "13", "12"};
@@ -66,7 +104,7 @@ OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_i
     for (unsigned int c = 0; c < b.n_cells; ++c)
     {
       std::array<double, 6> e, s;
-      cell_average_strain_stress(b, c, solver.u.data(), e, s);
+      cell_average_strain_stress(b, state.plastic_of(ply->index), c, state.u.data(), e, s);
       e = to_ply_frame(e, ply->angle);
       s = to_ply_frame(s, ply->angle);
       for (unsigned int k = 0; k < 6; ++k)
@@ -95,12 +133,12 @@ OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_i
     // cell's points, the mean equivalent plastic strain and plastic strain (ply frame).
     bool any_plastic = false;
     for (const auto &p : model.plies)
-      any_plastic = any_plastic || p->plastic;
+      any_plastic = any_plastic || p->hoffman;
     std::vector<Vector<double>> plastic(6, Vector<double>(b.n_cells));
     Vector<double> hoffman(b.n_cells), kappa(b.n_cells);
     if (any_plastic)
     {
-      if (ply->plastic)
+      if (const PlasticState *ps = state.plastic_of(ply->index))
         for (unsigned int c = 0; c < b.n_cells; ++c)
         {
           double volume = 0;
@@ -109,13 +147,13 @@ OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_i
           {
             const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
             std::array<double, 6> e, s;
-            point_strain_stress(b, c, q, solver.u.data(), e, s);
+            point_strain_stress(b, ps, c, q, state.u.data(), e, s);
             double sp[6], ep[6];
             rotate_stress_z(s.data(), ply->angle, sp);
-            rotate_strain_z(&ply->plastic->plastic_strain[6 * k], ply->angle, ep);
-            const double scale = 1 + ply->plastic->model.hardening * ply->plastic->kappa[k];
-            hoffman[c] = std::max(hoffman[c], hoffman_index(ply->plastic->model, sp, scale));
-            kappa[c] += ply->plastic->kappa[k] * W[q];
+            rotate_strain_z(&ps->plastic_strain[6 * k], ply->angle, ep);
+            const double scale = 1 + ply->hoffman->hardening * ps->kappa[k];
+            hoffman[c] = std::max(hoffman[c], hoffman_index(*ply->hoffman, sp, scale));
+            kappa[c] += ps->kappa[k] * W[q];
             for (unsigned int i = 0; i < 6; ++i)
               plastic[i][c] += (i < 3 ? ep[i] : 0.5 * ep[i]) * W[q];
             volume += W[q];
@@ -132,36 +170,26 @@ OutputWriter::write_frame(const ExplicitSolver &solver, const std::string &tag_i
     }
     out.build_patches(ply->mapping(), ply->degree);
     const std::string piece = "ply" + std::to_string(ply->index + 1) + "_" + tag + ".vtu";
-    std::ofstream file(directory + "/" + piece);
-    out.write_vtu(file);
+    AtomicFile file(directory + "/" + piece);
+    out.write_vtu(file.stream());
+    file.commit();
     pieces.push_back(piece);
     if (&ply == &model.plies.back())
     {
-      const std::string record = "plies_" + tag + ".pvtu";
-      std::ofstream pvtu(directory + "/" + record);
-      out.write_pvtu_record(pvtu, pieces);
-      ply_records.emplace_back(solver.time, record);
-      std::ofstream pvd(directory + "/plies.pvd");
-      DataOutBase::write_pvd_record(pvd, ply_records);
+      AtomicFile pvtu(directory + "/plies_" + tag + ".pvtu");
+      out.write_pvtu_record(pvtu.stream(), pieces);
+      pvtu.commit();
     }
   }
-  if (!model.interfaces.empty())
-  {
-    const std::string name = "interfaces_" + tag + ".vtu";
-    write_interfaces(solver, name);
-    interface_records.emplace_back(solver.time, name);
-    std::ofstream pvd(directory + "/interfaces.pvd");
-    DataOutBase::write_pvd_record(pvd, interface_records);
-  }
-  ++frames;
 }
 
 void
-OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &name) const
+OutputWriter::write_interfaces(const Model &model, const State &state, const std::string &name) const
 {
   // A plain VTU of the slave faces: points at the current corner positions, cell
   // data averaged over each face's interface points.
-  std::ofstream out(directory + "/" + name);
+  AtomicFile file(directory + "/" + name);
+  std::ostream &out = file.stream();
   out << std::setprecision(9);
   std::size_t n_faces = 0, n_points = 0;
   for (const auto &mi : model.interfaces)
@@ -176,9 +204,9 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
       << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto &mi : model.interfaces)
     for (const unsigned int node : mi.paired.face_corners)
-      out << model.X[3 * node] + solver.u[3 * node] << ' '
-          << model.X[3 * node + 1] + solver.u[3 * node + 1] << ' '
-          << model.X[3 * node + 2] + solver.u[3 * node + 2] << '\n';
+      out << model.X[3 * node] + state.u[3 * node] << ' '
+          << model.X[3 * node + 1] + state.u[3 * node + 1] << ' '
+          << model.X[3 * node + 2] + state.u[3 * node + 2] << '\n';
   out << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
          "format=\"ascii\">\n";
   for (std::size_t i = 0; i < n_points; ++i)
@@ -209,9 +237,9 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
     for (unsigned int p = 0; p < mi.paired.points.n_points; ++p)
       if (mi.debonding)
       {
-        const CohesiveState &cs = solver.interface_state[k][p];
-        states[p] =
-            interface_point_state(solver.interface_points(k), mi.cohesive, cs, p, solver.u.data());
+        const CohesiveState &cs = state.interfaces[k].points[p];
+        states[p] = interface_point_state(interface_points(model, state, k), mi.cohesive, cs, p,
+                                          state.u.data());
         point_damage[p] = damage_of(mi.cohesive, cs);
         point_debonded[p] = cs.debonded;
         point_driver[p] = cs.damage_driver;
@@ -223,7 +251,8 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
         point_mixity[p] = en + et > 0 ? et / (en + et) : 0.0;
       }
       else
-        states[p] = interface_point_state(solver.interface_points(k), mi.law, p, solver.u.data());
+        states[p] =
+            interface_point_state(interface_points(model, state, k), mi.law, p, state.u.data());
     const std::size_t nf = mi.paired.face_corners.size() / mi.paired.corners_per_face;
     for (std::size_t lf = 0; lf < nf; ++lf)
       for (unsigned int kk = mi.paired.face_offsets[lf]; kk < mi.paired.face_offsets[lf + 1]; ++kk)
@@ -277,69 +306,106 @@ OutputWriter::write_interfaces(const ExplicitSolver &solver, const std::string &
   array("mode_mixity", mixity, 1);
   array("interface", id, 1);
   out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  file.commit();
 }
 
-HistoryWriter::HistoryWriter(const Model &m, const std::string &file)
-    : model(m), out(new std::ofstream(file))
+HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &state, const bool resume)
+    : file(f)
 {
-  *out << "time,kinetic,strain,interface,damping,plastic_dissipation,fracture_energy,friction_work,"
-          "external_work,reaction_work,"
-          "balance,balance_fraction,applied_x,applied_y,applied_z,reaction_x,reaction_y,reaction_z";
+  fd = ::open(file.c_str(), O_WRONLY | O_CREAT | (resume ? 0 : O_TRUNC), 0644);
+  if (fd < 0)
+    throw OutputError("cannot write '" + file + "' (" + std::strerror(errno) + ")");
+  if (resume)
+  {
+    // Rows written after the checkpoint are dropped: the run writes them again.
+    if (::ftruncate(fd, static_cast<off_t>(state.output.history_bytes)) != 0 ||
+        ::lseek(fd, 0, SEEK_END) < 0)
+      throw OutputError("cannot continue '" + file + "' (" + std::strerror(errno) + ")");
+    return;
+  }
+  state.output.history_bytes = 0;
+  std::ostringstream out;
+  out << "time,kinetic,strain,interface,damping,plastic_dissipation,fracture_energy,friction_work,"
+         "external_work,reaction_work,"
+         "balance,balance_fraction,applied_x,applied_y,applied_z,reaction_x,reaction_y,reaction_z";
   for (unsigned int k = 0; k < model.scene.boundary_conditions.size(); ++k)
-    *out << ",bc" << k + 1 << "_reaction_x,bc" << k + 1 << "_reaction_y,bc" << k + 1
-         << "_reaction_z";
+    out << ",bc" << k + 1 << "_reaction_x,bc" << k + 1 << "_reaction_y,bc" << k + 1
+        << "_reaction_z";
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     if (model.interfaces[k].debonding)
     {
       const unsigned int n = model.interfaces[k].paired.below + 1;
-      *out << ",interface" << n << "_debonded_area,interface" << n << "_fracture_energy,interface"
-           << n << "_friction_work";
+      out << ",interface" << n << "_debonded_area,interface" << n << "_fracture_energy,interface"
+          << n << "_friction_work";
     }
   for (const auto &p : model.probes)
-    *out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
-  *out << '\n' << std::setprecision(10);
+    out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
+  out << '\n';
+  write_text(out.str(), state);
 }
 
 HistoryWriter::~HistoryWriter()
 {
-  delete out;
+  if (fd >= 0)
+    ::close(fd);
 }
 
 void
-HistoryWriter::write_row(const ExplicitSolver &s)
+HistoryWriter::write_text(const std::string &text, State &state)
 {
+  std::size_t done = 0;
+  while (done < text.size())
+  {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      throw OutputError("writing '" + file + "' failed (" + std::strerror(errno) + ")");
+    done += n;
+  }
+  state.output.history_bytes += text.size();
+}
+
+void
+HistoryWriter::write_row(const Model &model, State &s)
+{
+  std::ostringstream out;
+  out << std::setprecision(10);
   const auto &e = s.energies;
-  *out << s.energy_time << ',' << e.kinetic << ',' << e.strain << ',' << e.interface << ','
-       << e.damping << ',' << e.plastic << ',' << e.fracture << ',' << e.friction << ','
-       << e.external_work << ',' << e.reaction_work << ',' << e.balance() << ','
-       << e.balance_fraction();
+  out << s.energy_time << ',' << e.kinetic << ',' << e.strain << ',' << e.interface << ','
+      << e.damping << ',' << e.plastic << ',' << e.fracture << ',' << e.friction << ','
+      << e.external_work << ',' << e.reaction_work << ',' << e.balance() << ','
+      << e.balance_fraction();
   for (const double f : s.applied_force)
-    *out << ',' << f;
+    out << ',' << f;
   for (const double f : s.reaction_force)
-    *out << ',' << f;
+    out << ',' << f;
   for (unsigned int k = 0; k < model.scene.boundary_conditions.size(); ++k)
     for (unsigned int d = 0; d < 3; ++d)
-      *out << ',' << (k < s.condition_reaction.size() ? s.condition_reaction[k][d] : 0.0);
+      out << ',' << (k < s.condition_reaction.size() ? s.condition_reaction[k][d] : 0.0);
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     if (model.interfaces[k].debonding)
     {
       const auto t = interface_totals(model, s, k);
-      *out << ',' << t[0] << ',' << t[1] << ',' << t[2];
+      out << ',' << t[0] << ',' << t[1] << ',' << t[2];
     }
   // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
   for (const auto &p : model.probes)
     for (unsigned int d = 0; d < 3; ++d)
-      *out << ',' << s.u[3 * p.node + d] - (s.n_steps > 0 ? s.dt * s.v[3 * p.node + d] : 0.0);
-  *out << '\n';
+      out << ',' << s.u[3 * p.node + d] - (s.n_steps > 0 ? s.dt_previous * s.v[3 * p.node + d] : 0.0);
+  out << '\n';
+  write_text(out.str(), s);
 }
 
 void
-write_summary(const std::string &file,
+write_summary(const std::string &path,
               const Model &model,
-              const ExplicitSolver &s,
+              const State &s,
+              const unsigned int threads,
               const RunFacts &facts)
 {
-  std::ofstream out(file);
+  AtomicFile file(path);
+  std::ostream &out = file.stream();
   out << std::setprecision(10);
   const auto &e = s.energies;
   const double cells = model.n_cells();
@@ -376,14 +442,14 @@ write_summary(const std::string &file,
       << "  \"scene\": " << quote(model.scene.file) << ",\n"
       << "  \"steps\": " << s.n_steps << ",\n"
       << "  \"end_time\": " << num(s.time) << ",\n"
-      << "  \"time_step\": " << num(s.dt) << ",\n"
+      << "  \"time_step\": " << num(s.dt_previous > 0 ? s.dt_previous : s.dt) << ",\n"
       << "  \"stable_time_step\": " << num(model.stable_step.combined) << ",\n"
       << "  \"time_step_limited_by\": " << quote(model.stable_step.limited_by) << ",\n"
       << "  \"plies\": " << model.plies.size() << ",\n"
       << "  \"cells\": " << model.n_cells() << ",\n"
       << "  \"nodes\": " << model.n_nodes << ",\n"
       << "  \"interface_points\": " << model.n_interface_points() << ",\n"
-      << "  \"threads\": " << s.n_threads() << ",\n"
+      << "  \"threads\": " << threads << ",\n"
       << "  \"wall_seconds\": " << num(facts.wall_seconds) << ",\n"
       << "  \"element_steps_per_second\": "
       << num(facts.wall_seconds > 0 ? cells * s.n_steps / facts.wall_seconds : 0.0) << ",\n"
@@ -409,5 +475,6 @@ write_summary(const std::string &file,
       << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
       << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << "\n"
       << "}\n";
+  file.commit();
 }
 } // namespace plydem

@@ -42,11 +42,8 @@ graded_coordinates(const double length,
   return x;
 }
 
-void
-make_ply_mesh(const Scene &scene,
-              const unsigned int p,
-              const double z0,
-              dealii::Triangulation<3, 3> &tria)
+PlyMesh
+make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
 {
   const PlySpec &ply = scene.plies[p];
   const GradingSpec &g = scene.mesh.grading;
@@ -98,20 +95,23 @@ make_ply_mesh(const Scene &scene,
         }
   }
 
-  std::vector<dealii::CellData<3>> cells;
+  PlyMesh mesh;
+  const bool hex = scene.mesh.cell_type == CellType::hexahedron;
+  mesh.vertices_per_cell = hex ? 8 : 6;
+  mesh.vertices.reserve(3 * vertices.size());
+  for (const auto &x : vertices)
+    mesh.vertices.insert(mesh.vertices.end(), {x[0], x[1], x[2]});
+  mesh.cell_vertices.reserve(std::size_t(ply.cells_x) * ply.cells_y * ply.cells_z * 8);
+  auto &cells = mesh.cell_vertices;
   for (unsigned int k = 0; k < ply.cells_z; ++k)
     for (unsigned int j = 0; j < ply.cells_y; ++j)
       for (unsigned int i = 0; i < ply.cells_x; ++i)
       {
-        if (scene.mesh.cell_type == CellType::hexahedron)
-        {
+        if (hex)
           // deal.II's lexicographic vertex order: x fastest, then y, then z.
-          dealii::CellData<3> c(8);
-          c.vertices = {v(i, j, k),         v(i + 1, j, k),        v(i, j + 1, k),
-                        v(i + 1, j + 1, k), v(i, j, k + 1),        v(i + 1, j, k + 1),
-                        v(i, j + 1, k + 1), v(i + 1, j + 1, k + 1)};
-          cells.push_back(c);
-        }
+          cells.insert(cells.end(), {v(i, j, k), v(i + 1, j, k), v(i, j + 1, k),
+                                     v(i + 1, j + 1, k), v(i, j, k + 1), v(i + 1, j, k + 1),
+                                     v(i, j + 1, k + 1), v(i + 1, j + 1, k + 1)});
         else
         {
           // Two wedges, bottom triangle counter-clockwise seen from above, then the
@@ -120,16 +120,28 @@ make_ply_mesh(const Scene &scene,
                                         {v(i + 1, j + 1, 0), v(i, j + 1, 0), v(i + 1, j, 0)}};
           for (const auto &tri : a)
           {
-            dealii::CellData<3> c(6);
             for (unsigned int q = 0; q < 3; ++q)
-            {
-              c.vertices[q] = tri[q] + nx * ny * k;
-              c.vertices[q + 3] = tri[q] + nx * ny * (k + 1);
-            }
-            cells.push_back(c);
+              cells.push_back(tri[q] + nx * ny * k);
+            for (unsigned int q = 0; q < 3; ++q)
+              cells.push_back(tri[q] + nx * ny * (k + 1));
           }
         }
       }
+  return mesh;
+}
+
+void
+create_triangulation(const PlyMesh &mesh, dealii::Triangulation<3, 3> &tria)
+{
+  std::vector<dealii::Point<3>> vertices(mesh.n_vertices());
+  for (unsigned int i = 0; i < vertices.size(); ++i)
+    vertices[i] = dealii::Point<3>(mesh.vertices[3 * i], mesh.vertices[3 * i + 1],
+                                   mesh.vertices[3 * i + 2]);
+  std::vector<dealii::CellData<3>> cells(mesh.n_cells(), dealii::CellData<3>(mesh.vertices_per_cell));
+  for (unsigned int c = 0; c < cells.size(); ++c)
+    for (unsigned int a = 0; a < mesh.vertices_per_cell; ++a)
+      cells[c].vertices[a] = mesh.cell_vertices[std::size_t(c) * mesh.vertices_per_cell + a];
+  tria.clear();
   tria.create_triangulation(vertices, cells, dealii::SubCellData());
 }
 } // namespace plydem

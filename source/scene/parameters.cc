@@ -316,6 +316,12 @@ declare_all(Declarations &d)
         "Simulated time between history.csv rows; 0: every step.");
   d.add("Progress interval", "2", Patterns::Double(0, max_double), "s (wall clock)",
         "Wall-clock time between progress lines.");
+  d.add("Checkpoint interval", "0", Patterns::Double(0, max_double), "s",
+        "Simulated time between checkpoints (checkpoint.h5 in the output directory, from "
+        "which `plydem --restart` continues the run); 0: none by simulated time.");
+  d.add("Checkpoint wall interval", "0", Patterns::Double(0, max_double), "s (wall clock)",
+        "Wall-clock time between checkpoints; 0: none by wall-clock time. A checkpoint is "
+        "also written when the run is interrupted (SIGINT, SIGTERM).");
   d.add("Probes", "", anything, "m",
         "Named probe points whose displacement goes into history.csv: "
         "'name: x, y, z; name2: x, y, z'. Each reads the node nearest the point.");
@@ -693,6 +699,8 @@ build_scene(ParameterHandler &prm, const std::string &file)
   s.output.vtu_interval = prm.get_double("VTU interval");
   s.output.history_interval = prm.get_double("History interval");
   s.output.progress_seconds = prm.get_double("Progress interval");
+  s.output.checkpoint_interval = prm.get_double("Checkpoint interval");
+  s.output.checkpoint_wall_seconds = prm.get_double("Checkpoint wall interval");
   AssertThrow(!s.output.directory.empty(), ExcMessage("entry 'Output / Directory' is empty"));
   const std::string probes = prm.get("Probes");
   if (!probes.empty())
@@ -726,6 +734,24 @@ build_scene(ParameterHandler &prm, const std::string &file)
   return s;
 }
 
+/// Every entry's value as read ("Section / Entry", value), in declaration order.
+std::vector<std::pair<std::string, std::string>>
+entry_values(ParameterHandler &prm, const std::vector<EntryInfo> &entries)
+{
+  std::vector<std::pair<std::string, std::string>> values;
+  for (const EntryInfo &e : entries)
+  {
+    const std::vector<std::string> sections =
+        e.section.empty() ? std::vector<std::string>() : dealii::Utilities::split_string_list(e.section, '/');
+    for (const auto &sec : sections)
+      prm.enter_subsection(sec);
+    values.emplace_back(e.section.empty() ? e.name : e.section + " / " + e.name, prm.get(e.name));
+    for (std::size_t i = 0; i < sections.size(); ++i)
+      prm.leave_subsection();
+  }
+  return values;
+}
+
 Scene
 read_with(const std::function<void(ParameterHandler &)> &parse, const std::string &name)
 {
@@ -735,7 +761,9 @@ read_with(const std::function<void(ParameterHandler &)> &parse, const std::strin
   try
   {
     parse(prm);
-    return build_scene(prm, name);
+    Scene scene = build_scene(prm, name);
+    scene.entries = entry_values(prm, d.entries);
+    return scene;
   }
   catch (dealii::ExceptionBase &e)
   {

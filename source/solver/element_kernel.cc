@@ -40,6 +40,7 @@ laminate_index(const HoffmanModel &m,
  */
 inline void
 yield_point(const ElementBlock &b,
+            PlasticState &ps,
             const unsigned int c,
             const unsigned int q,
             double e[6],
@@ -47,14 +48,13 @@ yield_point(const ElementBlock &b,
             KernelTotals &totals,
             const double jxw)
 {
-  PlasticState &ps = *b.plastic;
   const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
   ps.yielded[c] = 1;
   double *ep = &ps.plastic_strain[6 * k];
   double ep_old[6], dissipation = 0;
   for (int I = 0; I < 6; ++I)
     ep_old[I] = ep[I];
-  if (hoffman_update(ps.model, s, ep, ps.kappa[k], dissipation).code == ReturnStatus::failed &&
+  if (hoffman_update(*b.hoffman, s, ep, ps.kappa[k], dissipation).code == ReturnStatus::failed &&
       totals.failed_cell == static_cast<unsigned int>(-1))
   {
     totals.failed_cell = c;
@@ -75,6 +75,7 @@ yield_point(const ElementBlock &b,
 template <bool PLASTIC>
 inline double
 point_stress(const ElementBlock &b,
+             PlasticState *ps,
              const unsigned int c,
              const unsigned int q,
              double e[6],
@@ -86,10 +87,10 @@ point_stress(const ElementBlock &b,
   double *ep = nullptr, *kappa = nullptr;
   const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
   if constexpr (PLASTIC)
-    if (b.plastic->yielded[c])
+    if (ps->yielded[c])
     {
-      ep = &b.plastic->plastic_strain[6 * k];
-      kappa = &b.plastic->kappa[k];
+      ep = &ps->plastic_strain[6 * k];
+      kappa = &ps->kappa[k];
       for (int I = 0; I < 6; ++I)
         e[I] -= ep[I];
     }
@@ -102,10 +103,10 @@ point_stress(const ElementBlock &b,
   }
   if constexpr (PLASTIC)
   {
-    const HoffmanModel &m = b.plastic->model;
+    const HoffmanModel &m = *b.hoffman;
     const double scale = kappa ? 1 + m.hardening * *kappa : 1.0;
     if (laminate_index(m, s[0], s[1], s[2], s[3], s[4], s[5], scale) > 1 + m.tolerance)
-      yield_point(b, c, q, e, s, totals, jxw);
+      yield_point(b, *ps, c, q, e, s, totals, jxw);
   }
   return 0.5 * (s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] + s[5] * e[5]);
 }
@@ -117,6 +118,7 @@ point_stress(const ElementBlock &b,
 template <int NPC, int NQ, bool PLASTIC>
 KernelTotals
 forces_fixed(const ElementBlock &b,
+             PlasticState *ps,
              const unsigned int begin,
              const unsigned int end,
              const double *__restrict u,
@@ -163,9 +165,9 @@ forces_fixed(const ElementBlock &b,
       e[5][q] = h01 + h10 + (h00 * h01 + h10 * h11 + h20 * h21);
     }
     if constexpr (PLASTIC)
-      if (b.plastic->yielded[c])
+      if (ps->yielded[c])
       {
-        const double *ep = &b.plastic->plastic_strain[6 * static_cast<std::size_t>(c) * NQ];
+        const double *ep = &ps->plastic_strain[6 * static_cast<std::size_t>(c) * NQ];
         for (int q = 0; q < NQ; ++q)
           for (int I = 0; I < 6; ++I)
             e[I][q] -= ep[6 * q + I];
@@ -187,9 +189,9 @@ forces_fixed(const ElementBlock &b,
     if constexpr (PLASTIC)
     {
       // The cheap check at every point (vectorised), the return only where it yields.
-      const HoffmanModel &m = b.plastic->model;
-      const double *kappa = &b.plastic->kappa[static_cast<std::size_t>(c) * NQ];
-      const bool hardening = m.hardening != 0 && b.plastic->yielded[c];
+      const HoffmanModel &m = *b.hoffman;
+      const double *kappa = &ps->kappa[static_cast<std::size_t>(c) * NQ];
+      const bool hardening = m.hardening != 0 && ps->yielded[c];
       alignas(64) double F[NQ];
       bool any = false;
       for (int q = 0; q < NQ; ++q)
@@ -208,7 +210,7 @@ forces_fixed(const ElementBlock &b,
               eq[I] = e[I][q];
               sq[I] = sv[I][q];
             }
-            yield_point(b, c, q, eq, sq, totals, W[q]);
+            yield_point(b, *ps, c, q, eq, sq, totals, W[q]);
             for (int I = 0; I < 6; ++I)
             {
               e[I][q] = eq[I];
@@ -288,6 +290,7 @@ gradient_at(const ElementBlock &b,
 
 KernelTotals
 forces_generic(const ElementBlock &b,
+               PlasticState *ps,
                const unsigned int begin,
                const unsigned int end,
                const double *u,
@@ -313,8 +316,8 @@ forces_generic(const ElementBlock &b,
           E[i][j] = 0.5 * (F[0][i] * F[0][j] + F[1][i] * F[1][j] + F[2][i] * F[2][j] - (i == j));
       double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
       double s[6];
-      totals.strain_energy += (b.plastic ? point_stress<true>(b, c, q, e, s, totals, W[q])
-                                         : point_stress<false>(b, c, q, e, s, totals, W[q])) *
+      totals.strain_energy += (ps ? point_stress<true>(b, ps, c, q, e, s, totals, W[q])
+                                   : point_stress<false>(b, ps, c, q, e, s, totals, W[q])) *
                               W[q];
       const double S[3][3] = {{s[0], s[5], s[4]}, {s[5], s[1], s[3]}, {s[4], s[3], s[2]}};
       for (unsigned int a = 0; a < npc; ++a)
@@ -334,6 +337,7 @@ forces_generic(const ElementBlock &b,
 
 KernelTotals
 add_internal_forces(const ElementBlock &b,
+                    PlasticState *ps,
                     const unsigned int begin,
                     const unsigned int end,
                     const double *u,
@@ -343,24 +347,25 @@ add_internal_forces(const ElementBlock &b,
   switch (key)
   {
     case 8 * 1000 + 8: // hexahedron, degree 1, 2x2x2 Gauss
-      return b.plastic ? forces_fixed<8, 8, true>(b, begin, end, u, force)
-                       : forces_fixed<8, 8, false>(b, begin, end, u, force);
+      return ps ? forces_fixed<8, 8, true>(b, ps, begin, end, u, force)
+                       : forces_fixed<8, 8, false>(b, ps, begin, end, u, force);
     case 27 * 1000 + 27: // hexahedron, degree 2, 3x3x3 Gauss
-      return b.plastic ? forces_fixed<27, 27, true>(b, begin, end, u, force)
-                       : forces_fixed<27, 27, false>(b, begin, end, u, force);
+      return ps ? forces_fixed<27, 27, true>(b, ps, begin, end, u, force)
+                       : forces_fixed<27, 27, false>(b, ps, begin, end, u, force);
     case 6 * 1000 + 6: // wedge, degree 1
-      return b.plastic ? forces_fixed<6, 6, true>(b, begin, end, u, force)
-                       : forces_fixed<6, 6, false>(b, begin, end, u, force);
+      return ps ? forces_fixed<6, 6, true>(b, ps, begin, end, u, force)
+                       : forces_fixed<6, 6, false>(b, ps, begin, end, u, force);
     case 18 * 1000 + 18: // wedge, degree 2
-      return b.plastic ? forces_fixed<18, 18, true>(b, begin, end, u, force)
-                       : forces_fixed<18, 18, false>(b, begin, end, u, force);
+      return ps ? forces_fixed<18, 18, true>(b, ps, begin, end, u, force)
+                       : forces_fixed<18, 18, false>(b, ps, begin, end, u, force);
     default:
-      return forces_generic(b, begin, end, u, force);
+      return forces_generic(b, ps, begin, end, u, force);
   }
 }
 
 void
 point_strain_stress(const ElementBlock &b,
+                    const PlasticState *ps,
                     const unsigned int c,
                     const unsigned int q,
                     const double *u,
@@ -376,9 +381,9 @@ point_strain_stress(const ElementBlock &b,
           0.5 * (H[i][j] + H[j][i] + H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j]);
   double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
   strain = {{E[0][0], E[1][1], E[2][2], E[1][2], E[0][2], E[0][1]}};
-  if (b.plastic)
+  if (ps)
     for (unsigned int I = 0; I < 6; ++I)
-      e[I] -= b.plastic->plastic_strain[6 * (static_cast<std::size_t>(c) * b.n_qp + q) + I];
+      e[I] -= ps->plastic_strain[6 * (static_cast<std::size_t>(c) * b.n_qp + q) + I];
   for (unsigned int I = 0; I < 6; ++I)
   {
     stress[I] = 0;
@@ -389,6 +394,7 @@ point_strain_stress(const ElementBlock &b,
 
 void
 cell_average_strain_stress(const ElementBlock &b,
+                           const PlasticState *ps,
                            const unsigned int c,
                            const double *u,
                            std::array<double, 6> &strain,
@@ -401,7 +407,7 @@ cell_average_strain_stress(const ElementBlock &b,
   for (unsigned int q = 0; q < b.n_qp; ++q)
   {
     std::array<double, 6> e, s;
-    point_strain_stress(b, c, q, u, e, s);
+    point_strain_stress(b, ps, c, q, u, e, s);
     for (unsigned int I = 0; I < 6; ++I)
     {
       stress[I] += s[I] * W[q];

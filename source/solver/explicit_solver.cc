@@ -4,80 +4,110 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 namespace plydem
 {
-namespace
+std::string
+format_number(const double x)
 {
-/// Per-thread partial sums: 0 strain, 1 interface, 2 plastic, 3 damping, 4-7 a failed
-/// return (flag, ply, cell, point), 8 fracture, 9 friction, 10 interface points that
-/// slid off their partner face.
-constexpr unsigned int slots = 11;
-} // namespace
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
 
-ExplicitSolver::ExplicitSolver(const Model &m, const double time_step, const unsigned int threads)
-    : model(m), dt(time_step),
-      pool(
-          [&]
-          {
-            unsigned int n = threads > 0 ? threads : m.scene.time.threads;
-            if (n == 0)
-              n = std::max(1u, std::thread::hardware_concurrency());
-            // Below a few thousand degree-1 hexahedra (or the same
-            // work in nodes x points of other cells) a thread's
-            // wake-up costs more than its share.
-            double work = 0;
-            for (const auto &p : m.plies)
-              work += double(p->block.n_cells) * p->block.nodes_per_cell * p->block.n_qp;
-            if (threads == 0 && work < 2000.0 * 8 * 8)
-              n = 1;
-            return n;
-          }())
+State
+initial_state(const Model &model, const double dt)
 {
+  State s;
+  s.dt = dt;
   const std::size_t nd = 3 * static_cast<std::size_t>(model.n_nodes);
-  u.assign(nd, 0.0);
-  v = model.initial_velocity;
-  force.assign(nd, 0.0);
-  buffers.resize(pool.size() - 1, std::vector<double>(nd, 0.0));
-  reaction_prev.assign(model.constraints.size(), 0.0);
-  load_amplitude_prev.assign(model.loads.size(), 0.0);
-  thread_sum.assign(slots * pool.size(), 0.0);
-  partition();
-  set_initial_velocity(model.initial_velocity);
-  interface_state.resize(model.interfaces.size());
-  moving_points.resize(model.interfaces.size());
+  s.u.assign(nd, 0.0);
+  s.reaction_previous.assign(model.constraints.size(), 0.0);
+  s.load_amplitude_previous.assign(model.loads.size(), 0.0);
+  s.condition_reaction.assign(model.scene.boundary_conditions.size(), {{0, 0, 0}});
+  for (const auto &ply : model.plies)
+    s.plastic.push_back(ply->initial_plastic_state());
+  s.interfaces.resize(model.interfaces.size());
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     if (model.interfaces[k].debonding)
     {
       const auto &ip = model.interfaces[k].paired.points;
-      interface_state[k].resize(ip.n_points);
-      moving_points[k] = ip;
+      auto &is = s.interfaces[k];
+      is.points.resize(ip.n_points);
+      is.pairing = ip;
       for (unsigned int p = 0; p < ip.n_points; ++p)
-        interface_state[k][p].debonded = model.interfaces[k].initially_debonded[p];
+        is.points[p].debonded = model.interfaces[k].initially_debonded[p];
     }
+  set_initial_velocity(model, s, model.initial_velocity);
+  return s;
 }
 
 void
-ExplicitSolver::set_initial_velocity(const std::vector<double> &velocity)
+set_initial_velocity(const Model &model, State &s, const std::vector<double> &velocity)
 {
-  Assert(n_steps == 0, dealii::ExcInternalError());
-  v = velocity;
-  energies.initial_kinetic = 0;
-  for (std::size_t i = 0; i < v.size(); ++i)
-    energies.initial_kinetic += 0.5 * model.mass[i / 3] * v[i] * v[i];
-  energies.kinetic = energies.initial_kinetic;
-  energies.largest = energies.initial_kinetic;
+  Assert(s.n_steps == 0, dealii::ExcInternalError());
+  s.v = velocity;
+  s.energies.initial_kinetic = 0;
+  for (std::size_t i = 0; i < s.v.size(); ++i)
+    s.energies.initial_kinetic += 0.5 * model.mass[i / 3] * s.v[i] * s.v[i];
+  s.energies.kinetic = s.energies.initial_kinetic;
+  s.energies.largest = s.energies.initial_kinetic;
+}
+
+const InterfacePoints &
+interface_points(const Model &model, const State &state, const unsigned int k)
+{
+  return model.interfaces[k].debonding ? state.interfaces[k].pairing
+                                       : model.interfaces[k].paired.points;
+}
+
+namespace
+{
+unsigned int
+thread_count(const Model &m, const unsigned int threads)
+{
+  unsigned int n = threads > 0 ? threads : m.scene.time.threads;
+  if (n == 0)
+    n = std::max(1u, std::thread::hardware_concurrency());
+  // Below a few thousand degree-1 hexahedra (or the same work in nodes x points of
+  // other cells) a thread's wake-up costs more than its share.
+  double work = 0;
+  for (const auto &p : m.plies)
+    work += double(p->block.n_cells) * p->block.nodes_per_cell * p->block.n_qp;
+  if (threads == 0 && work < 2000.0 * 8 * 8)
+    n = 1;
+  return n;
+}
+} // namespace
+
+ExplicitSolver::ExplicitSolver(const Model &m, const unsigned int threads)
+    : model(&m), pool(thread_count(m, threads))
+{
+  prepare(m);
 }
 
 ExplicitSolver::~ExplicitSolver() = default;
+
+void
+ExplicitSolver::prepare(const Model &m)
+{
+  model = &m;
+  const std::size_t nd = 3 * static_cast<std::size_t>(m.n_nodes);
+  force.assign(nd, 0.0);
+  buffers.assign(pool.size() - 1, std::vector<double>(nd, 0.0));
+  totals.assign(pool.size(), ThreadTotals());
+  v_old_constrained.assign(m.constraints.size(), 0.0);
+  partition();
+}
 
 void
 ExplicitSolver::partition()
 {
   // Contiguous ranges of equal estimated cost, in the order ply 1, ply 2, interface
   // 1/2, ply 3, interface 2/3, ...: an interface follows the two plies it joins while
-  // their displacements are still in cache.
+  // their displacements are still in cache (a crack tie follows its ply).
   struct Range
   {
     bool interface;
@@ -86,15 +116,15 @@ ExplicitSolver::partition()
   };
   std::vector<Range> ranges;
   double total = 0;
-  for (const auto &p : model.plies)
+  for (const auto &p : model->plies)
   {
     ranges.push_back(
         {false, p->index, p->block.n_cells, double(p->block.nodes_per_cell) * p->block.n_qp});
     total += ranges.back().n * ranges.back().cost_each;
-    for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-      if (model.interfaces[k].paired.above == p->index)
+    for (unsigned int k = 0; k < model->interfaces.size(); ++k)
+      if (model->interfaces[k].paired.above == p->index)
       {
-        const auto &ip = model.interfaces[k].paired.points;
+        const auto &ip = model->interfaces[k].paired.points;
         // Measured: a nodal point with a 4-node master face costs about a fifth of a
         // degree-1 hexahedron (nodes x points = 64).
         ranges.push_back({true, k, ip.n_points, 2.5 * (ip.slave_per_point + ip.master_per_point)});
@@ -128,75 +158,95 @@ ExplicitSolver::partition()
 }
 
 void
-ExplicitSolver::compute_forces(std::vector<double> &f,
-                               double &strain_energy,
-                               double &interface_energy)
+ExplicitSolver::work_of_thread(State &state, const unsigned int t)
 {
-  const std::size_t nd = f.size();
-  std::fill(thread_sum.begin(), thread_sum.end(), 0.0);
-  pool.run(
-      [&](const unsigned int t)
+  const std::size_t nd = force.size();
+  double *out = t == 0 ? force.data() : buffers[t - 1].data();
+  std::fill(out, out + nd, 0.0);
+  ThreadTotals &tt = totals[t];
+  tt = ThreadTotals();
+  for (const auto &w : work[t])
+    if (w.interface)
+    {
+      const auto &mi = model->interfaces[w.index];
+      if (mi.debonding)
       {
-        double *out = t == 0 ? f.data() : buffers[t - 1].data();
-        std::fill(out, out + nd, 0.0);
-        double se = 0, ie = 0, pd = 0;
-        for (const auto &w : work[t])
-          if (w.interface)
-          {
-            const auto &mi = model.interfaces[w.index];
-            if (mi.debonding)
-            {
-              const InterfaceTotals it = add_debonding_interface_forces(
-                  moving_points[w.index], mi.cohesive, interface_state[w.index].data(), w.begin,
-                  w.end, u.data(), out);
-              ie += it.stored;
-              thread_sum[slots * t + 8] += it.fracture;
-              thread_sum[slots * t + 9] += it.friction;
-              thread_sum[slots * t + 10] += it.leaving;
-            }
-            else
-              ie += add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, u.data(), out);
-          }
-          else
-          {
-            const KernelTotals kt =
-                add_internal_forces(model.plies[w.index]->block, w.begin, w.end, u.data(), out);
-            se += kt.strain_energy;
-            pd += kt.plastic_dissipation;
-            if (kt.failed_cell != static_cast<unsigned int>(-1))
-            {
-              thread_sum[slots * t + 4] = 1;
-              thread_sum[slots * t + 5] = w.index;
-              thread_sum[slots * t + 6] = kt.failed_cell;
-              thread_sum[slots * t + 7] = kt.failed_point;
-            }
-          }
-        thread_sum[slots * t] = se;
-        thread_sum[slots * t + 1] = ie;
-        thread_sum[slots * t + 2] = pd;
-      });
-  strain_energy = interface_energy = plastic_increment = fracture_increment = friction_increment =
-      0;
-  double leaving = 0;
-  for (unsigned int t = 0; t < pool.size(); ++t)
+        auto &is = state.interfaces[w.index];
+        const InterfaceTotals it = add_debonding_interface_forces(
+            is.pairing, mi.cohesive, is.points.data(), w.begin, w.end, state.u.data(), out);
+        tt.forces.interface += it.stored;
+        tt.forces.fracture += it.fracture;
+        tt.forces.friction += it.friction;
+        tt.forces.leaving += it.leaving;
+      }
+      else
+        tt.forces.interface +=
+            add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, state.u.data(), out);
+    }
+    else
+    {
+      const KernelTotals kt = add_internal_forces(model->plies[w.index]->block,
+                                                  state.plastic_of(w.index), w.begin, w.end,
+                                                  state.u.data(), out);
+      tt.forces.strain += kt.strain_energy;
+      tt.forces.plastic += kt.plastic_dissipation;
+      if (kt.failed_cell != static_cast<unsigned int>(-1) && !tt.failed)
+      {
+        tt.failed = true;
+        tt.failed_ply = w.index;
+        tt.failed_cell = kt.failed_cell;
+        tt.failed_point = kt.failed_point;
+      }
+    }
+}
+
+ForceTotals
+ExplicitSolver::sum_thread_totals(const State &state)
+{
+  ForceTotals sum;
+  for (const ThreadTotals &tt : totals)
   {
-    strain_energy += thread_sum[slots * t];
-    interface_energy += thread_sum[slots * t + 1];
-    plastic_increment += thread_sum[slots * t + 2];
-    fracture_increment += thread_sum[slots * t + 8];
-    friction_increment += thread_sum[slots * t + 9];
-    leaving += thread_sum[slots * t + 10];
-    if (thread_sum[slots * t + 4] != 0)
+    sum.strain += tt.forces.strain;
+    sum.interface += tt.forces.interface;
+    sum.plastic += tt.forces.plastic;
+    sum.fracture += tt.forces.fracture;
+    sum.friction += tt.forces.friction;
+    sum.leaving += tt.forces.leaving;
+    if (tt.failed)
       throw NumericalFailure(
           "the Hoffman return mapping did not converge in ply " +
-          std::to_string(static_cast<unsigned int>(thread_sum[slots * t + 5]) + 1) + ", cell " +
-          std::to_string(static_cast<unsigned int>(thread_sum[slots * t + 6])) + ", point " +
-          std::to_string(static_cast<unsigned int>(thread_sum[slots * t + 7])) + " at step " +
-          std::to_string(n_steps) + ", t = " + std::to_string(time) +
+          std::to_string(tt.failed_ply + 1) + ", cell " + std::to_string(tt.failed_cell) +
+          ", point " + std::to_string(tt.failed_point) + " at step " +
+          std::to_string(state.n_steps) + ", t = " + format_number(state.time) +
           " s (raise Plasticity / Maximum iterations or Maximum substeps, or lower the "
           "time step)");
   }
-  points_leaving = static_cast<unsigned int>(leaving);
+  return sum;
+}
+
+void
+ExplicitSolver::add_external_forces(State &state, std::vector<double> &f) const
+{
+  state.applied_force = {{0, 0, 0}};
+  for (const auto &load : model->loads)
+  {
+    const double a = model->time_functions[load.time_function](state.time);
+    for (unsigned int k = 0; k < load.dofs.size(); ++k)
+      f[load.dofs[k]] -= a * load.values[k];
+    for (unsigned int d = 0; d < 3; ++d)
+      state.applied_force[d] += a * load.total[d];
+  }
+}
+
+ForceTotals
+ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
+{
+  const bool own = &f == &force;
+  if (!own)
+    std::swap(f, force);
+  force.resize(3 * static_cast<std::size_t>(model->n_nodes));
+  pool.run([&](const unsigned int t) { work_of_thread(state, t); });
+  const std::size_t nd = force.size();
   if (pool.size() > 1)
     pool.run(
         [&](const unsigned int t)
@@ -204,80 +254,49 @@ ExplicitSolver::compute_forces(std::vector<double> &f,
           const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
           for (const auto &buf : buffers)
             for (std::size_t i = b; i < e; ++i)
-              f[i] += buf[i];
+              force[i] += buf[i];
         });
-  applied_force = {{0, 0, 0}};
-  for (unsigned int l = 0; l < model.loads.size(); ++l)
-  {
-    const auto &load = model.loads[l];
-    const double a = model.time_functions[load.time_function](time);
-    for (unsigned int k = 0; k < load.dofs.size(); ++k)
-      f[load.dofs[k]] -= a * load.values[k];
-    for (unsigned int d = 0; d < 3; ++d)
-      applied_force[d] += a * load.total[d];
-  }
-}
-
-std::string
-ExplicitSolver::locate_non_finite() const
-{
-  for (std::size_t i = 0; i < u.size(); ++i)
-    if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
-    {
-      const unsigned int node = i / 3;
-      unsigned int ply = 0;
-      while (ply + 1 < model.plies.size() && model.plies[ply + 1]->node_offset <= node)
-        ++ply;
-      return "ply " + std::to_string(ply + 1) + " at (" + std::to_string(model.X[3 * node]) + ", " +
-             std::to_string(model.X[3 * node + 1]) + ", " + std::to_string(model.X[3 * node + 2]) +
-             ") m";
-    }
-  return "the loads (no displacement is non-finite yet)";
+  if (!own)
+    std::swap(f, force);
+  const ForceTotals sum = sum_thread_totals(state);
+  add_external_forces(state, f);
+  return sum;
 }
 
 void
-ExplicitSolver::step()
+ExplicitSolver::record_external_work(State &state) const
 {
-  const bool first = n_steps == 0;
-  const double h = first ? 0.5 * dt : dt; // v^{1/2} = v^0 + dt/2 a^0
-  const double c = model.scene.time.damping;
-
   // External work over [t - dt, t]: trapezoid of the load amplitudes times the
   // displacement increment dt v^{n-1/2}.
-  if (!first)
-    for (unsigned int l = 0; l < model.loads.size(); ++l)
+  for (unsigned int l = 0; l < model->loads.size(); ++l)
+  {
+    const auto &load = model->loads[l];
+    const double a = model->time_functions[load.time_function](state.time);
+    if (state.n_steps > 0)
     {
-      const auto &load = model.loads[l];
-      const double a = model.time_functions[load.time_function](time);
       double p = 0;
       for (unsigned int k = 0; k < load.dofs.size(); ++k)
-        p += load.values[k] * v[load.dofs[k]];
-      energies.external_work += 0.5 * (a + load_amplitude_prev[l]) * dt * p;
+        p += load.values[k] * state.v[load.dofs[k]];
+      state.energies.external_work +=
+          0.5 * (a + state.load_amplitude_previous[l]) * state.dt_previous * p;
     }
-  for (unsigned int l = 0; l < model.loads.size(); ++l)
-    load_amplitude_prev[l] = model.time_functions[model.loads[l].time_function](time);
+    state.load_amplitude_previous[l] = a;
+  }
+}
 
-  double se, ie;
-  compute_forces(force, se, ie);
-  if (points_leaving > 0)
-    repair_interfaces();
-
-  // Velocities of the constrained dofs before the update (for their energies).
-  const std::size_t nc = model.constraints.size();
-  std::vector<double> &v_old_c = v_old_constrained;
-  v_old_c.resize(nc);
-  for (std::size_t k = 0; k < nc; ++k)
-    v_old_c[k] = v[model.constraints[k].dof];
-
+std::pair<double, double>
+ExplicitSolver::integrate(State &state, const double h, const bool first)
+{
+  const double c = model->scene.time.damping, dt = state.dt;
   const double damp_a = 1 - 0.5 * c * h, damp_b = 1 / (1 + 0.5 * c * h);
-  const std::size_t nd = u.size();
-  std::fill(thread_sum.begin(), thread_sum.end(), 0.0);
+  const std::size_t nd = state.u.size();
+  double *u = state.u.data(), *v = state.v.data();
   pool.run(
       [&](const unsigned int t)
       {
         const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
         double ke = 0, dd = 0;
-        const double *m = model.mass.data();
+        const double *m = model->mass.data();
         for (std::size_t i = b; i < e; ++i)
         {
           const double mi = m[i / 3];
@@ -289,28 +308,40 @@ ExplicitSolver::step()
           v[i] = v_new;
           u[i] += dt * v_new;
         }
-        thread_sum[slots * t + 2] = 0.5 * ke;
-        thread_sum[slots * t + 3] = dd;
+        totals[t].kinetic = 0.5 * ke;
+        totals[t].damping_power = dd;
       });
   double ke = 0, dd = 0;
-  for (unsigned int t = 0; t < pool.size(); ++t)
+  for (const ThreadTotals &tt : totals)
   {
-    ke += thread_sum[slots * t + 2];
-    dd += thread_sum[slots * t + 3];
+    ke += tt.kinetic;
+    dd += tt.damping_power;
   }
+  return {ke, dd};
+}
 
+void
+ExplicitSolver::apply_constraints(State &state,
+                                  const double h,
+                                  const bool first,
+                                  double &ke,
+                                  double &dd)
+{
   // Constraints on v^{n+1/2}; the reaction is the force that makes the constrained
   // dof follow its prescription: r = m (v_c - v_old) / h + (f_int - f_ext).
-  reaction_force = {{0, 0, 0}};
-  condition_reaction.assign(model.scene.boundary_conditions.size(), {{0, 0, 0}});
-  const double t_next = time + dt, t_mid = time + 0.5 * dt;
-  for (std::size_t k = 0; k < nc; ++k)
+  const std::vector<double> &v_old_c = v_old_constrained;
+  const double dt = state.dt;
+  state.reaction_force = {{0, 0, 0}};
+  std::fill(state.condition_reaction.begin(), state.condition_reaction.end(),
+            std::array<double, 3>{{0, 0, 0}});
+  const double t_next = state.time + dt, t_mid = state.time + 0.5 * dt;
+  for (std::size_t k = 0; k < model->constraints.size(); ++k)
   {
-    const Constraint &con = model.constraints[k];
+    const Constraint &con = model->constraints[k];
     const unsigned int i = con.dof;
-    const double mi = model.mass[i / 3];
-    const double v_new = v[i];
-    const double u_old = u[i] - dt * v_new;
+    const double mi = model->mass[i / 3];
+    const double v_new = state.v[i];
+    const double u_old = state.u[i] - dt * v_new;
     double v_c = 0;
     switch (con.kind)
     {
@@ -318,10 +349,10 @@ ExplicitSolver::step()
         v_c = 0;
         break;
       case Constraint::Kind::displacement:
-        v_c = (con.value * model.time_functions[con.time_function](t_next) - u_old) / dt;
+        v_c = (con.value * model->time_functions[con.time_function](t_next) - u_old) / dt;
         break;
       case Constraint::Kind::velocity:
-        v_c = con.value * model.time_functions[con.time_function](t_mid);
+        v_c = con.value * model->time_functions[con.time_function](t_mid);
         break;
     }
     // Replace the free update by the prescribed one in u, v and the energies.
@@ -329,86 +360,142 @@ ExplicitSolver::step()
     const double vm_c = first ? v_old_c[k] : 0.5 * (v_old_c[k] + v_c);
     ke += 0.5 * mi * (vm_c * vm_c - vm_free * vm_free);
     dd -= mi * v_old_c[k] * v_old_c[k];
-    v[i] = v_c;
-    u[i] = u_old + dt * v_c;
+    state.v[i] = v_c;
+    state.u[i] = u_old + dt * v_c;
     const double r = mi * (v_c - v_old_c[k]) / h + force[i];
     if (!first)
-      energies.reaction_work += 0.5 * (reaction_prev[k] + r) * dt * v_old_c[k];
+    {
+      state.energies.reaction_work +=
+          0.5 * (state.reaction_previous[k] + r) * state.dt_previous * v_old_c[k];
+      state.reaction_previous[k] = r;
+    }
     else
     {
       // A velocity imposed as a jump at t = 0 is an impulse m (v_c - v_0): its work is
       // exactly the kinetic energy it gives, 1/2 m (v_c^2 - v_0^2). The trapezoid of the
       // impulsive reaction over the first step would count it twice.
-      energies.reaction_work += 0.5 * mi * (v_c * v_c - v_old_c[k] * v_old_c[k]);
-      reaction_prev[k] = force[i];
+      state.energies.reaction_work += 0.5 * mi * (v_c * v_c - v_old_c[k] * v_old_c[k]);
+      state.reaction_previous[k] = force[i];
     }
-    if (!first)
-      reaction_prev[k] = r;
-    reaction_force[i % 3] += r;
-    condition_reaction[con.condition][i % 3] += r;
+    state.reaction_force[i % 3] += r;
+    state.condition_reaction[con.condition][i % 3] += r;
   }
-  if (!first)
-    energies.damping += dt * c * dd;
-  energies.plastic += plastic_increment;
-  energies.fracture += fracture_increment;
-  energies.friction += friction_increment;
-  energies.kinetic = ke;
-  energies.strain = se;
-  energies.interface = ie;
-  const double input = energies.initial_kinetic + std::abs(energies.external_work) +
-                       std::abs(energies.reaction_work);
-  energies.largest = std::max({energies.largest, ke, se + ie, input});
-
-  if (!std::isfinite(ke) || !std::isfinite(se) || !std::isfinite(ie))
-    throw NumericalFailure("non-finite energy (kinetic " + std::to_string(ke) + ", strain " +
-                           std::to_string(se) + ", interface " + std::to_string(ie) + ") at step " +
-                           std::to_string(n_steps) + ", t = " + std::to_string(time) +
-                           " s, first in " + locate_non_finite());
-  // Stored energy an order of magnitude above everything put in: the step is unstable.
-  if (ke + se + ie > 10 * input + 1e-30 && n_steps > 10)
-    throw NumericalFailure("energy blow-up: stored energy " + std::to_string(ke + se + ie) +
-                           " J exceeds ten times the energy put in (" + std::to_string(input) +
-                           " J) at step " + std::to_string(n_steps) +
-                           ", t = " + std::to_string(time) + " s");
-
-  energy_time = time;
-  time += dt;
-  ++n_steps;
-}
-const InterfacePoints &
-ExplicitSolver::interface_points(const unsigned int k) const
-{
-  return model.interfaces[k].debonding ? moving_points[k] : model.interfaces[k].paired.points;
 }
 
 void
-ExplicitSolver::repair_interfaces()
+ExplicitSolver::record_energies(State &state,
+                                const ForceTotals &f,
+                                const double ke,
+                                const double dd,
+                                const bool first)
 {
-  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  Energies &e = state.energies;
+  if (!first)
+    e.damping += state.dt_previous * model->scene.time.damping * dd;
+  e.plastic += f.plastic;
+  e.fracture += f.fracture;
+  e.friction += f.friction;
+  e.kinetic = ke;
+  e.strain = f.strain;
+  e.interface = f.interface;
+  const double input = e.initial_kinetic + std::abs(e.external_work) + std::abs(e.reaction_work);
+  e.largest = std::max({e.largest, ke, f.strain + f.interface, input});
+  state.max_balance_abs = std::max(state.max_balance_abs, std::abs(e.balance()));
+}
+
+void
+ExplicitSolver::check_finite(const State &state) const
+{
+  const Energies &e = state.energies;
+  const double stored = e.kinetic + e.strain + e.interface;
+  const auto when = [&]
+  { return " at step " + std::to_string(state.n_steps) + ", t = " + format_number(state.time) + " s"; };
+  if (!std::isfinite(stored))
+    throw NumericalFailure("non-finite energy (kinetic " + format_number(e.kinetic) + " J, strain " +
+                           format_number(e.strain) + " J, interface " + format_number(e.interface) +
+                           " J)" + when() + ", first in " + locate_non_finite(state));
+  // An unstable step grows the energy exponentially, and the work of constraints and
+  // loads that follow the blow-up grows with it: stored energy an order of magnitude
+  // above everything put in, or an imbalance of half the largest energy, is caught
+  // within a few steps of its start (a sound run stays within a few per cent).
+  const double input = e.initial_kinetic + std::abs(e.external_work) + std::abs(e.reaction_work);
+  if (state.n_steps > 10 && stored > 10 * input + 1e-30)
+    throw NumericalFailure("energy blow-up: stored energy " + format_number(stored) +
+                           " J exceeds ten times the energy put in (" + format_number(input) +
+                           " J)" + when());
+  if (state.n_steps > 10 && e.largest > 0 && std::abs(e.balance()) > 0.5 * e.largest)
+    throw NumericalFailure("energy blow-up: the energy balance is off by " +
+                           format_number(e.balance()) + " J, more than half the largest energy of "
+                           "the run (" + format_number(e.largest) + " J)" + when() +
+                           " (the time step is unstable: lower Time / Safety factor)");
+}
+
+double
+ExplicitSolver::step(State &state)
+{
+  const bool first = state.n_steps == 0;
+  const double dt = state.dt;
+  // v^{n+1/2} = v^{n-1/2} + (dt^{n-1/2} + dt^{n+1/2}) / 2 a^n; v^{1/2} = v^0 + dt/2 a^0.
+  const double h = first ? 0.5 * dt : 0.5 * (state.dt_previous + dt);
+  record_external_work(state);
+  const ForceTotals f = compute_forces(state, force);
+  if (f.leaving > 0)
+    repair_interfaces(state);
+  for (std::size_t k = 0; k < model->constraints.size(); ++k)
+    v_old_constrained[k] = state.v[model->constraints[k].dof];
+  auto [ke, dd] = integrate(state, h, first);
+  apply_constraints(state, h, first, ke, dd);
+  state.dt_previous = dt;
+  record_energies(state, f, ke, dd, first);
+  check_finite(state);
+  state.energy_time = state.time;
+  state.time += dt;
+  ++state.n_steps;
+  return dt;
+}
+
+std::string
+ExplicitSolver::locate_non_finite(const State &state) const
+{
+  for (std::size_t i = 0; i < state.u.size(); ++i)
+    if (!std::isfinite(state.u[i]) || !std::isfinite(state.v[i]))
+    {
+      const unsigned int node = i / 3;
+      const double *x = &model->X[3 * node];
+      return "ply " + std::to_string(model->ply_of_node(node) + 1) + " at (" +
+             format_number(x[0]) + ", " + format_number(x[1]) + ", " + format_number(x[2]) + ") m";
+    }
+  return "the loads (no displacement is non-finite yet)";
+}
+
+void
+ExplicitSolver::repair_interfaces(State &state) const
+{
+  for (unsigned int k = 0; k < model->interfaces.size(); ++k)
   {
-    const auto &mi = model.interfaces[k];
+    const auto &mi = model->interfaces[k];
     if (!mi.debonding)
       continue;
-    auto &state = interface_state[k];
-    for (unsigned int p = 0; p < state.size(); ++p)
-      if (state[p].repair)
+    auto &is = state.interfaces[k];
+    for (unsigned int p = 0; p < is.points.size(); ++p)
+    {
+      CohesiveState &cs = is.points[p];
+      if (!cs.repair)
+        continue;
+      cs.repair = false;
+      if (repair_point(mi.paired, is.pairing, p, model->X.data(), state.u.data(), cs.past_edge))
       {
-        state[p].repair = false;
-        if (repair_point(mi.paired, moving_points[k], p, model.X.data(), u.data(),
-                         state[p].past_edge))
+        ++state.n_repaired;
+        if (cs.past_edge)
         {
-          ++n_repaired;
-          if (state[p].past_edge)
-          {
-            // Back over the other ply: no stick force from the slip it made off it.
-            state[p].past_edge = false;
-            state[p].slip[0] = state[p].slip[1] = 0;
-          }
+          // Back over the other ply: no stick force from the slip it made off it.
+          cs.past_edge = false;
+          cs.slip[0] = cs.slip[1] = 0;
         }
-        else
-          state[p].past_edge = true;
       }
+      else
+        cs.past_edge = true;
+    }
   }
-  points_leaving = 0;
 }
 } // namespace plydem

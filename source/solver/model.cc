@@ -35,12 +35,39 @@ format_point(const double *p)
 }
 } // namespace
 
-Model::Model(const Scene &s) : scene(s)
+Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
+{
+  topology.meshes.resize(scene.plies.size());
+  build_plies();
+  build_interfaces();
+  build_ties();
+  build_constraints();
+  build_loads();
+  build_initial_velocity();
+  for (const auto &ps : scene.output.probes)
+    probes.push_back({ps.name, nearest_node(ps.point), ps.point});
+  compute_stable_step();
+}
+
+Model::~Model() = default;
+
+bool
+Model::is_debonding(const InterfaceSpec &spec)
+{
+  return spec.law == InterfaceSpec::Law::mi_crisfield ||
+         spec.law == InterfaceSpec::Law::benzeggagh_kenane;
+}
+
+void
+Model::build_plies()
 {
   double z = 0;
   for (unsigned int p = 0; p < scene.plies.size(); ++p)
   {
-    plies.push_back(std::make_unique<Ply>(scene, p, z, n_nodes));
+    const bool rebuilt = topology.meshes[p].n_cells() > 0;
+    plies.push_back(std::make_unique<Ply>(
+        scene, p, z, rebuilt ? topology.meshes[p] : make_ply_mesh(scene, p, z), n_nodes));
+    plies.back()->rebuilt = rebuilt;
     z += scene.plies[p].thickness;
     n_nodes += plies.back()->n_nodes;
   }
@@ -51,92 +78,105 @@ Model::Model(const Scene &s) : scene(s)
     X.insert(X.end(), ply->X.begin(), ply->X.end());
     mass.insert(mass.end(), ply->mass.begin(), ply->mass.end());
   }
-
-  for (unsigned int p = 0; p + 1 < plies.size(); ++p)
-  {
-    const InterfaceSpec &is = scene.interfaces[p];
-    if (is.law == InterfaceSpec::Law::free)
-      continue;
-    {
-      ModelInterface mi;
-      const bool debonding = is.law == InterfaceSpec::Law::mi_crisfield ||
-                             is.law == InterfaceSpec::Law::benzeggagh_kenane;
-      mi.paired = pair_plies(
-          *plies[p], *plies[p + 1],
-          is.nodal_quadrature ? InterfaceQuadrature::nodal : InterfaceQuadrature::gauss, debonding);
-      const Ply &a = *plies[p], &b = *plies[p + 1];
-      const double t = std::min(a.z1 - a.z0, b.z1 - b.z0);
-      const double alpha = is.penalty_factor;
-      mi.law.normal_stiffness = is.normal_stiffness > 0
-                                    ? is.normal_stiffness
-                                    : alpha * std::min(a.material.E3, b.material.E3) / t;
-      mi.law.tangential_stiffness = is.tangential_stiffness > 0
-                                        ? is.tangential_stiffness
-                                        : alpha * std::min(a.material.G13, b.material.G13) / t;
-      if (is.law == InterfaceSpec::Law::mi_crisfield ||
-          is.law == InterfaceSpec::Law::benzeggagh_kenane)
-      {
-        mi.debonding = true;
-        auto &c = mi.cohesive;
-        c.law = is.law == InterfaceSpec::Law::mi_crisfield
-                    ? CohesiveParameters::Law::mi_crisfield
-                    : CohesiveParameters::Law::benzeggagh_kenane;
-        c.strength_normal = is.normal_strength;
-        c.strength_shear = is.shear_strength;
-        c.G_Ic = is.G_Ic;
-        c.G_IIc = is.G_IIc;
-        c.eta = is.bk_exponent;
-        c.friction = is.friction;
-        c.stiffness_normal = mi.law.normal_stiffness;
-        c.stiffness_shear = mi.law.tangential_stiffness;
-        c.contact_normal = is.contact_stiffness;
-        c.contact_shear = is.contact_stiffness;
-        try
-        {
-          c.finalise();
-        }
-        catch (dealii::ExceptionBase &e)
-        {
-          std::ostringstream m;
-          e.print_info(m);
-          throw InputError("bad input in " + scene.file + ": section 'Interfaces', interface " +
-                           std::to_string(p + 1) + ": " + m.str());
-        }
-        // The pre-crack: points whose reference position lies in the region.
-        mi.initially_debonded.assign(mi.paired.points.n_points, false);
-        if (!is.initial_crack.empty())
-        {
-          const auto crack = region_function(is.initial_crack);
-          const auto &ip = mi.paired.points;
-          for (unsigned int q = 0; q < ip.n_points; ++q)
-          {
-            dealii::Point<3> x;
-            for (unsigned int a = 0; a < ip.slave_per_point; ++a)
-              for (unsigned int d = 0; d < 3; ++d)
-                x[d] += ip.slave_values[q * ip.slave_per_point + a] *
-                        X[3 * ip.slave_nodes[q * ip.slave_per_point + a] + d];
-            mi.initially_debonded[q] = crack->value(x) != 0;
-          }
-        }
-        // The contact penalty may be stiffer than the tie: the stable step sees the larger.
-        mi.law.normal_stiffness = std::max(c.stiffness_normal, c.contact_normal);
-        mi.law.tangential_stiffness = std::max(c.stiffness_shear, c.contact_shear);
-      }
-      interfaces.push_back(std::move(mi));
-    }
-  }
-
-  build_constraints();
-  build_loads();
-  build_initial_velocity();
-  for (const auto &ps : scene.output.probes)
-  {
-    probes.push_back({ps.name, nearest_node(ps.point), ps.point});
-  }
-  compute_stable_step();
 }
 
-Model::~Model() = default;
+void
+Model::build_interfaces()
+{
+  for (unsigned int p = 0; p + 1 < plies.size(); ++p)
+    if (scene.interfaces[p].law != InterfaceSpec::Law::free)
+      interfaces.push_back(make_interface(p));
+}
+
+ModelInterface
+Model::make_interface(const unsigned int p) const
+{
+  const InterfaceSpec &is = scene.interfaces[p];
+  ModelInterface mi;
+  const bool debonding = is_debonding(is);
+  mi.paired = pair_plies(*plies[p], *plies[p + 1],
+                         is.nodal_quadrature ? InterfaceQuadrature::nodal : InterfaceQuadrature::gauss,
+                         debonding);
+  const Ply &a = *plies[p], &b = *plies[p + 1];
+  const double t = std::min(a.z1 - a.z0, b.z1 - b.z0);
+  const double alpha = is.penalty_factor;
+  mi.law.normal_stiffness = is.normal_stiffness > 0
+                                ? is.normal_stiffness
+                                : alpha * std::min(a.material.E3, b.material.E3) / t;
+  mi.law.tangential_stiffness = is.tangential_stiffness > 0
+                                    ? is.tangential_stiffness
+                                    : alpha * std::min(a.material.G13, b.material.G13) / t;
+  if (!debonding)
+    return mi;
+  mi.debonding = true;
+  auto &c = mi.cohesive;
+  c.law = is.law == InterfaceSpec::Law::mi_crisfield ? CohesiveParameters::Law::mi_crisfield
+                                                     : CohesiveParameters::Law::benzeggagh_kenane;
+  c.strength_normal = is.normal_strength;
+  c.strength_shear = is.shear_strength;
+  c.G_Ic = is.G_Ic;
+  c.G_IIc = is.G_IIc;
+  c.eta = is.bk_exponent;
+  c.friction = is.friction;
+  c.stiffness_normal = mi.law.normal_stiffness;
+  c.stiffness_shear = mi.law.tangential_stiffness;
+  c.contact_normal = is.contact_stiffness;
+  c.contact_shear = is.contact_stiffness;
+  try
+  {
+    c.finalise();
+  }
+  catch (dealii::ExceptionBase &e)
+  {
+    std::ostringstream m;
+    e.print_info(m);
+    throw InputError("bad input in " + scene.file + ": section 'Interfaces', interface " +
+                     std::to_string(p + 1) + ": " + m.str());
+  }
+  // The pre-crack: points whose reference position lies in the region.
+  mi.initially_debonded.assign(mi.paired.points.n_points, false);
+  if (!is.initial_crack.empty())
+  {
+    const auto crack = region_function(is.initial_crack);
+    const auto &ip = mi.paired.points;
+    for (unsigned int q = 0; q < ip.n_points; ++q)
+    {
+      dealii::Point<3> x;
+      for (unsigned int a = 0; a < ip.slave_per_point; ++a)
+        for (unsigned int d = 0; d < 3; ++d)
+          x[d] += ip.slave_values[q * ip.slave_per_point + a] *
+                  X[3 * ip.slave_nodes[q * ip.slave_per_point + a] + d];
+      mi.initially_debonded[q] = crack->value(x) != 0;
+    }
+  }
+  // The contact penalty may be stiffer than the tie: the stable step sees the larger.
+  mi.law.normal_stiffness = std::max(c.stiffness_normal, c.contact_normal);
+  mi.law.tangential_stiffness = std::max(c.stiffness_shear, c.contact_shear);
+  return mi;
+}
+
+void
+Model::build_ties()
+{
+  for (const CrackTie &tie : topology.ties)
+  {
+    AssertThrow(tie.ply < plies.size() && tie.stiffness > 0, dealii::ExcInternalError());
+    ModelInterface mi;
+    mi.paired = tie_faces(*plies[tie.ply], tie.faces);
+    mi.law.normal_stiffness = mi.law.tangential_stiffness = tie.stiffness;
+    mi.internal = true;
+    interfaces.push_back(std::move(mi));
+  }
+}
+
+unsigned int
+Model::ply_of_node(const unsigned int node) const
+{
+  unsigned int ply = 0;
+  while (ply + 1 < plies.size() && plies[ply + 1]->node_offset <= node)
+    ++ply;
+  return ply;
+}
 
 void
 Model::build_constraints()
@@ -348,9 +388,12 @@ Model::compute_stable_step()
       {
         omega2_i = row[n] / mass[n];
         const unsigned int below = interfaces[k].paired.below;
-        interface_limit = "interface " + std::to_string(below + 1) + " (plies " +
-                          std::to_string(below + 1) + "/" + std::to_string(below + 2) +
-                          ") at node " + format_point(&X[3 * n]);
+        interface_limit = (interfaces[k].internal
+                               ? "the crack tie in ply " + std::to_string(below + 1)
+                               : "interface " + std::to_string(below + 1) + " (plies " +
+                                     std::to_string(below + 1) + "/" + std::to_string(below + 2) +
+                                     ")") +
+                          " at node " + format_point(&X[3 * n]);
       }
   }
   const double omega_e = 2 / stable_step.element;

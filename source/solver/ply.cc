@@ -24,6 +24,7 @@ struct Ply::Impl
   std::unique_ptr<dealii::FiniteElement<3, 3>> fe_scalar, fe;
   std::unique_ptr<dealii::Mapping<3, 3>> mapping;
   dealii::DoFHandler<3, 3> dof_handler;
+  dealii::Quadrature<3> quadrature;
 };
 
 namespace
@@ -86,47 +87,120 @@ table_hash(const double *g, const std::size_t n, const double scale)
   }
   return h;
 }
+/// Lumped masses of the nodes of the cell @p fm was reinited on.
+void
+lumped_cell_mass(const dealii::FEValues<3> &fm, const double density, const bool hrz,
+                 std::vector<double> &me)
+{
+  const unsigned int npc = me.size(), nq = fm.n_quadrature_points;
+  for (unsigned int a = 0; a < npc; ++a)
+  {
+    me[a] = 0;
+    for (unsigned int q = 0; q < nq; ++q)
+      me[a] += density * (hrz ? fm.shape_value(a, q) * fm.shape_value(a, q) : fm.shape_value(a, q)) *
+               fm.JxW(q);
+  }
+  if (hrz)
+  {
+    double volume = 0, diagonal = 0;
+    for (unsigned int q = 0; q < nq; ++q)
+      volume += fm.JxW(q);
+    for (unsigned int a = 0; a < npc; ++a)
+      diagonal += me[a];
+    for (unsigned int a = 0; a < npc; ++a)
+      me[a] *= density * volume / diagonal;
+  }
+}
+
+/// The distinct geometry tables of a ply: cells whose gradients, weights and masses
+/// agree to 1e-12 share one.
+class GeometryIndex
+{
+public:
+  GeometryIndex(ElementBlock &b, std::vector<std::vector<double>> &masses) : b(b), masses(masses)
+  {
+  }
+  unsigned int
+  find_or_add(const std::vector<double> &table, const dealii::FEValues<3> &fv,
+              const std::vector<double> &me)
+  {
+    const unsigned int nq = b.n_qp, npc = b.nodes_per_cell;
+    if (scale == 0)
+      for (const double g : table)
+        scale = std::max(scale, std::abs(g));
+    const std::size_t h = table_hash(table.data(), table.size(), scale);
+    for (auto [it, e] = known.equal_range(h); it != e; ++it)
+    {
+      const double *g = &b.gradients[static_cast<std::size_t>(it->second) * table.size()];
+      const double *w = &b.jxw[static_cast<std::size_t>(it->second) * nq];
+      bool same = true;
+      for (std::size_t i = 0; i < table.size() && same; ++i)
+        same = std::abs(g[i] - table[i]) <= 1e-12 * scale;
+      for (unsigned int q = 0; q < nq && same; ++q)
+        same = std::abs(w[q] - fv.JxW(q)) <= 1e-12 * std::abs(fv.JxW(q));
+      for (unsigned int a = 0; a < npc && same; ++a)
+        same = std::abs(masses[it->second][a] - me[a]) <= 1e-12 * me[a];
+      if (same)
+        return it->second;
+    }
+    const unsigned int geo = static_cast<unsigned int>(masses.size());
+    known.emplace(h, geo);
+    b.gradients.insert(b.gradients.end(), table.begin(), table.end());
+    for (unsigned int q = 0; q < nq; ++q)
+      b.jxw.push_back(fv.JxW(q));
+    masses.push_back(me);
+    return geo;
+  }
+
+private:
+  ElementBlock &b;
+  std::vector<std::vector<double>> &masses;
+  std::unordered_multimap<std::size_t, unsigned int> known;
+  double scale = 0;
+};
 } // namespace
 
-Ply::Ply(const Scene &scene, const unsigned int idx, const double bottom, const unsigned int offset)
+Ply::Ply(const Scene &scene,
+         const unsigned int idx,
+         const double bottom,
+         PlyMesh ply_mesh,
+         const unsigned int offset)
     : index(idx), angle(scene.plies[idx].angle_degrees * M_PI / 180), z0(bottom),
       z1(bottom + scene.plies[idx].thickness),
       material(scene.materials.at(scene.plies[idx].material)), degree(scene.mesh.degree),
-      node_offset(offset), impl(std::make_unique<Impl>())
+      mesh(std::move(ply_mesh)), node_offset(offset), impl(std::make_unique<Impl>())
+{
+  create_triangulation(mesh, impl->tria);
+  make_space(scene);
+  build_cell_tables();
+  make_plasticity(scene);
+  compute_stable_step();
+}
+
+void
+Ply::make_space(const Scene &scene)
 {
   using namespace dealii;
-  make_ply_mesh(scene, idx, z0, impl->tria);
-  const bool hex = scene.mesh.cell_type == CellType::hexahedron;
+  const bool hex = mesh.vertices_per_cell == 8;
   if (hex)
   {
     impl->fe_scalar = std::make_unique<FE_Q<3>>(degree);
     impl->mapping = std::make_unique<MappingQ<3>>(1);
+    impl->quadrature = QGauss<3>(degree + 1);
   }
   else
   {
     impl->fe_scalar = std::make_unique<FE_WedgeP<3>>(degree);
     impl->mapping = std::make_unique<MappingFE<3>>(FE_WedgeP<3>(1));
+    impl->quadrature = QGaussWedge<3>(degree + 1);
   }
   impl->fe = std::make_unique<FESystem<3>>(*impl->fe_scalar, 3);
   impl->dof_handler.reinit(impl->tria);
   impl->dof_handler.distribute_dofs(*impl->fe);
-  const FiniteElement<3> &fs = *impl->fe_scalar;
-  const Mapping<3> &mp = *impl->mapping;
-
-  const Quadrature<3> quadrature =
-      hex ? Quadrature<3>(QGauss<3>(degree + 1)) : Quadrature<3>(QGaussWedge<3>(degree + 1));
-  // Row-sum lumping is exact nodal quadrature for degree 1; for degree-2 hexahedra
-  // Gauss-Lobatto points are the nodes, so the same sum gives positive nodal masses.
-  // Degree-2 wedges take the diagonal scaling of Hinton, Rock & Zienkiewicz (HRZ),
-  // since their row sums vanish at the vertices.
-  const bool hrz = !hex && degree == 2;
-  const Quadrature<3> mass_quadrature =
-      (hex && degree == 2) ? Quadrature<3>(QGaussLobatto<3>(3)) : quadrature;
-
-  const unsigned int npc = fs.n_dofs_per_cell(), nq = quadrature.size();
   n_nodes = impl->dof_handler.n_dofs() / 3;
-  block.nodes_per_cell = npc;
-  block.n_qp = nq;
+  block = ElementBlock();
+  block.nodes_per_cell = impl->fe_scalar->n_dofs_per_cell();
+  block.n_qp = impl->quadrature.size();
   block.n_cells = impl->tria.n_active_cells();
   block.C = rotate_about_z(ply_stiffness(material), angle);
   // The element kernel relies on the monoclinic structure of a stiffness rotated about
@@ -137,8 +211,29 @@ Ply::Ply(const Scene &scene, const unsigned int idx, const double bottom, const 
       AssertThrow(std::abs(block.C[6 * I + J]) <= 1e-12 * block.C[0], ExcInternalError());
       block.C[6 * I + J] = block.C[6 * J + I] = 0;
     }
+}
+
+void
+Ply::build_cell_tables()
+{
+  using namespace dealii;
+  const FiniteElement<3> &fs = *impl->fe_scalar;
+  const Mapping<3> &mp = *impl->mapping;
+  const Quadrature<3> &quadrature = impl->quadrature;
+  const bool hex = mesh.vertices_per_cell == 8;
+  // Row-sum lumping is exact nodal quadrature for degree 1; for degree-2 hexahedra
+  // Gauss-Lobatto points are the nodes, so the same sum gives positive nodal masses.
+  // Degree-2 wedges take the diagonal scaling of Hinton, Rock & Zienkiewicz (HRZ),
+  // since their row sums vanish at the vertices.
+  const bool hrz = !hex && degree == 2;
+  const Quadrature<3> mass_quadrature =
+      (hex && degree == 2) ? Quadrature<3>(QGaussLobatto<3>(3)) : quadrature;
+  const unsigned int npc = block.nodes_per_cell, nq = block.n_qp;
   block.cell_nodes.resize(static_cast<std::size_t>(block.n_cells) * npc);
   block.cell_geometry.resize(block.n_cells);
+  block.gradients.clear();
+  block.jxw.clear();
+  geometry_mass.clear();
   X.assign(3 * n_nodes, 0);
   mass.assign(n_nodes, 0);
 
@@ -146,12 +241,8 @@ Ply::Ply(const Scene &scene, const unsigned int idx, const double bottom, const 
   FEValues<3> fm(mp, fs, mass_quadrature, update_values | update_JxW_values);
   FEValues<3> fx(mp, fs, Quadrature<3>(fs.get_unit_support_points()), update_quadrature_points);
   std::vector<types::global_dof_index> dofs(impl->fe->n_dofs_per_cell());
-  std::vector<double> table(npc * 3 * nq);
-  std::unordered_multimap<std::size_t, unsigned int> known;
-  std::vector<std::vector<double>> geometry_mass;
-  std::vector<double> me(npc);
-  double scale = 0;
-
+  std::vector<double> table(npc * 3 * nq), me(npc);
+  GeometryIndex geometries(block, geometry_mass);
   for (const auto &cell : impl->dof_handler.active_cell_iterators())
   {
     const unsigned int c = cell->active_cell_index();
@@ -168,80 +259,53 @@ Ply::Ply(const Scene &scene, const unsigned int idx, const double bottom, const 
     for (unsigned int a = 0; a < npc; ++a)
       for (unsigned int d = 0; d < 3; ++d)
         X[3 * local_node(c, a) + d] = fx.quadrature_point(a)[d];
-
     fm.reinit(cell);
-    for (unsigned int a = 0; a < npc; ++a)
-    {
-      me[a] = 0;
-      for (unsigned int q = 0; q < mass_quadrature.size(); ++q)
-        me[a] += material.density *
-                 (hrz ? fm.shape_value(a, q) * fm.shape_value(a, q) : fm.shape_value(a, q)) *
-                 fm.JxW(q);
-    }
-    if (hrz)
-    {
-      double volume = 0, diagonal = 0;
-      for (unsigned int q = 0; q < mass_quadrature.size(); ++q)
-        volume += fm.JxW(q);
-      for (unsigned int a = 0; a < npc; ++a)
-        diagonal += me[a];
-      for (unsigned int a = 0; a < npc; ++a)
-        me[a] *= material.density * volume / diagonal;
-    }
+    lumped_cell_mass(fm, material.density, hrz, me);
     for (unsigned int a = 0; a < npc; ++a)
     {
       Assert(me[a] > 0, ExcInternalError());
       mass[local_node(c, a)] += me[a];
     }
-
     fv.reinit(cell);
     for (unsigned int a = 0; a < npc; ++a)
       for (unsigned int j = 0; j < 3; ++j)
         for (unsigned int q = 0; q < nq; ++q)
           table[(a * 3 + j) * nq + q] = fv.shape_grad(a, q)[j];
-    if (scale == 0)
-      for (const double g : table)
-        scale = std::max(scale, std::abs(g));
-    const std::size_t h = table_hash(table.data(), table.size(), scale);
-    unsigned int geo = numbers::invalid_unsigned_int;
-    for (auto [it, e] = known.equal_range(h); it != e && geo == numbers::invalid_unsigned_int; ++it)
-    {
-      const double *g = &block.gradients[static_cast<std::size_t>(it->second) * table.size()];
-      const double *w = &block.jxw[static_cast<std::size_t>(it->second) * nq];
-      bool same = true;
-      for (std::size_t i = 0; i < table.size() && same; ++i)
-        same = std::abs(g[i] - table[i]) <= 1e-12 * scale;
-      for (unsigned int q = 0; q < nq && same; ++q)
-        same = std::abs(w[q] - fv.JxW(q)) <= 1e-12 * std::abs(fv.JxW(q));
-      for (unsigned int a = 0; a < npc && same; ++a)
-        same = std::abs(geometry_mass[it->second][a] - me[a]) <= 1e-12 * me[a];
-      if (same)
-        geo = it->second;
-    }
-    if (geo == numbers::invalid_unsigned_int)
-    {
-      geo = static_cast<unsigned int>(geometry_mass.size());
-      known.emplace(h, geo);
-      block.gradients.insert(block.gradients.end(), table.begin(), table.end());
-      for (unsigned int q = 0; q < nq; ++q)
-        block.jxw.push_back(fv.JxW(q));
-      geometry_mass.push_back(me);
-    }
-    block.cell_geometry[c] = geo;
+    block.cell_geometry[c] = geometries.find_or_add(table, fv, me);
   }
-  if (scene.plasticity.enabled && material.strengths.set())
-  {
-    const auto &ps = scene.plasticity;
-    plastic = std::make_unique<PlasticState>();
-    plastic->model =
-        make_hoffman_model(ply_stiffness(material), material.strengths, angle, ps.hardening,
-                           ps.tolerance, ps.max_iterations, ps.max_substeps, material.name.c_str());
-    plastic->plastic_strain.assign(static_cast<std::size_t>(block.n_cells) * nq * 6, 0.0);
-    plastic->kappa.assign(static_cast<std::size_t>(block.n_cells) * nq, 0.0);
-    plastic->yielded.assign(block.n_cells, 0);
-    block.plastic = plastic.get();
-  }
+}
 
+void
+Ply::make_plasticity(const Scene &scene)
+{
+  hoffman.reset();
+  block.hoffman = nullptr;
+  if (!scene.plasticity.enabled || !material.strengths.set())
+    return;
+  const auto &ps = scene.plasticity;
+  hoffman = std::make_unique<HoffmanModel>(
+      make_hoffman_model(ply_stiffness(material), material.strengths, angle, ps.hardening,
+                         ps.tolerance, ps.max_iterations, ps.max_substeps, material.name.c_str()));
+  block.hoffman = hoffman.get();
+}
+
+PlasticState
+Ply::initial_plastic_state() const
+{
+  PlasticState s;
+  if (hoffman)
+  {
+    const std::size_t n = static_cast<std::size_t>(block.n_cells) * block.n_qp;
+    s.plastic_strain.assign(6 * n, 0.0);
+    s.kappa.assign(n, 0.0);
+    s.yielded.assign(block.n_cells, 0);
+  }
+  return s;
+}
+
+void
+Ply::compute_stable_step()
+{
   // Stable step per geometry, then the smallest over the cells.
   std::vector<double> geometry_dt(geometry_mass.size());
   for (unsigned int g = 0; g < geometry_mass.size(); ++g)
@@ -253,6 +317,14 @@ Ply::Ply(const Scene &scene, const unsigned int idx, const double bottom, const 
       dt_element = geometry_dt[block.cell_geometry[c]];
       dt_cell = c;
     }
+}
+
+void
+Ply::set_node_offset(const unsigned int offset)
+{
+  for (auto &n : block.cell_nodes)
+    n = n - node_offset + offset;
+  node_offset = offset;
 }
 
 Ply::~Ply() = default;

@@ -1,12 +1,14 @@
 #pragma once
 /**
  * @file
- * A run from a scene: model, time step, time loop with output, history, progress and
- * summary, and the report of `plydem --check`.
+ * A run from a scene: model, time step, time loop with output, history, progress,
+ * checkpoints and summary; a restart from a checkpoint; and the report of
+ * `plydem --check`.
  */
 #include <plydem/scene/scene.h>
 
 #include <iosfwd>
+#include <string>
 
 namespace plydem
 {
@@ -16,6 +18,8 @@ struct RunOptions
 {
   unsigned int threads = 0; ///< 0: the scene's Time / Threads
   bool quiet = false;
+  /// Continue from the checkpoint in this directory (empty: a new run).
+  std::string restart_directory;
 };
 
 /// Exit codes of the command line.
@@ -23,7 +27,11 @@ enum ExitCode : int
 {
   exit_success = 0,
   exit_bad_input = 2,
-  exit_numerical_failure = 3
+  exit_numerical_failure = 3,
+  /// An output file could not be written (the message names it).
+  exit_output_failure = 4,
+  exit_interrupted_int = 130,
+  exit_interrupted_term = 143
 };
 
 /// The time step a run uses: the automatic one or the scene's fixed step, checked
@@ -31,9 +39,14 @@ enum ExitCode : int
 double
 choose_time_step(const Model &model);
 
-/// Runs the scene; writes its output; returns an ExitCode. InputError propagates.
+/// Runs the scene (or continues it from options.restart_directory); writes its output;
+/// returns an ExitCode. InputError propagates.
 int
 run_scene(const Scene &scene, const RunOptions &options, std::ostream &log);
+
+/// The checkpoint file of an output directory.
+std::string
+checkpoint_path(const std::string &directory);
 
 /// Prints the model size, stable step, what limits it and the memory estimate.
 void

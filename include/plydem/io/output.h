@@ -3,7 +3,9 @@
  * @file
  * What a run writes: VTU per ply and frame grouped by a PVTU record and a PVD time
  * series (plies.pvd), the interface surfaces (interfaces.pvd), history.csv and
- * summary.json. Reads the model and the solver; changes neither.
+ * summary.json. Every file is written whole (atomically renamed into place); the
+ * records of what has been written are kept in the State, so that a restart continues
+ * the series. Throws OutputError (io/atomic_file.h) when a file cannot be written.
  */
 #include <array>
 #include <iosfwd>
@@ -14,56 +16,61 @@
 namespace plydem
 {
 class Model;
-class ExplicitSolver;
+struct State;
 
 class OutputWriter
 {
 public:
-  OutputWriter(const Model &model, const std::string &directory);
+  /// Creates @p directory if needed (OutputError when it cannot).
+  explicit OutputWriter(const std::string &directory);
 
-  /// Writes the current state as frame @p tag (default: the frame number).
+  /// Writes @p state as frame @p tag (default: the next frame number) and rewrites the
+  /// PVD records; a numbered frame counts in state.output.
   void
-  write_frame(const ExplicitSolver &solver, const std::string &tag = "");
-
-  unsigned int
-  n_frames() const
-  {
-    return frames;
-  }
+  write_frame(const Model &model, State &state, const std::string &tag = "");
 
 private:
   void
-  write_interfaces(const ExplicitSolver &solver, const std::string &name) const;
+  write_plies(const Model &model, const State &state, const std::string &tag) const;
+  void
+  write_interfaces(const Model &model, const State &state, const std::string &name) const;
 
-  const Model &model;
   std::string directory;
-  unsigned int frames = 0;
-  std::vector<std::pair<double, std::string>> ply_records, interface_records;
 };
 
-/// history.csv: one row per call.
+/**
+ * history.csv: one row per call, written whole with one system call so that a kill
+ * never leaves a ragged row. A restart truncates the file to the rows of its
+ * checkpoint (state.output.history_bytes) and appends.
+ */
 class HistoryWriter
 {
 public:
-  HistoryWriter(const Model &model, const std::string &file);
+  /// @p resume: continue the file of a restarted run, else start it with its header.
+  HistoryWriter(const Model &model, const std::string &file, State &state, bool resume);
   ~HistoryWriter();
+  HistoryWriter(const HistoryWriter &) = delete;
+  HistoryWriter &
+  operator=(const HistoryWriter &) = delete;
   void
-  write_row(const ExplicitSolver &solver);
+  write_row(const Model &model, State &state);
 
 private:
-  const Model &model;
-  std::ostream *out;
+  void
+  write_text(const std::string &text, State &state);
+  std::string file;
+  int fd = -1;
 };
 
 /// Debonded area (m^2), released fracture energy and frictional work (J) of debonding
 /// interface @p k, summed over its points.
 std::array<double, 3>
-interface_totals(const Model &model, const ExplicitSolver &solver, unsigned int k);
+interface_totals(const Model &model, const State &state, unsigned int k);
 
 /// Facts of a finished (or failed) run for summary.json.
 struct RunFacts
 {
-  std::string status; ///< "completed" or "numerical_failure"
+  std::string status; ///< "completed", "numerical_failure" or "interrupted"
   std::string message;
   double wall_seconds = 0;
   double max_balance_fraction = 0;
@@ -72,6 +79,7 @@ struct RunFacts
 void
 write_summary(const std::string &file,
               const Model &model,
-              const ExplicitSolver &solver,
+              const State &state,
+              unsigned int threads,
               const RunFacts &facts);
 } // namespace plydem

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -156,6 +157,8 @@ struct OutputSpec
   double vtu_interval = 0;     ///< s; 0: first and last state only
   double history_interval = 0; ///< s; 0: every step
   double progress_seconds = 2;
+  double checkpoint_interval = 0;     ///< s (simulated); 0: none
+  double checkpoint_wall_seconds = 0; ///< s (wall clock); 0: none
   bool write_vtu = true;
   std::vector<ProbeSpec> probes;
 };
@@ -175,5 +178,7 @@ struct Scene
   PlasticitySpec plasticity;
   TimeSpec time;
   OutputSpec output;
+  /// Every entry as read, ("Section / Entry", value): what a restart compares.
+  std::vector<std::pair<std::string, std::string>> entries;
 };
 } // namespace plydem

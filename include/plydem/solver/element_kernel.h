@@ -25,7 +25,6 @@ namespace plydem
  */
 struct PlasticState
 {
-  HoffmanModel model;
   std::vector<double> plastic_strain; ///< [cell][q][6]
   std::vector<double> kappa;          ///< [cell][q]
   std::vector<unsigned char> yielded; ///< [cell]
@@ -60,27 +59,30 @@ struct ElementBlock
   std::vector<double> jxw; /// Laminate-frame stiffness, Voigt 11 22 33 23 13 12, engineering shear.
   std::array<double, 36> C;
   /// Hoffman plasticity of this ply; null: elastic (and no cost for plasticity).
-  PlasticState *plastic = nullptr;
+  const HoffmanModel *hoffman = nullptr;
 };
 
 /**
  * Adds the internal forces of cells [begin, end) to @p force (3 entries per global
- * node) for the displacement @p u; returns their strain energy and, with plasticity,
- * advances the plastic state to @p u (call once per step).
+ * node) for the displacement @p u; returns their strain energy and, with plasticity
+ * (@p plastic not null, block.hoffman set), advances the plastic state to @p u (call
+ * once per step).
  */
 KernelTotals
 add_internal_forces(const ElementBlock &block,
+                    PlasticState *plastic,
                     unsigned int begin,
                     unsigned int end,
                     const double *u,
                     double *force);
 
 /** * Green-Lagrange strain and 2nd Piola-Kirchhoff stress at point @p q of @p cell
- * (with plasticity: S = C (E - E_p) of the stored plastic strain),
+ * (with @p plastic: S = C (E - E_p) of the stored plastic strain),
  * tensor components 11 22 33 23 13 12, laminate frame.
  */
 void
 point_strain_stress(const ElementBlock &block,
+                    const PlasticState *plastic,
                     unsigned int cell,
                     unsigned int q,
                     const double *u,
@@ -93,6 +95,7 @@ point_strain_stress(const ElementBlock &block,
  */
 void
 cell_average_strain_stress(const ElementBlock &block,
+                           const PlasticState *plastic,
                            unsigned int cell,
                            const double *u,
                            std::array<double, 6> &strain,

@@ -3,96 +3,75 @@
  * @file
  * The explicit central-difference step (paper eq. 6 with a lumped mass):
  *   a^n = M^-1 (f_ext - f_int + f_con)(u^n),
- *   v^{n+1/2} = v^{n-1/2} + dt a^n   (semi-implicit mass-proportional damping),
- *   u^{n+1} = u^n + dt v^{n+1/2},
+ *   v^{n+1/2} = v^{n-1/2} + (dt^{n-1/2} + dt^{n+1/2}) / 2 a^n  (semi-implicit
+ *   mass-proportional damping),
+ *   u^{n+1} = u^n + dt^{n+1/2} v^{n+1/2},
  * with constraints imposed on v^{n+1/2}, and the energy balance kept every step:
- * kinetic + strain + interface + damping = initial kinetic + external work + reaction work.
+ * kinetic + strain + interface + damping + dissipation = initial kinetic + external work
+ * + reaction work. The solver keeps only scratch space and the thread partition of the
+ * model; everything a step changes is in the State it is given.
  */
 #include <plydem/solver/model.h>
+#include <plydem/solver/state.h>
 #include <plydem/solver/thread_pool.h>
 
-#include <array>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 namespace plydem
 {
-struct Energies
+/// The state of @p model at t = 0 (initial velocities, pre-cracks) with time step @p dt.
+State
+initial_state(const Model &model, double dt);
+
+/// Replaces the initial velocity of @p state (before the first step).
+void
+set_initial_velocity(const Model &model, State &state, const std::vector<double> &velocity);
+
+/// The current pairing of interface @p k: the state's for a debonding interface (it
+/// follows points that slide off their partner face), else the model's.
+const InterfacePoints &
+interface_points(const Model &model, const State &state, unsigned int k);
+
+/// What one evaluation of the forces adds up.
+struct ForceTotals
 {
-  double kinetic = 0, strain = 0, interface = 0;
-  double external_work = 0, reaction_work = 0, damping = 0, initial_kinetic = 0;
-  /// Plastic dissipation, sum of sigma . d eps_p over points and steps.
-  double plastic = 0;
-  /// Fracture energy released by debonding interfaces, and their frictional work.
-  double fracture = 0, friction = 0;
-  /// Largest of kinetic, strain + interface and input energy so far.
-  double largest = 0;
-  /// Stored + dissipated - input energy.
-  double
-  balance() const
-  {
-    return kinetic + strain + interface + damping + plastic + fracture + friction -
-           initial_kinetic - external_work - reaction_work;
-  }
-  /// |balance| / largest energy of the run.
-  double
-  balance_fraction() const
-  {
-    return largest > 0 ? std::abs(balance()) / largest : 0.0;
-  }
+  double strain = 0, interface = 0; ///< stored energies, J
+  /// Dissipation of this evaluation (it advances the plastic and interface history), J.
+  double plastic = 0, fracture = 0, friction = 0;
+  /// Interface points that slid off their partner face (to be re-paired).
+  unsigned int leaving = 0;
 };
 
 class ExplicitSolver
 {
 public:
-  /// @p threads 0: scene setting (0 there: all cores).
-  ExplicitSolver(const Model &model, double time_step, unsigned int threads);
+  /// @p threads 0: the scene's setting (0 there: all cores, one for small models).
+  ExplicitSolver(const Model &model, unsigned int threads);
   ~ExplicitSolver();
 
-  /// Replaces the initial velocity (before the first step).
+  /// Re-derives what the solver keeps of @p model (its thread work and buffers): call
+  /// after the model has been rebuilt.
   void
-  set_initial_velocity(const std::vector<double> &velocity);
+  prepare(const Model &model);
 
-  /// One step from t to t + dt.
-  void
-  step();
+  /// One step from t to t + state.dt; returns the step it took. Throws
+  /// NumericalFailure on NaN/Inf, energy blow-up or a failed return mapping.
+  double
+  step(State &state);
 
-  const Model &model;
-  const double dt;
-  double time = 0;
-  unsigned long n_steps = 0;
-
-  std::vector<double> u, v; ///< displacement at t, velocity at t - dt/2 (v0 before the first step)
-  Energies energies;
-  /// Time of the energies, forces and reactions (the step's start).
-  double energy_time = 0;
-  std::array<double, 3> applied_force{}, reaction_force{};
-  /// Reaction of each boundary condition of the scene, 3 components each.
-  std::vector<std::array<double, 3>> condition_reaction;
+  /// Internal minus contact minus external forces at (state.u, state.time), and the
+  /// stored energies; used by step() and by tests. Advances the plastic and interface
+  /// history to state.u (a point whose return mapping fails throws NumericalFailure).
+  ForceTotals
+  compute_forces(State &state, std::vector<double> &force);
 
   unsigned int
   n_threads() const
   {
     return pool.size();
-  } /// Internal minus contact minus external forces at (u, t), and the stored energies;
-  /// used by step() and by tests. With plasticity this advances the plastic state to u
-  /// and sets plastic_increment (the dissipation of the update); a point whose return
-  /// mapping fails throws NumericalFailure.
-  void
-  compute_forces(std::vector<double> &force, double &strain_energy, double &interface_energy);
-
-  /// Plastic dissipation, fracture energy and frictional work of the last compute_forces().
-  double plastic_increment = 0, fracture_increment = 0, friction_increment = 0;
-
-  /// History of every point of each debonding interface (empty for tied ones).
-  std::vector<std::vector<CohesiveState>> interface_state;
-  /// The current pairing of interface @p k: the model's for a tied interface; for a
-  /// debonding one the solver's copy, which follows points that slide off their
-  /// partner face.
-  const InterfacePoints &
-  interface_points(unsigned int k) const;
-  /// Interface points re-paired so far.
-  unsigned long n_repaired = 0;
+  }
 
 private:
   struct WorkItem
@@ -100,26 +79,50 @@ private:
     bool interface;
     unsigned int index, begin, end;
   };
+  /// One thread's partial sums (a cache line of its own).
+  struct alignas(64) ThreadTotals
+  {
+    ForceTotals forces;
+    double kinetic = 0, damping_power = 0;
+    /// A failed return mapping: ply, cell, point.
+    bool failed = false;
+    unsigned int failed_ply = 0, failed_cell = 0, failed_point = 0;
+  };
+  const Model *model;
   ThreadPool pool;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
   std::vector<std::vector<double>> buffers; ///< force buffers of threads 1..n-1
   std::vector<double> force;
-  std::vector<double> reaction_prev; ///< per constraint
-  std::vector<double> load_amplitude_prev;
-  std::vector<double> thread_sum;
+  std::vector<ThreadTotals> totals;
   std::vector<double> v_old_constrained; ///< per constraint, reused every step
-  /// The pairing of each debonding interface (empty for tied ones), and how many of
-  /// its points the last force computation found off their partner face.
-  std::vector<InterfacePoints> moving_points;
-  unsigned int points_leaving = 0;
-  /// Re-pairs the flagged points of every debonding interface.
-  void
-  repair_interfaces();
-  /// "ply P at (x, y, z)" of the first non-finite displacement or velocity.
-  std::string
-  locate_non_finite() const;
+
   void
   partition();
+  void
+  work_of_thread(State &state, unsigned int t);
+  ForceTotals
+  sum_thread_totals(const State &state);
+  void
+  add_external_forces(State &state, std::vector<double> &f) const;
+  void
+  record_external_work(State &state) const;
+  /// v and u of the free dofs; returns (kinetic energy, damping power / c).
+  std::pair<double, double>
+  integrate(State &state, double h, bool first);
+  /// Constraints on v^{n+1/2}: their reactions and reaction work; corrects the kinetic
+  /// energy and damping power of the constrained dofs.
+  void
+  apply_constraints(State &state, double h, bool first, double &kinetic, double &damping);
+  void
+  record_energies(State &state, const ForceTotals &f, double kinetic, double damping, bool first);
+  void
+  check_finite(const State &state) const;
+  /// Re-pairs the flagged points of every debonding interface.
+  void
+  repair_interfaces(State &state) const;
+  /// "ply P at (x, y, z)" of the first non-finite displacement or velocity.
+  std::string
+  locate_non_finite(const State &state) const;
 };
 
 /// Thrown on NaN/Inf or energy blow-up; says where and when.
@@ -127,4 +130,8 @@ struct NumericalFailure : std::runtime_error
 {
   using std::runtime_error::runtime_error;
 };
+
+/// @p x in engineering notation with 4 significant digits ("1.234e-05").
+std::string
+format_number(double x);
 } // namespace plydem

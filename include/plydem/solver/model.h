@@ -3,8 +3,12 @@
  * @file
  * The discrete model of a scene: the plies, the paired interfaces between them, the
  * constrained degrees of freedom, the nodal loads, initial velocities and probes, in
- * one global node numbering (ply by ply). Built once; read by the explicit solver.
+ * one node numbering, ply by ply. It holds nothing that a step changes (that is the
+ * State); a run that changes the topology (a ply rebuilt with duplicated vertices)
+ * builds a new Model from the scene and the changed Topology and moves the State onto
+ * it (solver/rebuild.h).
  */
+#include <plydem/interface/crack_tie.h>
 #include <plydem/interface/interface_builder.h>
 #include <plydem/scene/scene.h>
 #include <plydem/scene/time_function.h>
@@ -27,6 +31,28 @@ struct ModelInterface
   CohesiveParameters cohesive;
   /// Points inside the scene's initial crack (they start debonded).
   std::vector<bool> initially_debonded;
+  /// Joins two sides of one ply separated by a rebuild (a crack tie), not two plies.
+  bool internal = false;
+};
+
+/// Faces of one ply separated by a rebuild and tied together again.
+struct CrackTie
+{
+  unsigned int ply = 0;
+  std::vector<FacePair> faces;
+  double stiffness = 0; ///< N/m^3, normal and tangential
+};
+
+/**
+ * What a run has changed of the scene's model: the meshes of rebuilt plies and the
+ * ties across their duplicated vertices. Empty: the scene's model. A checkpoint
+ * stores it, so that a restart rebuilds the same model.
+ */
+struct Topology
+{
+  /// Per ply: its mesh, or no cells for the scene's generated mesh.
+  std::vector<PlyMesh> meshes;
+  std::vector<CrackTie> ties;
 };
 
 /// A constrained degree of freedom (global dof = 3 node + component).
@@ -75,10 +101,11 @@ class Model
 {
 public:
   /// Builds everything; throws InputError when the scene selects nothing it must.
-  explicit Model(const Scene &scene);
+  explicit Model(const Scene &scene, const Topology &topology = Topology());
   ~Model();
 
   const Scene &scene;
+  Topology topology;
   std::vector<std::unique_ptr<Ply>> plies;
   std::vector<ModelInterface> interfaces;
   unsigned int n_nodes = 0;
@@ -102,8 +129,23 @@ public:
   /// Memory of the model and the solver's vectors, bytes.
   std::size_t
   memory_estimate(unsigned int threads) const;
+  /// The ply that holds @p node.
+  unsigned int
+  ply_of_node(unsigned int node) const;
+
+  /// An interface whose law is Mi-Crisfield or Benzeggagh-Kenane.
+  static bool
+  is_debonding(const InterfaceSpec &spec);
 
 private:
+  void
+  build_plies();
+  void
+  build_interfaces();
+  ModelInterface
+  make_interface(unsigned int below) const;
+  void
+  build_ties();
   void
   build_constraints();
   void

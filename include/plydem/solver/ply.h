@@ -5,6 +5,7 @@
  * space (FE_Q on hexahedra, FE_WedgeP on wedges), the lumped mass, and what the
  * explicit step needs of its cells, precomputed once in the reference configuration.
  */
+#include <plydem/mesh/laminate_mesh.h>
 #include <plydem/scene/scene.h>
 #include <plydem/solver/element_kernel.h>
 
@@ -25,10 +26,20 @@ namespace plydem
 class Ply
 {
 public:
-  /// Builds ply @p index of @p scene with its bottom at @p z0; its nodes are numbered
-  /// node_offset, node_offset + 1, ... in the model.
-  Ply(const Scene &scene, unsigned int index, double z0, unsigned int node_offset);
+  /// Builds ply @p index of @p scene with its bottom at @p z0 on @p mesh (the generated
+  /// mesh, or a rebuilt one); its nodes are numbered node_offset, node_offset + 1, ...
+  /// in the model.
+  Ply(const Scene &scene, unsigned int index, double z0, PlyMesh mesh, unsigned int node_offset);
   ~Ply();
+
+  /// Renumbers the ply's nodes from @p offset (another ply before it has grown).
+  void
+  set_node_offset(unsigned int offset);
+
+  /// The mesh this ply was built on.
+  PlyMesh mesh;
+  /// The mesh has been rebuilt at run time (it is no longer the scene's).
+  bool rebuilt = false;
 
   unsigned int index;
   double angle; ///< radians
@@ -36,7 +47,7 @@ public:
   OrthotropicMaterial material;
   unsigned int degree;
 
-  /// Cells as the kernel sees them (global node numbers).
+  /// Cells as the kernel sees them (global node numbers: local node + node_offset).
   ElementBlock block;
 
   unsigned int node_offset = 0, n_nodes = 0;
@@ -69,11 +80,25 @@ public:
   const dealii::Mapping<3, 3> &
   mapping() const;
 
-  /// Hoffman plasticity state, or null for an elastic ply (block.plastic points here).
-  std::unique_ptr<PlasticState> plastic;
+  /// Hoffman plasticity of the ply, or null for an elastic ply (block.hoffman points here).
+  std::unique_ptr<HoffmanModel> hoffman;
+  /// The plastic state of a ply that has not yielded (empty for an elastic ply).
+  PlasticState
+  initial_plastic_state() const;
 
 private:
   struct Impl;
   std::unique_ptr<Impl> impl;
+  /// Per distinct cell geometry: the lumped masses of its nodes.
+  std::vector<std::vector<double>> geometry_mass;
+
+  void
+  make_space(const Scene &scene);
+  void
+  build_cell_tables();
+  void
+  make_plasticity(const Scene &scene);
+  void
+  compute_stable_step();
 };
 } // namespace plydem

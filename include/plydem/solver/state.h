@@ -1,0 +1,118 @@
+#pragma once
+/**
+ * @file
+ * Everything a run changes as it goes, in one object: time, step, displacement and
+ * velocity, the energies and their running records, the reactions, each ply's plastic
+ * state, each debonding interface's point history and current pairing, and the output
+ * schedule. The Model (meshes, numbering, masses, constraints, loads, pairings in the
+ * reference configuration) holds nothing a step changes, so it can be rebuilt at any
+ * step and the State moved onto it, and a checkpoint is the State plus the meshes.
+ *
+ * Node-keyed vectors are in the model's ply-by-ply order (3 entries per node); a
+ * rebuild of one ply renumbers them through its node map (solver/rebuild.h).
+ */
+#include <plydem/interface/interface_kernel.h>
+#include <plydem/solver/element_kernel.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace plydem
+{
+/// The energy records of a run (J).
+struct Energies
+{
+  double kinetic = 0, strain = 0, interface = 0;
+  double external_work = 0, reaction_work = 0, damping = 0, initial_kinetic = 0;
+  /// Plastic dissipation, sum of sigma . d eps_p over points and steps.
+  double plastic = 0;
+  /// Fracture energy released by debonding interfaces, and their frictional work.
+  double fracture = 0, friction = 0;
+  /// Largest of kinetic, strain + interface and input energy so far.
+  double largest = 0;
+  /// Stored + dissipated - input energy.
+  double
+  balance() const
+  {
+    return kinetic + strain + interface + damping + plastic + fracture + friction -
+           initial_kinetic - external_work - reaction_work;
+  }
+  /// |balance| / largest energy of the run.
+  double
+  balance_fraction() const
+  {
+    return largest > 0 ? std::abs(balance()) / largest : 0.0;
+  }
+};
+
+/// The evolving part of one debonding interface (empty for a tied one).
+struct InterfaceState
+{
+  /// History of every point.
+  std::vector<CohesiveState> points;
+  /// The current pairing: starts as the model's and follows points that slide off
+  /// their partner face.
+  InterfacePoints pairing;
+};
+
+/// When the next output is due and what has been written (a restart continues it).
+struct OutputSchedule
+{
+  double next_vtu = 0, next_history = 0;
+  unsigned int frames = 0;
+  /// (time, file) of every frame of plies.pvd and interfaces.pvd.
+  std::vector<std::pair<double, std::string>> ply_records, interface_records;
+  /// Bytes of history.csv written so far (whole rows).
+  std::uint64_t history_bytes = 0;
+  /// Simulated time of the next checkpoint (infinite: none by time).
+  double next_checkpoint = 0;
+};
+
+struct State
+{
+  double time = 0;        ///< t^n
+  double dt = 0;          ///< the step the next step() takes
+  double dt_previous = 0; ///< the step the last step() took (0 before the first)
+  unsigned long n_steps = 0;
+  /// Time of the energies, forces and reactions (the last step's start).
+  double energy_time = 0;
+
+  /// Displacement at t, velocity at t - dt/2 (the initial velocity before the first step).
+  std::vector<double> u, v;
+  Energies energies;
+  std::array<double, 3> applied_force{}, reaction_force{};
+  /// Reaction of each boundary condition of the scene, 3 components each.
+  std::vector<std::array<double, 3>> condition_reaction;
+  /// Per constraint: the reaction of the last step (trapezoid of the reaction work).
+  std::vector<double> reaction_previous;
+  /// Per load: the amplitude at the last step (trapezoid of the external work).
+  std::vector<double> load_amplitude_previous;
+
+  /// Per ply: Hoffman plasticity state (empty vectors for an elastic ply).
+  std::vector<PlasticState> plastic;
+  /// Per interface of the model.
+  std::vector<InterfaceState> interfaces;
+  /// Interface points re-paired so far.
+  unsigned long n_repaired = 0;
+
+  OutputSchedule output;
+  /// Largest |energy balance| of the run so far (J).
+  double max_balance_abs = 0;
+
+  /// A ply's plastic state, or null for an elastic ply.
+  PlasticState *
+  plastic_of(const unsigned int ply)
+  {
+    return plastic[ply].kappa.empty() ? nullptr : &plastic[ply];
+  }
+  const PlasticState *
+  plastic_of(const unsigned int ply) const
+  {
+    return plastic[ply].kappa.empty() ? nullptr : &plastic[ply];
+  }
+};
+} // namespace plydem

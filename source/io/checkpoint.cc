@@ -1,0 +1,644 @@
+#include <plydem/io/atomic_file.h>
+#include <plydem/io/checkpoint.h>
+#include <plydem/scene/parameters.h>
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <type_traits>
+#include <unistd.h>
+
+namespace plydem
+{
+namespace
+{
+constexpr unsigned int user_block = 512;
+constexpr const char *magic = "plydem checkpoint, format 1";
+
+// The point history is written field by field; a new field must be added here too.
+static_assert(sizeof(CohesiveState) == 80,
+              "CohesiveState changed: update points_of and points_from");
+
+std::uint64_t
+fnv1a(const char *data, const std::size_t n, std::uint64_t h = 1469598103934665603ull)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <typename T>
+hid_t
+h5_type()
+{
+  if constexpr (std::is_same_v<T, double>)
+    return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, unsigned int>)
+    return H5T_NATIVE_UINT;
+  else if constexpr (std::is_same_v<T, unsigned char>)
+    return H5T_NATIVE_UCHAR;
+  else
+    return H5T_NATIVE_ULLONG;
+}
+
+/// Datasets of one HDF5 file, written or read by name.
+class File
+{
+public:
+  File(const std::string &path, const bool write) : path(path)
+  {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    if (write)
+    {
+      const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+      H5Pset_userblock(fcpl, user_block);
+      id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+      H5Pclose(fcpl);
+    }
+    else
+      id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id < 0)
+      fail("cannot open");
+  }
+  ~File()
+  {
+    if (id >= 0)
+      H5Fclose(id);
+  }
+  void
+  close()
+  {
+    if (H5Fclose(id) < 0)
+      fail("cannot close");
+    id = -1;
+  }
+  void
+  group(const std::string &name)
+  {
+    const hid_t g = H5Gcreate2(id, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0)
+      fail("cannot create group " + name + " in");
+    H5Gclose(g);
+  }
+  template <typename T>
+  void
+  put(const std::string &name, const std::vector<T> &data)
+  {
+    const hsize_t n = data.size();
+    // HDF5 takes a null buffer for an empty dataset.
+    if (H5LTmake_dataset(id, name.c_str(), 1, &n, h5_type<T>(), n ? data.data() : nullptr) < 0)
+      fail("cannot write " + name + " to");
+  }
+  void
+  put(const std::string &name, const std::string &text)
+  {
+    put(name, std::vector<unsigned char>(text.begin(), text.end()));
+  }
+  template <typename T>
+  std::vector<T>
+  get(const std::string &name)
+  {
+    int rank = 0;
+    if (H5LTget_dataset_ndims(id, name.c_str(), &rank) < 0 || rank != 1)
+      fail("no dataset " + name + " in");
+    hsize_t n = 0;
+    H5T_class_t cls;
+    std::size_t size = 0;
+    if (H5LTget_dataset_info(id, name.c_str(), &n, &cls, &size) < 0 || size != sizeof(T))
+      fail("dataset " + name + " of the wrong type in");
+    std::vector<T> data(n);
+    if (n > 0 && H5LTread_dataset(id, name.c_str(), h5_type<T>(), data.data()) < 0)
+      fail("cannot read " + name + " from");
+    return data;
+  }
+  std::string
+  get_string(const std::string &name)
+  {
+    const auto c = get<unsigned char>(name);
+    return std::string(c.begin(), c.end());
+  }
+  double
+  get_scalar(const std::string &name, const std::size_t index, const std::size_t size)
+  {
+    const auto v = get<double>(name);
+    if (v.size() != size)
+      fail("dataset " + name + " of the wrong size in");
+    return v[index];
+  }
+  [[noreturn]] void
+  fail(const std::string &what) const
+  {
+    throw InputError(what + " the checkpoint '" + path + "'");
+  }
+
+private:
+  std::string path;
+  hid_t id = -1;
+};
+
+std::vector<double>
+energies_of(const Energies &e)
+{
+  return {e.kinetic, e.strain,          e.interface, e.external_work, e.reaction_work, e.damping,
+          e.initial_kinetic, e.plastic, e.fracture,  e.friction,      e.largest};
+}
+
+Energies
+energies_from(const std::vector<double> &v)
+{
+  Energies e;
+  double *f[] = {&e.kinetic, &e.strain,          &e.interface, &e.external_work, &e.reaction_work,
+                 &e.damping, &e.initial_kinetic, &e.plastic,   &e.fracture,      &e.friction,
+                 &e.largest};
+  for (std::size_t i = 0; i < 11; ++i)
+    *f[i] = v.at(i);
+  return e;
+}
+
+constexpr unsigned int point_fields = 11;
+
+std::vector<double>
+points_of(const std::vector<CohesiveState> &points)
+{
+  std::vector<double> d;
+  d.reserve(point_fields * points.size());
+  for (const auto &p : points)
+    d.insert(d.end(), {p.damage_driver, double(p.debonded), p.slip[0], p.slip[1], p.dissipated,
+                       p.friction_work, p.last_gap[0], p.last_gap[1], p.last_gap[2],
+                       double(p.repair), double(p.past_edge)});
+  return d;
+}
+
+std::vector<CohesiveState>
+points_from(const std::vector<double> &d)
+{
+  std::vector<CohesiveState> points(d.size() / point_fields);
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    const double *x = &d[point_fields * i];
+    auto &p = points[i];
+    p.damage_driver = x[0];
+    p.debonded = x[1] != 0;
+    p.slip[0] = x[2];
+    p.slip[1] = x[3];
+    p.dissipated = x[4];
+    p.friction_work = x[5];
+    for (unsigned int k = 0; k < 3; ++k)
+      p.last_gap[k] = x[6 + k];
+    p.repair = x[9] != 0;
+    p.past_edge = x[10] != 0;
+  }
+  return points;
+}
+
+/// The arrays of a pairing, by name (the same list writes and reads).
+template <typename F>
+void
+for_each_pairing_array(InterfacePoints &ip, F &&f)
+{
+  f("slave_nodes", ip.slave_nodes);
+  f("slave_values", ip.slave_values);
+  f("master_nodes", ip.master_nodes);
+  f("master_values", ip.master_values);
+  f("master_dr", ip.master_dr);
+  f("master_ds", ip.master_ds);
+  f("tangent_r", ip.tangent_r);
+  f("tangent_s", ip.tangent_s);
+  f("g0", ip.g0);
+  f("offset", ip.offset);
+  f("weight", ip.weight);
+  f("slave_face_nodes", ip.slave_face_nodes);
+  f("slave_face_dr", ip.slave_face_dr);
+  f("slave_face_ds", ip.slave_face_ds);
+  f("slave_tangent_r", ip.slave_tangent_r);
+  f("slave_tangent_s", ip.slave_tangent_s);
+  f("master_face", ip.master_face);
+  f("master_unit", ip.master_unit);
+}
+
+void
+write_pairing(File &file, const std::string &g, const InterfacePoints &points)
+{
+  InterfacePoints &ip = const_cast<InterfacePoints &>(points); // read only here
+  file.put(g + "/counts", std::vector<unsigned int>{ip.n_points, ip.slave_per_point,
+                                                    ip.master_per_point, ip.slave_face_per_point,
+                                                    ip.separated, ip.triangle_faces});
+  file.put(g + "/normal_sign", std::vector<double>{ip.normal_sign});
+  for_each_pairing_array(ip, [&](const char *name, auto &v) { file.put(g + "/" + name, v); });
+}
+
+InterfacePoints
+read_pairing(File &file, const std::string &g)
+{
+  InterfacePoints ip;
+  const auto c = file.get<unsigned int>(g + "/counts");
+  if (c.size() != 6)
+    file.fail("bad pairing counts in");
+  ip.n_points = c[0];
+  ip.slave_per_point = c[1];
+  ip.master_per_point = c[2];
+  ip.slave_face_per_point = c[3];
+  ip.separated = c[4] != 0;
+  ip.triangle_faces = c[5] != 0;
+  ip.normal_sign = file.get_scalar(g + "/normal_sign", 0, 1);
+  for_each_pairing_array(ip,
+                         [&](const char *name, auto &v)
+                         { v = file.get<typename std::decay_t<decltype(v)>::value_type>(g + "/" + name); });
+  return ip;
+}
+
+std::string
+join_records(const std::vector<std::pair<double, std::string>> &r, std::vector<double> &times)
+{
+  std::string names;
+  for (const auto &[t, n] : r)
+  {
+    times.push_back(t);
+    names += n + '\n';
+  }
+  return names;
+}
+
+std::vector<std::pair<double, std::string>>
+split_records(const std::vector<double> &times, const std::string &names, File &file)
+{
+  std::vector<std::pair<double, std::string>> r;
+  std::istringstream in(names);
+  std::string n;
+  for (const double t : times)
+  {
+    if (!std::getline(in, n))
+      file.fail("inconsistent output records in");
+    r.emplace_back(t, n);
+  }
+  return r;
+}
+
+void
+write_topology(File &file, const Model &model)
+{
+  file.group("/topology");
+  std::vector<unsigned int> rebuilt;
+  for (unsigned int p = 0; p < model.topology.meshes.size(); ++p)
+    if (model.topology.meshes[p].n_cells() > 0)
+    {
+      const PlyMesh &m = model.topology.meshes[p];
+      const std::string g = "/topology/ply" + std::to_string(p);
+      file.group(g);
+      file.put(g + "/vertices", m.vertices);
+      file.put(g + "/cell_vertices", m.cell_vertices);
+      file.put(g + "/vertices_per_cell", std::vector<unsigned int>{m.vertices_per_cell});
+      rebuilt.push_back(p);
+    }
+  file.put("/topology/rebuilt_plies", rebuilt);
+  file.put("/topology/n_ties", std::vector<unsigned int>{unsigned(model.topology.ties.size())});
+  for (unsigned int k = 0; k < model.topology.ties.size(); ++k)
+  {
+    const CrackTie &t = model.topology.ties[k];
+    const std::string g = "/topology/tie" + std::to_string(k);
+    file.group(g);
+    std::vector<unsigned int> faces;
+    for (const FacePair &f : t.faces)
+      faces.insert(faces.end(), {f.cell_a, f.face_a, f.cell_b, f.face_b});
+    file.put(g + "/ply", std::vector<unsigned int>{t.ply});
+    file.put(g + "/faces", faces);
+    file.put(g + "/stiffness", std::vector<double>{t.stiffness});
+  }
+}
+
+Topology
+read_topology(File &file, const unsigned int n_plies)
+{
+  Topology t;
+  t.meshes.resize(n_plies);
+  for (const unsigned int p : file.get<unsigned int>("/topology/rebuilt_plies"))
+  {
+    if (p >= n_plies)
+      file.fail("a rebuilt ply beyond the scene's plies in");
+    const std::string g = "/topology/ply" + std::to_string(p);
+    PlyMesh &m = t.meshes[p];
+    m.vertices = file.get<double>(g + "/vertices");
+    m.cell_vertices = file.get<unsigned int>(g + "/cell_vertices");
+    const auto vpc = file.get<unsigned int>(g + "/vertices_per_cell");
+    if (vpc.size() != 1 || (vpc[0] != 8 && vpc[0] != 6) || m.cell_vertices.size() % vpc[0] != 0)
+      file.fail("a bad mesh of ply " + std::to_string(p + 1) + " in");
+    m.vertices_per_cell = vpc[0];
+    for (const unsigned int v : m.cell_vertices)
+      if (v >= m.n_vertices())
+        file.fail("a bad mesh of ply " + std::to_string(p + 1) + " in");
+  }
+  const auto n_ties = file.get<unsigned int>("/topology/n_ties");
+  for (unsigned int k = 0; k < n_ties.at(0); ++k)
+  {
+    const std::string g = "/topology/tie" + std::to_string(k);
+    CrackTie tie;
+    tie.ply = file.get<unsigned int>(g + "/ply").at(0);
+    const auto f = file.get<unsigned int>(g + "/faces");
+    for (std::size_t i = 0; i + 3 < f.size(); i += 4)
+      tie.faces.push_back({f[i], f[i + 1], f[i + 2], f[i + 3]});
+    tie.stiffness = file.get_scalar(g + "/stiffness", 0, 1);
+    t.ties.push_back(tie);
+  }
+  return t;
+}
+
+void
+write_state(File &file, const State &s)
+{
+  file.group("/state");
+  file.put("/state/times", std::vector<double>{s.time, s.dt, s.dt_previous, s.energy_time,
+                                               s.max_balance_abs});
+  file.put("/state/counts", std::vector<unsigned long long>{s.n_steps, s.n_repaired});
+  file.put("/state/u", s.u);
+  file.put("/state/v", s.v);
+  file.put("/state/energies", energies_of(s.energies));
+  std::vector<double> forces(s.applied_force.begin(), s.applied_force.end());
+  forces.insert(forces.end(), s.reaction_force.begin(), s.reaction_force.end());
+  for (const auto &r : s.condition_reaction)
+    forces.insert(forces.end(), r.begin(), r.end());
+  file.put("/state/forces", forces);
+  file.put("/state/reaction_previous", s.reaction_previous);
+  file.put("/state/load_amplitude_previous", s.load_amplitude_previous);
+  for (unsigned int p = 0; p < s.plastic.size(); ++p)
+  {
+    const std::string g = "/state/plastic" + std::to_string(p);
+    file.group(g);
+    file.put(g + "/plastic_strain", s.plastic[p].plastic_strain);
+    file.put(g + "/kappa", s.plastic[p].kappa);
+    file.put(g + "/yielded", s.plastic[p].yielded);
+  }
+  for (unsigned int k = 0; k < s.interfaces.size(); ++k)
+  {
+    const std::string g = "/state/interface" + std::to_string(k);
+    file.group(g);
+    file.put(g + "/points", points_of(s.interfaces[k].points));
+    file.group(g + "/pairing");
+    write_pairing(file, g + "/pairing", s.interfaces[k].pairing);
+  }
+  const OutputSchedule &o = s.output;
+  file.group("/state/output");
+  file.put("/state/output/times",
+           std::vector<double>{o.next_vtu, o.next_history, o.next_checkpoint});
+  file.put("/state/output/counts",
+           std::vector<unsigned long long>{o.frames, o.history_bytes});
+  std::vector<double> pt, it;
+  file.put("/state/output/ply_record_names", join_records(o.ply_records, pt));
+  file.put("/state/output/ply_record_times", pt);
+  file.put("/state/output/interface_record_names", join_records(o.interface_records, it));
+  file.put("/state/output/interface_record_times", it);
+}
+
+State
+read_state(File &file, const unsigned int n_plies, const unsigned int n_interfaces)
+{
+  State s;
+  const auto times = file.get<double>("/state/times");
+  const auto counts = file.get<unsigned long long>("/state/counts");
+  if (times.size() != 5 || counts.size() != 2)
+    file.fail("bad state in");
+  s.time = times[0];
+  s.dt = times[1];
+  s.dt_previous = times[2];
+  s.energy_time = times[3];
+  s.max_balance_abs = times[4];
+  s.n_steps = counts[0];
+  s.n_repaired = counts[1];
+  s.u = file.get<double>("/state/u");
+  s.v = file.get<double>("/state/v");
+  const auto e = file.get<double>("/state/energies");
+  if (e.size() != 11)
+    file.fail("bad energies in");
+  s.energies = energies_from(e);
+  const auto forces = file.get<double>("/state/forces");
+  if (forces.size() < 6 || forces.size() % 3 != 0)
+    file.fail("bad forces in");
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    s.applied_force[d] = forces[d];
+    s.reaction_force[d] = forces[3 + d];
+  }
+  for (std::size_t i = 6; i < forces.size(); i += 3)
+    s.condition_reaction.push_back({{forces[i], forces[i + 1], forces[i + 2]}});
+  s.reaction_previous = file.get<double>("/state/reaction_previous");
+  s.load_amplitude_previous = file.get<double>("/state/load_amplitude_previous");
+  s.plastic.resize(n_plies);
+  for (unsigned int p = 0; p < n_plies; ++p)
+  {
+    const std::string g = "/state/plastic" + std::to_string(p);
+    s.plastic[p].plastic_strain = file.get<double>(g + "/plastic_strain");
+    s.plastic[p].kappa = file.get<double>(g + "/kappa");
+    s.plastic[p].yielded = file.get<unsigned char>(g + "/yielded");
+  }
+  s.interfaces.resize(n_interfaces);
+  for (unsigned int k = 0; k < n_interfaces; ++k)
+  {
+    const std::string g = "/state/interface" + std::to_string(k);
+    s.interfaces[k].points = points_from(file.get<double>(g + "/points"));
+    s.interfaces[k].pairing = read_pairing(file, g + "/pairing");
+  }
+  OutputSchedule &o = s.output;
+  const auto ot = file.get<double>("/state/output/times");
+  const auto oc = file.get<unsigned long long>("/state/output/counts");
+  if (ot.size() != 3 || oc.size() != 2)
+    file.fail("bad output schedule in");
+  o.next_vtu = ot[0];
+  o.next_history = ot[1];
+  o.next_checkpoint = ot[2];
+  o.frames = oc[0];
+  o.history_bytes = oc[1];
+  o.ply_records = split_records(file.get<double>("/state/output/ply_record_times"),
+                                file.get_string("/state/output/ply_record_names"), file);
+  o.interface_records = split_records(file.get<double>("/state/output/interface_record_times"),
+                                      file.get_string("/state/output/interface_record_names"),
+                                      file);
+  return s;
+}
+
+/// The file's bytes after the user block, and their size.
+std::uint64_t
+hash_after_user_block(const std::string &path, std::uint64_t &size)
+{
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(0, std::ios::end);
+  size = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(user_block);
+  std::uint64_t h = 1469598103934665603ull;
+  std::vector<char> buf(1 << 20);
+  while (in)
+  {
+    in.read(buf.data(), buf.size());
+    h = fnv1a(buf.data(), in.gcount(), h);
+  }
+  return h;
+}
+} // namespace
+
+void
+write_checkpoint(const std::string &path, const Model &model, const State &state)
+{
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  try
+  {
+    {
+      File file(temporary, true);
+      file.group("/scene");
+      file.put("/scene/file", std::filesystem::absolute(model.scene.file).string());
+      std::string entries;
+      for (const auto &[k, v] : model.scene.entries)
+        entries += k + " = " + v + '\n';
+      file.put("/scene/entries", entries);
+      file.put("/scene/n_plies", std::vector<unsigned int>{unsigned(model.plies.size())});
+      file.put("/scene/n_interfaces",
+               std::vector<unsigned int>{unsigned(model.interfaces.size())});
+      write_topology(file, model);
+      write_state(file, state);
+      file.close();
+    }
+    std::uint64_t size = 0;
+    const std::uint64_t h = hash_after_user_block(temporary, size);
+    char header[user_block] = {};
+    std::snprintf(header, sizeof header, "%s\nsize %llu\nfnv1a %016llx\n", magic,
+                  static_cast<unsigned long long>(size), static_cast<unsigned long long>(h));
+    std::fstream f(temporary, std::ios::binary | std::ios::in | std::ios::out);
+    f.write(header, sizeof header);
+    f.close();
+    if (!f)
+      throw OutputError("writing '" + temporary + "' failed");
+  }
+  catch (InputError &e)
+  {
+    std::remove(temporary.c_str());
+    throw OutputError(std::string("writing a checkpoint failed: ") + e.what());
+  }
+  catch (...)
+  {
+    std::remove(temporary.c_str());
+    throw;
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0)
+  {
+    std::remove(temporary.c_str());
+    throw OutputError("cannot write '" + path + "' (" + std::strerror(errno) + ")");
+  }
+}
+
+Checkpoint
+read_checkpoint(const std::string &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError("cannot open the checkpoint '" + path + "' (" + std::strerror(errno) + ")");
+  char header[user_block] = {};
+  in.read(header, sizeof header);
+  in.close();
+  unsigned long long size = 0, h = 0;
+  const std::string expected = std::string(magic) + "\n";
+  if (std::strncmp(header, expected.c_str(), expected.size()) != 0 ||
+      std::sscanf(header + expected.size(), "size %llu\nfnv1a %llx", &size, &h) != 2)
+    throw InputError("'" + path + "' is not a plydem checkpoint (or of another format)");
+  std::uint64_t actual_size = 0;
+  const std::uint64_t actual = hash_after_user_block(path, actual_size);
+  if (actual_size != size)
+    throw InputError("the checkpoint '" + path + "' is truncated or extended (" +
+                     std::to_string(actual_size) + " bytes, written " + std::to_string(size) + ")");
+  if (actual != h)
+    throw InputError("the checkpoint '" + path + "' is corrupted (checksum mismatch)");
+  File file(path, false);
+  Checkpoint c;
+  c.scene_file = file.get_string("/scene/file");
+  std::istringstream entries(file.get_string("/scene/entries"));
+  for (std::string line; std::getline(entries, line);)
+  {
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos)
+      file.fail("a bad scene entry in");
+    c.entries.emplace_back(line.substr(0, eq), line.substr(eq + 3));
+  }
+  const auto n_plies = file.get<unsigned int>("/scene/n_plies");
+  const auto n_interfaces = file.get<unsigned int>("/scene/n_interfaces");
+  if (n_plies.size() != 1 || n_interfaces.size() != 1 || n_plies[0] > 1000000)
+    file.fail("bad model counts in");
+  c.topology = read_topology(file, n_plies[0]);
+  c.state = read_state(file, n_plies[0], n_interfaces[0]);
+  return c;
+}
+
+void
+check_scene_unchanged(const Scene &scene, const Checkpoint &checkpoint)
+{
+  // Entries a restart may change: when to stop, how many threads, what to write.
+  const auto may_change = [](const std::string &key)
+  {
+    return key == "Time / End time" || key == "Time / Threads" || key.rfind("Output / ", 0) == 0;
+  };
+  std::map<std::string, std::string> old(checkpoint.entries.begin(), checkpoint.entries.end());
+  for (const auto &[key, value] : scene.entries)
+  {
+    if (may_change(key))
+      continue;
+    const auto it = old.find(key);
+    if (it == old.end())
+      throw InputError("bad input in " + scene.file + ": entry '" + key +
+                       "' is not in the checkpoint's scene (a checkpoint of another plydem "
+                       "version?); a restart needs the scene the run started with");
+    if (it->second != value)
+      throw InputError("bad input in " + scene.file + ": entry '" + key + "' = '" + value +
+                       "' differs from the checkpoint's '" + it->second +
+                       "': it changes the model, so the run cannot continue from the "
+                       "checkpoint (allowed changes: Time / End time, Time / Threads, Output)");
+  }
+}
+
+void
+check_state_fits(const Model &model, const State &s, const std::string &path)
+{
+  const auto fits = [&](const bool ok, const std::string &what)
+  {
+    if (!ok)
+      throw InputError("the checkpoint '" + path + "' does not fit the scene's model (" + what +
+                       ")");
+  };
+  const std::size_t nd = 3 * static_cast<std::size_t>(model.n_nodes);
+  fits(s.u.size() == nd && s.v.size() == nd, "nodes");
+  fits(s.reaction_previous.size() == model.constraints.size(), "constraints");
+  fits(s.load_amplitude_previous.size() == model.loads.size(), "loads");
+  fits(s.condition_reaction.size() == model.scene.boundary_conditions.size(),
+       "boundary conditions");
+  fits(s.plastic.size() == model.plies.size(), "plies");
+  for (unsigned int p = 0; p < model.plies.size(); ++p)
+  {
+    const PlasticState expected = model.plies[p]->initial_plastic_state();
+    fits(s.plastic[p].kappa.size() == expected.kappa.size() &&
+             s.plastic[p].plastic_strain.size() == expected.plastic_strain.size() &&
+             s.plastic[p].yielded.size() == expected.yielded.size(),
+         "plastic state of ply " + std::to_string(p + 1));
+  }
+  fits(s.interfaces.size() == model.interfaces.size(), "interfaces");
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  {
+    const unsigned int n = model.interfaces[k].debonding ? model.interfaces[k].paired.points.n_points : 0;
+    const auto &ip = s.interfaces[k].pairing;
+    fits(s.interfaces[k].points.size() == n && ip.n_points == n &&
+             ip.slave_nodes.size() == std::size_t(n) * ip.slave_per_point &&
+             ip.master_nodes.size() == std::size_t(n) * ip.master_per_point,
+         "interface " + std::to_string(k + 1));
+    for (const unsigned int node : ip.master_nodes)
+      fits(node < model.n_nodes, "interface " + std::to_string(k + 1));
+    for (const unsigned int node : ip.slave_nodes)
+      fits(node < model.n_nodes, "interface " + std::to_string(k + 1));
+  }
+  fits(std::isfinite(s.dt) && s.dt > 0 && std::isfinite(s.time), "time step");
+}
+} // namespace plydem
