@@ -44,3 +44,11 @@ add_test(NAME enf COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/enf.
 add_test(NAME mmb COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mmb.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mmb)
 plydem_test(sliding_interface)
+# Checkpoint and restart through the command line: SIGKILL, SIGTERM, SIGINT, changed
+# scenes, damaged checkpoints, unwritable output.
+add_test(NAME restart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/restart.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/restart)
+add_executable(test_rebuild rebuild.cc)
+target_link_libraries(test_rebuild plydem_lib)
+deal_ii_setup_target(test_rebuild)
+add_test(NAME rebuild COMMAND test_rebuild ${CMAKE_CURRENT_BINARY_DIR})

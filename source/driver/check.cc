@@ -13,6 +13,7 @@ namespace plydem
 void
 check_scene(const Scene &scene, std::ostream &out)
 {
+  check_output_directory(scene);
   const Model model(scene);
   const double dt = choose_time_step(model);
   const auto threads = scene.time.threads > 0 ? scene.time.threads

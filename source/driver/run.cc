@@ -9,6 +9,8 @@
 #include <chrono>
 #include <csignal>
 #include <cmath>
+#include <filesystem>
+#include <unistd.h>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -35,6 +37,26 @@ choose_time_step(const Model &model)
     throw InputError(s.str());
   }
   return t.fixed_step;
+}
+
+void
+check_output_directory(const Scene &scene)
+{
+  namespace fs = std::filesystem;
+  const std::string &dir = scene.output.directory;
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  // The nearest existing ancestor must be a writable directory (and the directory
+  // itself, if it exists, a directory).
+  while (!p.empty() && !fs::exists(p, ec) && p != p.parent_path())
+    p = p.parent_path();
+  const bool ok = !ec && fs::is_directory(p, ec) && ::access(p.c_str(), W_OK | X_OK) == 0;
+  if (!ok)
+    throw InputError("bad input in " + scene.file + ": entry 'Output / Directory' = '" + dir +
+                     "' cannot be created or written (" +
+                     (fs::exists(p, ec) && !fs::is_directory(p, ec) ? "'" + p.string() + "' is a file"
+                                                                    : "'" + p.string() + "' is not writable") +
+                     "); allowed: a directory this user may create or write");
 }
 
 std::string
@@ -136,6 +158,7 @@ private:
 void
 Run::set_up()
 {
+  check_output_directory(scene);
   resumed = !options.restart_directory.empty();
   if (resumed)
   {
@@ -144,6 +167,10 @@ Run::set_up()
     check_scene_unchanged(scene, c);
     model = std::make_unique<Model>(scene, c.topology);
     check_state_fits(*model, c.state, path);
+    if (scene.time.end_time < c.state.time)
+      throw InputError("bad input in " + scene.file + ": entry 'Time / End time' = " +
+                       format_number(scene.time.end_time) + " s is before the checkpoint's time " +
+                       format_number(c.state.time) + " s; allowed: an end time at or after it");
     state = std::move(c.state);
   }
   else
@@ -154,7 +181,15 @@ Run::set_up()
     state.output.next_checkpoint = out.checkpoint_interval;
   }
   solver = std::make_unique<ExplicitSolver>(*model, options.threads);
-  writer = std::make_unique<OutputWriter>(out.directory);
+  try
+  {
+    writer = std::make_unique<OutputWriter>(out.directory);
+  }
+  catch (OutputError &e)
+  {
+    throw InputError("bad input in " + scene.file + ": entry 'Output / Directory' = '" +
+                     out.directory + "': " + e.what());
+  }
   history = std::make_unique<HistoryWriter>(*model, out.directory + "/history.csv", state, resumed);
   const double steps = state.n_steps + std::ceil((scene.time.end_time - state.time) / state.dt - 1e-9);
   if (!options.quiet)

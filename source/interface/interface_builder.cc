@@ -269,9 +269,12 @@ pair_plies(const Ply &below,
   }
   result.master_degree = master.degree;
   for (const auto &mf : mfaces)
+  {
+    result.master_face_cells.push_back(mf.cell);
     for (const unsigned int b : mnodes)
       result.master_face_nodes.push_back(
           master.block.cell_nodes[mf.cell * master.block.nodes_per_cell + b]);
+  }
   for (unsigned int f = 0; f < mfaces.size(); ++f)
     for (unsigned int b = 0; b < mnodes.size(); ++b)
       result.master_faces_of_node[result.master_face_nodes[f * mnodes.size() + b]].push_back(f);

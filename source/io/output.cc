@@ -39,6 +39,16 @@ interface_totals(const Model &model, const State &s, const unsigned int k)
 OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
 {
   ensure_writable_directory(directory);
+  // Temporary files of a run that was killed while writing (NAME.tmpPID).
+  std::error_code ec;
+  for (const auto &entry : std::filesystem::directory_iterator(directory, ec))
+  {
+    const std::string name = entry.path().filename().string();
+    const auto at = name.rfind(".tmp");
+    if (at != std::string::npos && at + 4 < name.size() &&
+        name.find_first_not_of("0123456789", at + 4) == std::string::npos)
+      std::filesystem::remove(entry.path(), ec);
+  }
 }
 
 void

@@ -48,6 +48,11 @@ run_scene(const Scene &scene, const RunOptions &options, std::ostream &log);
 std::string
 checkpoint_path(const std::string &directory);
 
+/// Throws InputError naming 'Output / Directory' when the scene's output directory
+/// cannot be created or written (checked without creating anything).
+void
+check_output_directory(const Scene &scene);
+
 /// Prints the model size, stable step, what limits it and the memory estimate.
 void
 check_scene(const Scene &scene, std::ostream &out);

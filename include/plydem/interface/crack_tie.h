@@ -8,19 +8,13 @@
  * function over the faces of side a.
  */
 #include <plydem/interface/interface_builder.h>
+#include <plydem/mesh/laminate_mesh.h>
 
 #include <vector>
 
 namespace plydem
 {
 class Ply;
-
-/// Two coincident faces of one ply that a rebuild has separated: (cell, local face) of
-/// side a and of side b.
-struct FacePair
-{
-  unsigned int cell_a = 0, face_a = 0, cell_b = 0, face_b = 0;
-};
 
 /**
  * Pairs the nodes of the faces of side a of @p pairs with their twins on side b

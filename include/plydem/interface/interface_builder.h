@@ -28,6 +28,8 @@ struct PairedInterface
   /// The nodes of the master faces ([f][b], global numbers, the element's face order),
   /// for re-pairing.
   std::vector<unsigned int> master_face_nodes;
+  /// The master ply's cell of each master face.
+  std::vector<unsigned int> master_face_cells;
   /// Unit-face coordinates of the master face's nodes ([b][2]) and their degree.
   std::vector<double> master_node_unit;
   unsigned int master_degree = 1;

@@ -46,6 +46,38 @@ struct PlyMesh
   }
 };
 
+/// Two coincident faces of one ply that a rebuild has separated: (cell, local face) of
+/// side a and of side b.
+struct FacePair
+{
+  unsigned int cell_a = 0, face_a = 0, cell_b = 0, face_b = 0;
+};
+
+/// A mesh whose cells have been separated along some faces.
+struct SeparatedMesh
+{
+  PlyMesh mesh;
+  /// The separated faces, each with its partner on the other side.
+  std::vector<FacePair> faces;
+};
+
+/**
+ * Separates the cells on the two sides of each face (cell, local face) of @p faces by
+ * duplicating vertices with the topological rule of Pandolfi & Ortiz (2002): around
+ * each vertex the cells fall into groups connected through faces that are not
+ * separated; the first group keeps the vertex, every other group gets a copy. So a
+ * vertex is doubled only where the separated faces cut all the way round it (a crack
+ * front's vertices stay shared). Cells keep their order and vertex order; a face
+ * without a neighbouring cell is ignored.
+ */
+SeparatedMesh
+separate_faces(const PlyMesh &mesh, const std::vector<std::pair<unsigned int, unsigned int>> &faces);
+
+/// Local vertices of face @p f of a cell with @p vertices_per_cell vertices (deal.II's
+/// face and vertex numbering of hexahedra and wedges).
+std::vector<unsigned int>
+face_vertices(unsigned int vertices_per_cell, unsigned int f);
+
 /// The generated mesh of ply @p ply of @p scene, whose bottom is at height @p z0.
 PlyMesh
 make_ply_mesh(const Scene &scene, unsigned int ply, double z0);

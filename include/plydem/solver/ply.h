@@ -36,16 +36,16 @@ public:
   void
   set_node_offset(unsigned int offset);
 
-  /// The mesh this ply was built on.
-  PlyMesh mesh;
-  /// The mesh has been rebuilt at run time (it is no longer the scene's).
-  bool rebuilt = false;
 
   unsigned int index;
   double angle; ///< radians
   double z0, z1;
   OrthotropicMaterial material;
   unsigned int degree;
+  /// The mesh this ply was built on.
+  PlyMesh mesh;
+  /// The mesh has been rebuilt at run time (it is no longer the scene's).
+  bool rebuilt = false;
 
   /// Cells as the kernel sees them (global node numbers: local node + node_offset).
   ElementBlock block;
