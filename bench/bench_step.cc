@@ -2,13 +2,17 @@
 // hexahedra, one cell per ply (the mesh of ../shared/bench/reference-hex8), degree 1,
 // T300/976, random initial velocities as in the reference.
 //
-// usage: plydem_bench NX NZ STEPS THREADS free|tied|mi-crisfield [elastic|plastic|yielding]
+// usage: plydem_bench NX NZ STEPS THREADS free|tied|mi-crisfield
+//                     [elastic|plastic|yielding|checkpoint]
 //   plastic: Hoffman plasticity on with the T300/976 strengths (no point yields);
 //   yielding: the same elastic constants with strengths 1e8 times lower, so that every
-//   point yields in every step (the worst case).
+//   point yields in every step (the worst case);
+//   checkpoint: elastic, and after the steps the time to write and to read a checkpoint
+//   of the model (bench_checkpoint.h5 in the working directory, removed after).
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
 #include <plydem/interface/interface_kernel.h>
+#include <plydem/io/checkpoint.h>
 #include <plydem/scene/parameters.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
@@ -109,6 +113,25 @@ main(int argc, char **argv)
     std::printf("interface forces: %.4f us per element-step, %.1f %% of the step (%u thread(s))\n",
                 t_if / cells / steps * 1e6, 100 * t_if / seconds / solver.n_threads(),
                 solver.n_threads());
+  }
+  if (material_mode == "checkpoint")
+  {
+    const std::string path = "bench_checkpoint.h5";
+    const auto t0 = std::chrono::steady_clock::now();
+    write_checkpoint(path, model, state);
+    const auto t1 = std::chrono::steady_clock::now();
+    const Checkpoint c = read_checkpoint(path);
+    const auto t2 = std::chrono::steady_clock::now();
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    std::fseek(f, 0, SEEK_END);
+    const long bytes = std::ftell(f);
+    std::fclose(f);
+    std::remove(path.c_str());
+    std::printf("checkpoint of %u cells: %.1f MB, written in %.3f s, read and verified in %.3f s\n",
+                model.n_cells(), bytes / 1e6, std::chrono::duration<double>(t1 - t0).count(),
+                std::chrono::duration<double>(t2 - t1).count());
+    if (c.state.u != state.u)
+      return 1;
   }
   return 0;
 }

@@ -190,6 +190,19 @@ os.makedirs(os.path.join(work, "blocked", "summary.json"))
 p = subprocess.run([plydem, "--quiet", scene("blocked")], capture_output=True, text=True)
 check(p.returncode == 4 and "summary.json" in p.stderr,
       f"summary.json blocked by a directory: exit {p.returncode}: {p.stderr.strip()[:200]}")
+# A full disk, played by a file-size limit (writes past 200 kB fail with EFBIG).
+def limit_file_size():
+    import resource
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (200000, 200000))
+
+
+p = subprocess.run([plydem, "--quiet", scene("full")], capture_output=True, text=True,
+                   preexec_fn=limit_file_size)
+check(p.returncode == 4 and "full" in p.stderr and "completed" not in p.stdout,
+      f"disk full: exit {p.returncode}: {p.stderr.strip()[:200]}")
+check(not any(".tmp" in f for f in os.listdir(os.path.join(work, "full"))),
+      "disk full: no temporary file left")
 open(os.path.join(work, "a_file"), "w").write("in the way\n")
 bad_dir = f"subsection Output\n  set Directory = {os.path.join(work, 'a_file', 'out')}\nend\n"
 p = subprocess.run([plydem, "--quiet", scene("x", bad_dir)], capture_output=True, text=True)

@@ -419,7 +419,7 @@ ExplicitSolver::check_finite(const State &state) const
   // above everything put in, or an imbalance of half the largest energy, is caught
   // within a few steps of its start (a sound run stays within a few per cent).
   const double input = e.initial_kinetic + std::abs(e.external_work) + std::abs(e.reaction_work);
-  if (state.n_steps > 10 && stored > 10 * input + 1e-30)
+  if (state.n_steps > 1 && stored > 10 * input + 1e-30)
     throw NumericalFailure("energy blow-up: stored energy " + format_number(stored) +
                            " J exceeds ten times the energy put in (" + format_number(input) +
                            " J)" + when());
