@@ -90,14 +90,91 @@ OutputWriter::write_frame(const Model &model, State &state, const std::string &t
     ++records.frames;
 }
 
+namespace
+{
+/// The cell fields of one ply's VTU piece (DataOut keeps references: they live until the
+/// piece is written).
+struct CellFields
+{
+  std::vector<dealii::Vector<double>> strain, stress, plastic;
+  dealii::Vector<double> ply_id, hoffman, kappa;
+};
+
+const char *const voigt_names[6] = {"11", "22", "33", "23", "13", "12"};
+
+/// Cell averages of strain and stress, rotated to the ply frame, and the ply number.
+void
+fill_mechanics(const Ply &ply, const State &state, CellFields &f)
+{
+  const auto &b = ply.block;
+  f.strain.assign(6, dealii::Vector<double>(b.n_cells));
+  f.stress.assign(6, dealii::Vector<double>(b.n_cells));
+  f.ply_id.reinit(b.n_cells);
+  for (unsigned int c = 0; c < b.n_cells; ++c)
+  {
+    std::array<double, 6> e, s;
+    cell_average_strain_stress(b, state.plastic_of(ply.index), c, state.u.data(), e, s);
+    e = to_ply_frame(e, ply.angle);
+    s = to_ply_frame(s, ply.angle);
+    for (unsigned int k = 0; k < 6; ++k)
+    {
+      f.strain[k][c] = e[k];
+      f.stress[k][c] = s[k];
+    }
+    f.ply_id[c] = ply.index + 1;
+  }
+}
+
+/// The largest Hoffman index of the cell's points, the mean equivalent plastic strain
+/// and plastic strain (ply frame); zero for an elastic ply.
+void
+fill_plasticity(const Ply &ply, const State &state, CellFields &f)
+{
+  const auto &b = ply.block;
+  f.plastic.assign(6, dealii::Vector<double>(b.n_cells));
+  f.hoffman.reinit(b.n_cells);
+  f.kappa.reinit(b.n_cells);
+  const PlasticState *ps = state.plastic_of(ply.index);
+  if (!ps)
+    return;
+  for (unsigned int c = 0; c < b.n_cells; ++c)
+  {
+    double volume = 0;
+    const double *W = &b.jxw[static_cast<std::size_t>(b.cell_geometry[c]) * b.n_qp];
+    for (unsigned int q = 0; q < b.n_qp; ++q)
+    {
+      const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
+      std::array<double, 6> e, s;
+      point_strain_stress(b, ps, c, q, state.u.data(), e, s);
+      double sp[6], ep[6];
+      rotate_stress_z(s.data(), ply.angle, sp);
+      rotate_strain_z(&ps->plastic_strain[6 * k], ply.angle, ep);
+      const double scale = 1 + ply.hoffman->hardening * ps->kappa[k];
+      f.hoffman[c] = std::max(f.hoffman[c], hoffman_index(*ply.hoffman, sp, scale));
+      f.kappa[c] += ps->kappa[k] * W[q];
+      for (unsigned int i = 0; i < 6; ++i)
+        f.plastic[i][c] += (i < 3 ? ep[i] : 0.5 * ep[i]) * W[q];
+      volume += W[q];
+    }
+    f.kappa[c] /= volume;
+    for (unsigned int i = 0; i < 6; ++i)
+      f.plastic[i][c] /= volume;
+  }
+}
+} // namespace
+
 void
 OutputWriter::write_plies(const Model &model, const State &state, const std::string &tag) const
 {
   using namespace dealii;
+  // Plasticity fields go into every ply as soon as one ply has plasticity: the pieces of
+  // a PVTU record must carry the same fields.
+  bool any_plastic = false;
+  for (const auto &p : model.plies)
+    any_plastic = any_plastic || p->hoffman;
   std::vector<std::string> pieces;
   for (const auto &ply : model.plies)
   {
-    const auto &b = ply->block;
     const unsigned int n = 3 * ply->n_nodes;
     const std::size_t o = 3 * static_cast<std::size_t>(ply->node_offset);
     Vector<double> disp(n), vel(n);
@@ -106,24 +183,8 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
       disp[i] = state.u[o + i];
       vel[i] = state.v[o + i];
     }
-    // Cell averages of strain and stress, rotated to the ply frame.
-    const char *names[6] = {"11", "22", "33", "23", "13", "12"};
-    std::vector<Vector<double>> strain(6, Vector<double>(b.n_cells)),
-        stress(6, Vector<double>(b.n_cells));
-    Vector<double> ply_id(b.n_cells);
-    for (unsigned int c = 0; c < b.n_cells; ++c)
-    {
-      std::array<double, 6> e, s;
-      cell_average_strain_stress(b, state.plastic_of(ply->index), c, state.u.data(), e, s);
-      e = to_ply_frame(e, ply->angle);
-      s = to_ply_frame(s, ply->angle);
-      for (unsigned int k = 0; k < 6; ++k)
-      {
-        strain[k][c] = e[k];
-        stress[k][c] = s[k];
-      }
-      ply_id[c] = ply->index + 1;
-    }
+    CellFields f;
+    fill_mechanics(*ply, state, f);
     DataOut<3> out;
     out.attach_dof_handler(ply->dof_handler());
     const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector3(
@@ -134,48 +195,19 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
                         vector3);
     for (unsigned int k = 0; k < 6; ++k)
     {
-      out.add_data_vector(strain[k], std::string("strain_") + names[k], DataOut<3>::type_cell_data);
-      out.add_data_vector(stress[k], std::string("stress_") + names[k], DataOut<3>::type_cell_data);
+      out.add_data_vector(f.strain[k], std::string("strain_") + voigt_names[k],
+                          DataOut<3>::type_cell_data);
+      out.add_data_vector(f.stress[k], std::string("stress_") + voigt_names[k],
+                          DataOut<3>::type_cell_data);
     }
-    out.add_data_vector(ply_id, "ply", DataOut<3>::type_cell_data);
-    // Plasticity fields, for every ply as soon as one ply has plasticity (the pieces of
-    // a PVTU record must carry the same fields): the largest Hoffman index of the
-    // cell's points, the mean equivalent plastic strain and plastic strain (ply frame).
-    bool any_plastic = false;
-    for (const auto &p : model.plies)
-      any_plastic = any_plastic || p->hoffman;
-    std::vector<Vector<double>> plastic(6, Vector<double>(b.n_cells));
-    Vector<double> hoffman(b.n_cells), kappa(b.n_cells);
+    out.add_data_vector(f.ply_id, "ply", DataOut<3>::type_cell_data);
     if (any_plastic)
     {
-      if (const PlasticState *ps = state.plastic_of(ply->index))
-        for (unsigned int c = 0; c < b.n_cells; ++c)
-        {
-          double volume = 0;
-          const double *W = &b.jxw[static_cast<std::size_t>(b.cell_geometry[c]) * b.n_qp];
-          for (unsigned int q = 0; q < b.n_qp; ++q)
-          {
-            const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
-            std::array<double, 6> e, s;
-            point_strain_stress(b, ps, c, q, state.u.data(), e, s);
-            double sp[6], ep[6];
-            rotate_stress_z(s.data(), ply->angle, sp);
-            rotate_strain_z(&ps->plastic_strain[6 * k], ply->angle, ep);
-            const double scale = 1 + ply->hoffman->hardening * ps->kappa[k];
-            hoffman[c] = std::max(hoffman[c], hoffman_index(*ply->hoffman, sp, scale));
-            kappa[c] += ps->kappa[k] * W[q];
-            for (unsigned int i = 0; i < 6; ++i)
-              plastic[i][c] += (i < 3 ? ep[i] : 0.5 * ep[i]) * W[q];
-            volume += W[q];
-          }
-          kappa[c] /= volume;
-          for (unsigned int i = 0; i < 6; ++i)
-            plastic[i][c] /= volume;
-        }
-      out.add_data_vector(hoffman, "hoffman_index", DataOut<3>::type_cell_data);
-      out.add_data_vector(kappa, "equivalent_plastic_strain", DataOut<3>::type_cell_data);
+      fill_plasticity(*ply, state, f);
+      out.add_data_vector(f.hoffman, "hoffman_index", DataOut<3>::type_cell_data);
+      out.add_data_vector(f.kappa, "equivalent_plastic_strain", DataOut<3>::type_cell_data);
       for (unsigned int k = 0; k < 6; ++k)
-        out.add_data_vector(plastic[k], std::string("plastic_strain_") + names[k],
+        out.add_data_vector(f.plastic[k], std::string("plastic_strain_") + voigt_names[k],
                             DataOut<3>::type_cell_data);
     }
     out.build_patches(ply->mapping(), ply->degree);
@@ -193,20 +225,98 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
   }
 }
 
-void
-OutputWriter::write_interfaces(const Model &model, const State &state, const std::string &name) const
+namespace
 {
-  // A plain VTU of the slave faces: points at the current corner positions, cell
-  // data averaged over each face's interface points.
-  AtomicFile file(directory + "/" + name);
-  std::ostream &out = file.stream();
-  out << std::setprecision(9);
-  std::size_t n_faces = 0, n_points = 0;
-  for (const auto &mi : model.interfaces)
+/// Per interface face: the averages of its points' gap and traction (local frame),
+/// damage, damage driver, debonded fraction and mode mixity, and the interface number.
+struct FaceFields
+{
+  std::vector<double> gap, traction, damage, driver, debonded, mixity, id, count;
+};
+
+/// The same per point of interface @p k (gap and traction in @p states).
+void
+point_fields(const Model &model, const State &state, const unsigned int k,
+             std::vector<InterfacePointState> &states, std::vector<std::array<double, 4>> &values)
+{
+  const auto &mi = model.interfaces[k];
+  const unsigned int n = mi.paired.points.n_points;
+  states.resize(n);
+  values.assign(n, {{0, 0, 0, 0}});
+  const InterfacePoints &ip = interface_points(model, state, k);
+  for (unsigned int p = 0; p < n; ++p)
   {
-    n_faces += mi.paired.face_corners.size() / mi.paired.corners_per_face;
-    n_points += mi.paired.face_corners.size();
+    if (!mi.debonding)
+    {
+      states[p] = interface_point_state(ip, mi.law, p, state.u.data());
+      continue;
+    }
+    const CohesiveState &cs = state.interfaces[k].points[p];
+    states[p] = interface_point_state(ip, mi.cohesive, cs, p, state.u.data());
+    const double gn = std::max(0.0, states[p].gap[0]);
+    const double gt2 = states[p].gap[1] * states[p].gap[1] + states[p].gap[2] * states[p].gap[2];
+    const double en = mi.cohesive.stiffness_normal * gn * gn, et = mi.cohesive.stiffness_shear * gt2;
+    values[p] = {{damage_of(mi.cohesive, cs), cs.damage_driver, double(cs.debonded),
+                  en + et > 0 ? et / (en + et) : 0.0}};
   }
+}
+
+FaceFields
+face_fields(const Model &model, const State &state, const std::size_t n_faces)
+{
+  FaceFields f;
+  for (auto *v : {&f.damage, &f.driver, &f.debonded, &f.mixity, &f.id, &f.count})
+    v->assign(n_faces, 0.0);
+  f.gap.assign(3 * n_faces, 0.0);
+  f.traction.assign(3 * n_faces, 0.0);
+  std::size_t base = 0;
+  std::vector<InterfacePointState> states;
+  std::vector<std::array<double, 4>> values;
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  {
+    const auto &pi = model.interfaces[k].paired;
+    point_fields(model, state, k, states, values);
+    const std::size_t nf = pi.face_corners.size() / pi.corners_per_face;
+    for (std::size_t lf = 0; lf < nf; ++lf)
+    {
+      const std::size_t face = base + lf;
+      for (unsigned int kk = pi.face_offsets[lf]; kk < pi.face_offsets[lf + 1]; ++kk)
+      {
+        const unsigned int p = pi.face_points[kk];
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          f.gap[3 * face + d] += states[p].gap[d];
+          f.traction[3 * face + d] += states[p].traction[d];
+        }
+        f.damage[face] += values[p][0];
+        f.driver[face] += values[p][1];
+        f.debonded[face] += values[p][2];
+        f.mixity[face] += values[p][3];
+        f.count[face] += 1;
+      }
+      f.id[face] = pi.below + 1;
+    }
+    base += nf;
+  }
+  for (std::size_t face = 0; face < n_faces; ++face)
+    if (f.count[face] > 0)
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        f.gap[3 * face + d] /= f.count[face];
+        f.traction[3 * face + d] /= f.count[face];
+      }
+      for (auto *v : {&f.damage, &f.driver, &f.debonded, &f.mixity})
+        (*v)[face] /= f.count[face];
+    }
+  return f;
+}
+
+/// Points (current corner positions) and cells of the interface faces.
+void
+write_face_mesh(std::ostream &out, const Model &model, const State &state, const std::size_t n_faces,
+                const std::size_t n_points)
+{
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
          "byte_order=\"LittleEndian\">\n"
       << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << n_points << "\" NumberOfCells=\""
@@ -230,91 +340,51 @@ OutputWriter::write_interfaces(const Model &model, const State &state, const std
   for (const auto &mi : model.interfaces)
     for (std::size_t f = 0; f < mi.paired.face_corners.size() / mi.paired.corners_per_face; ++f)
       out << (mi.paired.corners_per_face == 4 ? 9 : 5) << '\n';
-  out << "</DataArray>\n</Cells>\n<CellData>\n";
-  // Face averages: gap (normal, tangential 1, 2), traction (same frame), damage (0 intact,
-  // 1 debonded), interface id.
-  std::vector<double> gap(3 * n_faces, 0), traction(3 * n_faces, 0), id(n_faces, 0),
-      count(n_faces, 0), damage(n_faces, 0), debonded(n_faces, 0), mixity(n_faces, 0),
-      driver(n_faces, 0);
-  std::size_t base = 0;
-  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  out << "</DataArray>\n</Cells>\n";
+}
+} // namespace
+
+void
+OutputWriter::write_interfaces(const Model &model, const State &state, const std::string &name) const
+{
+  // A plain VTU of the slave faces: points at the current corner positions, cell
+  // data averaged over each face's interface points.
+  AtomicFile file(directory + "/" + name);
+  std::ostream &out = file.stream();
+  out << std::setprecision(9);
+  std::size_t n_faces = 0, n_points = 0;
+  for (const auto &mi : model.interfaces)
   {
-    const auto &mi = model.interfaces[k];
-    std::vector<InterfacePointState> states(mi.paired.points.n_points);
-    std::vector<double> point_damage(mi.paired.points.n_points, 0.0),
-        point_debonded(mi.paired.points.n_points, 0.0),
-        point_mixity(mi.paired.points.n_points, 0.0), point_driver(mi.paired.points.n_points, 0.0);
-    for (unsigned int p = 0; p < mi.paired.points.n_points; ++p)
-      if (mi.debonding)
-      {
-        const CohesiveState &cs = state.interfaces[k].points[p];
-        states[p] = interface_point_state(interface_points(model, state, k), mi.cohesive, cs, p,
-                                          state.u.data());
-        point_damage[p] = damage_of(mi.cohesive, cs);
-        point_debonded[p] = cs.debonded;
-        point_driver[p] = cs.damage_driver;
-        const double gn = std::max(0.0, states[p].gap[0]);
-        const double gt2 =
-            states[p].gap[1] * states[p].gap[1] + states[p].gap[2] * states[p].gap[2];
-        const double en = mi.cohesive.stiffness_normal * gn * gn,
-                     et = mi.cohesive.stiffness_shear * gt2;
-        point_mixity[p] = en + et > 0 ? et / (en + et) : 0.0;
-      }
-      else
-        states[p] =
-            interface_point_state(interface_points(model, state, k), mi.law, p, state.u.data());
-    const std::size_t nf = mi.paired.face_corners.size() / mi.paired.corners_per_face;
-    for (std::size_t lf = 0; lf < nf; ++lf)
-      for (unsigned int kk = mi.paired.face_offsets[lf]; kk < mi.paired.face_offsets[lf + 1]; ++kk)
-      {
-        const auto &st = states[mi.paired.face_points[kk]];
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          gap[3 * (base + lf) + d] += st.gap[d];
-          traction[3 * (base + lf) + d] += st.traction[d];
-        }
-        damage[base + lf] += point_damage[mi.paired.face_points[kk]];
-        debonded[base + lf] += point_debonded[mi.paired.face_points[kk]];
-        mixity[base + lf] += point_mixity[mi.paired.face_points[kk]];
-        driver[base + lf] += point_driver[mi.paired.face_points[kk]];
-        count[base + lf] += 1;
-      }
-    for (std::size_t f = base; f < base + nf; ++f)
-      id[f] = mi.paired.below + 1;
-    base += nf;
+    n_faces += mi.paired.face_corners.size() / mi.paired.corners_per_face;
+    n_points += mi.paired.face_corners.size();
   }
+  write_face_mesh(out, model, state, n_faces, n_points);
+  const FaceFields f = face_fields(model, state, n_faces);
   auto array = [&](const char *label, const std::vector<double> &data, unsigned int comps)
   {
     out << "<DataArray type=\"Float64\" Name=\"" << label << "\" NumberOfComponents=\"" << comps
         << "\" format=\"ascii\">\n";
-    for (std::size_t f = 0; f < n_faces; ++f)
+    for (std::size_t face = 0; face < n_faces; ++face)
     {
       for (unsigned int d = 0; d < comps; ++d)
-        out << (comps == 1 ? data[f] : (count[f] > 0 ? data[comps * f + d] / count[f] : 0.0))
-            << ' ';
+        out << data[comps * face + d] << ' ';
       out << '\n';
     }
     out << "</DataArray>\n";
   };
-  array("gap", gap, 3);
-  array("traction", traction, 3);
-  for (std::size_t f = 0; f < n_faces; ++f)
-    if (count[f] > 0)
-    {
-      damage[f] /= count[f];
-      debonded[f] /= count[f];
-      mixity[f] /= count[f];
-      driver[f] /= count[f];
-    }
-  array("damage", damage, 1);
-  // The law's damage driver, largest so far: kappa_max of Mi-Crisfield (eq. 12), d_max of
-  // Benzeggagh-Kenane.
-  array("kappa", driver, 1);
-  // Fraction of the face's points debonded, and the mode mixity G_II / (G_I + G_II) of the
-  // current gap (E_T g_T^2 / (E_N <g_N>^2 + E_T g_T^2)).
-  array("debonded", debonded, 1);
-  array("mode_mixity", mixity, 1);
-  array("interface", id, 1);
+  out << "<CellData>\n";
+  // Gap and traction in the local frame (normal, tangential 1, 2); damage (0 intact,
+  // 1 debonded); the law's damage driver, largest so far (kappa_max of Mi-Crisfield,
+  // eq. 12; d_max of Benzeggagh-Kenane); the fraction of the face's points debonded; the
+  // mode mixity G_II / (G_I + G_II) of the current gap, E_T g_T^2 / (E_N <g_N>^2 +
+  // E_T g_T^2); the interface number.
+  array("gap", f.gap, 3);
+  array("traction", f.traction, 3);
+  array("damage", f.damage, 1);
+  array("kappa", f.driver, 1);
+  array("debonded", f.debonded, 1);
+  array("mode_mixity", f.mixity, 1);
+  array("interface", f.id, 1);
   out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   file.commit();
 }

@@ -51,13 +51,6 @@ Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
 
 Model::~Model() = default;
 
-bool
-Model::is_debonding(const InterfaceSpec &spec)
-{
-  return spec.law == InterfaceSpec::Law::mi_crisfield ||
-         spec.law == InterfaceSpec::Law::benzeggagh_kenane;
-}
-
 void
 Model::build_plies()
 {
@@ -93,7 +86,7 @@ Model::make_interface(const unsigned int p) const
 {
   const InterfaceSpec &is = scene.interfaces[p];
   ModelInterface mi;
-  const bool debonding = is_debonding(is);
+  const bool debonding = is.debonding();
   mi.paired = pair_plies(*plies[p], *plies[p + 1],
                          is.nodal_quadrature ? InterfaceQuadrature::nodal : InterfaceQuadrature::gauss,
                          debonding);

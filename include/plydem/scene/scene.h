@@ -123,6 +123,13 @@ struct InterfaceSpec
   double friction = 0.3;           ///< Coulomb coefficient after debonding
   double contact_stiffness = 0;    ///< N/m^3; 0: the normal stiffness
   std::string initial_crack; ///< expression in x, y, z: points where it is non-zero start debonded
+
+  /// A law that damages and debonds (Mi-Crisfield or Benzeggagh-Kenane).
+  bool
+  debonding() const
+  {
+    return law == Law::mi_crisfield || law == Law::benzeggagh_kenane;
+  }
 };
 
 /// Hoffman plasticity (paper section 5) of the plies whose material has strengths.

@@ -133,10 +133,6 @@ public:
   unsigned int
   ply_of_node(unsigned int node) const;
 
-  /// An interface whose law is Mi-Crisfield or Benzeggagh-Kenane.
-  static bool
-  is_debonding(const InterfaceSpec &spec);
-
 private:
   void
   build_plies();
