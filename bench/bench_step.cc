@@ -1,5 +1,5 @@
 // Benchmark of the explicit step on an NX x NX x NZ plate of 1 mm x 1 mm x 0.125 mm
-// hexahedra, one cell per ply (the mesh of ../shared/bench/reference-hex8), degree 1,
+// hexahedra, one cell per ply (the mesh of bench/reference_hex8.cc), degree 1,
 // T300/976, random initial velocities as in the reference.
 //
 // usage: plydem_bench NX NZ STEPS THREADS free|tied|mi-crisfield [elastic|plastic|yielding]

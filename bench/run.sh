@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark of the explicit step against the baseline kernel of ../shared/bench, in one
+# Benchmark of the explicit step against the baseline kernel bench/reference_hex8.cc, in one
 # run on this machine. Prints 'ratio plydem/reference = X' (one thread, no interfaces),
 # the interface share of a step with every ply interface tied, the 2-thread speed-up and
 # the time per element-step from 10^3 to 10^6 cells. Quote the figures of one run.
@@ -7,7 +7,10 @@ set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/build.sh" > /dev/null
 bench="$top/build/plydem_bench"
-reference="$top/../shared/bench/reference-hex8"
+reference="$top/build/reference-hex8"
+# The baseline is a single file without dependencies, compiled as its numbers were measured.
+[ "$reference" -nt "$top/bench/reference_hex8.cc" ] ||
+  g++ -O3 -march=native -o "$reference" "$top/bench/reference_hex8.cc"
 us() { grep "per element-step" | head -n 1 | awk '{print $1}'; }
 ratio() { python3 -c "print(f'{$1 / $2:.3f}')"; }
 

@@ -2,7 +2,7 @@
 // their dissipated energy (G_Ic, G_IIc), unloading and reloading along the damaged
 // branch, proportional mixed-mode paths against the energy the law implies, contact in
 // compression without damage, and Coulomb friction (stick, slide at mu p, reversal).
-// Data: the AS4/PEEK interface of DCB-B (BENCHMARKS.md).
+// Data: the AS4/PEEK interface of DCB-B (doc/benchmarks.md).
 #include "test_tools.h"
 
 #include <plydem/interface/cohesive_law.h>

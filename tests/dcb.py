@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """DCB-A (prm/verification/dcb_a.prm, 1 mm cells) or DCB-B (prm/verification/dcb_b.prm,
 on the reference mesh of 1 mm cells and on one of 0.75 mm), against beam theory
-(../shared/verification/BENCHMARKS.md):
+(doc/benchmarks.md):
 - before growth the load follows corrected beam theory (Williams: a -> a + chi h);
 - the peak (load averaged over 0.5 mm bins of opening, about one period of the arms'
   first mode at the peak) lies within 10 % of the published FE peak for DCB-A (61.5 N);

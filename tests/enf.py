@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """ENF (prm/verification/enf.prm), mode II, against beam theory with the crack-tip
 correction of Wang & Williams (a -> a + 0.42 chi h, chi of the DCB) and the shear term
-of ../shared/verification/BENCHMARKS.md:
+of doc/benchmarks.md:
 - before growth the compliance C = (3 a^3 + 2 L^3) / (8 E11 b h^3) + 3 L / (10 b h G13);
 - the peak against P_c = sqrt(16 b^2 h^3 E11 G_IIc) / (3 a);
 - while the crack grows towards midspan, the load against the same formula at the

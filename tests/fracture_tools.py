@@ -55,6 +55,6 @@ def bins(x, columns, width):
 
 def williams_chi(E11, E22, G13):
     """Williams' crack-tip correction of beam theory, a -> a + chi h
-    (../shared/verification/BENCHMARKS.md)."""
+    (doc/benchmarks.md)."""
     gamma = 1.18 * math.sqrt(E11 * E22) / G13
     return math.sqrt(E11 / (11 * G13) * (3 - 2 * (gamma / (1 + gamma)) ** 2))

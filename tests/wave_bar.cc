@@ -1,6 +1,6 @@
 // 1D wave in a bar (uniaxial strain: lateral displacements held), velocity v0 imposed
 // at x = 0: the front reaches x after x / c with c = sqrt(C11 / rho), and the stress
-// behind it is rho c v0 (BENCHMARKS.md, explicit dynamics checks).
+// behind it is rho c v0 (doc/benchmarks.md, explicit dynamics).
 #include "test_tools.h"
 
 #include <vector>

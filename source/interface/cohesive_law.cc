@@ -17,7 +17,7 @@ positive(const double x)
 
 /**
  * Incremental Coulomb friction of a debonded point (replaces the closed form of eq. 19,
- * whose sign is wrong and which is path-independent; PAPER-NOTES.md): elastic stick
+ * whose sign is wrong and which is path-independent; doc/paper-notes.md): elastic stick
  * predictor alpha_T (g_T - slip), return to the cone |t_T| <= mu <-t_N> (eq. 10), slip
  * stored. Adds the frictional work.
  */
