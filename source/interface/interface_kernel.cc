@@ -6,20 +6,147 @@ namespace plydem
 {
 namespace
 {
-/// n = a x b / |a x b|.
-[[gnu::always_inline]] inline void
+/// n = a x b / |a x b|; returns |a x b|.
+[[gnu::always_inline]] inline double
 unit_normal(const double a[3], const double b[3], double n[3])
 {
   n[0] = a[1] * b[2] - a[2] * b[1];
   n[1] = a[2] * b[0] - a[0] * b[2];
   n[2] = a[0] * b[1] - a[1] * b[0];
-  const double s = 1 / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  const double s = 1 / length;
   for (int i = 0; i < 3; ++i)
     n[i] *= s;
+  return length;
+}
+
+[[gnu::always_inline]] inline double
+dot(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/// c = a x b.
+[[gnu::always_inline]] inline void
+cross(const double a[3], const double b[3], double c[3])
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/// What the frame of a debonding point is made of, kept for its virtual work.
+struct FrameGeometry
+{
+  double d[3];             ///< separation x_m - x_s (global)
+  double ar[3], as[3];     ///< current master tangents
+  double nm[3], nm_length; ///< master unit normal, |a_r x a_s|
+  double br[3], bs[3];     ///< current slave tangents (mid-surface frame)
+  double ns[3], ns_length; ///< slave unit normal, |b_r x b_s|
+  double sum_length;       ///< |n_m + n_s| (mid-surface frame)
+  double q_length;         ///< |a_r - (a_r . n) n|
+};
+
+/// Derivatives of the point's energy with respect to the face tangents through the
+/// frame: dU = F_ar . da_r + F_as . da_s + F_br . db_r + F_bs . db_s at fixed d.
+struct FrameForces
+{
+  double ar[3], as[3], br[3], bs[3];
+};
+
+/**
+ * The frame R = [n t1 t2] turns with the faces, so the energy U(g), g = R^T d - o,
+ * changes with the face tangents even at fixed separation d: dU = t . dR^T d. Forces
+ * t R alone leave this out; they are then conservative only for an isotropic law
+ * (t parallel to R^T d), and contact or friction with a tangential separation, or a
+ * mode-dependent damage in compression, pump energy in and out as the faces rotate
+ * (doc/theory.md §4b, "consistent frame forces"). With dt2 = dn x t1 + n x dt1,
+ *   t . dR^T d = dn . (t_N d + t_2 t1 x d) + dt1 . (t_1 d + t_2 d x n),
+ * and dn, dt1 follow from n = sign (n_m + n_s) / |n_m + n_s|, n_m = a_r x a_s / |.|,
+ * t1 = q / |q|, q = a_r - (a_r . n) n.
+ */
+[[gnu::always_inline]] inline void
+frame_forces(const FrameGeometry &g,
+             const double t[3],
+             const double n[3],
+             const double t1[3],
+             const double sign,
+             const bool mid_surface,
+             FrameForces &f)
+{
+  double a[3], b[3], c[3];
+  cross(t1, g.d, a);
+  cross(g.d, n, b);
+  for (int i = 0; i < 3; ++i)
+  {
+    a[i] = t[0] * g.d[i] + t[2] * a[i]; // coefficient of dn
+    b[i] = t[1] * g.d[i] + t[2] * b[i]; // coefficient of dt1
+  }
+  // dt1 = (I - t1 t1) dq / |q|, dq = da_r - (da_r . n) n - (a_r . dn) n - (a_r . n) dn.
+  const double bt = dot(b, t1);
+  for (int i = 0; i < 3; ++i)
+    b[i] = (b[i] - bt * t1[i]) / g.q_length;
+  const double bn = dot(b, n), an_r = dot(g.ar, n);
+  for (int i = 0; i < 3; ++i)
+  {
+    f.ar[i] = b[i] - bn * n[i];
+    a[i] -= bn * g.ar[i] + an_r * b[i];
+  }
+  // dn = sign (I - n n) d(n_m + n_s) / |n_m + n_s| (without the slave face: n = sign n_m).
+  const double an = dot(a, n), scale = sign / (mid_surface ? g.sum_length : 1.0);
+  for (int i = 0; i < 3; ++i)
+    a[i] = scale * (a[i] - (mid_surface ? an * n[i] : 0.0));
+  // dn_m = (I - n_m n_m) (da_r x a_s + a_r x da_s) / |a_r x a_s|, likewise n_s.
+  const double am = dot(a, g.nm);
+  for (int i = 0; i < 3; ++i)
+    c[i] = (a[i] - am * g.nm[i]) / g.nm_length;
+  double e[3];
+  cross(g.as, c, e);
+  for (int i = 0; i < 3; ++i)
+    f.ar[i] += e[i];
+  cross(c, g.ar, f.as);
+  if (!mid_surface)
+    return;
+  const double as_ = dot(a, g.ns);
+  for (int i = 0; i < 3; ++i)
+    c[i] = (a[i] - as_ * g.ns[i]) / g.ns_length;
+  cross(g.bs, c, f.br);
+  cross(c, g.br, f.bs);
+}
+
+/// Adds the slave face's unit normal at point p to @p n (the mid-surface frame) and
+/// keeps the slave tangents in @p frame; returns |b_r x b_s|.
+[[gnu::always_inline]] inline double
+add_slave_normal(const InterfacePoints &ip,
+                 const unsigned int p,
+                 const double *__restrict u,
+                 double n[3],
+                 FrameGeometry &frame)
+{
+  const unsigned int nf = ip.slave_face_per_point;
+  const std::size_t of = static_cast<std::size_t>(p) * nf;
+  double *br = frame.br, *bs = frame.bs;
+  for (int i = 0; i < 3; ++i)
+  {
+    br[i] = ip.slave_tangent_r[3 * p + i];
+    bs[i] = ip.slave_tangent_s[3 * p + i];
+  }
+  for (unsigned int c = 0; c < nf; ++c)
+    for (int i = 0; i < 3; ++i)
+    {
+      const double uc = u[3 * ip.slave_face_nodes[of + c] + i];
+      br[i] += ip.slave_face_dr[of + c] * uc;
+      bs[i] += ip.slave_face_ds[of + c] * uc;
+    }
+  const double length = unit_normal(br, bs, frame.ns);
+  for (int i = 0; i < 3; ++i)
+    n[i] += frame.ns[i];
+  return length;
 }
 
 /// Jump, frame and traction at point p; templated on the point's node counts (0:
-/// read them at run time).
+/// read them at run time). Debonding laws (Law::tracks_faces) also get what the frame
+/// is made of in @p frame, for its virtual work.
 // Forced inline: the force loop is the hot path of tied interfaces (measured: 2.6 x
 // slower as a call).
 template <int NS, int NM, class Law>
@@ -28,7 +155,8 @@ evaluate(const InterfacePoints &ip,
          Law &law,
          const unsigned int p,
          const double *__restrict u,
-         InterfacePointState &st)
+         InterfacePointState &st,
+         FrameGeometry &frame)
 {
   const int ns = NS > 0 ? NS : static_cast<int>(ip.slave_per_point);
   const int nm = NM > 0 ? NM : static_cast<int>(ip.master_per_point);
@@ -63,29 +191,24 @@ evaluate(const InterfacePoints &ip,
     for (int i = 0; i < 3; ++i)
       g[i] += ip.g0[3 * p + i];
   double n[3];
-  unit_normal(ar, as, n);
+  const double nm_length = unit_normal(ar, as, n);
+  if constexpr (Law::tracks_faces)
+  {
+    frame.nm_length = nm_length;
+    for (int i = 0; i < 3; ++i)
+    {
+      frame.d[i] = g[i];
+      frame.ar[i] = ar[i];
+      frame.as[i] = as[i];
+      frame.nm[i] = n[i];
+    }
+  }
   if (ip.slave_face_per_point > 0)
   {
     // Mid-surface normal: the mean of the master's and the slave face's unit normals.
-    const unsigned int nf = ip.slave_face_per_point;
-    const std::size_t of = static_cast<std::size_t>(p) * nf;
-    double br[3], bs[3], m[3];
-    for (int i = 0; i < 3; ++i)
-    {
-      br[i] = ip.slave_tangent_r[3 * p + i];
-      bs[i] = ip.slave_tangent_s[3 * p + i];
-    }
-    for (unsigned int c = 0; c < nf; ++c)
-      for (int i = 0; i < 3; ++i)
-      {
-        const double uc = u[3 * ip.slave_face_nodes[of + c] + i];
-        br[i] += ip.slave_face_dr[of + c] * uc;
-        bs[i] += ip.slave_face_ds[of + c] * uc;
-      }
-    unit_normal(br, bs, m);
-    for (int i = 0; i < 3; ++i)
-      n[i] += m[i];
-    const double nn = 1 / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    frame.ns_length = add_slave_normal(ip, p, u, n, frame);
+    frame.sum_length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    const double nn = 1 / frame.sum_length;
     for (int i = 0; i < 3; ++i)
       n[i] *= nn;
   }
@@ -95,16 +218,11 @@ evaluate(const InterfacePoints &ip,
   {
     // Where the slave point lies on the master face's unit coordinates: x_s - x_m =
     // a_r dr + a_s ds in the least-squares sense (the metric of the tangents).
-    const double grr = ar[0] * ar[0] + ar[1] * ar[1] + ar[2] * ar[2],
-                 grs = ar[0] * as[0] + ar[1] * as[1] + ar[2] * as[2],
-                 gss = as[0] * as[0] + as[1] * as[1] + as[2] * as[2];
-    const double hr = -(g[0] * ar[0] + g[1] * ar[1] + g[2] * ar[2]),
-                 hs = -(g[0] * as[0] + g[1] * as[1] + g[2] * as[2]);
+    const double grr = dot(ar, ar), grs = dot(ar, as), gss = dot(as, as);
+    const double hr = -dot(g, ar), hs = -dot(g, as);
     const double det = grr * gss - grs * grs;
-    // A tenth of the face: the lever arm of the slip about the partner point stays
-    // small, so the normal gap is measured (nearly) at the closest point and the
-    // contact force stays conservative; and a point on a face edge (every nodal point)
-    // does not flip between neighbours.
+    // A tenth of the face: the partner point stays near the closest point, and a point
+    // on a face edge (every nodal point) does not flip between neighbours.
     constexpr double drift = 0.1;
     st.off_partner =
         std::abs(gss * hr - grs * hs) > drift * det || std::abs(grr * hs - grs * hr) > drift * det;
@@ -112,18 +230,20 @@ evaluate(const InterfacePoints &ip,
   // t1: the master tangent a_r in the plane normal to n (already normal to n_m).
   if (ip.slave_face_per_point > 0)
   {
-    const double an = ar[0] * n[0] + ar[1] * n[1] + ar[2] * n[2];
+    const double an = dot(ar, n);
     for (int i = 0; i < 3; ++i)
       ar[i] -= an * n[i];
   }
-  const double nar = 1 / std::sqrt(ar[0] * ar[0] + ar[1] * ar[1] + ar[2] * ar[2]);
+  const double q_length = std::sqrt(dot(ar, ar));
+  frame.q_length = q_length;
+  const double nar = 1 / q_length;
   for (int i = 0; i < 3; ++i)
     ar[i] *= nar;
-  const double t2[3] = {n[1] * ar[2] - n[2] * ar[1], n[2] * ar[0] - n[0] * ar[2],
-                        n[0] * ar[1] - n[1] * ar[0]};
-  st.gap[0] = g[0] * n[0] + g[1] * n[1] + g[2] * n[2];
-  st.gap[1] = g[0] * ar[0] + g[1] * ar[1] + g[2] * ar[2];
-  st.gap[2] = g[0] * t2[0] + g[1] * t2[1] + g[2] * t2[2];
+  double t2[3];
+  cross(n, ar, t2);
+  st.gap[0] = dot(g, n);
+  st.gap[1] = dot(g, ar);
+  st.gap[2] = dot(g, t2);
   if (ip.separated)
     for (int i = 0; i < 3; ++i)
       st.gap[i] -= ip.offset[3 * p + i];
@@ -135,6 +255,42 @@ evaluate(const InterfacePoints &ip,
     st.tangent2[i] = t2[i];
   }
   return energy;
+}
+
+/// Adds the virtual work of the frame's rotation (frame_forces) at point p, times its
+/// weight @p w, to the nodes of the faces that make the frame.
+template <int NM>
+[[gnu::always_inline]] inline void
+add_frame_forces(const InterfacePoints &ip,
+                 const unsigned int p,
+                 const double w,
+                 const FrameGeometry &frame,
+                 const InterfacePointState &st,
+                 double *__restrict force)
+{
+  const bool mid_surface = ip.slave_face_per_point > 0;
+  FrameForces f;
+  frame_forces(frame, st.traction, st.normal, st.tangent1, ip.normal_sign, mid_surface, f);
+  const int nm = NM > 0 ? NM : static_cast<int>(ip.master_per_point);
+  const std::size_t o = static_cast<std::size_t>(p) * nm;
+  for (int b = 0; b < nm; ++b)
+  {
+    double *fm = force + 3 * ip.master_nodes[o + b];
+    const double dr = w * ip.master_dr[o + b], ds = w * ip.master_ds[o + b];
+    for (int i = 0; i < 3; ++i)
+      fm[i] += dr * f.ar[i] + ds * f.as[i];
+  }
+  if (!mid_surface)
+    return;
+  const unsigned int nf = ip.slave_face_per_point;
+  const std::size_t of = static_cast<std::size_t>(p) * nf;
+  for (unsigned int c = 0; c < nf; ++c)
+  {
+    double *fs = force + 3 * ip.slave_face_nodes[of + c];
+    const double dr = w * ip.slave_face_dr[of + c], ds = w * ip.slave_face_ds[of + c];
+    for (int i = 0; i < 3; ++i)
+      fs[i] += dr * f.br[i] + ds * f.bs[i];
+  }
 }
 
 template <int NS, int NM, class Law>
@@ -152,10 +308,14 @@ forces(const InterfacePoints &ip,
   for (unsigned int p = begin; p < end; ++p)
   {
     InterfacePointState st;
+    FrameGeometry frame{};
     const double w = ip.weight[p];
-    energy += w * evaluate<NS, NM>(ip, law, p, u, st);
+    energy += w * evaluate<NS, NM>(ip, law, p, u, st, frame);
     if constexpr (Law::tracks_faces)
+    {
       law.track(p, st.off_partner);
+      add_frame_forces<NM>(ip, p, w, frame, st, force);
+    }
     double t[3];
     for (int i = 0; i < 3; ++i)
       t[i] = w * (st.traction[0] * st.normal[i] + st.traction[1] * st.tangent1[i] +
@@ -297,8 +457,9 @@ interface_point_state(const InterfacePoints &ip,
                       const double *u)
 {
   InterfacePointState st;
+  FrameGeometry frame{};
   Tie tie{law};
-  evaluate<0, 0>(ip, tie, p, u, st);
+  evaluate<0, 0>(ip, tie, p, u, st, frame);
   return st;
 }
 
@@ -312,8 +473,9 @@ interface_point_state(const InterfacePoints &ip,
   // Evaluated on a copy of the history: output does not advance it.
   InterfacePointState st;
   InterfaceTotals totals;
+  FrameGeometry frame{};
   Debonding law{parameters, &state, p, ip.weight.data(), totals};
-  evaluate<0, 0>(ip, law, p, u, st);
+  evaluate<0, 0>(ip, law, p, u, st, frame);
   return st;
 }
 void
