@@ -19,7 +19,11 @@ positive(const double x)
  * Incremental Coulomb friction of a debonded point (replaces the closed form of eq. 19,
  * whose sign is wrong and which is path-independent; doc/paper-notes.md): elastic stick
  * predictor alpha_T (g_T - slip), return to the cone |t_T| <= mu <-t_N> (eq. 10), slip
- * stored. Adds the frictional work.
+ * stored. Adds the frictional work ½ (t_old + t_new) . d slip: with the stick energy
+ * ½ |t|² / alpha_T this is exactly the work ½ (t_old + t_new) . d g_T of the step (the
+ * trapezoid of central differences), where t_new . d slip alone would create
+ * ½ (t_new - t_old) . d slip whenever the pressure, and so the cone, grows while the
+ * point slides (impact).
  */
 void
 friction(const CohesiveParameters &p,
@@ -42,7 +46,7 @@ friction(const CohesiveParameters &p,
     {
       const double tk = scale * trial[k];
       const double new_slip = gap[1 + k] - tk / p.contact_shear;
-      s.friction_work += tk * (new_slip - s.slip[k]);
+      s.friction_work += 0.5 * (tk + s.last_shear_traction[k]) * (new_slip - s.slip[k]);
       s.slip[k] = new_slip;
       trial[k] = tk;
     }
@@ -50,6 +54,27 @@ friction(const CohesiveParameters &p,
   t[1] = trial[0];
   t[2] = trial[1];
   stored += 0.5 * (t[1] * t[1] + t[2] * t[2]) / p.contact_shear;
+}
+
+/// The released energy of a step in which the secant stiffness E drops by E dS: the
+/// product of the old and the new gap (positive parts in the normal direction, the dot
+/// product of the tangential gaps), not their mean square. With the stored energy
+/// ½ (1 - S) E g² this is exactly the trapezoidal work of the step,
+///   ½ (t_old + t_new) (g_new - g_old) = ½ (1 - S_new) E g_new² - ½ (1 - S_old) E g_old²
+///                                      + ½ E (S_new - S_old) g_old g_new,
+/// while the mean square ½ (g_old² + g_new²) records ¼ E dS (g_new - g_old)² more than the
+/// step does: energy created at every point that softens while its gap moves fast.
+struct GapProducts
+{
+  double normal;     ///< E_N <g_N,old> <g_N>
+  double tangential; ///< E_T g_T,old . g_T
+};
+
+GapProducts
+gap_products(const CohesiveParameters &p, const double gap[3], const double old[3])
+{
+  return {p.stiffness_normal * positive(gap[0]) * positive(old[0]),
+          p.stiffness_shear * (gap[1] * old[1] + gap[2] * old[2])};
 }
 } // namespace
 
@@ -85,10 +110,7 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
   const double gn = gap[0], gt = std::hypot(gap[1], gap[2]);
   const double energy_n = p.stiffness_normal * positive(gn) * positive(gn);
   const double energy_t = p.stiffness_shear * gt * gt;
-  // E g^2 at the middle of the step (mean of the old and the new value).
-  const double gn_old = s.last_gap[0], gt_old = std::hypot(s.last_gap[1], s.last_gap[2]);
-  const double mid_n = 0.5 * (energy_n + p.stiffness_normal * positive(gn_old) * positive(gn_old));
-  const double mid_t = 0.5 * (energy_t + p.stiffness_shear * gt_old * gt_old);
+  const GapProducts mid = gap_products(p, gap, s.last_gap);
   for (int i = 0; i < 3; ++i)
     s.last_gap[i] = gap[i];
   r.mode_mixity = energy_n + energy_t > 0 ? energy_t / (energy_n + energy_t) : 0.0;
@@ -110,7 +132,8 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
       };
       const double sn = S(k, rn), st = S(k, rt);
       // Released energy: the secant stiffness drops by E dS over the step.
-      s.dissipated += 0.5 * (mid_n * (sn - S(k_old, rn)) + mid_t * (st - S(k_old, rt)));
+      s.dissipated +=
+          0.5 * (mid.normal * (sn - S(k_old, rn)) + mid.tangential * (st - S(k_old, rt)));
       s.damage_driver = k;
       factor_n = 1 - sn;
       factor_t = 1 - st;
@@ -141,7 +164,7 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
       const double d_new =
           dm <= dm0 ? 0.0 : (dm >= dmf ? 1.0 : dmf * (dm - dm0) / (dm * (dmf - dm0)));
       const double d = std::max(s.damage_driver, d_new);
-      s.dissipated += 0.5 * (mid_n + mid_t) * (d - s.damage_driver);
+      s.dissipated += 0.5 * (mid.normal + mid.tangential) * (d - s.damage_driver);
       s.damage_driver = d;
       factor_n = factor_t = 1 - d;
       r.damage = d;
@@ -154,6 +177,8 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
       r.traction[1] = factor_t * p.stiffness_shear * gap[1];                 // eq. 19
       r.traction[2] = factor_t * p.stiffness_shear * gap[2];
       r.stored_energy += 0.5 * (factor_n * energy_n + factor_t * energy_t);
+      s.last_shear_traction[0] = r.traction[1];
+      s.last_shear_traction[1] = r.traction[2];
       return r;
     }
     // Debonded now: stick starts from the tangential gap reached at failure (the role
@@ -164,6 +189,8 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
   r.damage = 1;
   r.traction[0] = contact;
   friction(p, gap, contact, s, r.traction, r.stored_energy);
+  s.last_shear_traction[0] = r.traction[1];
+  s.last_shear_traction[1] = r.traction[2];
   return r;
 }
 

@@ -482,24 +482,42 @@ repair_point(const PairedInterface &pairing,
     return project_on_face(nm, pairing.master_node_unit.data(), pairing.master_degree,
                            ip.triangle_faces, xyz.data(), xs, r, s, distance);
   };
+  // How far a foot lies outside its face, in unit-face coordinates.
+  auto outside = [&](double r, double s)
+  {
+    if (ip.triangle_faces)
+      return std::max({0.0, -r, -s, r + s - 1});
+    return std::max({0.0, -r, r - 1, -s, s - 1});
+  };
+  // A foot up to a tenth of a face beyond the master ply's boundary still counts: at a
+  // boundary the other ply shares (a symmetry plane, a clamped edge) a point that opens
+  // or closes under a tilted face projects just outside it, and dropping its contact
+  // lets the plies pass through each other until it comes back with a penetration of
+  // stored energy out of nothing (doc/theory.md §4a). The same tenth as the slide check.
+  constexpr double edge_tolerance = 0.1;
   unsigned int best = numbers::invalid_unsigned_int;
-  double best_r = 0, best_s = 0, best_d = std::numeric_limits<double>::max();
+  double best_r = 0, best_s = 0, best_d = std::numeric_limits<double>::max(),
+         best_out = std::numeric_limits<double>::max();
   auto consider = [&](unsigned int f)
   {
     double r, s, d;
-    if (project_current(f, r, s, d) && d < best_d)
+    project_current(f, r, s, d);
+    // Faces that hold the foot first (out = 0), the nearest of them; then the least outside.
+    const double out = outside(r, s);
+    if (out <= edge_tolerance && (out < best_out || (out == best_out && d < best_d)))
     {
       best = f;
       best_r = r;
       best_s = s;
       best_d = d;
+      best_out = out;
     }
   };
   // The partner face first, then the faces sharing a node with it: a point slides a
   // fraction of a face per step, so it cannot have gone further.
   const unsigned int current = ip.master_face[p];
   consider(current);
-  if (best == numbers::invalid_unsigned_int)
+  if (best_out > 0)
   {
     std::vector<unsigned int> near;
     for (unsigned int b = 0; b < nm; ++b)

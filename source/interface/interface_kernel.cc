@@ -396,8 +396,10 @@ struct Debonding
     CohesiveState &s = state[p - first];
     if (s.past_edge)
     {
-      // Slid past the edge of the other ply: nothing to touch.
+      // Slid past the edge of the other ply: nothing to touch (and no traction to
+      // start the frictional work from when it comes back).
       t[0] = t[1] = t[2] = 0;
+      s.last_shear_traction[0] = s.last_shear_traction[1] = 0;
       return 0;
     }
     const double fracture = s.dissipated, friction = s.friction_work;

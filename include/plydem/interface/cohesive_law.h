@@ -49,9 +49,13 @@ struct CohesiveState
   double slip[2] = {0, 0};  ///< stored tangential slip once debonded
   double dissipated = 0;    ///< fracture energy released so far, J/m^2
   double friction_work = 0; ///< J/m^2
-  /// Gap of the previous call: the release over a step is recorded with the mean of the
-  /// old and new squared gaps (second order; a dynamic jump can open a gap fast).
+  /// Gap of the previous call: the release over a step is the secant stiffness lost
+  /// times the product of the old and the new gap, the work the central-difference
+  /// step actually does on the point (doc/theory.md §4b, "Energy").
   double last_gap[3] = {0, 0, 0};
+  /// Tangential traction of the previous call (zero while past the edge): the
+  /// frictional work of a step is the trapezoid of the traction over the slip.
+  double last_shear_traction[2] = {0, 0};
   /// Set by the interface kernel when the point has slid away from its partner point;
   /// the solver re-pairs it and clears the flag.
   bool repair = false;

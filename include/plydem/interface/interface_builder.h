@@ -57,7 +57,9 @@ pair_plies(const Ply &below, const Ply &above, InterfaceQuadrature quadrature, b
  * partner face, then on the faces that share a node with it (a point slides a fraction
  * of a face per step); the master nodes, shape values and derivatives, reference
  * tangents and g0 follow the new partner, and the offset is reset so that the local gap
- * does not jump. Returns false (and changes nothing) when none holds the projection:
+ * does not jump. A foot up to a tenth of a face outside the master ply's boundary is
+ * accepted (on the extended face), so that points on a boundary both plies share keep
+ * their contact. Returns false (and changes nothing) when none holds the projection:
  * the point has slid past the edge of the master ply. @p fresh (a point coming back over
  * the master ply): the gap starts from the new pair's separation, tangential part zero.
  */
