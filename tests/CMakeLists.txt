@@ -31,6 +31,7 @@ add_test(NAME beam_plasticity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOUR
 set_tests_properties(beam_plasticity PROPERTIES PROCESSORS 2)
 plydem_test(cohesive_law)
 plydem_test(debonding_block)
+plydem_test(interface_frame)
 plydem_test(face_shape)
 # Fracture mechanics benchmarks (minutes each; one core per run).
 add_test(NAME dcb_a COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dcb.py A

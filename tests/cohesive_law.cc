@@ -7,6 +7,11 @@
 
 #include <plydem/interface/cohesive_law.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
 using namespace plydem;
 using namespace plydem::test;
 
@@ -68,6 +73,118 @@ work(const CohesiveParameters &p,
       *peak = std::max(*peak, std::hypot(std::hypot(r.traction[0], r.traction[1]), r.traction[2]));
   }
   return w;
+}
+/// What audit() finds along a path.
+struct Audit
+{
+  double worst_step = 0; ///< largest |work - recorded| of a step / the scale of the path
+  double work = 0;       ///< sum of the steps' work
+  double recorded = 0;   ///< change of stored + released + frictional over the path
+  bool debonded = false;
+};
+
+/// Steps a point through the gaps of @p path and compares, step by step, the work the
+/// central-difference step does on it, ½ (t_old + t_new) . (g_new - g_old), with the
+/// change of stored energy plus released fracture energy plus frictional work.
+Audit
+audit(const CohesiveParameters &p, const std::vector<std::array<double, 3>> &path)
+{
+  Audit a;
+  CohesiveState s;
+  auto r = cohesive_traction(p, path[0].data(), s);
+  const double start = r.stored_energy + s.dissipated + s.friction_work;
+  double recorded = start, scale = 0;
+  std::vector<double> mismatch;
+  for (std::size_t k = 1; k < path.size(); ++k)
+  {
+    const auto next = cohesive_traction(p, path[k].data(), s);
+    double w = 0;
+    for (int i = 0; i < 3; ++i)
+      w += 0.5 * (r.traction[i] + next.traction[i]) * (path[k][i] - path[k - 1][i]);
+    const double now = next.stored_energy + s.dissipated + s.friction_work;
+    mismatch.push_back(std::abs(w - (now - recorded)));
+    a.work += w;
+    recorded = now;
+    r = next;
+    scale = std::max({scale, std::abs(a.work), now});
+  }
+  for (const double m : mismatch)
+    a.worst_step = std::max(a.worst_step, m / scale);
+  a.recorded = recorded - start;
+  a.debonded = s.debonded;
+  return a;
+}
+
+/// A dynamic-looking path: @p base plus a shear that reverses every @p half steps with
+/// an amplitude growing linearly to @p shear, over @p cycles, with a deterministic
+/// jitter of a fifth of a step in the shear and of a fifth of base[0] in the normal gap.
+std::vector<std::array<double, 3>>
+reversing_path(const double base[3], double shear, unsigned int cycles, unsigned int half)
+{
+  std::vector<std::array<double, 3>> path;
+  unsigned int seed = 12345;
+  auto jitter = [&]
+  {
+    seed = 1103515245u * seed + 12345u;
+    return (double((seed >> 8) % 1000) / 1000 - 0.5) * 0.2;
+  };
+  const unsigned int n = 2 * cycles * half;
+  for (unsigned int k = 0; k <= n; ++k)
+  {
+    const double amplitude = shear * double(k) / n;
+    const double phase = std::sin(M_PI * double(k) / half);
+    const double step = shear / half;
+    // The normal gap keeps the sign of base[0]: no step across g_N = 0 (checked apart).
+    path.push_back(
+        {{base[0] * (1 + 0.3 * std::cos(0.37 * k) + jitter()), amplitude * phase + jitter() * step,
+          0.4 * amplitude * std::cos(M_PI * double(k) / (1.7 * half)) + jitter() * step}});
+  }
+  return path;
+}
+
+/// Non-proportional, reversing and compressive paths in coarse steps: the records must
+/// add up to the work of every step (to round-off), which a record with the mean square
+/// of the gaps, or a frictional work at the end traction only, does not.
+void
+check_energy_identity(const CohesiveParameters &p, const std::string &n)
+{
+  // Opening kept positive (no step across g_N = 0), shear reversing to 3 x its final gap.
+  const double open[3] = {0.5 * p.g0_normal, 0, 0};
+  const Audit a = audit(p, reversing_path(open, 3 * p.gmax_shear, 6, 12));
+  check(a.debonded, n + ", reversing mixed-mode path: debonded");
+  check_below(n + ", reversing mixed-mode path in 144 steps: largest step mismatch of work and "
+                  "stored + released + frictional / energy of the path",
+              a.worst_step, 1e-12);
+  check_relative(n + ", reversing mixed-mode path: work = stored + released + frictional (J/m^2)",
+                 a.recorded, a.work, 1e-12);
+  // In compression (pressure varying by +-30 %): shear damage, debonding, then Coulomb
+  // friction with the cone growing and shrinking while the point slides back and forth.
+  const double pressed[3] = {-2 * p.g0_normal, 0, 0};
+  const Audit c = audit(p, reversing_path(pressed, 4 * p.gmax_shear, 8, 10));
+  check(c.debonded, n + ", compressive reversing path: debonded");
+  check_below(n + ", compressive reversing path with friction in 160 steps: largest step "
+                  "mismatch / energy of the path",
+              c.worst_step, 1e-12);
+  check_relative(n + ", compressive reversing path: work = stored + released + frictional (J/m^2)",
+                 c.recorded, c.work, 1e-12);
+  // The one step the records cannot follow: across g_N = 0 between the damaged opening
+  // stiffness k_a and the contact penalty k_b, whose trapezoid differs from the change
+  // of stored energy by ½ (k_a - k_b) g_a g_b (doc/theory.md §4b).
+  CohesiveState s;
+  const double damaged[3] = {0, 0.8 * p.gmax_shear, 0};
+  const double back[3] = {0, 0.5 * p.g0_shear, 0};
+  work(p, s, damaged, damaged, 1);
+  const double ga[3] = {0.5 * p.g0_normal, 0.5 * p.g0_shear, 0},
+               gb[3] = {-0.5 * p.g0_normal, 0.5 * p.g0_shear, 0};
+  work(p, s, back, ga, 1);
+  const double before = cohesive_traction(p, ga, s).stored_energy;
+  const double ka = cohesive_traction(p, ga, s).traction[0] / ga[0];
+  const double ta = ka * ga[0], tb = cohesive_traction(p, gb, s).traction[0];
+  const double after = cohesive_traction(p, gb, s).stored_energy;
+  const double kb = tb / gb[0];
+  const double w = 0.5 * (ta + tb) * (gb[0] - ga[0]);
+  check_relative(n + ", a step across g_N = 0: work - stored change = ½ (k_a - k_b) g_a g_b",
+                 w - (after - before), 0.5 * (ka - kb) * ga[0] * gb[0], 1e-9);
 }
 } // namespace
 
@@ -146,6 +263,7 @@ main()
                      w, proportional_fracture_energy(p, r), 1e-6);
       check(s.debonded, n + fmt(", proportional path %g: debonded", r));
     }
+    check_energy_identity(p, n);
     // Compression: the contact penalty, no damage, nothing dissipated.
     {
       CohesiveState s;
@@ -171,13 +289,18 @@ main()
       g[1] = g_fail + 0.5 * limit / p.contact_shear;
       t = cohesive_traction(p, g, s).traction[1];
       check_relative(n + ", friction: stick below mu p (Pa)", t, 0.5 * limit, 1e-9);
-      // Slide at exactly mu p.
-      g[1] = g_fail + 10 * limit / p.contact_shear;
+      // Slide at exactly mu p, in small steps: the frictional work of a step is the
+      // trapezoid of the traction over its slip, mu p x slip once it slides.
+      const double from[3] = {gn, g[1], 0}, to[3] = {gn, g_fail + 10 * limit / p.contact_shear, 0};
+      work(p, s, from, to, 9500);
+      g[1] = to[1];
       t = cohesive_traction(p, g, s).traction[1];
       check_relative(n + ", friction: sliding at mu p (Pa)", t, limit, 1e-12);
       const double w_slide = s.friction_work;
+      // 1e-6: the step that goes from stick to sliding counts half its slip at the
+      // traction it starts from.
       check_relative(n + ", friction: work of sliding mu p x slip (J/m^2)", w_slide,
-                     limit * 9 * limit / p.contact_shear, 1e-9);
+                     limit * 9 * limit / p.contact_shear, 1e-6);
       // Reversal: elastic unloading first, then sliding the other way at -mu p.
       g[1] -= 1.0 * limit / p.contact_shear;
       t = cohesive_traction(p, g, s).traction[1];
