@@ -22,6 +22,10 @@ add_test(NAME command_line COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_
 # The quick-start scene: runs, completes, and keeps its energy balance within 1 %.
 add_test(NAME quickstart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_scene_check.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR}/prm/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/quickstart 0.01)
+# The quick-start plate coming apart under 4 x and 10 x pulses and other variants:
+# the energy balance within 0.5 % (about a minute on one core).
+add_test(NAME energy_under_damage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/energy_under_damage.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/energy_under_damage)
 plydem_test(boundary_conditions)
 plydem_test(hoffman_point)
 plydem_test(hoffman_cell)
