@@ -19,7 +19,9 @@
  * is stress-free and a rigid rotation leaves the gap unchanged whatever g0. The law turns the local
  * gap into a local traction; the traction times the point's area weight acts on the
  * slave nodes (+) and the master nodes (-), equal and opposite, so momentum is
- * conserved.
+ * conserved. On debonding interfaces the nodes of both faces also get the forces of the
+ * frame's rotation, t . dR^T d (doc/theory.md §4b), so that the forces are the gradient of
+ * the point's energy whatever its law does (contact, friction, damage in compression).
  */
 #include <plydem/interface/cohesive_law.h>
 
@@ -139,6 +141,8 @@ struct InterfaceTotals
 /**
  * The same with a debonding law (Mi-Crisfield or Benzeggagh-Kenane with contact and
  * friction): advances the history @p state of points [begin, end) (call once per step).
+ * The forces include those of the rotation of the local frame with the faces, so they
+ * are the gradient of the stored energy at the point's history.
  */
 InterfaceTotals
 add_debonding_interface_forces(const InterfacePoints &points,
