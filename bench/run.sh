@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark of the explicit step against the baseline kernel bench/reference_hex8.cc, in one
+# Benchmark of the explicit step against the baseline kernel of ../shared/bench, in one
 # run on this machine. Prints 'ratio plydem/reference = X' (one thread, no interfaces),
 # the interface share of a step with every ply interface tied, the 2-thread speed-up and
 # the time per element-step from 10^3 to 10^6 cells. Quote the figures of one run.
@@ -7,25 +7,28 @@ set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/build.sh" > /dev/null
 bench="$top/build/plydem_bench"
-reference="$top/build/reference-hex8"
-# The baseline is a single file without dependencies, compiled as its numbers were measured.
-[ "$reference" -nt "$top/bench/reference_hex8.cc" ] ||
-  g++ -O3 -march=native -o "$reference" "$top/bench/reference_hex8.cc"
+reference="$top/../shared/bench/reference-hex8"
+if [ ! -x "$reference" ]; then
+  # Without the baseline kernel beside the repository the ratios are left out.
+  echo "note: $reference not found: the comparison with the baseline kernel is skipped"
+  reference=""
+fi
 us() { grep "per element-step" | head -n 1 | awk '{print $1}'; }
 ratio() { python3 -c "print(f'{$1 / $2:.3f}')"; }
 
 echo "== 100 x 100 x 8 hexahedra, degree 1, 50 steps"
-ref=$("$reference" 100 8 50 | us)
+ref=""
+[ -n "$reference" ] && ref=$("$reference" 100 8 50 | us)
 free1=$("$bench" 100 8 50 1 free | us)
 tied_out=$("$bench" 100 8 50 1 tied)
 tied1=$(echo "$tied_out" | us)
 share=$(echo "$tied_out" | grep "interface forces" | sed 's/.*, \([0-9.]*\) % of the step.*/\1/')
 free2=$("$bench" 100 8 50 2 free | us)
 tied2=$("$bench" 100 8 50 2 tied | us)
-echo "reference-hex8          $ref us per element-step"
+[ -n "$ref" ] && echo "reference-hex8          $ref us per element-step"
 echo "plydem, no interfaces   $free1 us (1 thread)   $free2 us (2 threads)"
 echo "plydem, all tied        $tied1 us (1 thread)   $tied2 us (2 threads)"
-echo "ratio plydem/reference = $(ratio "$free1" "$ref")"
+[ -n "$ref" ] && echo "ratio plydem/reference = $(ratio "$free1" "$ref")"
 echo "interface forces: $share % of a step with every ply interface tied (1 thread)"
 echo "2-thread speed-up: $(ratio "$free1" "$free2") (no interfaces), $(ratio "$tied1" "$tied2") (tied)"
 debond_out=$("$bench" 100 8 50 1 mi-crisfield)
@@ -38,8 +41,9 @@ for nx in 11 35 112 354; do
   steps=$((20000000 / (nx * nx * 8) + 5))
   [ "$steps" -gt 2000 ] && steps=2000
   out=$("$bench" "$nx" 8 "$steps" 1 free)
-  r=$("$reference" "$nx" 8 "$steps" | us)
-  echo "$nx x $nx x 8 = $((nx * nx * 8)) cells: plydem $(echo "$out" | us) us, reference $r us"
+  r="(no baseline)"
+  [ -n "$reference" ] && r="$("$reference" "$nx" 8 "$steps" | us) us"
+  echo "$nx x $nx x 8 = $((nx * nx * 8)) cells: plydem $(echo "$out" | us) us, reference $r"
 done
 
 echo "== Hoffman plasticity, 100 x 100 x 8, no interfaces, 1 thread"

@@ -305,6 +305,8 @@ Run::finish(const int code, const std::string &status, const std::string &messag
   // The largest imbalance of the run against the largest energy of the run.
   facts.max_balance_fraction =
       state.energies.largest > 0 ? state.max_balance_abs / state.energies.largest : 0.0;
+  // More than 1 % of the largest energy unaccounted for: not to be trusted unseen.
+  facts.balance_warning = facts.max_balance_fraction > balance_warning_limit;
   write_summary(out.directory + "/summary.json", *model, state, solver->n_threads(), facts);
   if (!options.quiet)
     log << "plydem: " << status << ": " << state.n_steps << " steps in "
@@ -312,6 +314,11 @@ Run::finish(const int code, const std::string &status, const std::string &messag
         << format_number(100 * state.energies.balance_fraction()) << " % (max "
         << format_number(100 * facts.max_balance_fraction) << " %); output in " << out.directory
         << "/" << std::endl;
+  if (facts.balance_warning)
+    log << "plydem: WARNING: energy balance error "
+        << format_number(100 * facts.max_balance_fraction) << " % exceeds "
+        << format_number(100 * balance_warning_limit) << " % of the largest energy of the run"
+        << std::endl;
   return code;
 }
 

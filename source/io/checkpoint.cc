@@ -25,7 +25,7 @@ constexpr unsigned int user_block = 512;
 constexpr const char *magic = "plydem checkpoint, format 1";
 
 // The point history is written field by field; a new field must be added here too.
-static_assert(sizeof(CohesiveState) == 80,
+static_assert(sizeof(CohesiveState) == 96,
               "CohesiveState changed: update points_of and points_from");
 
 std::uint64_t
@@ -167,7 +167,7 @@ energies_from(const std::vector<double> &v)
   return e;
 }
 
-constexpr unsigned int point_fields = 11;
+constexpr unsigned int point_fields = 13;
 
 std::vector<double>
 points_of(const std::vector<CohesiveState> &points)
@@ -177,7 +177,8 @@ points_of(const std::vector<CohesiveState> &points)
   for (const auto &p : points)
     d.insert(d.end(), {p.damage_driver, double(p.debonded), p.slip[0], p.slip[1], p.dissipated,
                        p.friction_work, p.last_gap[0], p.last_gap[1], p.last_gap[2],
-                       double(p.repair), double(p.past_edge)});
+                       p.last_shear_traction[0], p.last_shear_traction[1], double(p.repair),
+                       double(p.past_edge)});
   return d;
 }
 
@@ -197,8 +198,10 @@ points_from(const std::vector<double> &d)
     p.friction_work = x[5];
     for (unsigned int k = 0; k < 3; ++k)
       p.last_gap[k] = x[6 + k];
-    p.repair = x[9] != 0;
-    p.past_edge = x[10] != 0;
+    p.last_shear_traction[0] = x[9];
+    p.last_shear_traction[1] = x[10];
+    p.repair = x[11] != 0;
+    p.past_edge = x[12] != 0;
   }
   return points;
 }

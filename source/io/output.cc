@@ -553,7 +553,8 @@ write_summary(const std::string &path,
     }
   out << "],\n"
       << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
-      << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << "\n"
+      << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << ",\n"
+      << "  \"balance_warning\": " << (facts.balance_warning ? "true" : "false") << "\n"
       << "}\n";
   file.commit();
 }

@@ -67,6 +67,9 @@ private:
 std::array<double, 3>
 interface_totals(const Model &model, const State &state, unsigned int k);
 
+/// Largest balance error (fraction of the largest energy) a run passes without a warning.
+constexpr double balance_warning_limit = 0.01;
+
 /// Facts of a finished (or failed) run for summary.json.
 struct RunFacts
 {
@@ -74,6 +77,8 @@ struct RunFacts
   std::string message;
   double wall_seconds = 0;
   double max_balance_fraction = 0;
+  /// The largest energy balance error of the run exceeded balance_warning_limit.
+  bool balance_warning = false;
 };
 
 void
