@@ -1,7 +1,7 @@
-// The face shape functions of the re-pairing path (interface_kernel.h face_shape, no
+// The face shape functions of the re-pairing path (face_geometry.h face_shape, no
 // element library) against deal.II's FE_Q and FE_WedgeP of degree 1 and 2 on the bottom
 // face z = 0 of the unit cell: values and both derivatives at scattered points.
-#include <plydem/interface/interface_kernel.h>
+#include <plydem/interface/face_geometry.h>
 
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_wedge_p.h>

@@ -1,11 +1,7 @@
+#include <plydem/interface/face_geometry.h>
 #include <plydem/interface/interface_builder.h>
-#include <plydem/solver/ply.h>
 
-#include <deal.II/base/quadrature_lib.h>
-#include <deal.II/fe/fe.h>
-#include <deal.II/fe/fe_values.h>
-#include <deal.II/fe/mapping.h>
-#include <deal.II/grid/tria.h>
+#include <deal.II/base/exceptions.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,430 +12,354 @@ namespace plydem
 {
 namespace
 {
-using dealii::Point;
-using dealii::Tensor;
+using Vec3 = std::array<double, 3>;
+constexpr unsigned int none = static_cast<unsigned int>(-1);
 
-/// One face of the interface layer of a ply: its cell and corner vertices in the
-/// unit-face order (0,0) (1,0) (0,1) [(1,1)].
-struct LayerFace
+Vec3
+cross(const Vec3 &a, const Vec3 &b)
 {
-  unsigned int cell;
-  std::vector<Point<3>> corners;
-  double xmin, xmax, ymin, ymax;
-};
-
-/// Faces of the top (z_unit = 1) or bottom (z_unit = 0) cell layer of a ply.
-std::vector<LayerFace>
-layer_faces(const Ply &ply, const bool top)
-{
-  std::vector<LayerFace> faces;
-  const double tol = 1e-9 * (ply.z1 - ply.z0);
-  for (const auto &cell : ply.triangulation().active_cell_iterators())
-  {
-    const unsigned int nv = cell->n_vertices(), nf = nv / 2;
-    const double zf = top ? ply.z1 : ply.z0;
-    bool on = true;
-    for (unsigned int v = 0; v < nf; ++v)
-      on = on && std::abs(cell->vertex(top ? v + nf : v)[2] - zf) < tol;
-    if (!on)
-      continue;
-    LayerFace f;
-    f.cell = cell->active_cell_index();
-    for (unsigned int v = 0; v < nf; ++v)
-      f.corners.push_back(cell->vertex(top ? v + nf : v));
-    f.xmin = f.ymin = std::numeric_limits<double>::max();
-    f.xmax = f.ymax = -std::numeric_limits<double>::max();
-    for (const auto &p : f.corners)
-    {
-      f.xmin = std::min(f.xmin, p[0]);
-      f.xmax = std::max(f.xmax, p[0]);
-      f.ymin = std::min(f.ymin, p[1]);
-      f.ymax = std::max(f.ymax, p[1]);
-    }
-    faces.push_back(f);
-  }
-  return faces;
+  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
 }
 
-/**
- * Closest point to @p x on a face of @p n nodes at @p xyz ([b][3]) with unit-face
- * coordinates @p unit ([b][2]) and Lagrange shape functions of @p degree: Gauss-Newton on
- * the face's own geometry from its centre. Sets (r, s) and the distance; true when the
- * foot lies on the face. Used for the pairing (reference corners) and the re-pairing
- * (current nodes).
- */
-bool
-project_on_face(const unsigned int n,
-                const double *unit,
-                const unsigned int degree,
-                const bool triangle,
-                const double *xyz,
-                const Point<3> &x,
-                double &r,
-                double &s,
-                double &distance)
+/// Position, tangents and shape functions of face @p f of @p layer at (r, s).
+struct FacePoint
 {
+  Vec3 x{}, dr{}, ds{};
   double N[9], dNr[9], dNs[9];
-  Assert(n <= 9, dealii::ExcInternalError());
-  r = s = triangle ? 1.0 / 3 : 0.5;
-  Tensor<1, 3> res;
-  for (unsigned int it = 0; it < 30; ++it)
+
+  FacePoint(const FaceLayer &layer, const unsigned int f, const double r, const double s)
   {
-    face_shape(n, unit, degree, triangle, r, s, N, dNr, dNs);
-    Tensor<1, 3> dr, ds;
-    res = -x;
+    const unsigned int n = layer.nodes_per_face;
+    face_shape(n, layer.node_unit.data(), layer.degree, layer.triangles, r, s, N, dNr, dNs);
     for (unsigned int b = 0; b < n; ++b)
       for (unsigned int d = 0; d < 3; ++d)
       {
-        res[d] += N[b] * xyz[3 * b + d];
-        dr[d] += dNr[b] * xyz[3 * b + d];
-        ds[d] += dNs[b] * xyz[3 * b + d];
+        x[d] += N[b] * layer.position(f, b)[d];
+        dr[d] += dNr[b] * layer.position(f, b)[d];
+        ds[d] += dNs[b] * layer.position(f, b)[d];
       }
-    const double a = dr * dr, bb = dr * ds, dd = ds * ds, det = a * dd - bb * bb;
-    const double gr = dr * res, gs = ds * res;
-    const double du = -(dd * gr - bb * gs) / det, dv = -(-bb * gr + a * gs) / det;
-    r += du;
-    s += dv;
-    if (std::abs(du) + std::abs(dv) < 1e-14)
-      break;
   }
-  face_shape(n, unit, degree, triangle, r, s, N, dNr, dNs);
-  res = -x;
-  for (unsigned int b = 0; b < n; ++b)
-    for (unsigned int d = 0; d < 3; ++d)
-      res[d] += N[b] * xyz[3 * b + d];
-  distance = res.norm();
-  const double tol = 1e-9;
-  return triangle ? (r >= -tol && s >= -tol && r + s <= 1 + tol)
-                  : (r >= -tol && r <= 1 + tol && s >= -tol && s <= 1 + tol);
+  /// Area of the face per unit-face area here.
+  double
+  area() const
+  {
+    const Vec3 c = cross(dr, ds);
+    return std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  }
+};
+
+/// Pairs the points of a slave layer with the faces of a master layer.
+class LayerPairing
+{
+public:
+  LayerPairing(const FaceLayer &slave, const FaceLayer &master, PairedInterface &result,
+               const bool mid_surface)
+      : slave(slave), master(master), result(result), ip(result.points), mid_surface(mid_surface)
+  {
+    AssertThrow(slave.nodes_per_face == master.nodes_per_face, dealii::ExcInternalError());
+    ip.master_per_point = master.nodes_per_face;
+    bin_master_faces();
+  }
+  /// Pairs a slave point with the closest master face point; returns its index or
+  /// none when it has no partner.
+  unsigned int
+  pair_point(const Vec3 &xs, double weight, const std::vector<unsigned int> &nodes,
+             const std::vector<double> &values);
+  /// The slave face through the last point, for the mid-surface frame: its nodes and
+  /// their derivatives along the unit-face axes at the point's unit coordinates.
+  void
+  add_slave_face(unsigned int f, double r, double s);
+  void
+  nodal_points();
+  void
+  gauss_points();
+  void
+  describe_faces();
+
+private:
+  const FaceLayer &slave, &master;
+  PairedInterface &result;
+  InterfacePoints &ip;
+  const bool mid_surface;
+  // Bins of master faces over their in-plane bounding boxes.
+  double xmin = 1e300, ymin = 1e300, bx = 0, by = 0;
+  unsigned int nb = 1;
+  std::vector<std::vector<unsigned int>> bins;
+
+  unsigned int
+  bin_of(const double v, const double lo, const double w) const
+  {
+    return std::min(nb - 1, static_cast<unsigned int>(std::max(0.0, (v - lo) / w)));
+  }
+  void
+  bin_master_faces();
+  /// Closest point of @p x on the corners of master face @p f (bilinear or linear).
+  bool
+  project(unsigned int f, const Vec3 &x, double &r, double &s, double &distance) const;
+};
+
+void
+LayerPairing::bin_master_faces()
+{
+  std::vector<std::array<double, 4>> box(master.n_faces());
+  double xmax = -1e300, ymax = -1e300;
+  for (unsigned int f = 0; f < master.n_faces(); ++f)
+  {
+    box[f] = {{1e300, -1e300, 1e300, -1e300}};
+    for (unsigned int c = 0; c < master.n_corners(); ++c)
+    {
+      const double *p = master.position(f, c);
+      box[f] = {{std::min(box[f][0], p[0]), std::max(box[f][1], p[0]), std::min(box[f][2], p[1]),
+                 std::max(box[f][3], p[1])}};
+    }
+    xmin = std::min(xmin, box[f][0]);
+    xmax = std::max(xmax, box[f][1]);
+    ymin = std::min(ymin, box[f][2]);
+    ymax = std::max(ymax, box[f][3]);
+  }
+  nb = std::max(1u, static_cast<unsigned int>(std::sqrt(double(master.n_faces()))));
+  bx = (xmax - xmin) / nb * (1 + 1e-12) + 1e-300;
+  by = (ymax - ymin) / nb * (1 + 1e-12) + 1e-300;
+  bins.assign(nb * nb, {});
+  for (unsigned int f = 0; f < master.n_faces(); ++f)
+    for (unsigned int j = bin_of(box[f][2], ymin, by); j <= bin_of(box[f][3], ymin, by); ++j)
+      for (unsigned int i = bin_of(box[f][0], xmin, bx); i <= bin_of(box[f][1], xmin, bx); ++i)
+        bins[j * nb + i].push_back(f);
 }
 
-/// The same on a layer face's corners (bilinear quadrilateral or linear triangle).
 bool
-project(const LayerFace &f, const Point<3> &x, double &r, double &s, double &distance)
+LayerPairing::project(const unsigned int f, const Vec3 &x, double &r, double &s,
+                      double &distance) const
 {
   static const double unit[8] = {0, 0, 1, 0, 0, 1, 1, 1};
   double xyz[12];
-  for (unsigned int c = 0; c < f.corners.size(); ++c)
+  for (unsigned int c = 0; c < master.n_corners(); ++c)
     for (unsigned int d = 0; d < 3; ++d)
-      xyz[3 * c + d] = f.corners[c][d];
-  return project_on_face(f.corners.size(), unit, 1, f.corners.size() == 3, xyz, x, r, s, distance);
+      xyz[3 * c + d] = master.position(f, c)[d];
+  return project_on_face(master.n_corners(), unit, 1, master.triangles, xyz, x, r, s, distance);
 }
 
-/// Base indices of the nodes of the unit-cell face z = zf.
-std::vector<unsigned int>
-face_nodes(const dealii::FiniteElement<3, 3> &fe, const double zf)
+unsigned int
+LayerPairing::pair_point(const Vec3 &xs, const double weight,
+                         const std::vector<unsigned int> &nodes, const std::vector<double> &values)
 {
-  std::vector<unsigned int> nodes;
-  const auto pts = fe.get_unit_support_points();
-  for (unsigned int a = 0; a < pts.size(); ++a)
-    if (std::abs(pts[a][2] - zf) < 1e-12)
-      nodes.push_back(a);
-  return nodes;
-}
-} // namespace
-
-PairedInterface
-pair_plies(const Ply &below,
-           const Ply &above,
-           const InterfaceQuadrature quadrature,
-           const bool mid_surface)
-{
-  using namespace dealii;
-  PairedInterface result;
-  result.below = below.index;
-  result.above = above.index;
-  const std::vector<LayerFace> top = layer_faces(below, true);
-  const std::vector<LayerFace> bottom = layer_faces(above, false);
-  result.slave_is_below = top.size() >= bottom.size();
-  const Ply &slave = result.slave_is_below ? below : above;
-  const Ply &master = result.slave_is_below ? above : below;
-  const auto &sfaces = result.slave_is_below ? top : bottom;
-  const auto &mfaces = result.slave_is_below ? bottom : top;
-  const double zs = result.slave_is_below ? 1.0 : 0.0, zm = 1.0 - zs;
-  auto &ip = result.points;
-  // a_r x a_s of a master face points up (+z); from slave to master only when the
-  // master is above.
-  ip.normal_sign = result.slave_is_below ? 1.0 : -1.0;
-
-  // Bins of master faces over their in-plane bounding boxes.
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const auto &f : mfaces)
+  unsigned int best = none;
+  double br = 0, bs = 0, bd = 1e300;
+  for (const unsigned int f : bins[bin_of(xs[1], ymin, by) * nb + bin_of(xs[0], xmin, bx)])
   {
-    xmin = std::min(xmin, f.xmin);
-    xmax = std::max(xmax, f.xmax);
-    ymin = std::min(ymin, f.ymin);
-    ymax = std::max(ymax, f.ymax);
+    double r, s, d;
+    if (project(f, xs, r, s, d) && d < bd)
+    {
+      best = f;
+      br = r;
+      bs = s;
+      bd = d;
+    }
   }
-  const unsigned int nb = std::max(1u, static_cast<unsigned int>(std::sqrt(double(mfaces.size()))));
-  const double bx = (xmax - xmin) / nb * (1 + 1e-12) + 1e-300,
-               by = (ymax - ymin) / nb * (1 + 1e-12) + 1e-300;
-  auto bin_of = [&](double v, double lo, double w)
-  { return std::min(nb - 1, static_cast<unsigned int>(std::max(0.0, (v - lo) / w))); };
-  std::vector<std::vector<unsigned int>> bins(nb * nb);
-  for (unsigned int i = 0; i < mfaces.size(); ++i)
-    for (unsigned int by0 = bin_of(mfaces[i].ymin, ymin, by);
-         by0 <= bin_of(mfaces[i].ymax, ymin, by); ++by0)
-      for (unsigned int bx0 = bin_of(mfaces[i].xmin, xmin, bx);
-           bx0 <= bin_of(mfaces[i].xmax, xmin, bx); ++bx0)
-        bins[by0 * nb + bx0].push_back(i);
-
-  const FiniteElement<3> &fs = slave.scalar_element(), &fmst = master.scalar_element();
-  const auto snodes = face_nodes(fs, zs), mnodes = face_nodes(fmst, zm);
-  AssertThrow(snodes.size() == mnodes.size(), ExcInternalError());
-  ip.master_per_point = mnodes.size();
-
-  // Pairs a slave point with the closest master face point; returns its index or
-  // invalid_unsigned_int when it has no partner.
-  auto pair_point = [&](const Point<3> &xs, const double weight,
-                        const std::vector<unsigned int> &nodes, const std::vector<double> &values)
+  if (best == none)
   {
-    unsigned int best = numbers::invalid_unsigned_int;
-    double br = 0, bs = 0, bd = 1e300;
-    for (const unsigned int i : bins[bin_of(xs[1], ymin, by) * nb + bin_of(xs[0], xmin, bx)])
-    {
-      double r, s, d;
-      if (project(mfaces[i], xs, r, s, d) && d < bd)
-      {
-        best = i;
-        br = r;
-        bs = s;
-        bd = d;
-      }
-    }
-    if (best == numbers::invalid_unsigned_int)
-    {
-      ++result.n_unpaired;
-      return numbers::invalid_unsigned_int;
-    }
-    const Point<3> pm(br, bs, zm);
-    const unsigned int mc = mfaces[best].cell;
-    ip.master_face.push_back(best);
-    ip.master_unit.push_back(br);
-    ip.master_unit.push_back(bs);
-    Tensor<1, 3> xm, ar, as;
-    for (const unsigned int b : mnodes)
-    {
-      const double N = fmst.shape_value(b, pm);
-      const auto dN = fmst.shape_grad(b, pm); // unit-cell derivatives
-      const unsigned int ln = master.local_node(mc, b);
-      ip.master_nodes.push_back(master.block.cell_nodes[mc * master.block.nodes_per_cell + b]);
-      ip.master_values.push_back(N);
-      ip.master_dr.push_back(dN[0]);
-      ip.master_ds.push_back(dN[1]);
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        xm[d] += N * master.X[3 * ln + d];
-        ar[d] += dN[0] * master.X[3 * ln + d];
-        as[d] += dN[1] * master.X[3 * ln + d];
-      }
-    }
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      ip.tangent_r.push_back(ar[d]);
-      ip.tangent_s.push_back(as[d]);
-      ip.g0.push_back(xm[d] - xs[d]);
-    }
-    for (unsigned int d = 0; d < 3; ++d)
-      ip.offset.push_back(0); // set below, once the frame is known
-    ip.slave_nodes.insert(ip.slave_nodes.end(), nodes.begin(), nodes.end());
-    ip.slave_values.insert(ip.slave_values.end(), values.begin(), values.end());
-    ip.weight.push_back(weight);
-    return ip.n_points++;
-  };
+    ++result.n_unpaired;
+    return none;
+  }
+  ip.master_face.push_back(best);
+  ip.master_unit.insert(ip.master_unit.end(), {br, bs});
+  const FacePoint m(master, best, br, bs);
+  for (unsigned int b = 0; b < master.nodes_per_face; ++b)
+  {
+    ip.master_nodes.push_back(master.node(best, b));
+    ip.master_values.push_back(m.N[b]);
+    ip.master_dr.push_back(m.dNr[b]);
+    ip.master_ds.push_back(m.dNs[b]);
+  }
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    ip.tangent_r.push_back(m.dr[d]);
+    ip.tangent_s.push_back(m.ds[d]);
+    ip.g0.push_back(m.x[d] - xs[d]);
+    ip.offset.push_back(0); // set once the frame is known
+  }
+  ip.slave_nodes.insert(ip.slave_nodes.end(), nodes.begin(), nodes.end());
+  ip.slave_values.insert(ip.slave_values.end(), values.begin(), values.end());
+  ip.weight.push_back(weight);
+  return ip.n_points++;
+}
 
-  const bool triangle = !sfaces.empty() && sfaces[0].corners.size() == 3;
-  const bool nodal = quadrature == InterfaceQuadrature::nodal && !(triangle && slave.degree == 2);
-  const unsigned int n_corners = triangle ? 3 : 4;
-  // The vertex nodes come first in FE_Q and FE_WedgeP, so a face's first nodes are its
-  // corners, in unit-face order (0,0) (1,0) (0,1) [(1,1)]; VTK wants a quad's corners
-  // in cyclic order.
+void
+LayerPairing::add_slave_face(const unsigned int f, const double r, const double s)
+{
+  if (!mid_surface)
+    return;
+  const FacePoint sp(slave, f, r, s);
+  for (unsigned int a = 0; a < slave.nodes_per_face; ++a)
+  {
+    ip.slave_face_nodes.push_back(slave.node(f, a));
+    ip.slave_face_dr.push_back(sp.dNr[a]);
+    ip.slave_face_ds.push_back(sp.dNs[a]);
+  }
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    ip.slave_tangent_r.push_back(sp.dr[d]);
+    ip.slave_tangent_s.push_back(sp.ds[d]);
+  }
+}
+
+void
+LayerPairing::nodal_points()
+{
+  // Newton-Cotes / Gauss-Lobatto weights at the face nodes, summed over the faces that
+  // share a node, then one point per node.
+  const unsigned int n = slave.nodes_per_face;
+  std::vector<double> unit_weight(n);
+  for (unsigned int a = 0; a < n; ++a)
+  {
+    auto w1 = [&](double x)
+    { return slave.degree == 1 ? 0.5 : (std::abs(x - 0.5) < 1e-12 ? 4.0 / 6 : 1.0 / 6); };
+    unit_weight[a] = slave.triangles ? 1.0 / 6
+                                     : w1(slave.node_unit[2 * a]) * w1(slave.node_unit[2 * a + 1]);
+  }
+  std::map<unsigned int, double> node_weight;
+  std::vector<std::pair<unsigned int, unsigned int>> first; // (face, local node) per node
+  for (unsigned int f = 0; f < slave.n_faces(); ++f)
+    for (unsigned int a = 0; a < n; ++a)
+    {
+      const FacePoint sp(slave, f, slave.node_unit[2 * a], slave.node_unit[2 * a + 1]);
+      auto [it, fresh] = node_weight.emplace(slave.node(f, a), 0.0);
+      it->second += sp.area() * unit_weight[a];
+      if (fresh)
+        first.push_back({f, a});
+    }
+  std::map<unsigned int, unsigned int> point_of;
+  for (const auto &[f, a] : first)
+  {
+    const unsigned int node = slave.node(f, a);
+    const double *x = slave.position(f, a);
+    const unsigned int p = pair_point({{x[0], x[1], x[2]}}, node_weight[node], {node}, {1.0});
+    if (p == none)
+      continue;
+    point_of[node] = p;
+    add_slave_face(f, slave.node_unit[2 * a], slave.node_unit[2 * a + 1]);
+  }
+  for (unsigned int f = 0; f < slave.n_faces(); ++f)
+  {
+    for (unsigned int a = 0; a < n; ++a)
+      if (const auto it = point_of.find(slave.node(f, a)); it != point_of.end())
+        result.face_points.push_back(it->second);
+    result.face_offsets.push_back(result.face_points.size());
+  }
+}
+
+void
+LayerPairing::gauss_points()
+{
+  const unsigned int n = slave.nodes_per_face;
+  for (unsigned int f = 0; f < slave.n_faces(); ++f)
+  {
+    std::vector<unsigned int> nodes(slave.nodes.begin() + std::size_t(f) * n,
+                                    slave.nodes.begin() + std::size_t(f + 1) * n);
+    for (unsigned int q = 0; q < slave.gauss_weight.size(); ++q)
+    {
+      const double r = slave.gauss_unit[2 * q], s = slave.gauss_unit[2 * q + 1];
+      const FacePoint sp(slave, f, r, s);
+      const unsigned int p = pair_point(sp.x, sp.area() * slave.gauss_weight[q], nodes,
+                                        std::vector<double>(sp.N, sp.N + n));
+      if (p == none)
+        continue;
+      result.face_points.push_back(p);
+      add_slave_face(f, r, s);
+    }
+    result.face_offsets.push_back(result.face_points.size());
+  }
+}
+
+void
+LayerPairing::describe_faces()
+{
+  // The corners of each slave face for output (VTK wants a quad's corners in cyclic
+  // order); the master faces by their nodes, for re-pairing.
   const unsigned int vtk_order[4] = {0, 1, 3, 2};
-  result.corners_per_face = n_corners;
-  auto slave_node = [&](const LayerFace &f, unsigned int a)
-  { return slave.block.cell_nodes[f.cell * slave.block.nodes_per_cell + a]; };
-  for (const auto &sf : sfaces)
-    for (unsigned int k = 0; k < n_corners; ++k)
-      result.face_corners.push_back(slave_node(sf, snodes[triangle ? k : vtk_order[k]]));
-  // The master faces by their nodes, for re-pairing.
-  for (const unsigned int b : mnodes)
-  {
-    result.master_node_unit.push_back(fmst.get_unit_support_points()[b][0]);
-    result.master_node_unit.push_back(fmst.get_unit_support_points()[b][1]);
-  }
+  result.corners_per_face = slave.n_corners();
+  for (unsigned int f = 0; f < slave.n_faces(); ++f)
+    for (unsigned int k = 0; k < slave.n_corners(); ++k)
+      result.face_corners.push_back(slave.node(f, slave.triangles ? k : vtk_order[k]));
+  result.master_node_unit = master.node_unit;
   result.master_degree = master.degree;
-  for (const auto &mf : mfaces)
-  {
-    result.master_face_cells.push_back(mf.cell);
-    for (const unsigned int b : mnodes)
-      result.master_face_nodes.push_back(
-          master.block.cell_nodes[mf.cell * master.block.nodes_per_cell + b]);
-  }
-  for (unsigned int f = 0; f < mfaces.size(); ++f)
-    for (unsigned int b = 0; b < mnodes.size(); ++b)
-      result.master_faces_of_node[result.master_face_nodes[f * mnodes.size() + b]].push_back(f);
-  ip.triangle_faces = !mfaces.empty() && mfaces[0].corners.size() == 3;
+  result.master_face_cells = master.cells;
+  result.master_face_nodes = master.nodes;
+  for (unsigned int f = 0; f < master.n_faces(); ++f)
+    for (unsigned int b = 0; b < master.nodes_per_face; ++b)
+      result.master_faces_of_node[master.node(f, b)].push_back(f);
+  ip.triangle_faces = master.triangles;
   if (mid_surface)
-    ip.slave_face_per_point = snodes.size();
-  // The slave face through a point, for the mid-surface frame: its nodes and their
-  // derivatives along the unit-face axes at the point's unit coordinates.
-  auto add_slave_face = [&](const LayerFace &sf, const Point<3> &unit_point)
-  {
-    if (!mid_surface)
-      return;
-    Tensor<1, 3> br, bs;
-    for (const unsigned int a : snodes)
-    {
-      const auto dN = fs.shape_grad(a, unit_point);
-      const unsigned int ln = slave.local_node(sf.cell, a);
-      ip.slave_face_nodes.push_back(slave_node(sf, a));
-      ip.slave_face_dr.push_back(dN[0]);
-      ip.slave_face_ds.push_back(dN[1]);
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        br[d] += dN[0] * slave.X[3 * ln + d];
-        bs[d] += dN[1] * slave.X[3 * ln + d];
-      }
-    }
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      ip.slave_tangent_r.push_back(br[d]);
-      ip.slave_tangent_s.push_back(bs[d]);
-    }
-  };
+    ip.slave_face_per_point = slave.nodes_per_face;
+}
 
-  // Quadrature points in unit-face coordinates (r, s) with weights: the face nodes
-  // with Newton-Cotes / Gauss-Lobatto weights, or Gauss points.
-  std::vector<Point<3>> unit;
-  std::vector<double> unit_weight;
-  if (nodal)
-  {
-    const auto pts = fs.get_unit_support_points();
-    for (const unsigned int a : snodes)
+/// Plies paired flat have g0 = 0 up to round-off; otherwise the offset o = R_0^T g0 makes
+/// the gap of the reference configuration zero.
+void
+set_offsets(const FaceLayer &master, InterfacePoints &ip)
+{
+  double size = 0, largest = 0;
+  for (unsigned int f = 0; f < master.n_faces(); ++f)
+    for (unsigned int d = 0; d < 2; ++d)
     {
-      unit.emplace_back(pts[a][0], pts[a][1], zs);
-      auto w1 = [&](double x)
-      { return slave.degree == 1 ? 0.5 : (std::abs(x - 0.5) < 1e-12 ? 4.0 / 6 : 1.0 / 6); };
-      unit_weight.push_back(triangle ? 1.0 / 6 : w1(pts[a][0]) * w1(pts[a][1]));
-    }
-  }
-  else
-  {
-    const Quadrature<2> q2 = triangle ? Quadrature<2>(QGaussSimplex<2>(slave.degree + 1))
-                                      : Quadrature<2>(QGauss<2>(slave.degree + 1));
-    for (unsigned int q = 0; q < q2.size(); ++q)
-    {
-      unit.emplace_back(q2.point(q)[0], q2.point(q)[1], zs);
-      unit_weight.push_back(q2.weight(q));
-    }
-  }
-  ip.slave_per_point = nodal ? 1 : snodes.size();
-  FEValues<3> fv(slave.mapping(), fs, Quadrature<3>(unit),
-                 update_values | update_jacobians | update_quadrature_points);
-  auto area_weight = [&](unsigned int q)
-  {
-    const DerivativeForm<1, 3, 3> J = fv.jacobian(q);
-    Tensor<1, 3> j0, j1;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      j0[d] = J[d][0];
-      j1[d] = J[d][1];
-    }
-    return cross_product_3d(j0, j1).norm() * unit_weight[q];
-  };
-
-  result.face_offsets.push_back(0);
-  if (nodal)
-  {
-    // Nodal weights summed over the faces that share a node, then one point per node.
-    std::map<unsigned int, std::pair<double, Point<3>>> node_weight;
-    std::vector<unsigned int> order;
-    std::map<unsigned int, std::pair<const LayerFace *, unsigned int>> first_face;
-    for (const auto &sf : sfaces)
-    {
-      fv.reinit(
-          typename Triangulation<3>::active_cell_iterator(&slave.triangulation(), 0, sf.cell));
-      for (unsigned int q = 0; q < unit.size(); ++q)
+      double lo = 1e300, hi = -1e300;
+      for (unsigned int c = 0; c < master.n_corners(); ++c)
       {
-        const unsigned int node = slave_node(sf, snodes[q]);
-        auto [it, fresh] = node_weight.emplace(node, std::make_pair(0.0, fv.quadrature_point(q)));
-        it->second.first += area_weight(q);
-        if (fresh)
-        {
-          order.push_back(node);
-          first_face[node] = {&sf, q};
-        }
+        lo = std::min(lo, master.position(f, c)[d]);
+        hi = std::max(hi, master.position(f, c)[d]);
       }
+      size = std::max(size, hi - lo);
     }
-    std::map<unsigned int, unsigned int> point_of;
-    for (const unsigned int node : order)
-    {
-      const auto &[w, x] = node_weight[node];
-      const unsigned int p = pair_point(x, w, {node}, {1.0});
-      if (p != numbers::invalid_unsigned_int)
-      {
-        point_of[node] = p;
-        add_slave_face(*first_face[node].first, unit[first_face[node].second]);
-      }
-    }
-    for (const auto &sf : sfaces)
-    {
-      for (const unsigned int a : snodes)
-        if (const auto it = point_of.find(slave_node(sf, a)); it != point_of.end())
-          result.face_points.push_back(it->second);
-      result.face_offsets.push_back(result.face_points.size());
-    }
-  }
-  else
-    for (const auto &sf : sfaces)
-    {
-      fv.reinit(
-          typename Triangulation<3>::active_cell_iterator(&slave.triangulation(), 0, sf.cell));
-      std::vector<unsigned int> nodes;
-      for (const unsigned int a : snodes)
-        nodes.push_back(slave_node(sf, a));
-      for (unsigned int q = 0; q < unit.size(); ++q)
-      {
-        std::vector<double> values;
-        for (const unsigned int a : snodes)
-          values.push_back(fv.shape_value(a, q));
-        const unsigned int p = pair_point(fv.quadrature_point(q), area_weight(q), nodes, values);
-        if (p != numbers::invalid_unsigned_int)
-        {
-          result.face_points.push_back(p);
-          add_slave_face(sf, unit[q]);
-        }
-      }
-      result.face_offsets.push_back(result.face_points.size());
-    }
-
-  // Plies paired flat have g0 = 0 up to round-off (1e-12 of the face size here).
+  for (const double v : ip.g0)
+    largest = std::max(largest, std::abs(v));
+  if (largest <= 1e-12 * size)
   {
-    double size = 0, largest = 0;
-    for (const auto &f : mfaces)
-      size = std::max(size, std::max(f.xmax - f.xmin, f.ymax - f.ymin));
-    for (const double v : ip.g0)
-      largest = std::max(largest, std::abs(v));
-    if (largest <= 1e-12 * size)
-    {
-      std::fill(ip.g0.begin(), ip.g0.end(), 0.0);
-      ip.separated = false;
-    }
+    std::fill(ip.g0.begin(), ip.g0.end(), 0.0);
+    ip.separated = false;
+    return;
   }
-  // The offset o = R_0^T g0: the gap of the reference configuration is zero.
+  if (ip.n_points == 0)
+    return;
   std::vector<double> zero(
       3 * (1 + std::max(*std::max_element(ip.slave_nodes.begin(), ip.slave_nodes.end()),
                         *std::max_element(ip.master_nodes.begin(), ip.master_nodes.end()))),
       0.0);
-  const TiedLaw none{0, 0};
-  if (ip.separated)
-    for (unsigned int p = 0; p < ip.n_points; ++p)
-    {
-      // With separated false the kernel leaves the (zero) offset out anyway.
-      const InterfacePointState st = interface_point_state(ip, none, p, zero.data());
-      for (unsigned int d = 0; d < 3; ++d)
-        ip.offset[3 * p + d] = st.gap[d];
-    }
+  const TiedLaw no_law{0, 0};
+  for (unsigned int p = 0; p < ip.n_points; ++p)
+  {
+    const InterfacePointState st = interface_point_state(ip, no_law, p, zero.data());
+    for (unsigned int d = 0; d < 3; ++d)
+      ip.offset[3 * p + d] = st.gap[d];
+  }
+}
+} // namespace
+
+PairedInterface
+pair_layers(const FaceLayer &slave,
+            const FaceLayer &master,
+            const bool slave_is_below,
+            const InterfaceQuadrature quadrature,
+            const bool mid_surface)
+{
+  PairedInterface result;
+  result.below = slave_is_below ? slave.ply : master.ply;
+  result.above = slave_is_below ? master.ply : slave.ply;
+  result.slave_is_below = slave_is_below;
+  // a_r x a_s of a master face points up (+z); from slave to master only when the
+  // master is above.
+  result.points.normal_sign = slave_is_below ? 1.0 : -1.0;
+  LayerPairing pairing(slave, master, result, mid_surface);
+  pairing.describe_faces();
+  // Degree-2 triangles have zero vertex weights in the nodal rule: Gauss points there.
+  const bool nodal =
+      quadrature == InterfaceQuadrature::nodal && !(slave.triangles && slave.degree == 2);
+  result.points.slave_per_point = nodal ? 1 : slave.nodes_per_face;
+  result.face_offsets.push_back(0);
+  if (nodal)
+    pairing.nodal_points();
+  else
+    pairing.gauss_points();
+  set_offsets(master, result.points);
   return result;
 }
 
@@ -451,7 +371,6 @@ repair_point(const PairedInterface &pairing,
              const double *u,
              const bool fresh)
 {
-  using namespace dealii;
   const unsigned int nm = ip.master_per_point, ns = ip.slave_per_point;
   std::vector<double> N(nm), dNr(nm), dNs(nm);
   auto shape = [&](double r, double s)
@@ -459,7 +378,7 @@ repair_point(const PairedInterface &pairing,
     face_shape(nm, pairing.master_node_unit.data(), pairing.master_degree, ip.triangle_faces, r, s,
                N.data(), dNr.data(), dNs.data());
   };
-  Point<3> xs, Xs;
+  Vec3 xs{}, Xs{};
   for (unsigned int a = 0; a < ns; ++a)
   {
     const unsigned int node = ip.slave_nodes[p * ns + a];
@@ -498,7 +417,7 @@ repair_point(const PairedInterface &pairing,
   // lets the plies pass through each other until it comes back with a penetration of
   // stored energy out of nothing (doc/theory.md §4a). The same tenth as the slide check.
   constexpr double edge_tolerance = 0.1;
-  unsigned int best = numbers::invalid_unsigned_int;
+  unsigned int best = none;
   double best_r = 0, best_s = 0, best_d = std::numeric_limits<double>::max(),
          best_out = std::numeric_limits<double>::max();
   auto consider = [&](unsigned int f)
@@ -532,7 +451,7 @@ repair_point(const PairedInterface &pairing,
     for (const unsigned int f : near)
       consider(f);
   }
-  if (best == numbers::invalid_unsigned_int)
+  if (best == none)
     return false;
 
   const TiedLaw none{0, 0};
@@ -541,7 +460,7 @@ repair_point(const PairedInterface &pairing,
   ip.master_face[p] = best;
   ip.master_unit[2 * p] = best_r;
   ip.master_unit[2 * p + 1] = best_s;
-  Tensor<1, 3> Xm, Ar, As;
+  Vec3 Xm{}, Ar{}, As{};
   shape(best_r, best_s);
   for (unsigned int b = 0; b < nm; ++b)
   {

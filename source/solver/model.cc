@@ -87,9 +87,15 @@ Model::make_interface(const unsigned int p) const
   const InterfaceSpec &is = scene.interfaces[p];
   ModelInterface mi;
   const bool debonding = is.debonding();
-  mi.paired = pair_plies(*plies[p], *plies[p + 1],
-                         is.nodal_quadrature ? InterfaceQuadrature::nodal : InterfaceQuadrature::gauss,
-                         debonding);
+  {
+    // The slave is the side with more faces there.
+    const FaceLayer top = face_layer(*plies[p], true), bottom = face_layer(*plies[p + 1], false);
+    const bool slave_below = top.n_faces() >= bottom.n_faces();
+    mi.paired = pair_layers(slave_below ? top : bottom, slave_below ? bottom : top, slave_below,
+                            is.nodal_quadrature ? InterfaceQuadrature::nodal
+                                                : InterfaceQuadrature::gauss,
+                            debonding);
+  }
   const Ply &a = *plies[p], &b = *plies[p + 1];
   const double t = std::min(a.z1 - a.z0, b.z1 - b.z0);
   const double alpha = is.penalty_factor;

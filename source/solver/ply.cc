@@ -329,6 +329,55 @@ Ply::set_node_offset(const unsigned int offset)
 
 Ply::~Ply() = default;
 
+FaceLayer
+face_layer(const Ply &ply, const bool top)
+{
+  using namespace dealii;
+  FaceLayer layer;
+  layer.ply = ply.index;
+  layer.degree = ply.degree;
+  const FiniteElement<3> &fe = ply.scalar_element();
+  const double zf = top ? 1.0 : 0.0;
+  // The nodes of the unit-cell face z = zf: FE_Q and FE_WedgeP number the vertices
+  // first, so the corners come first, in unit-face order.
+  std::vector<unsigned int> local;
+  const auto support = fe.get_unit_support_points();
+  for (unsigned int a = 0; a < support.size(); ++a)
+    if (std::abs(support[a][2] - zf) < 1e-12)
+    {
+      local.push_back(a);
+      layer.node_unit.insert(layer.node_unit.end(), {support[a][0], support[a][1]});
+    }
+  layer.nodes_per_face = local.size();
+  layer.triangles = fe.reference_cell().is_simplex() || ply.mesh.vertices_per_cell == 6;
+  const double tol = 1e-9 * (ply.z1 - ply.z0), zl = top ? ply.z1 : ply.z0;
+  for (const auto &cell : ply.triangulation().active_cell_iterators())
+  {
+    const unsigned int nf = cell->n_vertices() / 2;
+    bool on = true;
+    for (unsigned int v = 0; v < nf; ++v)
+      on = on && std::abs(cell->vertex(top ? v + nf : v)[2] - zl) < tol;
+    if (!on)
+      continue;
+    const unsigned int c = cell->active_cell_index();
+    layer.cells.push_back(c);
+    for (const unsigned int a : local)
+    {
+      layer.nodes.push_back(ply.block.cell_nodes[std::size_t(c) * ply.block.nodes_per_cell + a]);
+      const double *x = &ply.X[3 * ply.local_node(c, a)];
+      layer.X.insert(layer.X.end(), x, x + 3);
+    }
+  }
+  const Quadrature<2> q = layer.triangles ? Quadrature<2>(QGaussSimplex<2>(ply.degree + 1))
+                                          : Quadrature<2>(QGauss<2>(ply.degree + 1));
+  for (unsigned int k = 0; k < q.size(); ++k)
+  {
+    layer.gauss_unit.insert(layer.gauss_unit.end(), {q.point(k)[0], q.point(k)[1]});
+    layer.gauss_weight.push_back(q.weight(k));
+  }
+  return layer;
+}
+
 const dealii::Triangulation<3, 3> &
 Ply::triangulation() const
 {

@@ -3,17 +3,17 @@
  * @file
  * Pairing of two adjacent plies: quadrature points of the interface faces of one ply
  * (the slave, the ply with more faces there) with their closest points on the other
- * ply's faces, in the reference configuration. Works for matching and non-matching
- * in-plane meshes, hexahedra and wedges, degree 1 and 2.
+ * ply's faces, in the reference configuration; and re-pairing in the current one.
+ * Works for matching and non-matching in-plane meshes, hexahedra and wedges, degree 1
+ * and 2, on plain face data (FaceLayer) without the element library.
  */
+#include <plydem/interface/face_layer.h>
 #include <plydem/interface/interface_kernel.h>
 
 #include <unordered_map>
 
 namespace plydem
 {
-class Ply;
-
 struct PairedInterface
 {
   unsigned int below = 0, above = 0; ///< ply indices
@@ -48,10 +48,15 @@ enum class InterfaceQuadrature
   gauss
 };
 
-/// Pairs the top faces of @p below with the bottom faces of @p above; @p mid_surface:
+/// Pairs the points of the @p slave faces with the @p master faces (the top faces of the
+/// ply below and the bottom faces of the ply above, either way round); @p mid_surface:
 /// store the slave faces for the mid-surface frame (debonding interfaces).
 PairedInterface
-pair_plies(const Ply &below, const Ply &above, InterfaceQuadrature quadrature, bool mid_surface);
+pair_layers(const FaceLayer &slave,
+            const FaceLayer &master,
+            bool slave_is_below,
+            InterfaceQuadrature quadrature,
+            bool mid_surface);
 
 /**
  * Re-pairs point @p p of @p pairing in the current configuration (displacements @p u,

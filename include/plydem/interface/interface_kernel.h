@@ -87,23 +87,6 @@ struct InterfacePoints
   bool triangle_faces = false; ///< master faces are triangles (else quadrilaterals)
 };
 
-/**
- * Shape functions of a face and their derivatives at unit-face coordinates (r, s): the
- * Lagrange basis of degree @p degree (1 or 2) through the @p n face nodes at unit
- * coordinates @p unit ([b][2]), on a quadrilateral ([0,1]^2) or a triangle (r, s >= 0,
- * r + s <= 1). For re-pairing in the current configuration without the element library.
- */
-void
-face_shape(unsigned int n,
-           const double *unit,
-           unsigned int degree,
-           bool triangle,
-           double r,
-           double s,
-           double *N,
-           double *dN_dr,
-           double *dN_ds);
-
 /// Gap and traction of one interface point in the local frame, with the frame.
 struct InterfacePointState
 {

@@ -5,6 +5,7 @@
  * space (FE_Q on hexahedra, FE_WedgeP on wedges), the lumped mass, and what the
  * explicit step needs of its cells, precomputed once in the reference configuration.
  */
+#include <plydem/interface/face_layer.h>
 #include <plydem/mesh/laminate_mesh.h>
 #include <plydem/scene/scene.h>
 #include <plydem/solver/element_kernel.h>
@@ -101,4 +102,7 @@ private:
   void
   compute_stable_step();
 };
+/// The top (@p top) or bottom faces of @p ply as the pairing sees them.
+FaceLayer
+face_layer(const Ply &ply, bool top);
 } // namespace plydem
