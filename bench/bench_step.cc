@@ -1,14 +1,18 @@
 // Benchmark of the explicit step on an NX x NX x NZ plate of 1 mm x 1 mm x 0.125 mm
-// hexahedra, one cell per ply (the mesh of ../shared/bench/reference-hex8), degree 1,
+// hexahedra, one cell per ply (the mesh of bench/reference_hex8.cc), degree 1,
 // T300/976, random initial velocities as in the reference.
 //
-// usage: plydem_bench NX NZ STEPS THREADS free|tied|mi-crisfield [elastic|plastic|yielding]
+// usage: plydem_bench NX NZ STEPS THREADS free|tied|mi-crisfield
+//                     [elastic|plastic|yielding|checkpoint]
 //   plastic: Hoffman plasticity on with the T300/976 strengths (no point yields);
 //   yielding: the same elastic constants with strengths 1e8 times lower, so that every
-//   point yields in every step (the worst case).
+//   point yields in every step (the worst case);
+//   checkpoint: elastic, and after the steps the time to write and to read a checkpoint
+//   of the model (bench_checkpoint.h5 in the working directory, removed after).
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
 #include <plydem/interface/interface_kernel.h>
+#include <plydem/io/checkpoint.h>
 #include <plydem/scene/parameters.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
@@ -64,18 +68,19 @@ main(int argc, char **argv)
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
   // The reference's time step (1e-8 s), or the stable one where the interface springs
   // need less; the cost of a step does not depend on it.
-  ExplicitSolver solver(model, std::min(1e-8, 0.9 * model.stable_step.combined), threads);
+  ExplicitSolver solver(model, threads);
+  State state = initial_state(model, std::min(1e-8, 0.9 * model.stable_step.combined));
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> random_velocity(-1e-3, 1e-3);
-  std::vector<double> v0(solver.v.size());
+  std::vector<double> v0(state.v.size());
   for (double &x : v0)
     x = random_velocity(rng);
-  solver.set_initial_velocity(v0);
-  solver.step(); // first (half) step and warm-up
+  set_initial_velocity(model, state, v0);
+  solver.step(state); // first (half) step and warm-up
 
   const auto start = std::chrono::steady_clock::now();
   for (unsigned int s = 0; s < steps; ++s)
-    solver.step();
+    solver.step(state);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cells = model.n_cells();
@@ -83,31 +88,50 @@ main(int argc, char **argv)
               "setup %.2f s, "
               "kinetic energy %.6e J\n",
               model.n_cells(), model.n_interface_points(), steps, solver.n_threads(), law.c_str(),
-              setup, solver.energies.kinetic);
+              setup, state.energies.kinetic);
   std::printf("%.4f us per element-step\n", seconds / cells / steps * 1e6);
 
   if (!model.interfaces.empty())
   {
     // The interface forces alone, single-threaded, against the single-threaded step.
-    std::vector<double> f(solver.u.size(), 0.0);
+    std::vector<double> f(state.u.size(), 0.0);
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<std::vector<CohesiveState>> state = solver.interface_state;
+    State copy = state;
     for (unsigned int s = 0; s < steps; ++s)
       for (unsigned int k = 0; k < model.interfaces.size(); ++k)
       {
         const auto &mi = model.interfaces[k];
-        const auto &ip = solver.interface_points(k);
+        const auto &ip = interface_points(model, copy, k);
         if (mi.debonding)
-          add_debonding_interface_forces(ip, mi.cohesive, state[k].data(), 0, ip.n_points,
-                                         solver.u.data(), f.data());
+          add_debonding_interface_forces(ip, mi.cohesive, copy.interfaces[k].points.data(), 0,
+                                         ip.n_points, state.u.data(), f.data());
         else
-          add_interface_forces(ip, mi.law, 0, ip.n_points, solver.u.data(), f.data());
+          add_interface_forces(ip, mi.law, 0, ip.n_points, state.u.data(), f.data());
       }
     const double t_if =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("interface forces: %.4f us per element-step, %.1f %% of the step (%u thread(s))\n",
                 t_if / cells / steps * 1e6, 100 * t_if / seconds / solver.n_threads(),
                 solver.n_threads());
+  }
+  if (material_mode == "checkpoint")
+  {
+    const std::string path = "bench_checkpoint.h5";
+    const auto t0 = std::chrono::steady_clock::now();
+    write_checkpoint(path, model, state);
+    const auto t1 = std::chrono::steady_clock::now();
+    const Checkpoint c = read_checkpoint(path);
+    const auto t2 = std::chrono::steady_clock::now();
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    std::fseek(f, 0, SEEK_END);
+    const long bytes = std::ftell(f);
+    std::fclose(f);
+    std::remove(path.c_str());
+    std::printf("checkpoint of %u cells: %.1f MB, written in %.3f s, read and verified in %.3f s\n",
+                model.n_cells(), bytes / 1e6, std::chrono::duration<double>(t1 - t0).count(),
+                std::chrono::duration<double>(t2 - t1).count());
+    if (c.state.u != state.u)
+      return 1;
   }
   return 0;
 }

@@ -22,6 +22,10 @@ add_test(NAME command_line COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_
 # The quick-start scene: runs, completes, and keeps its energy balance within 1 %.
 add_test(NAME quickstart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_scene_check.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR}/prm/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/quickstart 0.01)
+# The quick-start plate coming apart under 4 x and 10 x pulses and other variants:
+# the energy balance within 0.5 % (about a minute on one core).
+add_test(NAME energy_under_damage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/energy_under_damage.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/energy_under_damage)
 plydem_test(boundary_conditions)
 plydem_test(hoffman_point)
 plydem_test(hoffman_cell)
@@ -31,6 +35,7 @@ add_test(NAME beam_plasticity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOUR
 set_tests_properties(beam_plasticity PROPERTIES PROCESSORS 2)
 plydem_test(cohesive_law)
 plydem_test(debonding_block)
+plydem_test(interface_frame)
 plydem_test(face_shape)
 # Fracture mechanics benchmarks (minutes each; one core per run).
 add_test(NAME dcb_a COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dcb.py A
@@ -44,6 +49,14 @@ add_test(NAME enf COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/enf.
 add_test(NAME mmb COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mmb.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mmb)
 plydem_test(sliding_interface)
+# Checkpoint and restart through the command line: SIGKILL, SIGTERM, SIGINT, changed
+# scenes, damaged checkpoints, unwritable output.
+add_test(NAME restart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/restart.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/restart)
+add_executable(test_rebuild rebuild.cc)
+target_link_libraries(test_rebuild plydem_lib)
+deal_ii_setup_target(test_rebuild)
+add_test(NAME rebuild COMMAND test_rebuild ${CMAKE_CURRENT_BINARY_DIR})
 # Hostile input: seeded mutations of the quick-start scene under --check and short runs
 # (two at a time).
 add_executable(test_fuzz_check fuzz_check.cc)

@@ -14,6 +14,7 @@ namespace plydem
 void
 check_scene(const Scene &scene, std::ostream &out)
 {
+  check_output_directory(scene);
   const auto threads = scene.time.threads > 0 ? scene.time.threads
                                               : std::max(1u, std::thread::hardware_concurrency());
   // Before the model is built: one that cannot fit is refused, not allocated.

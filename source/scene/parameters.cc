@@ -166,20 +166,25 @@ public:
 
   /// Stores every value of the parsed @p file in its field, each matched against its
   /// pattern once more: ParameterHandler leaves a value that holds '{' unmatched.
-  void
+  /// Returns every entry as read ("Section / Entry", value), in declaration order.
+  std::vector<std::pair<std::string, std::string>>
   read(const ParameterHandler &file) const
   {
+    std::vector<std::pair<std::string, std::string>> values;
     for (const auto &b : bindings)
     {
       const std::string v = file.get(b.path, b.name);
       std::string entry;
       for (const auto &p : b.path)
         entry += p + " / ";
+      entry += b.name;
       AssertThrow(b.pattern->match(v),
-                  ExcMessage("entry '" + entry + b.name + "' = '" + printable(v) +
+                  ExcMessage("entry '" + entry + "' = '" + printable(v) +
                              "' does not match the pattern " + b.pattern->description()));
       b.set(v);
+      values.emplace_back(entry, v);
     }
+    return values;
   }
 
   std::vector<EntryInfo> entries;
@@ -559,6 +564,14 @@ declare_output(Declarations &d, SceneInput &in)
         "Simulated time between history.csv rows; 0: every step.", o.history_interval);
   d.add("Progress interval", "2", Patterns::Double(0, max_double), "s (wall clock)",
         "Wall-clock time between progress lines.", o.progress_seconds);
+  d.add("Checkpoint interval", "0", Patterns::Double(0, max_double), "s",
+        "Simulated time between checkpoints (checkpoint.h5 in the output directory, from "
+        "which `plydem --restart` continues the run); 0: none by simulated time.",
+        o.checkpoint_interval);
+  d.add("Checkpoint wall interval", "0", Patterns::Double(0, max_double), "s (wall clock)",
+        "Wall-clock time between checkpoints; 0: none by wall-clock time. A checkpoint is "
+        "also written when the run is interrupted (SIGINT, SIGTERM).",
+        o.checkpoint_wall_seconds);
   d.add("Probes", "", anything, "m",
         "Named probe points whose displacement goes into history.csv: "
         "'name: x, y, z; name2: x, y, z'. Each reads the node nearest the point.",
@@ -1008,9 +1021,10 @@ read_text(const SceneText &text)
   {
     std::istringstream stream(text.text);
     prm.parse_input(stream, name, "", false);
-    d.read(prm);
+    const auto values = d.read(prm);
     Scene s = build_scene(in, name);
     s.overridden = text.overridden;
+    s.entries = values;
     return s;
   }
   catch (InputError &)

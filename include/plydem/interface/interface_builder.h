@@ -3,17 +3,17 @@
  * @file
  * Pairing of two adjacent plies: quadrature points of the interface faces of one ply
  * (the slave, the ply with more faces there) with their closest points on the other
- * ply's faces, in the reference configuration. Works for matching and non-matching
- * in-plane meshes, hexahedra and wedges, degree 1 and 2.
+ * ply's faces, in the reference configuration; and re-pairing in the current one.
+ * Works for matching and non-matching in-plane meshes, hexahedra and wedges, degree 1
+ * and 2, on plain face data (FaceLayer) without the element library.
  */
+#include <plydem/interface/face_layer.h>
 #include <plydem/interface/interface_kernel.h>
 
 #include <unordered_map>
 
 namespace plydem
 {
-class Ply;
-
 struct PairedInterface
 {
   unsigned int below = 0, above = 0; ///< ply indices
@@ -28,6 +28,8 @@ struct PairedInterface
   /// The nodes of the master faces ([f][b], global numbers, the element's face order),
   /// for re-pairing.
   std::vector<unsigned int> master_face_nodes;
+  /// The master ply's cell of each master face.
+  std::vector<unsigned int> master_face_cells;
   /// Unit-face coordinates of the master face's nodes ([b][2]) and their degree.
   std::vector<double> master_node_unit;
   unsigned int master_degree = 1;
@@ -46,10 +48,15 @@ enum class InterfaceQuadrature
   gauss
 };
 
-/// Pairs the top faces of @p below with the bottom faces of @p above; @p mid_surface:
+/// Pairs the points of the @p slave faces with the @p master faces (the top faces of the
+/// ply below and the bottom faces of the ply above, either way round); @p mid_surface:
 /// store the slave faces for the mid-surface frame (debonding interfaces).
 PairedInterface
-pair_plies(const Ply &below, const Ply &above, InterfaceQuadrature quadrature, bool mid_surface);
+pair_layers(const FaceLayer &slave,
+            const FaceLayer &master,
+            bool slave_is_below,
+            InterfaceQuadrature quadrature,
+            bool mid_surface);
 
 /**
  * Re-pairs point @p p of @p pairing in the current configuration (displacements @p u,
@@ -57,7 +64,9 @@ pair_plies(const Ply &below, const Ply &above, InterfaceQuadrature quadrature, b
  * partner face, then on the faces that share a node with it (a point slides a fraction
  * of a face per step); the master nodes, shape values and derivatives, reference
  * tangents and g0 follow the new partner, and the offset is reset so that the local gap
- * does not jump. Returns false (and changes nothing) when none holds the projection:
+ * does not jump. A foot up to a tenth of a face outside the master ply's boundary is
+ * accepted (on the extended face), so that points on a boundary both plies share keep
+ * their contact. Returns false (and changes nothing) when none holds the projection:
  * the point has slid past the edge of the master ply. @p fresh (a point coming back over
  * the master ply): the gap starts from the new pair's separation, tangential part zero.
  */

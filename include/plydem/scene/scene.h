@@ -10,6 +10,7 @@
 
 #include <array>
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,13 @@ struct InterfaceSpec
   double friction = 0.3;           ///< Coulomb coefficient after debonding
   double contact_stiffness = 0;    ///< N/m^3; 0: the normal stiffness
   std::string initial_crack; ///< expression in x, y, z: points where it is non-zero start debonded
+
+  /// A law that damages and debonds (Mi-Crisfield or Benzeggagh-Kenane).
+  bool
+  debonding() const
+  {
+    return law == Law::mi_crisfield || law == Law::benzeggagh_kenane;
+  }
 };
 
 /// Hoffman plasticity (paper section 5) of the plies whose material has strengths.
@@ -157,6 +165,8 @@ struct OutputSpec
   double vtu_interval = 0;     ///< s; 0: first and last state only
   double history_interval = 0; ///< s; 0: every step
   double progress_seconds = 2;
+  double checkpoint_interval = 0;     ///< s (simulated); 0: none
+  double checkpoint_wall_seconds = 0; ///< s (wall clock); 0: none
   bool write_vtu = true;
   std::vector<ProbeSpec> probes;
 };
@@ -189,5 +199,7 @@ struct Scene
   PlasticitySpec plasticity;
   TimeSpec time;
   OutputSpec output;
+  /// Every entry as read, ("Section / Entry", value): what a restart compares.
+  std::vector<std::pair<std::string, std::string>> entries;
 };
 } // namespace plydem
