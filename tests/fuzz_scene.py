@@ -155,7 +155,7 @@ def write_case(d, name, out, text, more=b""):
         f.write(text + b"\nsubsection Output\n  set Directory = " + os.path.join(d, out).encode() + b"\nend\n" + more)
 
 
-def through_helper(jobs):
+def forked(jobs):
     """Runs (mode, directory, scene, log) jobs in one test_fuzz_check; their exit codes
     and signals."""
     lines = "".join(f"{m} {d} {s} {log}\n" for m, d, s, log in jobs)
@@ -179,12 +179,12 @@ def judge(mode, directory, code, signal, err):
     return problems
 
 
-def through_helpers(jobs):
-    """Two helpers side by side, each with every other case (a case's jobs stay
+def forked_pair(jobs):
+    """Two test_fuzz_check processes side by side, each with every other case (a case's jobs stay
     together); the results by (case, mode), failures printed and counted."""
     halves = [[j for j in jobs if j[0] % 2 == h] for h in (0, 1)]
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-        results = list(pool.map(lambda h: through_helper([j[1:] for j in h]), halves))
+        results = list(pool.map(lambda h: forked([j[1:] for j in h]), halves))
     codes, failures = {}, 0
     for half, result in zip(halves, results):
         if len(result) != len(half):
@@ -216,7 +216,7 @@ def main():
         write_case(d, "scene.prm", "out", texts[-1])
         jobs.append((i, "check", d, "scene.prm", os.path.join(d, "logs", "check")))
     start = time.time()
-    codes, failures = through_helpers(jobs)
+    codes, failures = forked_pair(jobs)
     # Runs of a few steps: every other case that passed the check, and one in six of all
     # (most of them refused: a run must write nothing either).
     runs = []
@@ -224,7 +224,7 @@ def main():
         if (codes[(i, "check")] == 0 and i % 2 == 0) or i % run_every == 0:
             write_case(d, "run.prm", "run_out", texts[i], b"\nsubsection Time\n  set End time = 3e-7\nend\n")
             runs.append((i, "run", d, "run.prm", os.path.join(d, "logs", "run")))
-    run_codes, run_failures = through_helpers(runs)
+    run_codes, run_failures = forked_pair(runs)
     codes.update(run_codes)
     failures += run_failures
     jobs += runs
