@@ -180,8 +180,9 @@ def judge(mode, directory, code, signal, err):
 
 
 def forked_pair(jobs):
-    """Two test_fuzz_check processes side by side, each with every other case (a case's jobs stay
-    together); the results by (case, mode), failures printed and counted."""
+    """Two test_fuzz_check processes side by side, each with every other case (a
+    case's jobs stay together); the results by (case, mode), failures printed and
+    counted."""
     halves = [[j for j in jobs if j[0] % 2 == h] for h in (0, 1)]
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
         results = list(pool.map(lambda h: forked([j[1:] for j in h]), halves))
