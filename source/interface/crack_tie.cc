@@ -37,6 +37,30 @@ tangents_of(const Tensor<1, 3> &n, Tensor<1, 3> &t1, Tensor<1, 3> &t2)
   t1 /= t1.norm();
   t2 = dealii::cross_product_3d(n, t1);
 }
+/// A new point joining node @p na to its twin @p nb in the frame of the face normal @p n.
+void
+add_point(InterfacePoints &ip, const unsigned int na, const unsigned int nb, const Tensor<1, 3> &n)
+{
+  ++ip.n_points;
+  ip.slave_nodes.push_back(na);
+  ip.slave_values.push_back(1);
+  ip.master_nodes.push_back(nb);
+  ip.master_values.push_back(1);
+  ip.master_dr.push_back(0);
+  ip.master_ds.push_back(0);
+  Tensor<1, 3> t1, t2;
+  tangents_of(n, t1, t2);
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    ip.tangent_r.push_back(t1[d]);
+    ip.tangent_s.push_back(t2[d]);
+    ip.g0.push_back(0);
+    ip.offset.push_back(0);
+  }
+  ip.weight.push_back(0);
+  ip.master_face.push_back(0);
+  ip.master_unit.insert(ip.master_unit.end(), {0.0, 0.0});
+}
 } // namespace
 
 PairedInterface
@@ -90,27 +114,7 @@ tie_faces(const Ply &ply, const std::vector<FacePair> &pairs)
         w += fv.shape_value(da[i], qp) * fv.JxW(qp);
       auto [it, fresh] = point_of.emplace(na, ip.n_points);
       if (fresh)
-      {
-        ++ip.n_points;
-        ip.slave_nodes.push_back(na);
-        ip.slave_values.push_back(1);
-        ip.master_nodes.push_back(nb);
-        ip.master_values.push_back(1);
-        ip.master_dr.push_back(0);
-        ip.master_ds.push_back(0);
-        Tensor<1, 3> t1, t2;
-        tangents_of(fv.normal_vector(0), t1, t2);
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          ip.tangent_r.push_back(t1[d]);
-          ip.tangent_s.push_back(t2[d]);
-          ip.g0.push_back(0);
-          ip.offset.push_back(0);
-        }
-        ip.weight.push_back(0);
-        ip.master_face.push_back(0);
-        ip.master_unit.insert(ip.master_unit.end(), {0.0, 0.0});
-      }
+        add_point(ip, na, nb, fv.normal_vector(0));
       ip.weight[it->second] += w;
       result.face_points.push_back(it->second);
     }

@@ -363,47 +363,27 @@ pair_layers(const FaceLayer &slave,
   return result;
 }
 
-bool
-repair_point(const PairedInterface &pairing,
-             InterfacePoints &ip,
-             const unsigned int p,
-             const double *X,
-             const double *u,
-             const bool fresh)
+namespace
 {
-  const unsigned int nm = ip.master_per_point, ns = ip.slave_per_point;
-  std::vector<double> N(nm), dNr(nm), dNs(nm);
-  auto shape = [&](double r, double s)
-  {
-    face_shape(nm, pairing.master_node_unit.data(), pairing.master_degree, ip.triangle_faces, r, s,
-               N.data(), dNr.data(), dNs.data());
-  };
-  Vec3 xs{}, Xs{};
-  for (unsigned int a = 0; a < ns; ++a)
-  {
-    const unsigned int node = ip.slave_nodes[p * ns + a];
-    const double v = ip.slave_values[p * ns + a];
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      Xs[d] += v * X[3 * node + d];
-      xs[d] += v * (X[3 * node + d] + u[3 * node + d]);
-    }
-  }
-  auto node_of = [&](unsigned int f, unsigned int b)
-  { return pairing.master_face_nodes[f * nm + b]; };
-  // Closest point of x_s on the current face f.
+/// The face a sliding point has moved onto.
+struct Foot
+{
+  unsigned int face = none;
+  double r = 0, s = 0;
+};
+
+/**
+ * The face holding the current position @p xs of a slave point whose partner face is
+ * @p current: that face first, then the faces sharing a node with it (a point slides a
+ * fraction of a face per step, so it cannot have gone further).
+ */
+Foot
+find_foot(const PairedInterface &pairing, const InterfacePoints &ip, const unsigned int current,
+          const Vec3 &xs, const double *X, const double *u)
+{
+  const unsigned int nm = ip.master_per_point;
+  auto node_of = [&](unsigned int f, unsigned int b) { return pairing.master_face_nodes[f * nm + b]; };
   std::vector<double> xyz(3 * nm);
-  auto project_current = [&](unsigned int f, double &r, double &s, double &distance)
-  {
-    for (unsigned int b = 0; b < nm; ++b)
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        const unsigned int node = node_of(f, b);
-        xyz[3 * b + d] = X[3 * node + d] + u[3 * node + d];
-      }
-    return project_on_face(nm, pairing.master_node_unit.data(), pairing.master_degree,
-                           ip.triangle_faces, xyz.data(), xs, r, s, distance);
-  };
   // How far a foot lies outside its face, in unit-face coordinates.
   auto outside = [&](double r, double s)
   {
@@ -417,27 +397,25 @@ repair_point(const PairedInterface &pairing,
   // lets the plies pass through each other until it comes back with a penetration of
   // stored energy out of nothing (doc/theory.md §4a). The same tenth as the slide check.
   constexpr double edge_tolerance = 0.1;
-  unsigned int best = none;
-  double best_r = 0, best_s = 0, best_d = std::numeric_limits<double>::max(),
-         best_out = std::numeric_limits<double>::max();
+  Foot best;
+  double best_d = std::numeric_limits<double>::max(), best_out = best_d;
   auto consider = [&](unsigned int f)
   {
+    for (unsigned int b = 0; b < nm; ++b)
+      for (unsigned int d = 0; d < 3; ++d)
+        xyz[3 * b + d] = X[3 * node_of(f, b) + d] + u[3 * node_of(f, b) + d];
     double r, s, d;
-    project_current(f, r, s, d);
+    project_on_face(nm, pairing.master_node_unit.data(), pairing.master_degree, ip.triangle_faces,
+                    xyz.data(), xs, r, s, d);
     // Faces that hold the foot first (out = 0), the nearest of them; then the least outside.
     const double out = outside(r, s);
     if (out <= edge_tolerance && (out < best_out || (out == best_out && d < best_d)))
     {
-      best = f;
-      best_r = r;
-      best_s = s;
+      best = {f, r, s};
       best_d = d;
       best_out = out;
     }
   };
-  // The partner face first, then the faces sharing a node with it: a point slides a
-  // fraction of a face per step, so it cannot have gone further.
-  const unsigned int current = ip.master_face[p];
   consider(current);
   if (best_out > 0)
   {
@@ -451,20 +429,47 @@ repair_point(const PairedInterface &pairing,
     for (const unsigned int f : near)
       consider(f);
   }
-  if (best == none)
+  return best;
+}
+} // namespace
+
+bool
+repair_point(const PairedInterface &pairing,
+             InterfacePoints &ip,
+             const unsigned int p,
+             const double *X,
+             const double *u,
+             const bool fresh)
+{
+  const unsigned int nm = ip.master_per_point, ns = ip.slave_per_point;
+  Vec3 xs{}, Xs{};
+  for (unsigned int a = 0; a < ns; ++a)
+  {
+    const unsigned int node = ip.slave_nodes[p * ns + a];
+    const double v = ip.slave_values[p * ns + a];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      Xs[d] += v * X[3 * node + d];
+      xs[d] += v * (X[3 * node + d] + u[3 * node + d]);
+    }
+  }
+  const Foot foot = find_foot(pairing, ip, ip.master_face[p], xs, X, u);
+  if (foot.face == none)
     return false;
 
-  const TiedLaw none{0, 0};
-  const InterfacePointState before = interface_point_state(ip, none, p, u);
+  const TiedLaw no_law{0, 0};
+  const InterfacePointState before = interface_point_state(ip, no_law, p, u);
   ip.separated = true;
-  ip.master_face[p] = best;
-  ip.master_unit[2 * p] = best_r;
-  ip.master_unit[2 * p + 1] = best_s;
+  ip.master_face[p] = foot.face;
+  ip.master_unit[2 * p] = foot.r;
+  ip.master_unit[2 * p + 1] = foot.s;
+  std::vector<double> N(nm), dNr(nm), dNs(nm);
+  face_shape(nm, pairing.master_node_unit.data(), pairing.master_degree, ip.triangle_faces, foot.r,
+             foot.s, N.data(), dNr.data(), dNs.data());
   Vec3 Xm{}, Ar{}, As{};
-  shape(best_r, best_s);
   for (unsigned int b = 0; b < nm; ++b)
   {
-    const unsigned int node = node_of(best, b);
+    const unsigned int node = pairing.master_face_nodes[foot.face * nm + b];
     ip.master_nodes[p * nm + b] = node;
     ip.master_values[p * nm + b] = N[b];
     ip.master_dr[p * nm + b] = dNr[b];
@@ -484,7 +489,7 @@ repair_point(const PairedInterface &pairing,
     ip.offset[3 * p + d] = 0;
   }
   // The gap is continuous: the new pair's separation in its frame, less the old gap.
-  const InterfacePointState after = interface_point_state(ip, none, p, u);
+  const InterfacePointState after = interface_point_state(ip, no_law, p, u);
   for (unsigned int d = 0; d < 3; ++d)
     ip.offset[3 * p + d] = fresh ? (d == 0 ? 0.0 : after.gap[d]) : after.gap[d] - before.gap[d];
   return true;

@@ -42,6 +42,48 @@ graded_coordinates(const double length,
   return x;
 }
 
+namespace
+{
+/// Moves every vertex of the nx x ny x nz box grid by a random fraction @p f of the
+/// smaller of its neighbouring spacings, only along directions in which it is not on a
+/// boundary; reproducible per ply.
+void
+distort(const double f,
+        const unsigned int p,
+        const std::vector<double> &xs,
+        const std::vector<double> &ys,
+        const std::vector<double> &zs,
+        std::vector<dealii::Point<3>> &vertices)
+{
+  const unsigned int nx = xs.size(), ny = ys.size();
+  auto v = [&](unsigned int i, unsigned int j, unsigned int k) { return i + nx * (j + ny * k); };
+  std::mt19937 rng(12345 + p);
+  std::uniform_real_distribution<double> r(-1, 1);
+  auto spacing = [](const std::vector<double> &c, unsigned int i)
+  {
+    double h = std::numeric_limits<double>::max();
+    if (i > 0)
+      h = std::min(h, c[i] - c[i - 1]);
+    if (i + 1 < c.size())
+      h = std::min(h, c[i + 1] - c[i]);
+    return h;
+  };
+  for (unsigned int k = 0; k < zs.size(); ++k)
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+      {
+        auto &x = vertices[v(i, j, k)];
+        const double dx = r(rng), dy = r(rng), dz = r(rng);
+        if (i > 0 && i + 1 < nx)
+          x[0] += f * spacing(xs, i) * dx;
+        if (j > 0 && j + 1 < ny)
+          x[1] += f * spacing(ys, j) * dy;
+        if (k > 0 && k + 1 < zs.size())
+          x[2] += f * spacing(zs, k) * dz;
+      }
+}
+} // namespace
+
 PlyMesh
 make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
 {
@@ -65,35 +107,7 @@ make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
   auto v = [&](unsigned int i, unsigned int j, unsigned int k) { return i + nx * (j + ny * k); };
 
   if (scene.mesh.distortion > 0)
-  {
-    // Reproducible per ply; a vertex moves within the fraction of the smaller of its
-    // neighbouring spacings, only along directions in which it is not on a boundary.
-    std::mt19937 rng(12345 + p);
-    std::uniform_real_distribution<double> r(-1, 1);
-    const double f = scene.mesh.distortion;
-    auto spacing = [](const std::vector<double> &c, unsigned int i)
-    {
-      double h = std::numeric_limits<double>::max();
-      if (i > 0)
-        h = std::min(h, c[i] - c[i - 1]);
-      if (i + 1 < c.size())
-        h = std::min(h, c[i + 1] - c[i]);
-      return h;
-    };
-    for (unsigned int k = 0; k < zs.size(); ++k)
-      for (unsigned int j = 0; j < ny; ++j)
-        for (unsigned int i = 0; i < nx; ++i)
-        {
-          auto &x = vertices[v(i, j, k)];
-          const double dx = r(rng), dy = r(rng), dz = r(rng);
-          if (i > 0 && i + 1 < nx)
-            x[0] += f * spacing(xs, i) * dx;
-          if (j > 0 && j + 1 < ny)
-            x[1] += f * spacing(ys, j) * dy;
-          if (k > 0 && k + 1 < zs.size())
-            x[2] += f * spacing(zs, k) * dz;
-        }
-  }
+    distort(scene.mesh.distortion, p, xs, ys, zs, vertices);
 
   PlyMesh mesh;
   const bool hex = scene.mesh.cell_type == CellType::hexahedron;

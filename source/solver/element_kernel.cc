@@ -111,6 +111,166 @@ point_stress(const ElementBlock &b,
   return 0.5 * (s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] + s[5] * e[5]);
 }
 
+#define PLYDEM_INLINE inline __attribute__((always_inline))
+
+/// Displacement gradient H_ij = sum_a u_ai dN_a/dX_j at every point of a cell.
+template <int NPC, int NQ>
+PLYDEM_INLINE void
+cell_gradient(const double *__restrict u, const unsigned int *nodes, const double *__restrict G,
+              double (&H)[9][NQ])
+{
+  double ue[NPC][3];
+  for (int a = 0; a < NPC; ++a)
+    for (int i = 0; i < 3; ++i)
+      ue[a][i] = u[3 * nodes[a] + i];
+  for (int k = 0; k < 9; ++k)
+    for (int q = 0; q < NQ; ++q)
+      H[k][q] = 0;
+  for (int a = 0; a < NPC; ++a)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+      {
+        const double uai = ue[a][i];
+        const double *g = G + (a * 3 + j) * NQ;
+        for (int q = 0; q < NQ; ++q)
+          H[3 * i + j][q] += uai * g[q];
+      }
+}
+
+/// Green-Lagrange strain (engineering shear) at every point.
+template <int NQ>
+PLYDEM_INLINE void
+green_lagrange(const double (&H)[9][NQ], double (&e)[6][NQ])
+{
+  for (int q = 0; q < NQ; ++q)
+  {
+    const double h00 = H[0][q], h01 = H[1][q], h02 = H[2][q];
+    const double h10 = H[3][q], h11 = H[4][q], h12 = H[5][q];
+    const double h20 = H[6][q], h21 = H[7][q], h22 = H[8][q];
+    e[0][q] = h00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20);
+    e[1][q] = h11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21);
+    e[2][q] = h22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22);
+    e[3][q] = h12 + h21 + (h01 * h02 + h11 * h12 + h21 * h22);
+    e[4][q] = h02 + h20 + (h00 * h02 + h10 * h12 + h20 * h22);
+    e[5][q] = h01 + h10 + (h00 * h01 + h10 * h11 + h20 * h21);
+  }
+}
+
+/// S = C (E - E_p) at every point. A ply's stiffness rotated about z is monoclinic: the
+/// components 11 22 33 12 do not couple with 23 13 (checked when the ply is built),
+/// which saves 16 of the 36 products.
+template <int NQ>
+PLYDEM_INLINE void
+elastic_stress(const double *C, const double (&e)[6][NQ], double (&sv)[6][NQ])
+{
+  constexpr int in_plane[4] = {0, 1, 2, 5};
+  for (int I : in_plane)
+    for (int q = 0; q < NQ; ++q)
+      sv[I][q] = C[6 * I + 0] * e[0][q] + C[6 * I + 1] * e[1][q] + C[6 * I + 2] * e[2][q] +
+                 C[6 * I + 5] * e[5][q];
+  for (int q = 0; q < NQ; ++q)
+  {
+    sv[3][q] = C[6 * 3 + 3] * e[3][q] + C[6 * 3 + 4] * e[4][q];
+    sv[4][q] = C[6 * 4 + 3] * e[3][q] + C[6 * 4 + 4] * e[4][q];
+  }
+}
+
+/// The Hoffman check at every point of cell @p c (vectorised), the return mapping only
+/// where it yields; leaves the elastic strain in @p e and the returned stress in @p sv.
+template <int NQ>
+PLYDEM_INLINE void
+plastic_correction(const ElementBlock &b, PlasticState &ps, const unsigned int c,
+                   const double *W, double (&e)[6][NQ], double (&sv)[6][NQ], KernelTotals &totals)
+{
+  const HoffmanModel &m = *b.hoffman;
+  const double *kappa = &ps.kappa[static_cast<std::size_t>(c) * NQ];
+  const bool hardening = m.hardening != 0 && ps.yielded[c];
+  alignas(64) double F[NQ];
+  bool any = false;
+  for (int q = 0; q < NQ; ++q)
+  {
+    const double scale = hardening ? 1 + m.hardening * kappa[q] : 1.0;
+    F[q] = laminate_index(m, sv[0][q], sv[1][q], sv[2][q], sv[3][q], sv[4][q], sv[5][q], scale);
+    any = any || F[q] > 1 + m.tolerance;
+  }
+  if (!any)
+    return;
+  for (int q = 0; q < NQ; ++q)
+    if (F[q] > 1 + m.tolerance)
+    {
+      double eq[6], sq[6];
+      for (int I = 0; I < 6; ++I)
+      {
+        eq[I] = e[I][q];
+        sq[I] = sv[I][q];
+      }
+      yield_point(b, ps, c, q, eq, sq, totals, W[q]);
+      for (int I = 0; I < 6; ++I)
+      {
+        e[I][q] = eq[I];
+        sv[I][q] = sq[I];
+      }
+    }
+}
+
+/// Elastic energy of the cell and P = (I + H) S JxW at every point.
+template <int NQ>
+PLYDEM_INLINE double
+first_piola(const double (&H)[9][NQ], const double (&e)[6][NQ], const double (&sv)[6][NQ],
+            const double *__restrict W, double (&P)[9][NQ])
+{
+  double e_cell = 0;
+  for (int q = 0; q < NQ; ++q)
+  {
+    const double h00 = H[0][q], h01 = H[1][q], h02 = H[2][q];
+    const double h10 = H[3][q], h11 = H[4][q], h12 = H[5][q];
+    const double h20 = H[6][q], h21 = H[7][q], h22 = H[8][q];
+    double s[6];
+    double w_energy = 0;
+    for (int I = 0; I < 6; ++I)
+    {
+      w_energy += sv[I][q] * e[I][q];
+      s[I] = sv[I][q] * W[q];
+    }
+    e_cell += 0.5 * w_energy * W[q];
+    // S is symmetric: S00 s0, S11 s1, S22 s2, S12 s3, S02 s4, S01 s5.
+    const double S00 = s[0], S11 = s[1], S22 = s[2], S12 = s[3], S02 = s[4], S01 = s[5];
+    const double f00 = 1 + h00, f11 = 1 + h11, f22 = 1 + h22;
+    P[0][q] = f00 * S00 + h01 * S01 + h02 * S02;
+    P[1][q] = f00 * S01 + h01 * S11 + h02 * S12;
+    P[2][q] = f00 * S02 + h01 * S12 + h02 * S22;
+    P[3][q] = h10 * S00 + f11 * S01 + h12 * S02;
+    P[4][q] = h10 * S01 + f11 * S11 + h12 * S12;
+    P[5][q] = h10 * S02 + f11 * S12 + h12 * S22;
+    P[6][q] = h20 * S00 + h21 * S01 + f22 * S02;
+    P[7][q] = h20 * S01 + h21 * S11 + f22 * S12;
+    P[8][q] = h20 * S02 + h21 * S12 + f22 * S22;
+  }
+  return e_cell;
+}
+
+/// f_a += sum_q P dN_a/dX at the cell's nodes.
+template <int NPC, int NQ>
+PLYDEM_INLINE void
+scatter_forces(const double (&P)[9][NQ], const double *__restrict G, const unsigned int *nodes,
+               double *__restrict force)
+{
+  for (int a = 0; a < NPC; ++a)
+  {
+    const double *g0 = G + (a * 3 + 0) * NQ;
+    const double *g1 = G + (a * 3 + 1) * NQ;
+    const double *g2 = G + (a * 3 + 2) * NQ;
+    double *fa = force + 3 * nodes[a];
+    for (int i = 0; i < 3; ++i)
+    {
+      double v = 0;
+      for (int q = 0; q < NQ; ++q)
+        v += P[3 * i][q] * g0[q] + P[3 * i + 1][q] * g1[q] + P[3 * i + 2][q] * g2[q];
+      fa[i] += v;
+    }
+  }
+}
+
 /**
  * The kernel for NPC nodes and NQ points per cell. Quadrature-point quantities are
  * held as arrays over q so that the compiler vectorises across points.
@@ -124,7 +284,6 @@ forces_fixed(const ElementBlock &b,
              const double *__restrict u,
              double *__restrict force)
 {
-  const double *C = b.C.data();
   KernelTotals totals;
   for (unsigned int c = begin; c < end; ++c)
   {
@@ -132,38 +291,9 @@ forces_fixed(const ElementBlock &b,
     const std::size_t geo = b.cell_geometry[c];
     const double *__restrict G = &b.gradients[geo * NPC * 3 * NQ];
     const double *__restrict W = &b.jxw[geo * NQ];
-
-    double ue[NPC][3];
-    for (int a = 0; a < NPC; ++a)
-      for (int i = 0; i < 3; ++i)
-        ue[a][i] = u[3 * nodes[a] + i];
-
-    // Displacement gradient H_ij at every point.
-    alignas(64) double H[9][NQ] = {};
-    for (int a = 0; a < NPC; ++a)
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-        {
-          const double uai = ue[a][i];
-          const double *g = G + (a * 3 + j) * NQ;
-          for (int q = 0; q < NQ; ++q)
-            H[3 * i + j][q] += uai * g[q];
-        }
-
-    // Green-Lagrange strain (engineering shear) at every point.
-    alignas(64) double e[6][NQ];
-    for (int q = 0; q < NQ; ++q)
-    {
-      const double h00 = H[0][q], h01 = H[1][q], h02 = H[2][q];
-      const double h10 = H[3][q], h11 = H[4][q], h12 = H[5][q];
-      const double h20 = H[6][q], h21 = H[7][q], h22 = H[8][q];
-      e[0][q] = h00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20);
-      e[1][q] = h11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21);
-      e[2][q] = h22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22);
-      e[3][q] = h12 + h21 + (h01 * h02 + h11 * h12 + h21 * h22);
-      e[4][q] = h02 + h20 + (h00 * h02 + h10 * h12 + h20 * h22);
-      e[5][q] = h01 + h10 + (h00 * h01 + h10 * h11 + h20 * h21);
-    }
+    alignas(64) double H[9][NQ], e[6][NQ], sv[6][NQ], P[9][NQ];
+    cell_gradient<NPC, NQ>(u, nodes, G, H);
+    green_lagrange<NQ>(H, e);
     if constexpr (PLASTIC)
       if (ps->yielded[c])
       {
@@ -172,98 +302,11 @@ forces_fixed(const ElementBlock &b,
           for (int I = 0; I < 6; ++I)
             e[I][q] -= ep[6 * q + I];
       }
-    // S = C (E - E_p) at every point. A ply's stiffness rotated about z is monoclinic:
-    // the components 11 22 33 12 do not couple with 23 13 (checked when the ply is
-    // built), which saves 16 of the 36 products.
-    alignas(64) double sv[6][NQ];
-    constexpr int in_plane[4] = {0, 1, 2, 5};
-    for (int I : in_plane)
-      for (int q = 0; q < NQ; ++q)
-        sv[I][q] = C[6 * I + 0] * e[0][q] + C[6 * I + 1] * e[1][q] + C[6 * I + 2] * e[2][q] +
-                   C[6 * I + 5] * e[5][q];
-    for (int q = 0; q < NQ; ++q)
-    {
-      sv[3][q] = C[6 * 3 + 3] * e[3][q] + C[6 * 3 + 4] * e[4][q];
-      sv[4][q] = C[6 * 4 + 3] * e[3][q] + C[6 * 4 + 4] * e[4][q];
-    }
+    elastic_stress<NQ>(b.C.data(), e, sv);
     if constexpr (PLASTIC)
-    {
-      // The cheap check at every point (vectorised), the return only where it yields.
-      const HoffmanModel &m = *b.hoffman;
-      const double *kappa = &ps->kappa[static_cast<std::size_t>(c) * NQ];
-      const bool hardening = m.hardening != 0 && ps->yielded[c];
-      alignas(64) double F[NQ];
-      bool any = false;
-      for (int q = 0; q < NQ; ++q)
-      {
-        const double scale = hardening ? 1 + m.hardening * kappa[q] : 1.0;
-        F[q] = laminate_index(m, sv[0][q], sv[1][q], sv[2][q], sv[3][q], sv[4][q], sv[5][q], scale);
-        any = any || F[q] > 1 + m.tolerance;
-      }
-      if (any)
-        for (int q = 0; q < NQ; ++q)
-          if (F[q] > 1 + m.tolerance)
-          {
-            double eq[6], sq[6];
-            for (int I = 0; I < 6; ++I)
-            {
-              eq[I] = e[I][q];
-              sq[I] = sv[I][q];
-            }
-            yield_point(b, *ps, c, q, eq, sq, totals, W[q]);
-            for (int I = 0; I < 6; ++I)
-            {
-              e[I][q] = eq[I];
-              sv[I][q] = sq[I];
-            }
-          }
-    }
-
-    // Elastic energy and P = (I + H) S JxW at every point.
-    alignas(64) double P[9][NQ];
-    double e_cell = 0;
-    for (int q = 0; q < NQ; ++q)
-    {
-      const double h00 = H[0][q], h01 = H[1][q], h02 = H[2][q];
-      const double h10 = H[3][q], h11 = H[4][q], h12 = H[5][q];
-      const double h20 = H[6][q], h21 = H[7][q], h22 = H[8][q];
-      double s[6];
-      double w_energy = 0;
-      for (int I = 0; I < 6; ++I)
-      {
-        w_energy += sv[I][q] * e[I][q];
-        s[I] = sv[I][q] * W[q];
-      }
-      e_cell += 0.5 * w_energy * W[q];
-      // S is symmetric: S00 s0, S11 s1, S22 s2, S12 s3, S02 s4, S01 s5.
-      const double S00 = s[0], S11 = s[1], S22 = s[2], S12 = s[3], S02 = s[4], S01 = s[5];
-      const double f00 = 1 + h00, f11 = 1 + h11, f22 = 1 + h22;
-      P[0][q] = f00 * S00 + h01 * S01 + h02 * S02;
-      P[1][q] = f00 * S01 + h01 * S11 + h02 * S12;
-      P[2][q] = f00 * S02 + h01 * S12 + h02 * S22;
-      P[3][q] = h10 * S00 + f11 * S01 + h12 * S02;
-      P[4][q] = h10 * S01 + f11 * S11 + h12 * S12;
-      P[5][q] = h10 * S02 + f11 * S12 + h12 * S22;
-      P[6][q] = h20 * S00 + h21 * S01 + f22 * S02;
-      P[7][q] = h20 * S01 + h21 * S11 + f22 * S12;
-      P[8][q] = h20 * S02 + h21 * S12 + f22 * S22;
-    }
-    totals.strain_energy += e_cell;
-
-    for (int a = 0; a < NPC; ++a)
-    {
-      const double *g0 = G + (a * 3 + 0) * NQ;
-      const double *g1 = G + (a * 3 + 1) * NQ;
-      const double *g2 = G + (a * 3 + 2) * NQ;
-      double *fa = force + 3 * nodes[a];
-      for (int i = 0; i < 3; ++i)
-      {
-        double v = 0;
-        for (int q = 0; q < NQ; ++q)
-          v += P[3 * i][q] * g0[q] + P[3 * i + 1][q] * g1[q] + P[3 * i + 2][q] * g2[q];
-        fa[i] += v;
-      }
-    }
+      plastic_correction<NQ>(b, *ps, c, W, e, sv, totals);
+    totals.strain_energy += first_piola<NQ>(H, e, sv, W, P);
+    scatter_forces<NPC, NQ>(P, G, nodes, force);
   }
   return totals;
 }
