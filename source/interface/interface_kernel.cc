@@ -147,16 +147,12 @@ add_slave_normal(const InterfacePoints &ip,
 /// Jump, frame and traction at point p; templated on the point's node counts (0:
 /// read them at run time). Debonding laws (Law::tracks_faces) also get what the frame
 /// is made of in @p frame, for its virtual work.
-// Forced inline: the force loop is the hot path of tied interfaces (measured: 2.6 x
-// slower as a call).
-template <int NS, int NM, class Law>
-[[gnu::always_inline]] inline double
-evaluate(const InterfacePoints &ip,
-         Law &law,
-         const unsigned int p,
-         const double *__restrict u,
-         InterfacePointState &st,
-         FrameGeometry &frame)
+/// The displacement jump g = sum_b N_b u_b - sum_a N_a u_a (+ g0) and the current
+/// master tangents a_r, a_s at point p.
+template <int NS, int NM>
+[[gnu::always_inline]] inline void
+jump_and_tangents(const InterfacePoints &ip, const unsigned int p, const double *__restrict u,
+                  double g[3], double ar[3], double as[3])
 {
   const int ns = NS > 0 ? NS : static_cast<int>(ip.slave_per_point);
   const int nm = NM > 0 ? NM : static_cast<int>(ip.master_per_point);
@@ -167,9 +163,9 @@ evaluate(const InterfacePoints &ip,
   const double *mv = &ip.master_values[o];
   const double *dr = &ip.master_dr[o];
   const double *ds = &ip.master_ds[o];
-  double g[3] = {0, 0, 0}, ar[3], as[3];
   for (int i = 0; i < 3; ++i)
   {
+    g[i] = 0;
     ar[i] = ip.tangent_r[3 * p + i];
     as[i] = ip.tangent_s[3 * p + i];
   }
@@ -190,6 +186,35 @@ evaluate(const InterfacePoints &ip,
   if (ip.separated)
     for (int i = 0; i < 3; ++i)
       g[i] += ip.g0[3 * p + i];
+}
+
+/// Whether the slave point has slid more than a tenth of the partner face from the
+/// partner point: x_s - x_m = a_r dr + a_s ds in the least-squares sense (the metric of
+/// the tangents). A tenth: the partner point stays near the closest point, and a point
+/// on a face edge (every nodal point) does not flip between neighbours.
+[[gnu::always_inline]] inline bool
+off_partner(const double g[3], const double ar[3], const double as[3])
+{
+  const double grr = dot(ar, ar), grs = dot(ar, as), gss = dot(as, as);
+  const double hr = -dot(g, ar), hs = -dot(g, as);
+  const double det = grr * gss - grs * grs;
+  constexpr double drift = 0.1;
+  return std::abs(gss * hr - grs * hs) > drift * det || std::abs(grr * hs - grs * hr) > drift * det;
+}
+
+// Forced inline: the force loop is the hot path of tied interfaces (measured: 2.6 x
+// slower as a call).
+template <int NS, int NM, class Law>
+[[gnu::always_inline]] inline double
+evaluate(const InterfacePoints &ip,
+         Law &law,
+         const unsigned int p,
+         const double *__restrict u,
+         InterfacePointState &st,
+         FrameGeometry &frame)
+{
+  double g[3], ar[3], as[3];
+  jump_and_tangents<NS, NM>(ip, p, u, g, ar, as);
   double n[3];
   const double nm_length = unit_normal(ar, as, n);
   if constexpr (Law::tracks_faces)
@@ -215,18 +240,7 @@ evaluate(const InterfacePoints &ip,
   for (int i = 0; i < 3; ++i)
     n[i] *= ip.normal_sign;
   if constexpr (Law::tracks_faces)
-  {
-    // Where the slave point lies on the master face's unit coordinates: x_s - x_m =
-    // a_r dr + a_s ds in the least-squares sense (the metric of the tangents).
-    const double grr = dot(ar, ar), grs = dot(ar, as), gss = dot(as, as);
-    const double hr = -dot(g, ar), hs = -dot(g, as);
-    const double det = grr * gss - grs * grs;
-    // A tenth of the face: the partner point stays near the closest point, and a point
-    // on a face edge (every nodal point) does not flip between neighbours.
-    constexpr double drift = 0.1;
-    st.off_partner =
-        std::abs(gss * hr - grs * hs) > drift * det || std::abs(grr * hs - grs * hr) > drift * det;
-  }
+    st.off_partner = off_partner(g, ar, as);
   // t1: the master tangent a_r in the plane normal to n (already normal to n_m).
   if (ip.slave_face_per_point > 0)
   {
