@@ -35,6 +35,31 @@ as_array(const Mat6 &m)
   return a;
 }
 
+/// A = (S + d_lambda P)^-1 of the normal 3 x 3 blocks, by cofactors.
+inline void
+normal_block_inverse(const double (&Sn)[3][3], const double (&Pn)[3][3], const double d_lambda,
+                     double (&A)[3][3])
+{
+  double M[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      M[i][j] = Sn[i][j] + d_lambda * Pn[i][j];
+  A[0][0] = M[1][1] * M[2][2] - M[1][2] * M[2][1];
+  A[0][1] = M[0][2] * M[2][1] - M[0][1] * M[2][2];
+  A[0][2] = M[0][1] * M[1][2] - M[0][2] * M[1][1];
+  A[1][1] = M[0][0] * M[2][2] - M[0][2] * M[2][0];
+  A[1][2] = M[0][2] * M[1][0] - M[0][0] * M[1][2];
+  A[2][2] = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+  const double det = M[0][0] * A[0][0] + M[0][1] * (M[1][2] * M[2][0] - M[1][0] * M[2][2]) +
+                     M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+  A[1][0] = A[0][1];
+  A[2][0] = A[0][2];
+  A[2][1] = A[1][2];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      A[i][j] /= det;
+}
+
 /**
  * Single return from sigma_trial at fixed strength scale s; false if Newton fails.
  * In the ply frame the compliance S and the Hoffman matrix P are block diagonal (a
@@ -75,25 +100,9 @@ return_fixed_scale(const HoffmanModel &m,
   for (unsigned int k = 0; k < m.max_iterations; ++k)
   {
     ++iterations;
-    // A_n = (S_n + d_lambda P_n)^-1 by cofactors (symmetric positive definite).
-    double M[3][3], A[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        M[i][j] = Sn[i][j] + d_lambda * Pn[i][j];
-    A[0][0] = M[1][1] * M[2][2] - M[1][2] * M[2][1];
-    A[0][1] = M[0][2] * M[2][1] - M[0][1] * M[2][2];
-    A[0][2] = M[0][1] * M[1][2] - M[0][2] * M[1][1];
-    A[1][1] = M[0][0] * M[2][2] - M[0][2] * M[2][0];
-    A[1][2] = M[0][2] * M[1][0] - M[0][0] * M[1][2];
-    A[2][2] = M[0][0] * M[1][1] - M[0][1] * M[1][0];
-    const double det = M[0][0] * A[0][0] + M[0][1] * (M[1][2] * M[2][0] - M[1][0] * M[2][2]) +
-                       M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
-    A[1][0] = A[0][1];
-    A[2][0] = A[0][2];
-    A[2][1] = A[1][2];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        A[i][j] /= det;
+    // A_n = (S_n + d_lambda P_n)^-1 (symmetric positive definite).
+    double A[3][3];
+    normal_block_inverse(Sn, Pn, d_lambda, A);
     // sigma = A (eps_trial - d_lambda p), eq. 27.
     double sn[3], ss[3], a_s[3];
     for (int i = 0; i < 3; ++i)
