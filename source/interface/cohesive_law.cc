@@ -103,6 +103,68 @@ CohesiveParameters::finalise()
           "stiffness (raise the penalty stiffness or lower the strength)"));
 }
 
+namespace
+{
+/// Mi-Crisfield damage of the normal and shear stiffness (eqs. 12, 15-16) at the gap
+/// (gn, gt); advances the history, records the release; returns the normal damage.
+double
+mi_crisfield_damage(const CohesiveParameters &p, const double gn, const double gt,
+                    const GapProducts &mid, CohesiveState &s, double &factor_n, double &factor_t)
+{
+  // eq. 12 with the largest value so far: damage is irreversible.
+  const double kappa = std::hypot(positive(gn) / p.g0_normal, gt / p.g0_shear) - 1;
+  const double k_old = s.damage_driver;
+  const double k = std::max(k_old, kappa);
+  const double rn = p.gmax_normal / p.g0_normal, rt = p.gmax_shear / p.g0_shear;
+  auto S = [](double kk, double ratio) { // eqs. 15-16
+    return kk <= 0 ? 0.0 : std::min(1.0, kk / (1 + kk) * ratio / (ratio - 1));
+  };
+  const double sn = S(k, rn), st = S(k, rt);
+  // Released energy: the secant stiffness drops by E dS over the step.
+  s.dissipated += 0.5 * (mid.normal * (sn - S(k_old, rn)) + mid.tangential * (st - S(k_old, rt)));
+  s.damage_driver = k;
+  factor_n = 1 - sn;
+  factor_t = 1 - st;
+  // Full debonding once both modes have lost their stiffness, i.e. at
+  // kappa = max(r_N, r_T) - 1: the larger ratio of final to onset gap governs.
+  if (sn >= 1 && st >= 1)
+    s.debonded = true;
+  return sn;
+}
+
+/// Benzeggagh-Kenane damage (Camanho & Davila: mixed-mode onset and final displacement
+/// from the mode ratio); advances the history, records the release; returns the damage.
+double
+benzeggagh_kenane_damage(const CohesiveParameters &p, const double gn, const double gt,
+                         const GapProducts &mid, CohesiveState &s, double &factor_n,
+                         double &factor_t)
+{
+  const double K = p.stiffness_normal;
+  const double dm = std::hypot(positive(gn), gt);
+  double dm0, dmf;
+  if (gn > 0)
+  {
+    const double beta = gt / gn, d30 = p.g0_normal, d10 = p.g0_shear;
+    dm0 = d30 * d10 * std::sqrt((1 + beta * beta) / (d10 * d10 + beta * beta * d30 * d30));
+    const double ratio = beta * beta / (1 + beta * beta); // G_II / G_T
+    dmf = 2 / (K * dm0) * (p.G_Ic + (p.G_IIc - p.G_Ic) * std::pow(ratio, p.eta));
+  }
+  else
+  {
+    dm0 = p.g0_shear;
+    dmf = p.gmax_shear;
+  }
+  const double d_new = dm <= dm0 ? 0.0 : (dm >= dmf ? 1.0 : dmf * (dm - dm0) / (dm * (dmf - dm0)));
+  const double d = std::max(s.damage_driver, d_new);
+  s.dissipated += 0.5 * (mid.normal + mid.tangential) * (d - s.damage_driver);
+  s.damage_driver = d;
+  factor_n = factor_t = 1 - d;
+  if (d >= 1)
+    s.debonded = true;
+  return d;
+}
+} // namespace
+
 CohesiveResponse
 cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveState &s)
 {
@@ -120,57 +182,9 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
   if (!s.debonded)
   {
     double factor_n, factor_t; // 1 - damage of the normal (opening) and shear stiffness
-    if (p.law == CohesiveParameters::Law::mi_crisfield)
-    {
-      // eq. 12 with the largest value so far: damage is irreversible.
-      const double kappa = std::hypot(positive(gn) / p.g0_normal, gt / p.g0_shear) - 1;
-      const double k_old = s.damage_driver;
-      const double k = std::max(k_old, kappa);
-      const double rn = p.gmax_normal / p.g0_normal, rt = p.gmax_shear / p.g0_shear;
-      auto S = [](double kk, double ratio) { // eqs. 15-16
-        return kk <= 0 ? 0.0 : std::min(1.0, kk / (1 + kk) * ratio / (ratio - 1));
-      };
-      const double sn = S(k, rn), st = S(k, rt);
-      // Released energy: the secant stiffness drops by E dS over the step.
-      s.dissipated +=
-          0.5 * (mid.normal * (sn - S(k_old, rn)) + mid.tangential * (st - S(k_old, rt)));
-      s.damage_driver = k;
-      factor_n = 1 - sn;
-      factor_t = 1 - st;
-      r.damage = sn;
-      // Full debonding once both modes have lost their stiffness, i.e. at
-      // kappa = max(r_N, r_T) - 1: the larger ratio of final to onset gap governs.
-      if (sn >= 1 && st >= 1)
-        s.debonded = true;
-    }
-    else
-    {
-      // Camanho & Davila: mixed-mode onset and final displacement from the mode ratio.
-      const double K = p.stiffness_normal;
-      const double dm = std::hypot(positive(gn), gt);
-      double dm0, dmf;
-      if (gn > 0)
-      {
-        const double beta = gt / gn, d30 = p.g0_normal, d10 = p.g0_shear;
-        dm0 = d30 * d10 * std::sqrt((1 + beta * beta) / (d10 * d10 + beta * beta * d30 * d30));
-        const double ratio = beta * beta / (1 + beta * beta); // G_II / G_T
-        dmf = 2 / (K * dm0) * (p.G_Ic + (p.G_IIc - p.G_Ic) * std::pow(ratio, p.eta));
-      }
-      else
-      {
-        dm0 = p.g0_shear;
-        dmf = p.gmax_shear;
-      }
-      const double d_new =
-          dm <= dm0 ? 0.0 : (dm >= dmf ? 1.0 : dmf * (dm - dm0) / (dm * (dmf - dm0)));
-      const double d = std::max(s.damage_driver, d_new);
-      s.dissipated += 0.5 * (mid.normal + mid.tangential) * (d - s.damage_driver);
-      s.damage_driver = d;
-      factor_n = factor_t = 1 - d;
-      r.damage = d;
-      if (d >= 1)
-        s.debonded = true;
-    }
+    r.damage = p.law == CohesiveParameters::Law::mi_crisfield
+                   ? mi_crisfield_damage(p, gn, gt, mid, s, factor_n, factor_t)
+                   : benzeggagh_kenane_damage(p, gn, gt, mid, s, factor_n, factor_t);
     if (!s.debonded)
     {
       r.traction[0] = gn > 0 ? factor_n * p.stiffness_normal * gn : contact; // eq. 18
