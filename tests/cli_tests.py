@@ -3,6 +3,7 @@
 numerical failure exits 3 and writes the last good state, --check reports the model,
 --print-parameters equals doc/parameters.md, and a run writes every promised output."""
 import json
+import re
 import os
 import subprocess
 import sys
@@ -319,6 +320,25 @@ with tempfile.TemporaryDirectory() as tmp:
     check(code == 3 and "Hoffman return mapping did not converge in ply" in out and "cell" in out,
           f"return mapping failure: exit code {code} (expected 3), says where")
     check(os.path.exists(os.path.join(d, "out", "ply1_last_good.vtu")), "return mapping failure: last good state written")
+
+# --check says what a frame every step costs, and the blow-up of an absurd initial
+# velocity is caught within a few steps with the state before it.
+with tempfile.TemporaryDirectory() as tmp:
+    quick = open(os.path.join(source, "prm", "quickstart.prm")).read()
+    with open(os.path.join(tmp, "frames.prm"), "w") as f:
+        f.write(quick + "subsection Output\n  set VTU interval = 1e-12\n  set Directory = out\nend\n")
+    code, out, err = run(["--check", "frames.prm"], tmp)
+    check(code == 0 and "WARNING: 'Output / VTU interval'" in out and not os.path.exists(os.path.join(tmp, "out")),
+          "--check warns of a VTU interval below the time step and writes nothing")
+    with open(os.path.join(tmp, "fast.prm"), "w") as f:
+        f.write(quick + "subsection Initial velocity 1\n  set Region = 1\n  set Velocity z = 1e6\nend\n"
+                "subsection Output\n  set Directory = out\nend\n")
+    code, out, err = run(["--threads", "1", "fast.prm"], tmp)
+    m = re.search(r"at step (\d+)", out)
+    check(code == 3 and "energy blow-up" in out and m and int(m.group(1)) <= 20 and "e+" in out,
+          f"1e6 m/s initial velocity: exit {code}, caught at step {m.group(1) if m else '?'} "
+          "(engineering notation)")
+    check(os.path.exists(os.path.join(tmp, "out", "ply1_last_good.vtu")), "1e6 m/s: last good state written")
 
 # The parameter reference is generated from the declarations.
 code, out, err = run(["--print-parameters"], source)

@@ -11,6 +11,74 @@
 
 namespace plydem
 {
+namespace
+{
+/// The cohesive zone length (Turon et al. 2007), l_cz = M E2 G_c / tau0^2 with M = 1, of
+/// both modes of a debonding interface against the cells of its finer ply along x and y.
+void
+report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterface &mi,
+                     std::ostream &out)
+{
+  const Ply &a = *model.plies[mi.paired.below], &b = *model.plies[mi.paired.above];
+  const double E2 = std::min(a.material.E2, b.material.E2);
+  const auto &sp = scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
+  // Largest cells of the ply along x and y (the crack may run either way).
+  const double hx = scene.length_x / sp.cells_x, hy = scene.length_y / sp.cells_y;
+  const auto &c = mi.cohesive;
+  for (int mode = 0; mode < 2; ++mode)
+  {
+    const double G = mode == 0 ? c.G_Ic : c.G_IIc,
+                 tau = mode == 0 ? c.strength_normal : c.strength_shear;
+    const double l = E2 * G / (tau * tau);
+    // A direction with a single cell is a strip (plane strain or a beam): no crack
+    // front runs along it, so it is not checked.
+    const double nx = sp.cells_x > 1 ? l / hx : std::numeric_limits<double>::infinity(),
+                 ny = sp.cells_y > 1 ? l / hy : std::numeric_limits<double>::infinity();
+    out << "      mode " << (mode == 0 ? "I " : "II") << " cohesive zone length " << l << " m: ";
+    auto along = [&](const double n, const char *axis)
+    {
+      if (std::isinf(n))
+        out << "one cell along " << axis << " (a strip, not checked)";
+      else
+        out << n << " cells (" << n * scene.mesh.degree << " interface point spacings) along "
+            << axis;
+    };
+    along(nx, "x");
+    out << ", ";
+    along(ny, "y");
+    // Turon's count is of integration points along the zone: cells x degree with
+    // nodal interface points.
+    if (std::min(nx, ny) * scene.mesh.degree < 3)
+      out << "  WARNING: fewer than 3 interface point spacings along " << (nx < ny ? "x" : "y")
+          << " (mean cell size); where a crack runs that way, refine or lower the strength "
+             "(Turon et al.: "
+             "tau0 = sqrt(9 pi E2 G_c / (32 N_e l_e)))";
+    out << "\n";
+  }
+}
+
+/// One interface: its plies, law, points and stiffnesses; the cohesive zone of a
+/// debonding one.
+void
+report_interface(const Scene &scene, const Model &model, const ModelInterface &mi,
+                 std::ostream &out)
+{
+  out << "    interface " << mi.paired.below + 1 << " (plies " << mi.paired.below + 1 << "/"
+      << mi.paired.above + 1 << "): "
+      << (!mi.debonding                                              ? "tied"
+          : mi.cohesive.law == CohesiveParameters::Law::mi_crisfield ? "mi-crisfield"
+                                                                     : "benzeggagh-kenane")
+      << ", " << mi.paired.points.n_points << " points, normal stiffness "
+      << mi.law.normal_stiffness << " N/m^3, tangential " << mi.law.tangential_stiffness
+      << " N/m^3";
+  if (mi.paired.n_unpaired > 0)
+    out << ", " << mi.paired.n_unpaired << " points without a partner face";
+  out << "\n";
+  if (mi.debonding)
+    report_cohesive_zone(scene, model, mi, out);
+}
+} // namespace
+
 void
 check_scene(const Scene &scene, std::ostream &out)
 {
@@ -37,63 +105,8 @@ check_scene(const Scene &scene, std::ostream &out)
         << ply->material.name << ", " << ply->block.n_cells << " cells, " << ply->n_nodes
         << " nodes, " << ply->n_geometries() << " distinct cell geometries, element step "
         << ply->dt_element << " s\n";
-  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-  {
-    const auto &mi = model.interfaces[k];
-    out << "    interface " << mi.paired.below + 1 << " (plies " << mi.paired.below + 1 << "/"
-        << mi.paired.above + 1 << "): "
-        << (!mi.debonding                                              ? "tied"
-            : mi.cohesive.law == CohesiveParameters::Law::mi_crisfield ? "mi-crisfield"
-                                                                       : "benzeggagh-kenane")
-        << ", " << mi.paired.points.n_points << " points, normal stiffness "
-        << mi.law.normal_stiffness << " N/m^3, tangential " << mi.law.tangential_stiffness
-        << " N/m^3";
-    if (mi.paired.n_unpaired > 0)
-      out << ", " << mi.paired.n_unpaired << " points without a partner face";
-    out << "\n";
-    if (mi.debonding)
-    {
-      // Cohesive zone length (Turon et al. 2007), l_cz = M E2 G_c / tau0^2 with M = 1,
-      // against the cells of the finer ply along x and y.
-      const Ply &a = *model.plies[mi.paired.below], &b = *model.plies[mi.paired.above];
-      const double E2 = std::min(a.material.E2, b.material.E2);
-      const auto &sp = scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
-      // Largest cells of the ply along x and y (the crack may run either way).
-      const double hx = scene.length_x / sp.cells_x, hy = scene.length_y / sp.cells_y;
-      const auto &c = mi.cohesive;
-      for (int mode = 0; mode < 2; ++mode)
-      {
-        const double G = mode == 0 ? c.G_Ic : c.G_IIc,
-                     tau = mode == 0 ? c.strength_normal : c.strength_shear;
-        const double l = E2 * G / (tau * tau);
-        // A direction with a single cell is a strip (plane strain or a beam): no crack
-        // front runs along it, so it is not checked.
-        const double nx = sp.cells_x > 1 ? l / hx : std::numeric_limits<double>::infinity(),
-                     ny = sp.cells_y > 1 ? l / hy : std::numeric_limits<double>::infinity();
-        out << "      mode " << (mode == 0 ? "I " : "II") << " cohesive zone length " << l
-            << " m: ";
-        auto along = [&](const double n, const char *axis)
-        {
-          if (std::isinf(n))
-            out << "one cell along " << axis << " (a strip, not checked)";
-          else
-            out << n << " cells (" << n * scene.mesh.degree << " interface point spacings) along "
-                << axis;
-        };
-        along(nx, "x");
-        out << ", ";
-        along(ny, "y");
-        // Turon's count is of integration points along the zone: cells x degree with
-        // nodal interface points.
-        if (std::min(nx, ny) * scene.mesh.degree < 3)
-          out << "  WARNING: fewer than 3 interface point spacings along " << (nx < ny ? "x" : "y")
-              << " (mean cell size); where a crack runs that way, refine or lower the strength "
-                 "(Turon et al.: "
-                 "tau0 = sqrt(9 pi E2 G_c / (32 N_e l_e)))";
-        out << "\n";
-      }
-    }
-  }
+  for (const auto &mi : model.interfaces)
+    report_interface(scene, model, mi, out);
   out << "  constrained dofs " << model.constraints.size() << "\n"
       << "  loads            " << model.loads.size() << "\n"
       << "  stable step      " << model.stable_step.combined << " s (elements "
@@ -103,6 +116,12 @@ check_scene(const Scene &scene, std::ostream &out)
       << "  time step        " << dt << " s ("
       << (scene.time.automatic_step ? "automatic" : "fixed") << ")\n"
       << "  steps            " << n_steps << " to " << scene.time.end_time << " s\n";
+  // A frame a step (or more often) is asked for where a frame every few hundred steps
+  // shows the motion: say what it costs.
+  if (scene.output.write_vtu && scene.output.vtu_interval > 0 && scene.output.vtu_interval < dt)
+    out << "  WARNING: 'Output / VTU interval' = " << scene.output.vtu_interval
+        << " s is below the time step: a frame every step, " << n_steps
+        << " frames of the whole model\n";
   if (n_steps > many_steps)
     out << "  WARNING: more than " << many_steps
         << " steps; the run will take long (a longer step needs larger or fewer cells, or a "

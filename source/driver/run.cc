@@ -177,6 +177,7 @@ Run::set_up()
       throw InputError("bad input in " + scene.file + ": entry 'Time / End time' = " +
                        format_number(scene.time.end_time) + " s is before the checkpoint's time " +
                        format_number(c.state.time) + " s; allowed: an end time at or after it");
+    check_step_count(*model, c.state.dt);
     state = std::move(c.state);
   }
   else

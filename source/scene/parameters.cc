@@ -831,7 +831,7 @@ interface_spec(const SceneInput &in, const std::size_t k, const std::size_t n_in
   is.penalty_factor = number(l.penalty_factor);
   is.initial_crack = in.crack.value;
   is.nodal_quadrature = in.nodal;
-  if (is.law == InterfaceSpec::Law::mi_crisfield || is.law == InterfaceSpec::Law::benzeggagh_kenane)
+  if (is.debonding())
     AssertThrow(is.normal_strength > 0 && is.shear_strength > 0 && is.G_Ic > 0 && is.G_IIc > 0,
                 ExcMessage("entry '" + l.law.name + "' = '" + law + "' (interface " +
                            std::to_string(k + 1) +
@@ -850,11 +850,7 @@ build_interfaces(SceneInput &in, const Corners &box)
   for (std::size_t k = 0; k < n_interfaces; ++k)
     s.interfaces.push_back(interface_spec(in, k, n_interfaces));
   const bool debonds = std::any_of(s.interfaces.begin(), s.interfaces.end(),
-                                   [](const InterfaceSpec &i)
-                                   {
-                                     return i.law == InterfaceSpec::Law::mi_crisfield ||
-                                            i.law == InterfaceSpec::Law::benzeggagh_kenane;
-                                   });
+                                   [](const InterfaceSpec &i) { return i.debonding(); });
   AssertThrow(in.crack.value.empty() || debonds,
               ExcMessage("entry '" + in.crack.name + "' = '" + printable(in.crack.value) +
                          "' needs a debonding interface, but '" + in.lists.law.name + "' = '" +
