@@ -1,6 +1,5 @@
 // plydem command line: run a scene, check it, or print the parameters.
 #include <plydem/driver/run.h>
-#include <plydem/io/checkpoint.h>
 #include <plydem/scene/parameters.h>
 
 #include <cstring>
@@ -93,26 +92,5 @@ main(int argc, char **argv)
     usage(std::cerr);
     return exit_bad_input;
   }
-  try
-  {
-    if (scene_file.empty())
-      scene_file = read_checkpoint(checkpoint_path(options.restart_directory)).scene_file;
-    const Scene scene = read_scene(scene_file);
-    if (check)
-    {
-      check_scene(scene, std::cout);
-      return exit_success;
-    }
-    return run_scene(scene, options, std::cout);
-  }
-  catch (InputError &e)
-  {
-    std::cerr << "plydem: " << e.what() << std::endl;
-    return exit_bad_input;
-  }
-  catch (std::exception &e)
-  {
-    std::cerr << "plydem: internal error: " << e.what() << std::endl;
-    return 1;
-  }
+  return execute_scene(scene_file, check, options);
 }

@@ -27,29 +27,10 @@ int
 run_case(const std::string &mode, const std::string &scene_file)
 {
   using namespace plydem;
-  try
-  {
-    const Scene scene = read_scene(scene_file);
-    if (mode == "check")
-    {
-      check_scene(scene, std::cout);
-      return exit_success;
-    }
-    RunOptions options;
-    options.threads = 1;
-    options.quiet = true;
-    return run_scene(scene, options, std::cout);
-  }
-  catch (InputError &e)
-  {
-    std::cerr << "plydem: " << e.what() << std::endl;
-    return exit_bad_input;
-  }
-  catch (std::exception &e)
-  {
-    std::cerr << "plydem: internal error: " << e.what() << std::endl;
-    return 1;
-  }
+  RunOptions options;
+  options.threads = 1;
+  options.quiet = true;
+  return execute_scene(scene_file, mode == "check", options);
 }
 
 void

@@ -224,6 +224,47 @@ split_rebuild(const std::string &cell, const std::string &work)
         cell + ": the restart rebuilds the split ply and its tie from the checkpoint");
   check(same_bits(again, state), cell + ": restart across the rebuild continues bit for bit");
 }
+/// A crack that ends inside the ply: the faces x = L/2 with y < L_y/2 only. The vertices
+/// of its front (y = L_y/2) stay shared, the tie joins the rest, and the model runs.
+void
+partial_split()
+{
+  const Scene scene = read_scene_from_string(scene_text("hexahedron"), "partial split");
+  const Model model(scene);
+  auto faces = plane_faces(model.plies[0]->mesh, 0.01);
+  const PlyMesh &m = model.plies[0]->mesh;
+  std::vector<std::pair<unsigned int, unsigned int>> half;
+  for (const auto &f : faces)
+  {
+    double yc = 0;
+    for (unsigned int a = 0; a < m.vertices_per_cell; ++a)
+      yc += m.vertices[3 * m.cell_vertices[f.first * m.vertices_per_cell + a] + 1] / m.vertices_per_cell;
+    if (yc < 0.005)
+      half.push_back(f);
+  }
+  const SeparatedMesh split = separate_faces(m, half);
+  // 3 x 3 vertices of the plane below y = 5 mm off the front (y = 0, 2.5 mm; z = 0, 0.5, 1
+  // mm): the front at y = 5 mm keeps its vertices.
+  check(split.mesh.n_vertices() == m.n_vertices() + 6,
+        "partial split: " + std::to_string(split.mesh.n_vertices() - m.n_vertices()) +
+            " vertices doubled (6 expected: the front's stay shared)");
+  PlyChange change;
+  change.ply = 0;
+  change.mesh = split.mesh;
+  change.tied_faces = split.faces;
+  change.tie_stiffness = 1e3 * model.plies[0]->material.E1 / 2.5e-3;
+  auto after = rebuild_model(model, change);
+  State state = initial_state(model, 0.9 * after->stable_step.combined);
+  const Moments m0 = moments(model, state);
+  state = transfer_state(model, state, *after, change, state.dt);
+  const Moments m1 = moments(*after, state);
+  check_relative("partial split: kinetic energy across the split", m1.kinetic, m0.kinetic, 1e-13);
+  ExplicitSolver solver(*after, 1);
+  for (unsigned int i = 0; i < 500; ++i)
+    solver.step(state);
+  check_below("partial split: energy balance after 500 steps", state.energies.balance_fraction(),
+              1e-3);
+}
 } // namespace
 
 int
@@ -235,5 +276,6 @@ main(int argc, char **argv)
     identity_rebuild(cell);
     split_rebuild(cell, work);
   }
+  partial_split();
   return finish();
 }

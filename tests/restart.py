@@ -148,7 +148,8 @@ check(p.returncode == 2 and "Mesh / Cells in x" in p.stderr,
       f"changed mesh: exit {p.returncode}, names the entry: {p.stderr.strip()[:200]}")
 after = {f: os.path.getmtime(os.path.join(work, "killed", f)) for f in os.listdir(os.path.join(work, "killed"))}
 check(before == after, "changed mesh: nothing written")
-for entry in ("subsection Interfaces\n  set Friction coefficient = 0.5\nend\n",
+for entry in ("subsection Output\n  set Probes = a: 0.01, 0.01, 0.002\nend\n",
+              "subsection Interfaces\n  set Friction coefficient = 0.5\nend\n",
               "subsection Load 1\n  set Force = 0, 0, -2000\nend\n",
               "subsection Time\n  set Time step = 1e-9\nend\n"):
     p = subprocess.run([plydem, "--restart", os.path.join(work, "killed"), scene("killed", entry)],

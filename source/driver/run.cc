@@ -86,6 +86,8 @@ public:
     received_signal = 0;
     struct sigaction sa = {};
     sa.sa_handler = on_signal;
+    // A second signal stops the run at once (the default action), checkpoint or not.
+    sa.sa_flags = SA_RESETHAND;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
@@ -133,6 +135,8 @@ private:
   std::unique_ptr<HistoryWriter> history;
   /// The last state known to be good, for a failure report.
   State good;
+  /// The step this process started from (0, or a checkpoint's).
+  unsigned long first_step = 0;
   bool resumed = false;
 
   void
@@ -179,6 +183,23 @@ Run::set_up()
                        format_number(c.state.time) + " s; allowed: an end time at or after it");
     check_step_count(*model, c.state.dt);
     state = std::move(c.state);
+    // An interval changed on restart: the next output is the first one due after now
+    // (not a frame every step until the old schedule has caught up).
+    const auto changed = [&](const std::string &key, const double now)
+    {
+      for (const auto &[k, v] : c.entries)
+        if (k == key)
+          return v != format_number(now) && std::stod(v) != now;
+      return true;
+    };
+    OutputSchedule &o = state.output;
+    if (out.vtu_interval > 0 && changed("Output / VTU interval", out.vtu_interval))
+      while (o.next_vtu <= state.time)
+        o.next_vtu += out.vtu_interval;
+    if (out.checkpoint_interval > 0 &&
+        changed("Output / Checkpoint interval", out.checkpoint_interval))
+      while (o.next_checkpoint <= state.time)
+        o.next_checkpoint += out.checkpoint_interval;
   }
   else
   {
@@ -216,6 +237,7 @@ Run::set_up()
   if (!resumed && out.write_vtu)
     writer->write_frame(*model, state);
   good = state;
+  first_step = state.n_steps;
   last_progress = last_checkpoint = Clock::now();
 }
 
@@ -277,7 +299,7 @@ Run::progress()
   last_progress = Clock::now();
   const double wall = seconds_since(start);
   const double left_steps = std::ceil((scene.time.end_time - state.time) / state.dt);
-  const double remain = wall / state.n_steps * left_steps;
+  const double remain = wall / std::max(1.0, double(state.n_steps - first_step)) * left_steps;
   const auto &e = state.energies;
   log << std::setprecision(4) << "step " << state.n_steps << "/"
       << state.n_steps + static_cast<unsigned long>(left_steps) << "  t = " << state.time
@@ -365,6 +387,33 @@ Run::execute()
   return finish(exit_success, "completed", "");
 }
 } // namespace
+
+int
+execute_scene(std::string scene_file, const bool check, const RunOptions &options)
+{
+  try
+  {
+    if (scene_file.empty())
+      scene_file = read_checkpoint(checkpoint_path(options.restart_directory)).scene_file;
+    const Scene scene = read_scene(scene_file);
+    if (check)
+    {
+      check_scene(scene, std::cout);
+      return exit_success;
+    }
+    return run_scene(scene, options, std::cout);
+  }
+  catch (InputError &e)
+  {
+    std::cerr << "plydem: " << e.what() << std::endl;
+    return exit_bad_input;
+  }
+  catch (std::exception &e)
+  {
+    std::cerr << "plydem: internal error: " << e.what() << std::endl;
+    return 1;
+  }
+}
 
 int
 run_scene(const Scene &scene, const RunOptions &options, std::ostream &log)

@@ -107,8 +107,11 @@ tie_faces(const Ply &ply, const std::vector<FacePair> &pairs)
         if (std::hypot(X(na)[0] - X(node(fp.cell_b, j))[0], X(na)[1] - X(node(fp.cell_b, j))[1],
                        X(na)[2] - X(node(fp.cell_b, j))[2]) <= 1e-9 * h)
           nb = node(fp.cell_b, j);
-      AssertThrow(nb != numbers::invalid_unsigned_int && nb != na,
+      AssertThrow(nb != numbers::invalid_unsigned_int,
                   ExcMessage("a node of a tied face has no twin on the partner face"));
+      // A node the rebuild kept shared (a crack front inside the ply) is joined already.
+      if (nb == na)
+        continue;
       double w = 0;
       for (unsigned int qp = 0; qp < fv.n_quadrature_points; ++qp)
         w += fv.shape_value(da[i], qp) * fv.JxW(qp);

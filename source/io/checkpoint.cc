@@ -15,6 +15,7 @@
 #include <map>
 #include <sstream>
 #include <type_traits>
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace plydem
@@ -335,7 +336,8 @@ read_topology(File &file, const unsigned int n_plies)
     m.vertices = file.get<double>(g + "/vertices");
     m.cell_vertices = file.get<unsigned int>(g + "/cell_vertices");
     const auto vpc = file.get<unsigned int>(g + "/vertices_per_cell");
-    if (vpc.size() != 1 || (vpc[0] != 8 && vpc[0] != 6) || m.cell_vertices.size() % vpc[0] != 0)
+    if (vpc.size() != 1 || (vpc[0] != 8 && vpc[0] != 6) || m.cell_vertices.size() % vpc[0] != 0 ||
+        m.vertices.size() % 3 != 0 || m.cell_vertices.empty())
       file.fail("a bad mesh of ply " + std::to_string(p + 1) + " in");
     m.vertices_per_cell = vpc[0];
     for (const unsigned int v : m.cell_vertices)
@@ -343,15 +345,29 @@ read_topology(File &file, const unsigned int n_plies)
         file.fail("a bad mesh of ply " + std::to_string(p + 1) + " in");
   }
   const auto n_ties = file.get<unsigned int>("/topology/n_ties");
-  for (unsigned int k = 0; k < n_ties.at(0); ++k)
+  if (n_ties.size() != 1)
+    file.fail("bad tie count in");
+  for (unsigned int k = 0; k < n_ties[0]; ++k)
   {
     const std::string g = "/topology/tie" + std::to_string(k);
     CrackTie tie;
-    tie.ply = file.get<unsigned int>(g + "/ply").at(0);
+    const auto ply = file.get<unsigned int>(g + "/ply");
     const auto f = file.get<unsigned int>(g + "/faces");
+    if (ply.size() != 1 || ply[0] >= n_plies || f.size() % 4 != 0)
+      file.fail("a bad tie in");
+    tie.ply = ply[0];
     for (std::size_t i = 0; i + 3 < f.size(); i += 4)
       tie.faces.push_back({f[i], f[i + 1], f[i + 2], f[i + 3]});
     tie.stiffness = file.get_scalar(g + "/stiffness", 0, 1);
+    if (!(tie.stiffness > 0) || !std::isfinite(tie.stiffness))
+      file.fail("a bad tie stiffness in");
+    // A tie joins faces of a rebuilt ply's mesh.
+    const PlyMesh &m = t.meshes[tie.ply];
+    const unsigned int faces_per_cell = m.vertices_per_cell == 8 ? 6 : 5;
+    for (const FacePair &p : tie.faces)
+      if (p.cell_a >= m.n_cells() || p.cell_b >= m.n_cells() || p.face_a >= faces_per_cell ||
+          p.face_b >= faces_per_cell)
+        file.fail("a tie on faces its ply does not have in");
     t.ties.push_back(tie);
   }
   return t;
@@ -514,11 +530,15 @@ write_checkpoint(const std::string &path, const Model &model, const State &state
     char header[user_block] = {};
     std::snprintf(header, sizeof header, "%s\nsize %llu\nfnv1a %016llx\n", magic,
                   static_cast<unsigned long long>(size), static_cast<unsigned long long>(h));
-    std::fstream f(temporary, std::ios::binary | std::ios::in | std::ios::out);
-    f.write(header, sizeof header);
-    f.close();
-    if (!f)
-      throw OutputError("writing '" + temporary + "' failed");
+    // The header, then the file on disk before it replaces the previous checkpoint, so
+    // that even a power loss leaves one of the two whole.
+    const int fd = ::open(temporary.c_str(), O_WRONLY);
+    const bool ok = fd >= 0 && ::pwrite(fd, header, sizeof header, 0) == ssize_t(sizeof header) &&
+                    ::fsync(fd) == 0;
+    if (fd >= 0)
+      ::close(fd);
+    if (!ok)
+      throw OutputError("writing '" + temporary + "' failed (" + std::strerror(errno) + ")");
   }
   catch (InputError &e)
   {
@@ -543,8 +563,9 @@ read_checkpoint(const std::string &path)
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError("cannot open the checkpoint '" + path + "' (" + std::strerror(errno) + ")");
-  char header[user_block] = {};
-  in.read(header, sizeof header);
+  // One byte more than the user block, always zero: the header is a C string.
+  char header[user_block + 1] = {};
+  in.read(header, user_block);
   in.close();
   unsigned long long size = 0, h = 0;
   const std::string expected = std::string(magic) + "\n";
@@ -584,7 +605,11 @@ check_scene_unchanged(const Scene &scene, const Checkpoint &checkpoint)
   // Entries a restart may change: when to stop, how many threads, what to write.
   const auto may_change = [](const std::string &key)
   {
-    return key == "Time / End time" || key == "Time / Threads" || key.rfind("Output / ", 0) == 0;
+    // Not the directory (the series continues where it was written) nor the probes
+    // (history.csv's columns).
+    return key == "Time / End time" || key == "Time / Threads" ||
+           (key.rfind("Output / ", 0) == 0 && key != "Output / Directory" &&
+            key != "Output / Probes");
   };
   std::map<std::string, std::string> old(checkpoint.entries.begin(), checkpoint.entries.end());
   for (const auto &[key, value] : scene.entries)
@@ -600,9 +625,53 @@ check_scene_unchanged(const Scene &scene, const Checkpoint &checkpoint)
       throw InputError("bad input in " + scene.file + ": entry '" + key + "' = '" + value +
                        "' differs from the checkpoint's '" + it->second +
                        "': it changes the model, so the run cannot continue from the "
-                       "checkpoint (allowed changes: Time / End time, Time / Threads, Output)");
+                       "checkpoint (allowed changes: Time / End time, Time / Threads, the Output "
+                       "entries but Directory and Probes)");
   }
 }
+
+namespace
+{
+/// Every array of the pairing and history of interface @p k has the size the model's
+/// pairing gives it, and every index points into the model.
+template <typename Fits>
+void
+check_pairing_fits(const Model &model, const unsigned int k, const InterfaceState &is, Fits &fits)
+{
+  const ModelInterface &mi = model.interfaces[k];
+  const std::string what = "interface " + std::to_string(k + 1);
+  if (!mi.debonding)
+  {
+    fits(is.points.empty() && is.pairing.n_points == 0, what);
+    return;
+  }
+  const InterfacePoints &ref = mi.paired.points, &ip = is.pairing;
+  const std::size_t n = ref.n_points, ns = ref.slave_per_point, nm = ref.master_per_point,
+                    nf = ref.slave_face_per_point;
+  fits(is.points.size() == n && ip.n_points == n && ip.slave_per_point == ns &&
+           ip.master_per_point == nm && ip.slave_face_per_point == nf &&
+           ip.triangle_faces == ref.triangle_faces,
+       what);
+  fits(ip.slave_nodes.size() == n * ns && ip.slave_values.size() == n * ns, what);
+  for (const auto *v : {&ip.master_values, &ip.master_dr, &ip.master_ds})
+    fits(v->size() == n * nm, what);
+  fits(ip.master_nodes.size() == n * nm && ip.slave_face_nodes.size() == n * nf, what);
+  for (const auto *v : {&ip.slave_face_dr, &ip.slave_face_ds})
+    fits(v->size() == n * nf, what);
+  for (const auto *v : {&ip.tangent_r, &ip.tangent_s, &ip.g0, &ip.offset})
+    fits(v->size() == 3 * n, what);
+  for (const auto *v : {&ip.slave_tangent_r, &ip.slave_tangent_s})
+    fits(v->size() == (nf > 0 ? 3 * n : 0), what);
+  fits(ip.weight.size() == n && ip.master_face.size() == n && ip.master_unit.size() == 2 * n,
+       what);
+  const std::size_t n_master_faces = mi.paired.master_face_cells.size();
+  for (const unsigned int f : ip.master_face)
+    fits(f < n_master_faces, what);
+  for (const auto *v : {&ip.master_nodes, &ip.slave_nodes, &ip.slave_face_nodes})
+    for (const unsigned int node : *v)
+      fits(node < model.n_nodes, what);
+}
+} // namespace
 
 void
 check_state_fits(const Model &model, const State &s, const std::string &path)
@@ -630,18 +699,12 @@ check_state_fits(const Model &model, const State &s, const std::string &path)
   }
   fits(s.interfaces.size() == model.interfaces.size(), "interfaces");
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-  {
-    const unsigned int n = model.interfaces[k].debonding ? model.interfaces[k].paired.points.n_points : 0;
-    const auto &ip = s.interfaces[k].pairing;
-    fits(s.interfaces[k].points.size() == n && ip.n_points == n &&
-             ip.slave_nodes.size() == std::size_t(n) * ip.slave_per_point &&
-             ip.master_nodes.size() == std::size_t(n) * ip.master_per_point,
-         "interface " + std::to_string(k + 1));
-    for (const unsigned int node : ip.master_nodes)
-      fits(node < model.n_nodes, "interface " + std::to_string(k + 1));
-    for (const unsigned int node : ip.slave_nodes)
-      fits(node < model.n_nodes, "interface " + std::to_string(k + 1));
-  }
-  fits(std::isfinite(s.dt) && s.dt > 0 && std::isfinite(s.time), "time step");
+    check_pairing_fits(model, k, s.interfaces[k], fits);
+  fits(std::isfinite(s.dt) && s.dt > 0 && std::isfinite(s.time) && s.time >= 0 &&
+           std::isfinite(s.dt_previous) && s.dt_previous >= 0,
+       "time step");
+  const OutputSchedule &o = s.output;
+  for (const double t : {o.next_vtu, o.next_history, o.next_checkpoint})
+    fits(std::isfinite(t) && t >= 0, "output schedule");
 }
 } // namespace plydem

@@ -16,6 +16,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <csignal>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -39,14 +40,21 @@ interface_totals(const Model &model, const State &s, const unsigned int k)
 OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
 {
   ensure_writable_directory(directory);
-  // Temporary files of a run that was killed while writing (NAME.tmpPID).
+  // Temporary files of a run of plydem that was killed while writing (NAME.tmpPID, NAME
+  // one of the files it writes, PID a process that no longer runs).
   std::error_code ec;
   for (const auto &entry : std::filesystem::directory_iterator(directory, ec))
   {
     const std::string name = entry.path().filename().string();
     const auto at = name.rfind(".tmp");
-    if (at != std::string::npos && at + 4 < name.size() &&
-        name.find_first_not_of("0123456789", at + 4) == std::string::npos)
+    if (at == std::string::npos || at + 4 >= name.size() ||
+        name.find_first_not_of("0123456789", at + 4) != std::string::npos)
+      continue;
+    const std::string base = name.substr(0, at);
+    const bool ours = base.rfind("ply", 0) == 0 || base.rfind("interfaces", 0) == 0 ||
+                      base == "summary.json" || base == "checkpoint.h5";
+    const long pid = std::stol(name.substr(at + 4, 9));
+    if (ours && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
       std::filesystem::remove(entry.path(), ec);
   }
 }
@@ -397,7 +405,13 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
     throw OutputError("cannot write '" + file + "' (" + std::strerror(errno) + ")");
   if (resume)
   {
-    // Rows written after the checkpoint are dropped: the run writes them again.
+    // Rows written after the checkpoint are dropped: the run writes them again. A file
+    // shorter than the checkpoint's rows is not this run's.
+    const off_t size = ::lseek(fd, 0, SEEK_END);
+    if (size < static_cast<off_t>(state.output.history_bytes))
+      throw OutputError("cannot continue '" + file + "': it has " + std::to_string(size) +
+                        " bytes, fewer than the " + std::to_string(state.output.history_bytes) +
+                        " the checkpoint's run had written");
     if (::ftruncate(fd, static_cast<off_t>(state.output.history_bytes)) != 0 ||
         ::lseek(fd, 0, SEEK_END) < 0)
       throw OutputError("cannot continue '" + file + "' (" + std::strerror(errno) + ")");

@@ -12,6 +12,7 @@ rebuild_model(const Model &model, const PlyChange &change)
 {
   AssertThrow(change.ply < model.plies.size(), dealii::ExcMessage("no such ply"));
   Topology t = model.topology;
+  const std::size_t n_old_ties = t.ties.size();
   t.meshes[change.ply] = change.mesh;
   if (!change.tied_faces.empty())
   {
@@ -24,12 +25,14 @@ rebuild_model(const Model &model, const PlyChange &change)
     std::vector<unsigned int> new_of_old(model.plies[change.ply]->block.n_cells, ~0u);
     for (unsigned int c = 0; c < change.old_cell.size(); ++c)
       new_of_old.at(change.old_cell[c]) = c;
-    for (auto &tie : t.ties)
-      if (tie.ply == change.ply && &tie != &t.ties.back())
-        for (auto &f : tie.faces)
+    for (std::size_t k = 0; k < n_old_ties; ++k)
+      if (t.ties[k].ply == change.ply)
+        for (auto &f : t.ties[k].faces)
         {
           f.cell_a = new_of_old.at(f.cell_a);
           f.cell_b = new_of_old.at(f.cell_b);
+          AssertThrow(f.cell_a != ~0u && f.cell_b != ~0u,
+                      dealii::ExcMessage("a rebuild dropped a cell of an earlier crack tie"));
         }
   }
   return std::make_unique<Model>(model.scene, t);
@@ -86,7 +89,7 @@ transfer_interface(const Model &before, const State &state, const Model &after,
   const unsigned int master_ply = old_ref.slave_is_below ? old_ref.above : old_ref.below;
   // The old point of each new point: the same index where the slave ply is unchanged,
   // else the point of the new slave node's old node (nodal points) or of the same
-  // reference position.
+  // reference position and old nodes (Gauss points).
   std::vector<unsigned int> old_point(n);
   if (slave_ply != change.ply)
   {
@@ -94,32 +97,47 @@ transfer_interface(const Model &before, const State &state, const Model &after,
     for (unsigned int p = 0; p < n; ++p)
       old_point[p] = p;
   }
+  else if (new_ref.points.slave_per_point == 1)
+  {
+    // Nodal points: the point of the new slave node's old node (twins made by an
+    // earlier rebuild keep their own histories: their old nodes differ).
+    std::map<unsigned int, unsigned int> old_at;
+    for (unsigned int p = 0; p < old_ref.points.n_points; ++p)
+      old_at[old_ref.points.slave_nodes[p]] = p;
+    for (unsigned int p = 0; p < n; ++p)
+      old_point[p] = old_at.at(old_of_new[new_ref.points.slave_nodes[p]]);
+  }
   else
   {
-    const auto position = [](const Model &m, const InterfacePoints &ip, const unsigned int p)
+    // Gauss points: the point at the same reference position on the same old nodes.
+    const auto key = [](const Model &m, const InterfacePoints &ip, const unsigned int p,
+                        const unsigned int first_node)
     {
-      std::array<long long, 3> key{};
+      std::array<long long, 4> k{};
       for (unsigned int d = 0; d < 3; ++d)
       {
         double x = 0;
         for (unsigned int a = 0; a < ip.slave_per_point; ++a)
           x += ip.slave_values[p * ip.slave_per_point + a] *
                m.X[3 * ip.slave_nodes[p * ip.slave_per_point + a] + d];
-        key[d] = std::llround(x * 1e9); // nm: far below any cell size
+        k[d] = std::llround(x * 1e9); // nm: far below any cell size
       }
-      return key;
+      k[3] = first_node;
+      return k;
     };
-    std::map<std::array<long long, 3>, unsigned int> old_at;
+    const unsigned int ns = new_ref.points.slave_per_point;
+    std::map<std::array<long long, 4>, unsigned int> old_at;
     for (unsigned int p = 0; p < old_ref.points.n_points; ++p)
-      old_at[position(before, old_ref.points, p)] = p;
+      old_at[key(before, old_ref.points, p, old_ref.points.slave_nodes[p * ns])] = p;
     for (unsigned int p = 0; p < n; ++p)
-      old_point[p] = old_at.at(position(after, new_ref.points, p));
+      old_point[p] =
+          old_at.at(key(after, new_ref.points, p, old_of_new[new_ref.points.slave_nodes[p * ns]]));
   }
   // Master faces by their cell.
   std::map<unsigned int, unsigned int> new_face_of_cell;
   for (unsigned int f = 0; f < new_ref.master_face_cells.size(); ++f)
     new_face_of_cell[new_ref.master_face_cells[f]] = f;
-  std::vector<unsigned int> new_cell_of_old(before.plies[master_ply]->block.n_cells);
+  std::vector<unsigned int> new_cell_of_old(before.plies[master_ply]->block.n_cells, ~0u);
   for (unsigned int c = 0; c < after.plies[master_ply]->block.n_cells; ++c)
     new_cell_of_old[master_ply == change.ply ? old_cell_of(change, c) : c] = c;
   const unsigned int nm = new_ref.points.master_per_point;
@@ -133,15 +151,16 @@ transfer_interface(const Model &before, const State &state, const Model &after,
                        old.pairing.offset[3 * q] != old_ref.points.offset[3 * q];
     if (!moved)
       continue;
-    // A point re-paired before the change keeps its partner face, now in new numbers.
+    // A point re-paired before the change keeps its partner face, now in new numbers,
+    // and its separation and offset (which the kernel reads only when separated).
     copy_point(old.pairing, q, result.pairing, p, false);
+    result.pairing.separated = true;
     const unsigned int f = new_face_of_cell.at(
         new_cell_of_old.at(old_ref.master_face_cells.at(old.pairing.master_face[q])));
     result.pairing.master_face[p] = f;
     for (unsigned int b = 0; b < nm; ++b)
       result.pairing.master_nodes[p * nm + b] = new_ref.master_face_nodes[f * nm + b];
   }
-  (void)old_of_new;
   return result;
 }
 } // namespace

@@ -56,6 +56,14 @@ check_step_count(const Model &model, double dt);
 int
 run_scene(const Scene &scene, const RunOptions &options, std::ostream &log);
 
+/**
+ * What the command line does with a scene file: reads it (for a restart without one,
+ * the scene the checkpoint's run started from), then checks it (@p check) or runs it;
+ * prints bad input and internal errors on std::cerr; returns the exit code.
+ */
+int
+execute_scene(std::string scene_file, bool check, const RunOptions &options);
+
 /// The checkpoint file of an output directory.
 std::string
 checkpoint_path(const std::string &directory);

@@ -40,8 +40,8 @@ rebuild_model(const Model &model, const PlyChange &change);
 std::vector<unsigned int>
 old_node_of_new(const Model &before, const Model &after, const PlyChange &change);
 
-/// @p state of @p before moved onto @p after; its time step is the new model's (the
-/// stable step is checked again: the next step takes it).
+/// @p state of @p before moved onto @p after, with the time step @p new_dt for the next
+/// step (the caller takes it from the new model's stable step, which a stiff tie lowers).
 State
 transfer_state(const Model &before, const State &state, const Model &after, const PlyChange &change,
                double new_dt);

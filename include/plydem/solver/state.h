@@ -81,7 +81,8 @@ struct State
   /// Time of the energies, forces and reactions (the last step's start).
   double energy_time = 0;
 
-  /// Displacement at t, velocity at t - dt/2 (the initial velocity before the first step).
+  /// Displacement at t, velocity at t - dt_previous/2 (the initial velocity before the
+  /// first step).
   std::vector<double> u, v;
   Energies energies;
   std::array<double, 3> applied_force{}, reaction_force{};
