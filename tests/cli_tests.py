@@ -339,6 +339,12 @@ with tempfile.TemporaryDirectory() as tmp:
           f"1e6 m/s initial velocity: exit {code}, caught at step {m.group(1) if m else '?'} "
           "(engineering notation)")
     check(os.path.exists(os.path.join(tmp, "out", "ply1_last_good.vtu")), "1e6 m/s: last good state written")
+    with open(os.path.join(tmp, "far.prm"), "w") as f:
+        f.write(quick + "subsection Load 1\n  set Type = point\n  set Point = 100, 0, 0\nend\n"
+                "subsection Output\n  set Directory = far_out\nend\n")
+    code, out, err = run(["--check", "far.prm"], tmp)
+    check(code == 2 and "Load 1 / Point" in err and not os.path.exists(os.path.join(tmp, "far_out")),
+          f"a point force 100 m off the body: exit {code}, names the entry, writes nothing")
 
 # The parameter reference is generated from the declarations.
 code, out, err = run(["--print-parameters"], source)

@@ -89,33 +89,50 @@ cohesive_input_error(const Scene &scene,
 }
 
 /// The probes of the scene at their nearest nodes.
-std::vector<Probe>
-make_probes(const Model &model)
+/// The largest cell diameter of the model.
+double
+largest_cell(const Model &model)
 {
-  const Scene &scene = model.scene;
-  const auto &X = model.X;
-  std::vector<Probe> probes;
-  // A probe reads its nearest node: one farther than a cell from every node is not on
-  // the body.
   double cell_size = 0;
   for (const auto &ply : model.plies)
     cell_size = std::max(cell_size, dealii::GridTools::maximal_cell_diameter(ply->triangulation()));
-  for (const auto &ps : scene.output.probes)
+  return cell_size;
+}
+
+/// The node nearest to @p point; InputError naming @p entry when it is farther than a
+/// cell from every node (the point is not on the body).
+unsigned int
+node_at(const Model &model, const std::array<double, 3> &point, const std::string &entry,
+        const std::string &what)
+{
+  const auto &X = model.X;
+  const double cell_size = largest_cell(model);
+  const unsigned int node = model.nearest_node(point);
+  const double d = std::hypot(X[3 * node] - point[0], X[3 * node + 1] - point[1],
+                              X[3 * node + 2] - point[2]);
+  if (!(d <= cell_size))
   {
-    const unsigned int node = model.nearest_node(ps.point);
-    const double d = std::hypot(X[3 * node] - ps.point[0], X[3 * node + 1] - ps.point[1],
-                                X[3 * node + 2] - ps.point[2]);
-    if (!(d <= cell_size))
-    {
-      std::ostringstream m;
-      m << "bad input in " << printable(scene.file) << ": entry 'Output / Probes': probe '"
-        << printable(ps.name) << "' at " << format_point(ps.point.data()) << " is " << d
-        << " m from the nearest node " << format_point(&X[3 * node])
-        << "; allowed: a point within one cell size (" << cell_size << " m) of a node";
-      throw InputError(m.str());
-    }
-    probes.push_back({ps.name, node, ps.point});
+    std::ostringstream m;
+    m << "bad input in " << printable(model.scene.file) << ": entry '" << entry << "': " << what
+      << " at " << format_point(point.data()) << " is " << d << " m from the nearest node "
+      << format_point(&X[3 * node]) << "; allowed: a point within one cell size (" << cell_size
+      << " m) of a node";
+    throw InputError(m.str());
   }
+  return node;
+}
+
+std::vector<Probe>
+make_probes(const Model &model)
+{
+  std::vector<Probe> probes;
+  // A probe reads its nearest node: one farther than a cell from every node is not on
+  // the body.
+  for (const auto &ps : model.scene.output.probes)
+    probes.push_back({ps.name,
+                      node_at(model, ps.point, "Output / Probes",
+                              "probe '" + printable(ps.name) + "'"),
+                      ps.point});
   return probes;
 }
 } // namespace
@@ -325,7 +342,8 @@ Model::build_loads()
     time_functions.emplace_back(ls.time_function, ls.section + " / Time function");
     if (ls.type == LoadSpec::Type::point)
     {
-      const unsigned int node = nearest_node(ls.point);
+      // A point force acts on the nearest node, which must be on the body.
+      const unsigned int node = node_at(*this, ls.point, ls.section + " / Point", "the point force");
       for (unsigned int c = 0; c < 3; ++c)
       {
         load.dofs.push_back(3 * node + c);
