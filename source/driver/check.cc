@@ -7,7 +7,6 @@
 #include <iomanip>
 #include <limits>
 #include <ostream>
-#include <thread>
 
 namespace plydem
 {
@@ -83,8 +82,7 @@ void
 check_scene(const Scene &scene, std::ostream &out)
 {
   check_output_directory(scene);
-  const auto threads = scene.time.threads > 0 ? scene.time.threads
-                                              : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned int threads = scene.time.requested_threads();
   // Before the model is built: one that cannot fit is refused, not allocated.
   const ModelSize size = check_model_size(scene, threads);
   const Model model(scene);

@@ -17,7 +17,6 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
-#include <thread>
 
 namespace plydem
 {
@@ -133,8 +132,14 @@ private:
   std::unique_ptr<ExplicitSolver> solver;
   std::unique_ptr<OutputWriter> writer;
   std::unique_ptr<HistoryWriter> history;
-  /// The last state known to be good, for a failure report.
-  State good;
+  /// What the failure report writes of the last state known to be good.
+  struct Good
+  {
+    std::vector<double> u, v;
+    Energies energies;
+    double time = 0;
+    unsigned long n_steps = 0;
+  } good;
   /// The step this process started from (0, or a checkpoint's).
   unsigned long first_step = 0;
   bool resumed = false;
@@ -150,8 +155,11 @@ private:
   write_due_output();
   void
   maybe_checkpoint();
+  /// Keeps the state as the last good one at the steps it is due.
   void
   keep_good();
+  void
+  remember_good();
   void
   progress();
   int
@@ -165,15 +173,15 @@ Run::set_up()
 {
   check_output_directory(scene);
   // Before the model is built: one that cannot fit is refused, not allocated.
-  check_model_size(scene, options.threads > 0 ? options.threads
-                          : scene.time.threads > 0
-                              ? scene.time.threads
-                              : std::max(1u, std::thread::hardware_concurrency()));
+  check_model_size(scene, scene.time.requested_threads(options.threads));
   resumed = !options.restart_directory.empty();
   if (resumed)
   {
     const std::string path = checkpoint_path(options.restart_directory);
-    Checkpoint c = read_checkpoint(path);
+    const std::shared_ptr<Checkpoint> held =
+        options.checkpoint ? options.checkpoint
+                           : std::make_shared<Checkpoint>(read_checkpoint(path));
+    Checkpoint &c = *held;
     check_scene_unchanged(scene, c);
     model = std::make_unique<Model>(scene, c.topology);
     check_state_fits(*model, c.state, path);
@@ -236,7 +244,7 @@ Run::set_up()
   }
   if (!resumed && out.write_vtu)
     writer->write_frame(*model, state);
-  good = state;
+  remember_good();
   first_step = state.n_steps;
   last_progress = last_checkpoint = Clock::now();
 }
@@ -284,11 +292,17 @@ Run::keep_good()
   // it), then every 16 steps: a copy of u and v costs a few per cent of a step.
   if (state.n_steps > 256 && state.n_steps % 16 != 0)
     return;
-  good.u = state.u;
+  remember_good();
+}
+
+void
+Run::remember_good()
+{
+  good.u = state.u; // copy assignment: the storage is reused
   good.v = state.v;
+  good.energies = state.energies;
   good.time = state.time;
   good.n_steps = state.n_steps;
-  good.energies = state.energies;
 }
 
 void
@@ -389,12 +403,20 @@ Run::execute()
 } // namespace
 
 int
-execute_scene(std::string scene_file, const bool check, const RunOptions &options)
+execute_scene(std::string scene_file, const bool check, const RunOptions &options_in)
 {
   try
   {
-    if (scene_file.empty())
-      scene_file = read_checkpoint(checkpoint_path(options.restart_directory)).scene_file;
+    RunOptions options = options_in;
+    // A restart reads its checkpoint once: for the scene file it was run from, and the
+    // state.
+    if (!options.restart_directory.empty())
+    {
+      options.checkpoint =
+          std::make_shared<Checkpoint>(read_checkpoint(checkpoint_path(options.restart_directory)));
+      if (scene_file.empty())
+        scene_file = options.checkpoint->scene_file;
+    }
     const Scene scene = read_scene(scene_file);
     if (check)
     {

@@ -208,9 +208,9 @@ points_from(const std::vector<double> &d)
 }
 
 /// The arrays of a pairing, by name (the same list writes and reads).
-template <typename F>
+template <typename Points, typename F>
 void
-for_each_pairing_array(InterfacePoints &ip, F &&f)
+for_each_pairing_array(Points &ip, F &&f)
 {
   f("slave_nodes", ip.slave_nodes);
   f("slave_values", ip.slave_values);
@@ -235,7 +235,7 @@ for_each_pairing_array(InterfacePoints &ip, F &&f)
 void
 write_pairing(File &file, const std::string &g, const InterfacePoints &points)
 {
-  InterfacePoints &ip = const_cast<InterfacePoints &>(points); // read only here
+  const InterfacePoints &ip = points;
   file.put(g + "/counts", std::vector<unsigned int>{ip.n_points, ip.slave_per_point,
                                                     ip.master_per_point, ip.slave_face_per_point,
                                                     ip.separated, ip.triangle_faces});

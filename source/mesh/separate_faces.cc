@@ -1,5 +1,7 @@
 #include <plydem/mesh/laminate_mesh.h>
 
+#include <deal.II/grid/reference_cell.h>
+
 #include <algorithm>
 #include <map>
 #include <numeric>
@@ -11,16 +13,14 @@ namespace plydem
 std::vector<unsigned int>
 face_vertices(const unsigned int vertices_per_cell, const unsigned int f)
 {
-  // deal.II: hexahedron faces x=0, x=1, y=0, y=1, z=0, z=1 of the lexicographic
-  // vertices; wedge faces bottom, top and the three sides.
-  static const std::vector<std::vector<unsigned int>> hex = {
-      {0, 2, 4, 6}, {1, 3, 5, 7}, {0, 1, 4, 5}, {2, 3, 6, 7}, {0, 1, 2, 3}, {4, 5, 6, 7}};
-  static const std::vector<std::vector<unsigned int>> wedge = {
-      {0, 1, 2}, {3, 4, 5}, {0, 1, 3, 4}, {1, 2, 4, 5}, {2, 0, 5, 3}};
-  const auto &table = vertices_per_cell == 8 ? hex : wedge;
-  if (f >= table.size())
+  const dealii::ReferenceCell cell =
+      vertices_per_cell == 8 ? dealii::ReferenceCells::Hexahedron : dealii::ReferenceCells::Wedge;
+  if (f >= cell.n_faces())
     throw std::invalid_argument("no face " + std::to_string(f) + " of this cell");
-  return table[f];
+  std::vector<unsigned int> v(cell.face_reference_cell(f).n_vertices());
+  for (unsigned int i = 0; i < v.size(); ++i)
+    v[i] = cell.face_to_cell_vertices(f, i, 1); // 1: the standard orientation
+  return v;
 }
 
 namespace

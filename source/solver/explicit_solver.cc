@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 namespace plydem
 {
@@ -68,9 +67,7 @@ namespace
 unsigned int
 thread_count(const Model &m, const unsigned int threads)
 {
-  unsigned int n = threads > 0 ? threads : m.scene.time.threads;
-  if (n == 0)
-    n = std::max(1u, std::thread::hardware_concurrency());
+  unsigned int n = m.scene.time.requested_threads(threads);
   // Below a few thousand degree-1 hexahedra (or the same work in nodes x points of
   // other cells) a thread's wake-up costs more than its share.
   double work = 0;
@@ -158,10 +155,10 @@ ExplicitSolver::partition()
 }
 
 void
-ExplicitSolver::work_of_thread(State &state, const unsigned int t)
+ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
 {
-  const std::size_t nd = force.size();
-  double *out = t == 0 ? force.data() : buffers[t - 1].data();
+  const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
+  double *out = t == 0 ? out0 : buffers[t - 1].data();
   std::fill(out, out + nd, 0.0);
   ThreadTotals &tt = totals[t];
   tt = ThreadTotals();
@@ -241,12 +238,9 @@ ExplicitSolver::add_external_forces(State &state, std::vector<double> &f) const
 ForceTotals
 ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
 {
-  const bool own = &f == &force;
-  if (!own)
-    std::swap(f, force);
-  force.resize(3 * static_cast<std::size_t>(model->n_nodes));
-  pool.run([&](const unsigned int t) { work_of_thread(state, t); });
-  const std::size_t nd = force.size();
+  const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
+  f.resize(nd);
+  pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data()); });
   if (pool.size() > 1)
     pool.run(
         [&](const unsigned int t)
@@ -254,10 +248,8 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
           const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
           for (const auto &buf : buffers)
             for (std::size_t i = b; i < e; ++i)
-              force[i] += buf[i];
+              f[i] += buf[i];
         });
-  if (!own)
-    std::swap(f, force);
   const ForceTotals sum = sum_thread_totals(state);
   add_external_forces(state, f);
   return sum;
@@ -398,7 +390,7 @@ ExplicitSolver::record_energies(State &state,
   e.kinetic = ke;
   e.strain = f.strain;
   e.interface = f.interface;
-  const double input = e.initial_kinetic + std::abs(e.external_work) + std::abs(e.reaction_work);
+  const double input = e.input();
   e.largest = std::max({e.largest, ke, f.strain + f.interface, input});
   state.max_balance_abs = std::max(state.max_balance_abs, std::abs(e.balance()));
 }
@@ -418,7 +410,7 @@ ExplicitSolver::check_finite(const State &state) const
   // loads that follow the blow-up grows with it: stored energy an order of magnitude
   // above everything put in, or an imbalance of half the largest energy, is caught
   // within a few steps of its start (a sound run stays within a few per cent).
-  const double input = e.initial_kinetic + std::abs(e.external_work) + std::abs(e.reaction_work);
+  const double input = e.input();
   if (state.n_steps > 1 && stored > 10 * input + 1e-30)
     throw NumericalFailure("energy blow-up: stored energy " + format_number(stored) +
                            " J exceeds ten times the energy put in (" + format_number(input) +

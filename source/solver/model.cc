@@ -102,11 +102,10 @@ largest_cell(const Model &model)
 /// The node nearest to @p point; InputError naming @p entry when it is farther than a
 /// cell from every node (the point is not on the body).
 unsigned int
-node_at(const Model &model, const std::array<double, 3> &point, const std::string &entry,
-        const std::string &what)
+node_at(const Model &model, const std::array<double, 3> &point, const double cell_size,
+        const std::string &entry, const std::string &what)
 {
   const auto &X = model.X;
-  const double cell_size = largest_cell(model);
   const unsigned int node = model.nearest_node(point);
   const double d = std::hypot(X[3 * node] - point[0], X[3 * node + 1] - point[1],
                               X[3 * node + 2] - point[2]);
@@ -128,9 +127,10 @@ make_probes(const Model &model)
   std::vector<Probe> probes;
   // A probe reads its nearest node: one farther than a cell from every node is not on
   // the body.
+  const double cell_size = model.scene.output.probes.empty() ? 0 : largest_cell(model);
   for (const auto &ps : model.scene.output.probes)
     probes.push_back({ps.name,
-                      node_at(model, ps.point, "Output / Probes",
+                      node_at(model, ps.point, cell_size, "Output / Probes",
                               "probe '" + printable(ps.name) + "'"),
                       ps.point});
   return probes;
@@ -343,7 +343,8 @@ Model::build_loads()
     if (ls.type == LoadSpec::Type::point)
     {
       // A point force acts on the nearest node, which must be on the body.
-      const unsigned int node = node_at(*this, ls.point, ls.section + " / Point", "the point force");
+      const unsigned int node =
+          node_at(*this, ls.point, largest_cell(*this), ls.section + " / Point", "the point force");
       for (unsigned int c = 0; c < 3; ++c)
       {
         load.dofs.push_back(3 * node + c);

@@ -349,7 +349,7 @@ face_layer(const Ply &ply, const bool top)
       layer.node_unit.insert(layer.node_unit.end(), {support[a][0], support[a][1]});
     }
   layer.nodes_per_face = local.size();
-  layer.triangles = fe.reference_cell().is_simplex() || ply.mesh.vertices_per_cell == 6;
+  layer.triangles = ply.mesh.vertices_per_cell == 6; // wedges: triangles at top and bottom
   const double tol = 1e-9 * (ply.z1 - ply.z0), zl = top ? ply.z1 : ply.z0;
   for (const auto &cell : ply.triangulation().active_cell_iterators())
   {

@@ -46,10 +46,9 @@ old_cell_of(const PlyChange &change, const unsigned int c)
   return change.old_cell.empty() ? c : change.old_cell[c];
 }
 
-/// Copies the per-point data of point @p p of @p from into point @p q of @p to.
+/// Copies the master-side data of point @p p of @p from into point @p q of @p to.
 void
-copy_point(const InterfacePoints &from, const unsigned int p, InterfacePoints &to, const unsigned int q,
-           const bool slave_side)
+copy_point(const InterfacePoints &from, const unsigned int p, InterfacePoints &to, const unsigned int q)
 {
   const auto copy = [&](const auto &a, auto &b, const unsigned int n)
   {
@@ -65,11 +64,6 @@ copy_point(const InterfacePoints &from, const unsigned int p, InterfacePoints &t
   copy(from.g0, to.g0, 3);
   copy(from.offset, to.offset, 3);
   copy(from.master_unit, to.master_unit, 2);
-  if (slave_side)
-  {
-    copy(from.slave_nodes, to.slave_nodes, from.slave_per_point);
-    copy(from.slave_values, to.slave_values, from.slave_per_point);
-  }
 }
 
 /// Moves the history and current pairing of debonding interface @p k onto @p after.
@@ -153,7 +147,7 @@ transfer_interface(const Model &before, const State &state, const Model &after,
       continue;
     // A point re-paired before the change keeps its partner face, now in new numbers,
     // and its separation and offset (which the kernel reads only when separated).
-    copy_point(old.pairing, q, result.pairing, p, false);
+    copy_point(old.pairing, q, result.pairing, p);
     result.pairing.separated = true;
     const unsigned int f = new_face_of_cell.at(
         new_cell_of_old.at(old_ref.master_face_cells.at(old.pairing.master_face[q])));
@@ -244,6 +238,10 @@ transfer_state(const Model &before, const State &state, const Model &after, cons
           state.reaction_previous[it->second] * after.mass[n] / before.mass[old[n]];
   }
   AssertThrow(after.loads.size() == before.loads.size(), dealii::ExcInternalError());
+  // Old node -> new node of the plies the change leaves alone (twins are never looked up).
+  std::vector<unsigned int> shift(before.n_nodes);
+  for (unsigned int n = 0; n < after.n_nodes; ++n)
+    shift[old[n]] = n;
   s.interfaces.assign(after.interfaces.size(), InterfaceState());
   for (unsigned int k = 0; k < after.interfaces.size(); ++k)
     if (after.interfaces[k].debonding)
@@ -255,9 +253,6 @@ transfer_state(const Model &before, const State &state, const Model &after, cons
       {
         // Both plies unchanged: the same points, nodes shifted with their plies.
         s.interfaces[k] = state.interfaces[k];
-        std::vector<unsigned int> shift(before.n_nodes);
-        for (unsigned int n = 0; n < after.n_nodes; ++n)
-          shift[old[n]] = n;
         for (auto *v : {&s.interfaces[k].pairing.slave_nodes, &s.interfaces[k].pairing.master_nodes,
                         &s.interfaces[k].pairing.slave_face_nodes})
           for (auto &n : *v)

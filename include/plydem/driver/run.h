@@ -8,11 +8,13 @@
 #include <plydem/scene/scene.h>
 
 #include <iosfwd>
+#include <memory>
 #include <string>
 
 namespace plydem
 {
 class Model;
+struct Checkpoint;
 
 struct RunOptions
 {
@@ -20,6 +22,8 @@ struct RunOptions
   bool quiet = false;
   /// Continue from the checkpoint in this directory (empty: a new run).
   std::string restart_directory;
+  /// That checkpoint, if it has been read already (else the run reads it).
+  std::shared_ptr<Checkpoint> checkpoint;
 };
 
 /// Exit codes of the command line.

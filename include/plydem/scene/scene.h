@@ -9,7 +9,9 @@
 #include <plydem/scene/input_error.h>
 
 #include <array>
+#include <algorithm>
 #include <map>
+#include <thread>
 #include <utility>
 #include <string>
 #include <vector>
@@ -151,6 +153,15 @@ struct TimeSpec
   double fixed_step = 0;
   double damping = 0;       ///< mass-proportional damping coefficient, 1/s
   unsigned int threads = 0; ///< 0: all cores
+
+  /// The threads a run asks for: @p option (the command line) if set, else this
+  /// scene's setting, where 0 means all cores.
+  unsigned int
+  requested_threads(const unsigned int option = 0) const
+  {
+    const unsigned int n = option > 0 ? option : threads;
+    return n > 0 ? n : std::max(1u, std::thread::hardware_concurrency());
+  }
 };
 
 struct ProbeSpec

@@ -98,8 +98,9 @@ private:
 
   void
   partition();
+  /// The forces of thread @p t's cells and points (thread 0 into @p out0).
   void
-  work_of_thread(State &state, unsigned int t);
+  work_of_thread(State &state, unsigned int t, double *out0);
   ForceTotals
   sum_thread_totals(const State &state);
   void

@@ -41,6 +41,13 @@ struct Energies
     return kinetic + strain + interface + damping + plastic + fracture + friction -
            initial_kinetic - external_work - reaction_work;
   }
+  /// Everything put in so far: initial kinetic energy and the work of loads and
+  /// constraints (either sign counts).
+  double
+  input() const
+  {
+    return initial_kinetic + std::abs(external_work) + std::abs(reaction_work);
+  }
   /// |balance| / largest energy of the run.
   double
   balance_fraction() const
