@@ -1,5 +1,6 @@
 #include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
+#include <plydem/fracture/crack_insertion.h>
 #include <plydem/io/atomic_file.h>
 #include <plydem/io/checkpoint.h>
 #include <plydem/io/output.h>
@@ -132,6 +133,8 @@ private:
   std::unique_ptr<ExplicitSolver> solver;
   std::unique_ptr<OutputWriter> writer;
   std::unique_ptr<HistoryWriter> history;
+  /// Crack insertion (null where no ply may crack).
+  std::unique_ptr<CrackInsertion> cracks;
   /// What the failure report writes of the last state known to be good.
   struct Good
   {
@@ -146,6 +149,8 @@ private:
 
   void
   set_up();
+  void
+  insert_cracks();
   bool
   done() const
   {
@@ -219,6 +224,11 @@ Run::set_up()
     state.output.next_checkpoint = out.checkpoint_interval;
   }
   solver = std::make_unique<ExplicitSolver>(*model, options.threads);
+  if (scene.fracture.any())
+  {
+    cracks = std::make_unique<CrackInsertion>(*model);
+    state.fragments = count_fragments(*model, state);
+  }
   try
   {
     writer = std::make_unique<OutputWriter>(out.directory);
@@ -247,6 +257,43 @@ Run::set_up()
   remember_good();
   first_step = state.n_steps;
   last_progress = last_checkpoint = Clock::now();
+}
+
+/// Checks for cracks and inserts them: the model is rebuilt and the solver prepared
+/// for it; the last good state is the one after the insertion (the old one no longer
+/// fits the model).
+void
+Run::insert_cracks()
+{
+  if (!cracks || !cracks->due(state))
+    return;
+  CrackInsertion::release_open_offsets(*model, state);
+  const std::vector<CrackedFacet> found = cracks->check(*model, state);
+  if (!found.empty())
+  {
+    const auto time_step = [this](const Model &m)
+    {
+      const double stable = scene.time.automatic_step ? scene.time.safety_factor * m.stable_step.combined
+                                                      : m.stable_step.combined;
+      if (!scene.time.automatic_step && scene.time.fixed_step > stable)
+        throw NumericalFailure("the crack faces inserted at t = " + format_number(state.time) +
+                               " s lower the stable time step to " + format_number(stable) +
+                               " s (limited by " + m.stable_step.limited_by +
+                               "), below 'Time / Time step' = " +
+                               format_number(scene.time.fixed_step) +
+                               " s; use the automatic step (0) or lower 'Fracture / Penalty factor'");
+      return std::min(state.dt, scene.time.automatic_step ? stable : scene.time.fixed_step);
+    };
+    std::unique_ptr<Model> rebuilt = cracks->insert(*model, state, found, time_step);
+    solver->prepare(*rebuilt);
+    model = std::move(rebuilt);
+    remember_good();
+    if (!options.quiet)
+      log << "plydem: step " << state.n_steps << ", t = " << format_number(state.time) << " s: "
+          << found.size() << " facet(s) cracked; " << model->n_cells() << " cells, "
+          << model->n_nodes << " nodes, dt = " << format_number(state.dt) << " s" << std::endl;
+  }
+  state.fragments = count_fragments(*model, state);
 }
 
 void
@@ -377,6 +424,7 @@ Run::execute()
     while (!done())
     {
       solver->step(state);
+      insert_cracks();
       write_due_output();
       keep_good();
       maybe_checkpoint();

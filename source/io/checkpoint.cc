@@ -153,7 +153,8 @@ std::vector<double>
 energies_of(const Energies &e)
 {
   return {e.kinetic, e.strain,          e.interface, e.external_work, e.reaction_work, e.damping,
-          e.initial_kinetic, e.plastic, e.fracture,  e.friction,      e.largest};
+          e.initial_kinetic, e.plastic, e.fracture,  e.friction,      e.largest,
+          e.crack_fracture, e.crack_insertion};
 }
 
 Energies
@@ -162,8 +163,8 @@ energies_from(const std::vector<double> &v)
   Energies e;
   double *f[] = {&e.kinetic, &e.strain,          &e.interface, &e.external_work, &e.reaction_work,
                  &e.damping, &e.initial_kinetic, &e.plastic,   &e.fracture,      &e.friction,
-                 &e.largest};
-  for (std::size_t i = 0; i < 11; ++i)
+                 &e.largest, &e.crack_fracture, &e.crack_insertion};
+  for (std::size_t i = 0; i < 13; ++i)
     *f[i] = v.at(i);
   return e;
 }
@@ -320,6 +321,18 @@ write_topology(File &file, const Model &model)
     file.put(g + "/faces", faces);
     file.put(g + "/stiffness", std::vector<double>{t.stiffness});
   }
+  file.put("/topology/n_cracks", std::vector<unsigned int>{unsigned(model.topology.cracks.size())});
+  for (unsigned int k = 0; k < model.topology.cracks.size(); ++k)
+  {
+    const CrackSet &c = model.topology.cracks[k];
+    const std::string g = "/topology/crack" + std::to_string(k);
+    file.group(g);
+    std::vector<unsigned int> faces;
+    for (const FacePair &f : c.faces)
+      faces.insert(faces.end(), {f.cell_a, f.face_a, f.cell_b, f.face_b});
+    file.put(g + "/set", std::vector<unsigned int>{c.ply, static_cast<unsigned int>(c.kind), c.corners});
+    file.put(g + "/faces", faces);
+  }
 }
 
 Topology
@@ -370,6 +383,29 @@ read_topology(File &file, const unsigned int n_plies)
         file.fail("a tie on faces its ply does not have in");
     t.ties.push_back(tie);
   }
+  const auto n_cracks = file.get<unsigned int>("/topology/n_cracks");
+  if (n_cracks.size() != 1)
+    file.fail("bad crack count in");
+  for (unsigned int k = 0; k < n_cracks[0]; ++k)
+  {
+    const std::string g = "/topology/crack" + std::to_string(k);
+    const auto set = file.get<unsigned int>(g + "/set");
+    const auto f = file.get<unsigned int>(g + "/faces");
+    if (set.size() != 3 || set[0] >= n_plies || set[1] > 1 || (set[2] != 3 && set[2] != 4) ||
+        f.empty() || f.size() % 4 != 0 || t.meshes[set[0]].n_cells() == 0)
+      file.fail("a bad crack set in");
+    CrackSet c{set[0], static_cast<CrackKind>(set[1]), set[2], {}};
+    const PlyMesh &m = t.meshes[c.ply];
+    const unsigned int faces_per_cell = m.vertices_per_cell == 8 ? 6 : 5;
+    for (std::size_t i = 0; i + 3 < f.size(); i += 4)
+    {
+      c.faces.push_back({f[i], f[i + 1], f[i + 2], f[i + 3]});
+      if (f[i] >= m.n_cells() || f[i + 2] >= m.n_cells() || f[i + 1] >= faces_per_cell ||
+          f[i + 3] >= faces_per_cell)
+        file.fail("a crack on faces its ply does not have in");
+    }
+    t.cracks.push_back(std::move(c));
+  }
   return t;
 }
 
@@ -379,7 +415,11 @@ write_state(File &file, const State &s)
   file.group("/state");
   file.put("/state/times", std::vector<double>{s.time, s.dt, s.dt_previous, s.energy_time,
                                                s.max_balance_abs});
-  file.put("/state/counts", std::vector<unsigned long long>{s.n_steps, s.n_repaired});
+  file.put("/state/counts", std::vector<unsigned long long>{s.n_steps, s.n_repaired, s.n_rebuilds});
+  std::vector<double> cracks;
+  for (const CrackRecord &c : s.cracks)
+    cracks.insert(cracks.end(), {double(c.facets), c.area, c.insertion, c.overshoot});
+  file.put("/state/cracks", cracks);
   file.put("/state/u", s.u);
   file.put("/state/v", s.v);
   file.put("/state/energies", energies_of(s.energies));
@@ -417,6 +457,9 @@ write_state(File &file, const State &s)
   file.put("/state/output/ply_record_times", pt);
   file.put("/state/output/interface_record_names", join_records(o.interface_records, it));
   file.put("/state/output/interface_record_times", it);
+  std::vector<double> ct;
+  file.put("/state/output/crack_record_names", join_records(o.crack_records, ct));
+  file.put("/state/output/crack_record_times", ct);
 }
 
 State
@@ -425,7 +468,7 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   State s;
   const auto times = file.get<double>("/state/times");
   const auto counts = file.get<unsigned long long>("/state/counts");
-  if (times.size() != 5 || counts.size() != 2)
+  if (times.size() != 5 || counts.size() != 3)
     file.fail("bad state in");
   s.time = times[0];
   s.dt = times[1];
@@ -434,10 +477,20 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   s.max_balance_abs = times[4];
   s.n_steps = counts[0];
   s.n_repaired = counts[1];
+  s.n_rebuilds = counts[2];
+  const auto cracks = file.get<double>("/state/cracks");
+  if (cracks.size() % 4 != 0 || (!cracks.empty() && cracks.size() != 4 * n_plies))
+    file.fail("bad crack records in");
+  for (std::size_t i = 0; i < cracks.size(); i += 4)
+  {
+    if (!(cracks[i] >= 0 && cracks[i] < 1e18) || !std::isfinite(cracks[i + 1] + cracks[i + 2] + cracks[i + 3]))
+      file.fail("bad crack records in");
+    s.cracks.push_back({static_cast<unsigned long>(cracks[i]), cracks[i + 1], cracks[i + 2], cracks[i + 3]});
+  }
   s.u = file.get<double>("/state/u");
   s.v = file.get<double>("/state/v");
   const auto e = file.get<double>("/state/energies");
-  if (e.size() != 11)
+  if (e.size() != 13)
     file.fail("bad energies in");
   s.energies = energies_from(e);
   const auto forces = file.get<double>("/state/forces");
@@ -482,6 +535,8 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   o.interface_records = split_records(file.get<double>("/state/output/interface_record_times"),
                                       file.get_string("/state/output/interface_record_names"),
                                       file);
+  o.crack_records = split_records(file.get<double>("/state/output/crack_record_times"),
+                                  file.get_string("/state/output/crack_record_names"), file);
   return s;
 }
 
@@ -689,6 +744,7 @@ check_state_fits(const Model &model, const State &s, const std::string &path)
   fits(s.condition_reaction.size() == model.scene.boundary_conditions.size(),
        "boundary conditions");
   fits(s.plastic.size() == model.plies.size(), "plies");
+  fits(s.cracks.size() == (model.scene.fracture.any() ? model.plies.size() : 0), "crack records");
   for (unsigned int p = 0; p < model.plies.size(); ++p)
   {
     const PlasticState expected = model.plies[p]->initial_plastic_state();

@@ -37,6 +37,16 @@ interface_totals(const Model &model, const State &s, const unsigned int k)
   return t;
 }
 
+std::vector<double>
+crack_release_per_ply(const Model &model, const State &s)
+{
+  std::vector<double> release(model.plies.size(), 0.0);
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].is_crack())
+      release[model.interfaces[k].paired.below] += interface_totals(model, s, k)[1];
+  return release;
+}
+
 OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
 {
   ensure_writable_directory(directory);
@@ -52,6 +62,7 @@ OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
       continue;
     const std::string base = name.substr(0, at);
     const bool ours = base.rfind("ply", 0) == 0 || base.rfind("interfaces", 0) == 0 ||
+                      base.rfind("cracks", 0) == 0 ||
                       base == "summary.json" || base == "checkpoint.h5";
     const long pid = std::stol(name.substr(at + 4, 9));
     if (ours && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
@@ -85,13 +96,26 @@ OutputWriter::write_frame(const Model &model, State &state, const std::string &t
     dealii::DataOutBase::write_pvd_record(pvd.stream(), records.ply_records);
     pvd.commit();
   }
-  if (!model.interfaces.empty())
+  const auto cracks = std::count_if(model.interfaces.begin(), model.interfaces.end(),
+                                    [](const ModelInterface &mi) { return mi.is_crack(); });
+  if (model.interfaces.size() > static_cast<std::size_t>(cracks))
   {
     const std::string name = "interfaces_" + tag + ".vtu";
-    write_interfaces(model, state, name);
+    write_interfaces(model, state, name, false);
     record(records.interface_records, name);
     AtomicFile pvd(directory + "/interfaces.pvd");
     dealii::DataOutBase::write_pvd_record(pvd.stream(), records.interface_records);
+    pvd.commit();
+  }
+  // The crack faces of plies that may crack, from the first frame on (empty until the
+  // first crack), so that a ParaView state opens cracks.pvd at any time.
+  if (model.scene.fracture.any())
+  {
+    const std::string name = "cracks_" + tag + ".vtu";
+    write_interfaces(model, state, name, true);
+    record(records.crack_records, name);
+    AtomicFile pvd(directory + "/cracks.pvd");
+    dealii::DataOutBase::write_pvd_record(pvd.stream(), records.crack_records);
     pvd.commit();
   }
   if (tag_in.empty())
@@ -270,7 +294,8 @@ point_fields(const Model &model, const State &state, const unsigned int k,
 }
 
 FaceFields
-face_fields(const Model &model, const State &state, const std::size_t n_faces)
+face_fields(const Model &model, const State &state, const std::size_t n_faces,
+            const std::vector<unsigned int> &selected)
 {
   FaceFields f;
   for (auto *v : {&f.damage, &f.driver, &f.debonded, &f.mixity, &f.id, &f.count})
@@ -280,10 +305,19 @@ face_fields(const Model &model, const State &state, const std::size_t n_faces)
   std::size_t base = 0;
   std::vector<InterfacePointState> states;
   std::vector<std::array<double, 4>> values;
-  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  for (const unsigned int k : selected)
   {
     const auto &pi = model.interfaces[k].paired;
     point_fields(model, state, k, states, values);
+    // Crack faces: the faces' own opening, without the offset that starts the law at the
+    // facet's traction (fracture/crack_insertion.h).
+    if (model.interfaces[k].is_crack())
+    {
+      const InterfacePoints &ip = interface_points(model, state, k);
+      for (unsigned int p = 0; p < states.size(); ++p)
+        for (unsigned int d = 0; d < 3; ++d)
+          states[p].gap[d] += ip.offset[3 * p + d];
+    }
     const std::size_t nf = pi.face_corners.size() / pi.corners_per_face;
     for (std::size_t lf = 0; lf < nf; ++lf)
     {
@@ -302,7 +336,10 @@ face_fields(const Model &model, const State &state, const std::size_t n_faces)
         f.mixity[face] += values[p][3];
         f.count[face] += 1;
       }
-      f.id[face] = pi.below + 1;
+      f.id[face] = model.interfaces[k].is_crack()
+                       ? 2 * (pi.below + 1) +
+                             static_cast<double>(model.topology.cracks[model.interfaces[k].crack_set].kind)
+                       : pi.below + 1;
     }
     base += nf;
   }
@@ -323,15 +360,15 @@ face_fields(const Model &model, const State &state, const std::size_t n_faces)
 /// Points (current corner positions) and cells of the interface faces.
 void
 write_face_mesh(std::ostream &out, const Model &model, const State &state, const std::size_t n_faces,
-                const std::size_t n_points)
+                const std::size_t n_points, const std::vector<unsigned int> &selected)
 {
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
          "byte_order=\"LittleEndian\">\n"
       << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << n_points << "\" NumberOfCells=\""
       << n_faces << "\">\n"
       << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto &mi : model.interfaces)
-    for (const unsigned int node : mi.paired.face_corners)
+  for (const unsigned int k : selected)
+    for (const unsigned int node : model.interfaces[k].paired.face_corners)
       out << model.X[3 * node] + state.u[3 * node] << ' '
           << model.X[3 * node + 1] + state.u[3 * node + 1] << ' '
           << model.X[3 * node + 2] + state.u[3 * node + 2] << '\n';
@@ -341,33 +378,45 @@ write_face_mesh(std::ostream &out, const Model &model, const State &state, const
     out << i << (i % 12 == 11 ? '\n' : ' ');
   out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   std::size_t off = 0;
-  for (const auto &mi : model.interfaces)
-    for (std::size_t f = 0; f < mi.paired.face_corners.size() / mi.paired.corners_per_face; ++f)
-      out << (off += mi.paired.corners_per_face) << '\n';
+  for (const unsigned int k : selected)
+  {
+    const auto &pi = model.interfaces[k].paired;
+    for (std::size_t f = 0; f < pi.face_corners.size() / pi.corners_per_face; ++f)
+      out << (off += pi.corners_per_face) << '\n';
+  }
   out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (const auto &mi : model.interfaces)
-    for (std::size_t f = 0; f < mi.paired.face_corners.size() / mi.paired.corners_per_face; ++f)
-      out << (mi.paired.corners_per_face == 4 ? 9 : 5) << '\n';
+  for (const unsigned int k : selected)
+  {
+    const auto &pi = model.interfaces[k].paired;
+    for (std::size_t f = 0; f < pi.face_corners.size() / pi.corners_per_face; ++f)
+      out << (pi.corners_per_face == 4 ? 9 : 5) << '\n';
+  }
   out << "</DataArray>\n</Cells>\n";
 }
 } // namespace
 
 void
-OutputWriter::write_interfaces(const Model &model, const State &state, const std::string &name) const
+OutputWriter::write_interfaces(const Model &model, const State &state, const std::string &name,
+                               const bool cracks) const
 {
+  std::vector<unsigned int> selected;
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].is_crack() == cracks)
+      selected.push_back(k);
   // A plain VTU of the slave faces: points at the current corner positions, cell
   // data averaged over each face's interface points.
   AtomicFile file(directory + "/" + name);
   std::ostream &out = file.stream();
   out << std::setprecision(9);
   std::size_t n_faces = 0, n_points = 0;
-  for (const auto &mi : model.interfaces)
+  for (const unsigned int k : selected)
   {
-    n_faces += mi.paired.face_corners.size() / mi.paired.corners_per_face;
-    n_points += mi.paired.face_corners.size();
+    const auto &pi = model.interfaces[k].paired;
+    n_faces += pi.corners_per_face > 0 ? pi.face_corners.size() / pi.corners_per_face : 0;
+    n_points += pi.face_corners.size();
   }
-  write_face_mesh(out, model, state, n_faces, n_points);
-  const FaceFields f = face_fields(model, state, n_faces);
+  write_face_mesh(out, model, state, n_faces, n_points, selected);
+  const FaceFields f = face_fields(model, state, n_faces, selected);
   auto array = [&](const char *label, const std::vector<double> &data, unsigned int comps)
   {
     out << "<DataArray type=\"Float64\" Name=\"" << label << "\" NumberOfComponents=\"" << comps
@@ -386,13 +435,27 @@ OutputWriter::write_interfaces(const Model &model, const State &state, const std
   // eq. 12; d_max of Benzeggagh-Kenane); the fraction of the face's points debonded; the
   // mode mixity G_II / (G_I + G_II) of the current gap, E_T g_T^2 / (E_N <g_N>^2 +
   // E_T g_T^2); the interface number.
-  array("gap", f.gap, 3);
+  // Crack faces: the opening of the faces instead of the law's gap, and 2 x ply + kind
+  // (0 matrix, 1 fibre) for the interface number.
+  array(cracks ? "opening" : "gap", f.gap, 3);
   array("traction", f.traction, 3);
   array("damage", f.damage, 1);
   array("kappa", f.driver, 1);
   array("debonded", f.debonded, 1);
   array("mode_mixity", f.mixity, 1);
-  array("interface", f.id, 1);
+  if (cracks)
+  {
+    std::vector<double> ply(n_faces), kind(n_faces);
+    for (std::size_t face = 0; face < n_faces; ++face)
+    {
+      ply[face] = std::floor(f.id[face] / 2);
+      kind[face] = f.id[face] - 2 * ply[face];
+    }
+    array("ply", ply, 1);
+    array("crack_kind", kind, 1);
+  }
+  else
+    array("interface", f.id, 1);
   out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   file.commit();
 }
@@ -426,12 +489,21 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
     out << ",bc" << k + 1 << "_reaction_x,bc" << k + 1 << "_reaction_y,bc" << k + 1
         << "_reaction_z";
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-    if (model.interfaces[k].debonding)
+    if (model.interfaces[k].debonding && !model.interfaces[k].is_crack())
     {
       const unsigned int n = model.interfaces[k].paired.below + 1;
       out << ",interface" << n << "_debonded_area,interface" << n << "_fracture_energy,interface"
           << n << "_friction_work";
     }
+  if (model.scene.fracture.any())
+  {
+    out << ",crack_release,crack_insertion";
+    for (unsigned int p = 0; p < model.plies.size(); ++p)
+      if (model.scene.fracture.on(p))
+        out << ",ply" << p + 1 << "_cracked_facets,ply" << p + 1 << "_crack_area,ply" << p + 1
+            << "_crack_release,ply" << p + 1 << "_crack_insertion";
+    out << ",rebuilds,cells,nodes,fragments,largest_fragment_mass,fragment_mass";
+  }
   for (const auto &p : model.probes)
     out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
   out << '\n';
@@ -478,11 +550,22 @@ HistoryWriter::write_row(const Model &model, State &s)
     for (unsigned int d = 0; d < 3; ++d)
       out << ',' << (k < s.condition_reaction.size() ? s.condition_reaction[k][d] : 0.0);
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-    if (model.interfaces[k].debonding)
+    if (model.interfaces[k].debonding && !model.interfaces[k].is_crack())
     {
       const auto t = interface_totals(model, s, k);
       out << ',' << t[0] << ',' << t[1] << ',' << t[2];
     }
+  if (model.scene.fracture.any())
+  {
+    out << ',' << e.crack_fracture << ',' << e.crack_insertion;
+    const std::vector<double> release = crack_release_per_ply(model, s);
+    for (unsigned int p = 0; p < model.plies.size(); ++p)
+      if (model.scene.fracture.on(p))
+        out << ',' << s.cracks[p].facets << ',' << s.cracks[p].area << ',' << release[p] << ','
+            << s.cracks[p].insertion;
+    out << ',' << s.n_rebuilds << ',' << model.n_cells() << ',' << model.n_nodes << ','
+        << s.fragments.count << ',' << s.fragments.largest_mass << ',' << s.fragments.total_mass;
+  }
   // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
   for (const auto &p : model.probes)
     for (unsigned int d = 0; d < 3; ++d)
@@ -553,11 +636,13 @@ write_summary(const std::string &path,
       << ", \"fracture_energy\": " << num(e.fracture) << ", \"friction_work\": " << num(e.friction)
       << ", \"external_work\": " << num(e.external_work)
       << ", \"reaction_work\": " << num(e.reaction_work)
-      << ", \"initial_kinetic\": " << num(e.initial_kinetic) << "},\n"
+      << ", \"initial_kinetic\": " << num(e.initial_kinetic)
+      << ", \"crack_release\": " << num(e.crack_fracture)
+      << ", \"crack_insertion\": " << num(e.crack_insertion) << "},\n"
       << "  \"interfaces\": [";
   bool first = true;
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-    if (model.interfaces[k].debonding)
+    if (model.interfaces[k].debonding && !model.interfaces[k].is_crack())
     {
       const auto t = interface_totals(model, s, k);
       out << (first ? "" : ", ") << "{\"interface\": " << model.interfaces[k].paired.below + 1
@@ -565,8 +650,32 @@ write_summary(const std::string &path,
           << ", \"friction_work\": " << num(t[2]) << "}";
       first = false;
     }
-  out << "],\n"
-      << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
+  out << "],\n";
+  if (model.scene.fracture.any())
+  {
+    // Per ply that may crack: facets, area, the law's release and the springs' energy
+    // at insertion (the body has given release - insertion once the cracks are open).
+    const std::vector<double> release = crack_release_per_ply(model, s);
+    out << "  \"cracks\": [";
+    bool first_ply = true;
+    for (unsigned int p = 0; p < model.plies.size(); ++p)
+      if (model.scene.fracture.on(p))
+      {
+        const CrackRecord &c = s.cracks[p];
+        out << (first_ply ? "" : ", ") << "{\"ply\": " << p + 1
+            << ", \"cracked_facets\": " << c.facets << ", \"crack_area\": " << num(c.area)
+            << ", \"crack_release\": " << num(release[p])
+            << ", \"crack_insertion\": " << num(c.insertion)
+            << ", \"largest_overshoot\": " << num(c.overshoot) << "}";
+        first_ply = false;
+      }
+    out << "],\n"
+        << "  \"rebuilds\": " << s.n_rebuilds << ",\n"
+        << "  \"fragments\": " << s.fragments.count << ",\n"
+        << "  \"largest_fragment_mass\": " << num(s.fragments.largest_mass) << ",\n"
+        << "  \"mass\": " << num(s.fragments.total_mass) << ",\n";
+  }
+  out << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
       << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << ",\n"
       << "  \"balance_warning\": " << (facts.balance_warning ? "true" : "false") << "\n"
       << "}\n";

@@ -73,6 +73,7 @@ struct SceneInput
   std::array<SlotInput, n_load_slots> loads;
   std::array<SlotInput, n_velocity_slots> velocities;
   Entry<std::string> directory, probes;
+  Entry<std::string> fracture_plies;
 };
 
 /// What --print-parameters shows of one entry.
@@ -526,6 +527,54 @@ declare_plasticity(Declarations &d, PlasticitySpec &p)
 }
 
 void
+declare_fracture(Declarations &d, SceneInput &in)
+{
+  FractureSpec &f = in.scene.fracture;
+  d.enter("Fracture");
+  d.add("Plies", "false", Patterns::List(Patterns::Bool(), 1, 1000), "",
+        "Whether cracks may be inserted in a ply: one value for every ply or one per ply, "
+        "bottom first (e.g. 'false, true, true, false'). A ply where it is off pays nothing. "
+        "Needs the Hoffman strengths of the ply's material and degree-1 elements.",
+        in.fracture_plies);
+  d.add("Matrix tensile strength", "0", Patterns::Double(0, max_double), "Pa",
+        "Strength of matrix cracks (facets parallel to the fibres) in tension; 0: the "
+        "material's Yt.",
+        f.matrix_strength);
+  d.add("Matrix shear strength", "0", Patterns::Double(0, max_double), "Pa",
+        "Strength of matrix cracks in shear; 0: the material's S12 (S23 is taken equal: the "
+        "shear strength of one law, doc/theory.md §9).",
+        f.matrix_shear_strength);
+  d.add("Fibre tensile strength", "0", Patterns::Double(0, max_double), "Pa",
+        "Strength of fibre breaks (facets normal to the fibres) in tension; 0: the material's "
+        "Xt.",
+        f.fibre_strength);
+  d.add("Matrix mode I fracture energy", "0", Patterns::Double(0, max_double), "J/m^2",
+        "G_Ic of matrix cracks (needed where fracture is on).", f.matrix_G_Ic);
+  d.add("Matrix mode II fracture energy", "0", Patterns::Double(0, max_double), "J/m^2",
+        "G_IIc of matrix cracks (needed where fracture is on).", f.matrix_G_IIc);
+  d.add("Fibre fracture energy", "0", Patterns::Double(0, max_double), "J/m^2",
+        "Fracture energy of fibre breaks, both modes (needed where fracture is on).", f.fibre_G);
+  d.add("Penalty factor", "2", Patterns::Double(0.1, 1e6), "",
+        "alpha of the crack faces' penalty stiffness K = alpha E / h (E across the facet, h the "
+        "ply's smallest cell size): their contact stiffness, and the slope of unloading. The "
+        "softening itself does not depend on it (the law starts at the facet's traction); a "
+        "larger alpha lowers the stable step once a crack exists (doc/performance.md).",
+        f.penalty_factor);
+  d.add("Friction coefficient", "0.3", Patterns::Double(0, 10), "",
+        "Coulomb coefficient of crack faces in contact once fully open.", f.friction);
+  d.add("Check interval", "10", Patterns::Integer(1, 1000000), "steps",
+        "Steps between crack checks; more is cheaper and lets a facet's traction overshoot its "
+        "strength by what the load adds in that time (doc/verification.md).",
+        f.check_interval);
+  d.add("Imminence", "0.9", Patterns::Double(0.01, 1), "",
+        "Facets are checked in the cells whose largest Hoffman index (paper section 5) at the "
+        "quadrature points reaches this; the default is below the index of every facet "
+        "failure of the study in doc/verification.md.",
+        f.imminence);
+  d.leave();
+}
+
+void
 declare_time(Declarations &d, TimeSpec &t)
 {
   d.enter("Time");
@@ -603,6 +652,7 @@ declare_all(Declarations &d, SceneInput &in)
     declare_initial_velocity(d, in.velocities[i]);
   }
   declare_plasticity(d, in.scene.plasticity);
+  declare_fracture(d, in);
   declare_time(d, in.scene.time);
   declare_output(d, in);
 }
@@ -953,6 +1003,57 @@ check_plasticity(const Scene &s)
   }
 }
 
+/// Fracture: per-ply switches; where it is on, the data the crack law needs.
+void
+build_fracture(SceneInput &in)
+{
+  Scene &s = in.scene;
+  FractureSpec &f = s.fracture;
+  const std::vector<std::string> v = split(in.fracture_plies.value, ',');
+  AssertThrow(v.size() == 1 || v.size() == s.plies.size(),
+              ExcMessage("entry '" + in.fracture_plies.name + "' has " + std::to_string(v.size()) +
+                         " values but the layup '" + printable(in.layup.value) + "' has " +
+                         std::to_string(s.plies.size()) +
+                         " plies; give one value for all or one per ply"));
+  f.plies.clear();
+  for (std::size_t p = 0; p < s.plies.size(); ++p)
+  {
+    const std::string &item = v[v.size() == 1 ? 0 : p];
+    f.plies.push_back(item == "true" || item == "yes");
+  }
+  if (!f.any())
+  {
+    f.plies.clear();
+    return;
+  }
+  const auto need = [&](const double value, const std::string &entry)
+  {
+    std::ostringstream text;
+    text << value;
+    AssertThrow(value > 0, ExcMessage("entry 'Fracture / " + entry + "' = " + text.str() +
+                                          " but '" +
+                                          in.fracture_plies.name + "' switches fracture on; "
+                                          "allowed: a fracture energy > 0"));
+  };
+  need(f.matrix_G_Ic, "Matrix mode I fracture energy");
+  need(f.matrix_G_IIc, "Matrix mode II fracture energy");
+  need(f.fibre_G, "Fibre fracture energy");
+  AssertThrow(s.mesh.degree == 1,
+              ExcMessage("entry 'Mesh / Degree' = " + std::to_string(s.mesh.degree) +
+                         " but '" + in.fracture_plies.name +
+                         "' switches fracture on; allowed with fracture: degree 1"));
+  for (std::size_t p = 0; p < s.plies.size(); ++p)
+    if (f.plies[p])
+    {
+      const OrthotropicMaterial &m = s.materials.at(s.plies[p].material);
+      AssertThrow(m.strengths.set(),
+                  ExcMessage("entry '" + in.fracture_plies.name + "' switches fracture on in ply " +
+                             std::to_string(p + 1) + ", whose material '" + printable(m.name) +
+                             "' has no Hoffman strengths; allowed: fracture in plies whose "
+                             "material has all nine strengths (User material / Xt ... S23)"));
+    }
+}
+
 /// The probes: 'name: x, y, z' items, each name once.
 void
 build_probes(SceneInput &in)
@@ -998,6 +1099,7 @@ build_scene(SceneInput &in, const std::string &file)
   build_boundary_conditions(in, box);
   build_loads(in, box);
   check_plasticity(s);
+  build_fracture(in);
   s.output.directory = in.directory.value;
   AssertThrow(!s.output.directory.empty(),
               ExcMessage("entry '" + in.directory.name + "' is empty"));

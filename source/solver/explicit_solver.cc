@@ -39,6 +39,8 @@ initial_state(const Model &model, const double dt)
       for (unsigned int p = 0; p < ip.n_points; ++p)
         is.points[p].debonded = model.interfaces[k].initially_debonded[p];
     }
+  if (model.scene.fracture.any())
+    s.cracks.resize(model.plies.size());
   set_initial_velocity(model, s, model.initial_velocity);
   return s;
 }
@@ -172,7 +174,7 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
         const InterfaceTotals it = add_debonding_interface_forces(
             is.pairing, mi.cohesive, is.points.data(), w.begin, w.end, state.u.data(), out);
         tt.forces.interface += it.stored;
-        tt.forces.fracture += it.fracture;
+        (mi.is_crack() ? tt.forces.crack_fracture : tt.forces.fracture) += it.fracture;
         tt.forces.friction += it.friction;
         tt.forces.leaving += it.leaving;
       }
@@ -207,6 +209,7 @@ ExplicitSolver::sum_thread_totals(const State &state)
     sum.interface += tt.forces.interface;
     sum.plastic += tt.forces.plastic;
     sum.fracture += tt.forces.fracture;
+    sum.crack_fracture += tt.forces.crack_fracture;
     sum.friction += tt.forces.friction;
     sum.leaving += tt.forces.leaving;
     if (tt.failed)
@@ -386,6 +389,7 @@ ExplicitSolver::record_energies(State &state,
     e.damping += state.dt_previous * model->scene.time.damping * dd;
   e.plastic += f.plastic;
   e.fracture += f.fracture;
+  e.crack_fracture += f.crack_fracture;
   e.friction += f.friction;
   e.kinetic = ke;
   e.strain = f.strain;

@@ -1,5 +1,6 @@
 #include <plydem/scene/parameters.h>
 #include <plydem/scene/text.h>
+#include <plydem/interface/crack_faces.h>
 #include <plydem/solver/model.h>
 
 #include <deal.II/base/function_parser.h>
@@ -143,6 +144,7 @@ Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
   build_plies();
   build_interfaces();
   build_ties();
+  build_cracks();
   build_constraints();
   build_loads();
   build_initial_velocity();
@@ -263,6 +265,28 @@ Model::build_ties()
     mi.paired = tie_faces(*plies[tie.ply], tie.faces);
     mi.law.normal_stiffness = mi.law.tangential_stiffness = tie.stiffness;
     mi.internal = true;
+    interfaces.push_back(std::move(mi));
+  }
+}
+
+void
+Model::build_cracks()
+{
+  for (unsigned int k = 0; k < topology.cracks.size(); ++k)
+  {
+    const CrackSet &set = topology.cracks[k];
+    AssertThrow(set.ply < plies.size() && !set.faces.empty(), dealii::ExcInternalError());
+    const Ply &ply = *plies[set.ply];
+    ModelInterface mi;
+    const CellNodes cells{ply.block.nodes_per_cell, ply.block.cell_nodes.data(), X.data()};
+    mi.paired = pair_crack_faces(set.ply, cells, set.faces);
+    mi.debonding = true;
+    mi.internal = true;
+    mi.crack_set = k;
+    mi.cohesive = crack_law(scene.fracture, ply, set.kind);
+    mi.initially_debonded.assign(mi.paired.points.n_points, false);
+    mi.law.normal_stiffness = mi.cohesive.contact_normal;
+    mi.law.tangential_stiffness = mi.cohesive.contact_shear;
     interfaces.push_back(std::move(mi));
   }
 }
@@ -492,7 +516,9 @@ Model::compute_stable_step()
       {
         omega2_i = row[n] / mass[n];
         const unsigned int below = interfaces[k].paired.below;
-        interface_limit = (interfaces[k].internal
+        interface_limit = (interfaces[k].is_crack()
+                               ? "the crack faces in ply " + std::to_string(below + 1)
+                           : interfaces[k].internal
                                ? "the crack tie in ply " + std::to_string(below + 1)
                                : "interface " + std::to_string(below + 1) + " (plies " +
                                      std::to_string(below + 1) + "/" + std::to_string(below + 2) +

@@ -157,6 +157,45 @@ transfer_interface(const Model &before, const State &state, const Model &after,
   }
   return result;
 }
+/// The interface of @p model that joins the faces of crack set @p set (or none).
+unsigned int
+interface_of_crack_set(const Model &model, const unsigned int set)
+{
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].crack_set == set)
+      return k;
+  return static_cast<unsigned int>(-1);
+}
+
+/// Moves the history and pairing of crack interface @p k of @p after: crack sets only
+/// grow (facets are appended), so point p of the old interface is point p of the new
+/// one; its master nodes follow its partner face (a facet index) into the new numbers.
+/// New points start fresh (the insertion then sets their offset).
+InterfaceState
+transfer_crack(const Model &before, const State &state, const Model &after, const unsigned int k)
+{
+  const auto &new_ref = after.interfaces[k].paired;
+  InterfaceState result;
+  result.pairing = new_ref.points;
+  result.points.resize(new_ref.points.n_points);
+  const unsigned int old_k = interface_of_crack_set(before, after.interfaces[k].crack_set);
+  if (old_k == static_cast<unsigned int>(-1))
+    return result;
+  const InterfaceState &old = state.interfaces[old_k];
+  AssertThrow(old.points.size() <= result.points.size(),
+              dealii::ExcMessage("a crack set lost points in a rebuild"));
+  const unsigned int nm = new_ref.points.master_per_point;
+  for (unsigned int p = 0; p < old.points.size(); ++p)
+  {
+    result.points[p] = old.points[p];
+    copy_point(old.pairing, p, result.pairing, p);
+    const unsigned int f = old.pairing.master_face[p];
+    result.pairing.master_face[p] = f;
+    for (unsigned int b = 0; b < nm; ++b)
+      result.pairing.master_nodes[p * nm + b] = new_ref.master_face_nodes[f * nm + b];
+  }
+  return result;
+}
 } // namespace
 
 std::vector<unsigned int>
@@ -244,7 +283,9 @@ transfer_state(const Model &before, const State &state, const Model &after, cons
     shift[old[n]] = n;
   s.interfaces.assign(after.interfaces.size(), InterfaceState());
   for (unsigned int k = 0; k < after.interfaces.size(); ++k)
-    if (after.interfaces[k].debonding)
+    if (after.interfaces[k].is_crack())
+      s.interfaces[k] = transfer_crack(before, state, after, k);
+    else if (after.interfaces[k].debonding)
     {
       const auto &pi = before.interfaces.at(k).paired;
       if (pi.below == change.ply || pi.above == change.ply)

@@ -2,7 +2,8 @@
 /**
  * @file
  * What a run writes: VTU per ply and frame grouped by a PVTU record and a PVD time
- * series (plies.pvd), the interface surfaces (interfaces.pvd), history.csv and
+ * series (plies.pvd), the interface surfaces (interfaces.pvd), the crack faces inside
+ * plies (cracks.pvd), history.csv and
  * summary.json. Every file is written whole (atomically renamed into place); the
  * records of what has been written are kept in the State, so that a restart continues
  * the series. Throws OutputError (io/atomic_file.h) when a file cannot be written.
@@ -32,8 +33,10 @@ public:
 private:
   void
   write_plies(const Model &model, const State &state, const std::string &tag) const;
+  /// The faces of the ply interfaces, or (@p cracks) of the cracks inside plies.
   void
-  write_interfaces(const Model &model, const State &state, const std::string &name) const;
+  write_interfaces(const Model &model, const State &state, const std::string &name,
+                   bool cracks) const;
 
   std::string directory;
 };
@@ -66,6 +69,10 @@ private:
 /// interface @p k, summed over its points.
 std::array<double, 3>
 interface_totals(const Model &model, const State &state, unsigned int k);
+
+/// Per ply: the fracture energy its crack faces have released (their law's record), J.
+std::vector<double>
+crack_release_per_ply(const Model &model, const State &state);
 
 /// Largest balance error (fraction of the largest energy) a run passes without a warning.
 constexpr double balance_warning_limit = 0.01;

@@ -145,6 +145,39 @@ struct PlasticitySpec
   double hardening = 0; ///< strengths times 1 + h kappa
 };
 
+/**
+ * Intra-ply fracture (paper section 2): cracks inserted along the cell facets of the
+ * plies where it is switched on, when the Hoffman index says a crack is imminent and
+ * the facet's traction reaches its strength; the new faces soften by the coupled mode
+ * I/II law (doc/theory.md §9).
+ */
+struct FractureSpec
+{
+  /// Per ply: cracks may be inserted (empty: nowhere, and nothing is paid for it).
+  std::vector<bool> plies;
+  /// Pa; 0 takes the ply material's Yt, S12 and Xt.
+  double matrix_strength = 0, matrix_shear_strength = 0, fibre_strength = 0;
+  /// J/m^2: G_Ic and G_IIc of matrix cracks, and the fibre fracture energy.
+  double matrix_G_Ic = 0, matrix_G_IIc = 0, fibre_G = 0;
+  /// K = alpha E / h of the crack faces (E across the facet, h the cell size).
+  double penalty_factor = 2;
+  double friction = 0.3; ///< Coulomb coefficient of crack faces in contact
+  unsigned int check_interval = 10; ///< steps between checks
+  /// Facets are checked in cells whose largest Hoffman index reaches this.
+  double imminence = 0.9;
+
+  bool
+  on(const unsigned int ply) const
+  {
+    return ply < plies.size() && plies[ply];
+  }
+  bool
+  any() const
+  {
+    return std::find(plies.begin(), plies.end(), true) != plies.end();
+  }
+};
+
 struct TimeSpec
 {
   double end_time = 0;
@@ -208,6 +241,7 @@ struct Scene
   /// One per ply interface, bottom first (interface k joins plies k and k + 1).
   std::vector<InterfaceSpec> interfaces;
   PlasticitySpec plasticity;
+  FractureSpec fracture;
   TimeSpec time;
   OutputSpec output;
   /// Every entry as read, ("Section / Entry", value): what a restart compares.

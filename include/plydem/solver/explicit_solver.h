@@ -40,6 +40,7 @@ struct ForceTotals
   double strain = 0, interface = 0; ///< stored energies, J
   /// Dissipation of this evaluation (it advances the plastic and interface history), J.
   double plastic = 0, fracture = 0, friction = 0;
+  double crack_fracture = 0; ///< released by intra-ply crack faces, J
   /// Interface points that slid off their partner face (to be re-paired).
   unsigned int leaving = 0;
 };

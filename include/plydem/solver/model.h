@@ -8,6 +8,7 @@
  * builds a new Model from the scene and the changed Topology and moves the State onto
  * it (solver/rebuild.h).
  */
+#include <plydem/fracture/crack_law.h>
 #include <plydem/interface/crack_tie.h>
 #include <plydem/interface/interface_builder.h>
 #include <plydem/scene/scene.h>
@@ -31,8 +32,29 @@ struct ModelInterface
   CohesiveParameters cohesive;
   /// Points inside the scene's initial crack (they start debonded).
   std::vector<bool> initially_debonded;
-  /// Joins two sides of one ply separated by a rebuild (a crack tie), not two plies.
+  /// Joins two sides of one ply separated by a rebuild (a crack tie or the faces of a
+  /// crack), not two plies.
   bool internal = false;
+  /// The crack set of the topology whose faces this interface joins (crack faces only).
+  unsigned int crack_set = static_cast<unsigned int>(-1);
+
+  bool
+  is_crack() const
+  {
+    return crack_set != static_cast<unsigned int>(-1);
+  }
+};
+
+/**
+ * The cracked facets of one ply of one kind and face shape, in the order they were
+ * inserted; their faces are joined by the crack-face law (fracture/crack_law.h).
+ */
+struct CrackSet
+{
+  unsigned int ply = 0;
+  CrackKind kind = CrackKind::matrix;
+  unsigned int corners = 4; ///< corners of the facets (4 quadrilaterals, 3 triangles)
+  std::vector<FacePair> faces;
 };
 
 /// Faces of one ply separated by a rebuild and tied together again.
@@ -53,6 +75,8 @@ struct Topology
   /// Per ply: its mesh, or no cells for the scene's generated mesh.
   std::vector<PlyMesh> meshes;
   std::vector<CrackTie> ties;
+  /// Cracks inserted so far (fracture/).
+  std::vector<CrackSet> cracks;
 };
 
 /// A constrained degree of freedom (global dof = 3 node + component).
@@ -142,6 +166,8 @@ private:
   make_interface(unsigned int below) const;
   void
   build_ties();
+  void
+  build_cracks();
   void
   build_constraints();
   void

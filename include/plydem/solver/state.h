@@ -32,21 +32,26 @@ struct Energies
   double plastic = 0;
   /// Fracture energy released by debonding interfaces, and their frictional work.
   double fracture = 0, friction = 0;
+  /// Released by the faces of intra-ply cracks (their law's record), and the energy
+  /// their penalty springs held when they were inserted (the law starts at the
+  /// facet's traction; doc/theory.md §9): the body has given the cracks
+  /// crack_fracture - crack_insertion + what their springs hold now.
+  double crack_fracture = 0, crack_insertion = 0;
   /// Largest of kinetic, strain + interface and input energy so far.
   double largest = 0;
   /// Stored + dissipated - input energy.
   double
   balance() const
   {
-    return kinetic + strain + interface + damping + plastic + fracture + friction -
-           initial_kinetic - external_work - reaction_work;
+    return kinetic + strain + interface + damping + plastic + fracture + friction + crack_fracture -
+           crack_insertion - initial_kinetic - external_work - reaction_work;
   }
   /// Everything put in so far: initial kinetic energy and the work of loads and
   /// constraints (either sign counts).
   double
   input() const
   {
-    return initial_kinetic + std::abs(external_work) + std::abs(reaction_work);
+    return initial_kinetic + std::abs(external_work) + std::abs(reaction_work) + crack_insertion;
   }
   /// |balance| / largest energy of the run.
   double
@@ -66,13 +71,32 @@ struct InterfaceState
   InterfacePoints pairing;
 };
 
+/// What has cracked in one ply (fracture/).
+struct CrackRecord
+{
+  unsigned long facets = 0; ///< cracked facets
+  double area = 0;          ///< their area, m^2
+  double insertion = 0;     ///< energy of the crack springs at insertion, J
+  /// Largest sqrt(index) - 1 of an inserted facet: how far its traction had passed its
+  /// strength when the check found it (scaled back onto the strength).
+  double overshoot = 0;
+};
+
+/// Pieces of the model that hang together (through cells, or interface points that
+/// are not fully debonded), and their masses.
+struct Fragments
+{
+  unsigned int count = 0;
+  double largest_mass = 0, total_mass = 0;
+};
+
 /// When the next output is due and what has been written (a restart continues it).
 struct OutputSchedule
 {
   double next_vtu = 0, next_history = 0;
   unsigned int frames = 0;
   /// (time, file) of every frame of plies.pvd and interfaces.pvd.
-  std::vector<std::pair<double, std::string>> ply_records, interface_records;
+  std::vector<std::pair<double, std::string>> ply_records, interface_records, crack_records;
   /// Bytes of history.csv written so far (whole rows).
   std::uint64_t history_bytes = 0;
   /// Simulated time of the next checkpoint (infinite: none by time).
@@ -106,6 +130,11 @@ struct State
   std::vector<InterfaceState> interfaces;
   /// Interface points re-paired so far.
   unsigned long n_repaired = 0;
+  /// Per ply: its cracks (empty without fracture); model rebuilds so far.
+  std::vector<CrackRecord> cracks;
+  unsigned long n_rebuilds = 0;
+  /// Pieces that hang together, as of the last crack check (count 0: not counted).
+  Fragments fragments;
 
   OutputSchedule output;
   /// Largest |energy balance| of the run so far (J).

@@ -1,0 +1,83 @@
+#pragma once
+/**
+ * @file
+ * Intra-ply fracture at run time (paper section 2): every `Fracture / Check interval`
+ * steps, the Hoffman index (paper section 5) at the quadrature points flags the cells
+ * where a crack is imminent; their facets parallel to the fibres (matrix cracks) and
+ * normal to them (fibre breaks) are checked against the facet criterion
+ *   (<sigma_n> / sigma_N)^2 + (tau / sigma_T)^2 >= 1
+ * on the traction sigma . n of the mean stress of the two cells (the onset surface of
+ * the crack-face law, fracture/crack_law.h). The facets that pass are inserted, in the
+ * order of (ply, cell, face): the ply's vertices are duplicated by the topological rule
+ * (mesh/laminate_mesh.h, separate_faces), the model is rebuilt with the new crack set
+ * and the state moved onto it (solver/rebuild.h), and each new crack point starts at
+ * its facet's traction, so that no force jumps when the faces separate.
+ */
+#include <plydem/fracture/crack_law.h>
+#include <plydem/solver/state.h>
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace plydem
+{
+class Model;
+struct HoffmanModel;
+
+/// A facet that has reached its strength.
+struct CrackedFacet
+{
+  unsigned int ply = 0, cell = 0, face = 0;
+  CrackKind kind = CrackKind::matrix;
+  std::array<double, 3> traction{}; ///< sigma . n on side a (global), Pa
+  double index = 0;                 ///< the facet criterion, >= 1
+  double area = 0;                  ///< m^2
+};
+
+class CrackInsertion
+{
+public:
+  /// Prepares the imminence check of the plies of @p model where fracture is on.
+  explicit CrackInsertion(const Model &model);
+  ~CrackInsertion();
+
+  /// Whether the check is due after the step @p state has just taken.
+  bool
+  due(const State &state) const;
+
+  /// The facets that have reached their strength at @p state, in insertion order.
+  std::vector<CrackedFacet>
+  check(const Model &model, const State &state);
+
+  /**
+   * Inserts @p facets: rebuilds @p model with their vertices duplicated and moves
+   * @p state onto it, with the next time step from @p time_step (of the new model).
+   * Returns the new model.
+   */
+  std::unique_ptr<Model>
+  insert(const Model &model,
+         State &state,
+         const std::vector<CrackedFacet> &facets,
+         const std::function<double(const Model &)> &time_step);
+
+  /// Lets fully debonded crack points that are open touch again at zero opening (their
+  /// starting offset is no longer needed); called with each check.
+  static void
+  release_open_offsets(const Model &model, State &state);
+
+private:
+  struct PlyFacets;
+  std::vector<std::unique_ptr<HoffmanModel>> hoffman; ///< per ply (null: fracture off)
+  std::vector<std::unique_ptr<PlyFacets>> facets;     ///< per ply, of the model last seen
+  const Model *facets_of = nullptr;
+
+  void
+  build_facets(const Model &model);
+};
+
+/// The fragments of @p model at @p state.
+Fragments
+count_fragments(const Model &model, const State &state);
+} // namespace plydem

@@ -1,0 +1,50 @@
+#pragma once
+/**
+ * @file
+ * The law of the crack faces inside a ply and the strengths of its facets: a matrix
+ * crack (a facet parallel to the fibres) opens at the transverse strength Yt in tension
+ * and at S12 in shear and softens with the matrix's G_Ic and G_IIc; a fibre break (a
+ * facet normal to the fibres) opens at Xt and softens with the fibre fracture energy.
+ * The faces soften by the coupled mode I/II law of the paper (Mi-Crisfield, eqs. 7-19)
+ * and then touch and slide by its penalty contact and Coulomb friction. A new crack
+ * point starts at its facet's traction (fracture/crack_insertion.h); the fracture
+ * energies of the law are raised by the energy its penalty spring holds there, so
+ * that the body gives each crack exactly G per unit area (doc/theory.md §9).
+ */
+#include <plydem/interface/cohesive_law.h>
+#include <plydem/scene/scene.h>
+
+namespace plydem
+{
+class Ply;
+
+/// What a crack runs along: parallel to the fibres (matrix) or across them (fibre).
+enum class CrackKind : unsigned int
+{
+  matrix = 0,
+  fibre = 1
+};
+
+/// "matrix" or "fibre".
+const char *
+crack_kind_name(CrackKind kind);
+
+/// Strengths of a facet of @p kind: in tension (normal) and in shear, Pa.
+struct FacetStrength
+{
+  double normal = 0, shear = 0;
+};
+
+/// The strengths of facets of @p kind in @p material (the scene's values, or the
+/// material's Yt, S12, Xt where they are 0).
+FacetStrength
+facet_strength(const FractureSpec &fracture, const OrthotropicMaterial &material, CrackKind kind);
+
+/// The smallest cell size of @p ply: the cube root of its smallest cell volume, m.
+double
+smallest_cell_size(const Ply &ply);
+
+/// The crack-face law of @p ply for cracks of @p kind (finalised).
+CohesiveParameters
+crack_law(const FractureSpec &fracture, const Ply &ply, CrackKind kind);
+} // namespace plydem

@@ -1,0 +1,413 @@
+#include <plydem/fracture/crack_insertion.h>
+#include <plydem/interface/crack_faces.h>
+#include <plydem/material/hoffman.h>
+#include <plydem/material/orthotropic.h>
+#include <plydem/solver/model.h>
+#include <plydem/solver/rebuild.h>
+#include <plydem/solver/state.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace plydem
+{
+namespace
+{
+using Vec3 = std::array<double, 3>;
+
+/// A facet's normal is within this angle of the fibre plane (matrix) or of the fibre
+/// axis (fibre): grid facets of 0 and 90 degree plies are exactly so; a facet at an
+/// angle between the two never cracks (doc/theory.md §9).
+const double facet_angle_tolerance = std::sin(5 * M_PI / 180);
+
+/// A facet with a neighbour on the other side.
+struct Facet
+{
+  unsigned int cell_a, face_a, cell_b;
+  CrackKind kind;
+  Vec3 normal; ///< unit, reference configuration, from cell a to cell b
+  double area;
+};
+
+/// sigma . n for a symmetric tensor in components 11 22 33 23 13 12.
+Vec3
+traction_of(const std::array<double, 6> &s, const Vec3 &n)
+{
+  return {{s[0] * n[0] + s[5] * n[1] + s[4] * n[2], s[5] * n[0] + s[1] * n[1] + s[3] * n[2],
+           s[4] * n[0] + s[3] * n[1] + s[2] * n[2]}};
+}
+} // namespace
+
+struct CrackInsertion::PlyFacets
+{
+  std::vector<Facet> facets;
+  /// The facets of each cell (indices into facets).
+  std::vector<std::vector<unsigned int>> of_cell;
+};
+
+CrackInsertion::CrackInsertion(const Model &model)
+{
+  const FractureSpec &f = model.scene.fracture;
+  hoffman.resize(model.plies.size());
+  for (const auto &ply : model.plies)
+    if (f.on(ply->index))
+      hoffman[ply->index] = std::make_unique<HoffmanModel>(
+          make_hoffman_model(ply_stiffness(ply->material), ply->material.strengths, ply->angle, 0,
+                             1e-12, 50, 1, ply->material.name.c_str()));
+  build_facets(model);
+}
+
+CrackInsertion::~CrackInsertion() = default;
+
+void
+CrackInsertion::build_facets(const Model &model)
+{
+  facets.clear();
+  facets.resize(model.plies.size());
+  facets_of = &model;
+  for (const auto &ply : model.plies)
+  {
+    if (!hoffman[ply->index])
+      continue;
+    auto pf = std::make_unique<PlyFacets>();
+    const PlyMesh &m = ply->mesh;
+    const unsigned int vpc = m.vertices_per_cell, nf = vpc == 8 ? 6 : 5;
+    const Vec3 fibre = {{std::cos(ply->angle), std::sin(ply->angle), 0}};
+    std::map<std::vector<unsigned int>, std::pair<unsigned int, unsigned int>> seen;
+    pf->of_cell.resize(m.n_cells());
+    const auto X = [&](unsigned int v) { return &m.vertices[3 * std::size_t(v)]; };
+    for (unsigned int c = 0; c < m.n_cells(); ++c)
+      for (unsigned int f = 0; f < nf; ++f)
+      {
+        std::vector<unsigned int> key;
+        for (const unsigned int v : face_vertices(vpc, f))
+          key.push_back(m.cell_vertices[std::size_t(c) * vpc + v]);
+        const std::vector<unsigned int> corners = key;
+        std::sort(key.begin(), key.end());
+        const auto [it, fresh] = seen.emplace(key, std::make_pair(c, f));
+        if (fresh)
+          continue;
+        // The second cell of an interior face: the facet from the first to it.
+        const unsigned int ca = it->second.first, fa = it->second.second;
+        const double *x0 = X(corners[0]), *x1 = X(corners[1]), *x2 = X(corners[2]),
+                     *x3 = X(corners.back());
+        // Twice the area vector: (x3 - x0) x (x2 - x1) on a quadrilateral (lexicographic
+        // corners), (x1 - x0) x (x2 - x0) on a triangle.
+        Vec3 p, q;
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          p[d] = corners.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
+          q[d] = corners.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
+        }
+        Vec3 n = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
+        const double twice = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (auto &x : n)
+          x /= twice;
+        const double along = std::abs(n[0] * fibre[0] + n[1] * fibre[1] + n[2] * fibre[2]);
+        const bool matrix = along <= facet_angle_tolerance;
+        const bool fibre_break = along >= std::cos(std::asin(facet_angle_tolerance));
+        if (!matrix && !fibre_break)
+          continue;
+        // Orient n from cell a to cell b.
+        Vec3 ab{};
+        for (unsigned int a = 0; a < vpc; ++a)
+          for (unsigned int d = 0; d < 3; ++d)
+            ab[d] += (X(m.cell_vertices[std::size_t(c) * vpc + a])[d] -
+                      X(m.cell_vertices[std::size_t(ca) * vpc + a])[d]) /
+                     vpc;
+        if (n[0] * ab[0] + n[1] * ab[1] + n[2] * ab[2] < 0)
+          for (auto &x : n)
+            x = -x;
+        const unsigned int id = pf->facets.size();
+        pf->facets.push_back({ca, fa, c, matrix ? CrackKind::matrix : CrackKind::fibre, n,
+                              0.5 * twice});
+        pf->of_cell[ca].push_back(id);
+        pf->of_cell[c].push_back(id);
+      }
+    facets[ply->index] = std::move(pf);
+  }
+}
+
+bool
+CrackInsertion::due(const State &state) const
+{
+  return !state.cracks.empty() && state.n_steps % facets_of->scene.fracture.check_interval == 0;
+}
+
+std::vector<CrackedFacet>
+CrackInsertion::check(const Model &model, const State &state)
+{
+  if (facets_of != &model)
+    build_facets(model);
+  const FractureSpec &spec = model.scene.fracture;
+  std::vector<CrackedFacet> result;
+  for (const auto &ply : model.plies)
+  {
+    if (!hoffman[ply->index])
+      continue;
+    const ElementBlock &b = ply->block;
+    const PlyFacets &pf = *facets[ply->index];
+    const PlasticState *plastic = state.plastic_of(ply->index);
+    // Cells where a crack is imminent: the largest Hoffman index at their points.
+    std::vector<char> checked(pf.facets.size(), 0);
+    std::map<unsigned int, std::array<double, 6>> mean; // cell -> mean stress
+    const auto mean_stress = [&](unsigned int c) -> const std::array<double, 6> &
+    {
+      auto it = mean.find(c);
+      if (it == mean.end())
+      {
+        std::array<double, 6> strain, stress;
+        cell_average_strain_stress(b, plastic, c, state.u.data(), strain, stress);
+        it = mean.emplace(c, stress).first;
+      }
+      return it->second;
+    };
+    const FacetStrength strength[2] = {facet_strength(spec, ply->material, CrackKind::matrix),
+                                       facet_strength(spec, ply->material, CrackKind::fibre)};
+    for (unsigned int c = 0; c < b.n_cells; ++c)
+    {
+      if (pf.of_cell[c].empty())
+        continue;
+      double index = 0;
+      for (unsigned int q = 0; q < b.n_qp && index < spec.imminence; ++q)
+      {
+        std::array<double, 6> strain, stress;
+        point_strain_stress(b, plastic, c, q, state.u.data(), strain, stress);
+        const std::array<double, 6> s = to_ply_frame(stress, ply->angle);
+        index = std::max(index, hoffman_index(*hoffman[ply->index], s.data()));
+      }
+      if (index < spec.imminence)
+        continue;
+      for (const unsigned int id : pf.of_cell[c])
+      {
+        if (checked[id])
+          continue;
+        checked[id] = 1;
+        const Facet &f = pf.facets[id];
+        const auto &sa = mean_stress(f.cell_a), &sb = mean_stress(f.cell_b);
+        std::array<double, 6> s;
+        for (unsigned int i = 0; i < 6; ++i)
+          s[i] = 0.5 * (sa[i] + sb[i]);
+        const Vec3 t = traction_of(s, f.normal);
+        const double tn = t[0] * f.normal[0] + t[1] * f.normal[1] + t[2] * f.normal[2];
+        const double tau = std::sqrt(std::max(0.0, t[0] * t[0] + t[1] * t[1] + t[2] * t[2] - tn * tn));
+        const FacetStrength &st = strength[static_cast<unsigned int>(f.kind)];
+        const double crit = std::pow(std::max(tn, 0.0) / st.normal, 2) + std::pow(tau / st.shear, 2);
+        // A stress held on the Hoffman surface by plasticity sits at the strength to
+        // the return mapping's tolerance.
+        if (crit >= 1 - 1e-9)
+          result.push_back({ply->index, f.cell_a, f.face_a, f.kind, t, crit, f.area});
+      }
+    }
+  }
+  std::sort(result.begin(), result.end(), [](const CrackedFacet &x, const CrackedFacet &y)
+            { return std::tie(x.ply, x.cell, x.face) < std::tie(y.ply, y.cell, y.face); });
+  return result;
+}
+
+namespace
+{
+/// The crack set of @p topology for (ply, kind, corners), appended if new.
+CrackSet &
+crack_set_of(Topology &topology, const unsigned int ply, const CrackKind kind,
+             const unsigned int corners)
+{
+  for (CrackSet &s : topology.cracks)
+    if (s.ply == ply && s.kind == kind && s.corners == corners)
+      return s;
+  topology.cracks.push_back({ply, kind, corners, {}});
+  return topology.cracks.back();
+}
+
+/**
+ * Starts the new points of crack interface @p k at the traction of their facet:
+ * the offset o of the local gap g = R^T d - o is -t / K (K the law's stiffness of each
+ * component), so that at zero jump the law gives t. A traction beyond the onset
+ * surface (the check found it late) is scaled back onto it. Returns the energy of
+ * their springs.
+ */
+double
+start_at_traction(const Model &model, State &state, const unsigned int k,
+                  const unsigned int first_new, const std::vector<const CrackedFacet *> &facet_of,
+                  CrackRecord &record)
+{
+  const ModelInterface &mi = model.interfaces[k];
+  InterfaceState &is = state.interfaces[k];
+  const CohesiveParameters &c = mi.cohesive;
+  const unsigned int corners = mi.paired.corners_per_face;
+  double energy = 0;
+  for (unsigned int p = first_new; p < is.points.size(); ++p)
+  {
+    const CrackedFacet &f = *facet_of[p / corners - first_new / corners];
+    const InterfacePointState st =
+        interface_point_state(is.pairing, c, is.points[p], p, state.u.data());
+    const double scale = f.index > 1 ? 1 / std::sqrt(f.index) : 1.0;
+    record.overshoot = std::max(record.overshoot, 1 / scale - 1);
+    double t[3];
+    const double *axes[3] = {st.normal, st.tangent1, st.tangent2};
+    for (unsigned int i = 0; i < 3; ++i)
+      t[i] = scale * (f.traction[0] * axes[i][0] + f.traction[1] * axes[i][1] +
+                      f.traction[2] * axes[i][2]);
+    const double K[3] = {c.stiffness_normal, c.stiffness_shear, c.stiffness_shear};
+    CohesiveState &cs = is.points[p];
+    double stored = 0;
+    for (unsigned int i = 0; i < 3; ++i)
+    {
+      const double g = t[i] / K[i];
+      is.pairing.offset[3 * p + i] = st.gap[i] - g; // st.gap: the jump's own (round-off) gap
+      cs.last_gap[i] = g;
+      stored += 0.5 * t[i] * g;
+    }
+    cs.last_shear_traction[0] = t[1];
+    cs.last_shear_traction[1] = t[2];
+    energy += is.pairing.weight[p] * stored;
+  }
+  return energy;
+}
+} // namespace
+
+std::unique_ptr<Model>
+CrackInsertion::insert(const Model &model_in, State &state, const std::vector<CrackedFacet> &all,
+                       const std::function<double(const Model &)> &time_step)
+{
+  std::unique_ptr<Model> current;
+  const Model *model = &model_in;
+  for (unsigned int ply = 0; ply < model_in.plies.size(); ++ply)
+  {
+    std::vector<const CrackedFacet *> mine;
+    std::vector<std::pair<unsigned int, unsigned int>> faces;
+    for (const CrackedFacet &f : all)
+      if (f.ply == ply)
+      {
+        mine.push_back(&f);
+        faces.push_back({f.cell, f.face});
+      }
+    if (mine.empty())
+      continue;
+    const SeparatedMesh sep = separate_faces(model->plies[ply]->mesh, faces);
+    Topology t = model->topology;
+    t.meshes[ply] = sep.mesh;
+    // separate_faces keeps the order of the faces it separates.
+    std::map<std::pair<unsigned int, unsigned int>, const CrackedFacet *> by_face;
+    for (const CrackedFacet *f : mine)
+      by_face[{f->cell, f->face}] = f;
+    std::map<unsigned int, std::vector<const CrackedFacet *>> added; // crack set -> facets
+    const unsigned int vpc = sep.mesh.vertices_per_cell;
+    std::vector<std::size_t> old_size;
+    for (const CrackSet &s : t.cracks)
+      old_size.push_back(s.faces.size());
+    for (const FacePair &fp : sep.faces)
+    {
+      const CrackedFacet *f = by_face.at({fp.cell_a, fp.face_a});
+      CrackSet &set = crack_set_of(t, ply, f->kind, corners_of_face(vpc, fp.face_a));
+      set.faces.push_back(fp);
+      added[&set - t.cracks.data()].push_back(f);
+    }
+    old_size.resize(t.cracks.size(), 0);
+    auto after = std::make_unique<Model>(model->scene, t);
+    PlyChange change;
+    change.ply = ply;
+    change.mesh = sep.mesh;
+    State moved = transfer_state(*model, state, *after, change, time_step(*after));
+    CrackRecord &record = moved.cracks.at(ply);
+    for (const auto &[set, facets] : added)
+      for (unsigned int k = 0; k < after->interfaces.size(); ++k)
+        if (after->interfaces[k].crack_set == set)
+        {
+          const unsigned int corners = after->interfaces[k].paired.corners_per_face;
+          const double e = start_at_traction(*after, moved, k, old_size[set] * corners, facets, record);
+          record.insertion += e;
+          moved.energies.crack_insertion += e;
+          record.facets += facets.size();
+          for (const CrackedFacet *f : facets)
+            record.area += f->area;
+        }
+    ++moved.n_rebuilds;
+    state = std::move(moved);
+    current = std::move(after);
+    model = current.get();
+  }
+  if (current)
+    build_facets(*current);
+  return current;
+}
+
+void
+CrackInsertion::release_open_offsets(const Model &model, State &state)
+{
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  {
+    if (!model.interfaces[k].is_crack())
+      continue;
+    InterfaceState &is = state.interfaces[k];
+    for (unsigned int p = 0; p < is.points.size(); ++p)
+    {
+      double &o = is.pairing.offset[3 * p];
+      if (!is.points[p].debonded || o == 0)
+        continue;
+      const InterfacePointState st =
+          interface_point_state(is.pairing, model.interfaces[k].cohesive, is.points[p], p,
+                                state.u.data());
+      // The faces' own normal separation st.gap + o: open, so no traction either way.
+      if (st.gap[0] + o > 0)
+        o = 0;
+    }
+  }
+}
+
+namespace
+{
+unsigned int
+root(std::vector<unsigned int> &parent, unsigned int i)
+{
+  while (parent[i] != i)
+    i = parent[i] = parent[parent[i]];
+  return i;
+}
+} // namespace
+
+Fragments
+count_fragments(const Model &model, const State &state)
+{
+  std::vector<unsigned int> parent(model.n_nodes);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto unite = [&](unsigned int a, unsigned int b) { parent[root(parent, a)] = root(parent, b); };
+  for (const auto &ply : model.plies)
+  {
+    const ElementBlock &b = ply->block;
+    for (unsigned int c = 0; c < b.n_cells; ++c)
+      for (unsigned int a = 1; a < b.nodes_per_cell; ++a)
+        unite(b.cell_nodes[std::size_t(c) * b.nodes_per_cell],
+              b.cell_nodes[std::size_t(c) * b.nodes_per_cell + a]);
+  }
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  {
+    const ModelInterface &mi = model.interfaces[k];
+    const InterfacePoints &ip = mi.debonding ? state.interfaces[k].pairing : mi.paired.points;
+    for (unsigned int p = 0; p < ip.n_points; ++p)
+    {
+      if (mi.debonding && state.interfaces[k].points[p].debonded)
+        continue;
+      const unsigned int s = ip.slave_nodes[std::size_t(p) * ip.slave_per_point];
+      for (unsigned int j = 0; j < ip.master_per_point; ++j)
+        if (ip.master_values[std::size_t(p) * ip.master_per_point + j] != 0)
+          unite(s, ip.master_nodes[std::size_t(p) * ip.master_per_point + j]);
+    }
+  }
+  std::map<unsigned int, double> mass_of;
+  for (unsigned int n = 0; n < model.n_nodes; ++n)
+    mass_of[root(parent, n)] += model.mass[n];
+  Fragments f;
+  f.count = mass_of.size();
+  for (const auto &[r, m] : mass_of)
+  {
+    f.largest_mass = std::max(f.largest_mass, m);
+    f.total_mass += m;
+  }
+  return f;
+}
+} // namespace plydem

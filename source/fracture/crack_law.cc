@@ -1,0 +1,72 @@
+#include <plydem/fracture/crack_law.h>
+#include <plydem/solver/ply.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace plydem
+{
+const char *
+crack_kind_name(const CrackKind kind)
+{
+  return kind == CrackKind::matrix ? "matrix" : "fibre";
+}
+
+FacetStrength
+facet_strength(const FractureSpec &f, const OrthotropicMaterial &m, const CrackKind kind)
+{
+  const auto or_default = [](double value, double fallback) { return value > 0 ? value : fallback; };
+  if (kind == CrackKind::matrix)
+    return {or_default(f.matrix_strength, m.strengths.Yt),
+            or_default(f.matrix_shear_strength, m.strengths.S12)};
+  // Shear alone does not break fibres: the matrix facets across the same shear stress
+  // fail first at S12; a fibre facet's shear strength only shapes the mixed-mode onset.
+  const double Xt = or_default(f.fibre_strength, m.strengths.Xt);
+  return {Xt, Xt};
+}
+
+double
+smallest_cell_size(const Ply &ply)
+{
+  const ElementBlock &b = ply.block;
+  double v = std::numeric_limits<double>::max();
+  for (unsigned int g = 0; g < ply.n_geometries(); ++g)
+  {
+    double volume = 0;
+    for (unsigned int q = 0; q < b.n_qp; ++q)
+      volume += b.jxw[g * b.n_qp + q];
+    v = std::min(v, volume);
+  }
+  return std::cbrt(v);
+}
+
+CohesiveParameters
+crack_law(const FractureSpec &f, const Ply &ply, const CrackKind kind)
+{
+  const OrthotropicMaterial &m = ply.material;
+  const FacetStrength s = facet_strength(f, m, kind);
+  const double h = smallest_cell_size(ply);
+  CohesiveParameters c;
+  c.law = CohesiveParameters::Law::mi_crisfield;
+  c.strength_normal = s.normal;
+  c.strength_shear = s.shear;
+  c.stiffness_normal = f.penalty_factor * (kind == CrackKind::matrix ? m.E2 : m.E1) / h;
+  c.stiffness_shear = f.penalty_factor * m.G12 / h;
+  c.contact_normal = c.stiffness_normal;
+  c.contact_shear = c.stiffness_shear;
+  c.friction = f.friction;
+  // The point starts on the onset surface with the energy of its spring there,
+  // sigma^2 / (2 K) per mode (fracture/crack_insertion.h); the law dissipates it as
+  // well, so it is added to G: the softening branch then releases exactly G_c, and the
+  // opening at zero traction is 2 G_c / sigma as for an initially rigid law
+  // (Camacho & Ortiz 1996). For a proportional mixed-mode opening this holds with the
+  // mode-mixed G of the law too (doc/theory.md §9).
+  const double GI = kind == CrackKind::matrix ? f.matrix_G_Ic : f.fibre_G;
+  const double GII = kind == CrackKind::matrix ? f.matrix_G_IIc : f.fibre_G;
+  c.G_Ic = GI + s.normal * s.normal / (2 * c.stiffness_normal);
+  c.G_IIc = GII + s.shear * s.shear / (2 * c.stiffness_shear);
+  c.finalise();
+  return c;
+}
+} // namespace plydem
