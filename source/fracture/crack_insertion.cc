@@ -265,6 +265,24 @@ start_at_traction(const Model &model, State &state, const unsigned int k,
     cs.last_shear_traction[0] = t[1];
     cs.last_shear_traction[1] = t[2];
     energy += is.pairing.weight[p] * stored;
+    if (record.first_time < 0 && p % corners == corners - 1)
+    {
+      // The first facet: its traction (the mean of its points) and centre.
+      record.first_time = state.time;
+      const unsigned int p0 = p + 1 - corners;
+      double tn = 0, tt = 0;
+      Vec3 x{};
+      for (unsigned int q = p0; q <= p; ++q)
+      {
+        tn += -is.pairing.offset[3 * q] * c.stiffness_normal / corners;
+        tt += std::hypot(is.pairing.offset[3 * q + 1], is.pairing.offset[3 * q + 2]) *
+              c.stiffness_shear / corners;
+        for (unsigned int d = 0; d < 3; ++d)
+          x[d] += model.X[3 * is.pairing.slave_nodes[q] + d] / corners;
+      }
+      record.first_traction = {{tn, tt}};
+      record.first_position = x;
+    }
   }
   return energy;
 }

@@ -418,7 +418,9 @@ write_state(File &file, const State &s)
   file.put("/state/counts", std::vector<unsigned long long>{s.n_steps, s.n_repaired, s.n_rebuilds});
   std::vector<double> cracks;
   for (const CrackRecord &c : s.cracks)
-    cracks.insert(cracks.end(), {double(c.facets), c.area, c.insertion, c.overshoot});
+    cracks.insert(cracks.end(), {double(c.facets), c.area, c.insertion, c.overshoot, c.first_time,
+                                 c.first_traction[0], c.first_traction[1], c.first_position[0],
+                                 c.first_position[1], c.first_position[2]});
   file.put("/state/cracks", cracks);
   file.put("/state/u", s.u);
   file.put("/state/v", s.v);
@@ -479,13 +481,25 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   s.n_repaired = counts[1];
   s.n_rebuilds = counts[2];
   const auto cracks = file.get<double>("/state/cracks");
-  if (cracks.size() % 4 != 0 || (!cracks.empty() && cracks.size() != 4 * n_plies))
+  constexpr unsigned int nc = CrackRecord::n_fields;
+  if (!cracks.empty() && cracks.size() != nc * n_plies)
     file.fail("bad crack records in");
-  for (std::size_t i = 0; i < cracks.size(); i += 4)
+  for (std::size_t i = 0; i < cracks.size(); i += nc)
   {
-    if (!(cracks[i] >= 0 && cracks[i] < 1e18) || !std::isfinite(cracks[i + 1] + cracks[i + 2] + cracks[i + 3]))
+    double sum = 0;
+    for (unsigned int j = 1; j < nc; ++j)
+      sum += cracks[i + j];
+    if (!(cracks[i] >= 0 && cracks[i] < 1e18) || !std::isfinite(sum))
       file.fail("bad crack records in");
-    s.cracks.push_back({static_cast<unsigned long>(cracks[i]), cracks[i + 1], cracks[i + 2], cracks[i + 3]});
+    CrackRecord c;
+    c.facets = static_cast<unsigned long>(cracks[i]);
+    c.area = cracks[i + 1];
+    c.insertion = cracks[i + 2];
+    c.overshoot = cracks[i + 3];
+    c.first_time = cracks[i + 4];
+    c.first_traction = {{cracks[i + 5], cracks[i + 6]}};
+    c.first_position = {{cracks[i + 7], cracks[i + 8], cracks[i + 9]}};
+    s.cracks.push_back(c);
   }
   s.u = file.get<double>("/state/u");
   s.v = file.get<double>("/state/v");

@@ -38,6 +38,27 @@ interface_totals(const Model &model, const State &s, const unsigned int k)
 }
 
 std::vector<double>
+crack_closure_per_ply(const Model &model, const State &s)
+{
+  std::vector<double> closure(model.plies.size(), 0.0);
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  {
+    const ModelInterface &mi = model.interfaces[k];
+    if (!mi.is_crack())
+      continue;
+    const InterfacePoints &ip = s.interfaces[k].pairing;
+    double &c = closure[mi.paired.below];
+    for (unsigned int p = 0; p < ip.n_points; ++p)
+    {
+      const InterfacePointState st =
+          interface_point_state(ip, mi.cohesive, s.interfaces[k].points[p], p, s.u.data());
+      c = std::max(c, -(st.gap[0] + ip.offset[3 * p]));
+    }
+  }
+  return closure;
+}
+
+std::vector<double>
 crack_release_per_ply(const Model &model, const State &s)
 {
   std::vector<double> release(model.plies.size(), 0.0);
@@ -501,7 +522,8 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
     for (unsigned int p = 0; p < model.plies.size(); ++p)
       if (model.scene.fracture.on(p))
         out << ",ply" << p + 1 << "_cracked_facets,ply" << p + 1 << "_crack_area,ply" << p + 1
-            << "_crack_release,ply" << p + 1 << "_crack_insertion";
+            << "_crack_release,ply" << p + 1 << "_crack_insertion,ply" << p + 1
+            << "_crack_closure";
     out << ",rebuilds,cells,nodes,fragments,largest_fragment_mass,fragment_mass";
   }
   for (const auto &p : model.probes)
@@ -559,10 +581,11 @@ HistoryWriter::write_row(const Model &model, State &s)
   {
     out << ',' << e.crack_fracture << ',' << e.crack_insertion;
     const std::vector<double> release = crack_release_per_ply(model, s);
+    const std::vector<double> closure = crack_closure_per_ply(model, s);
     for (unsigned int p = 0; p < model.plies.size(); ++p)
       if (model.scene.fracture.on(p))
         out << ',' << s.cracks[p].facets << ',' << s.cracks[p].area << ',' << release[p] << ','
-            << s.cracks[p].insertion;
+            << s.cracks[p].insertion << ',' << closure[p];
     out << ',' << s.n_rebuilds << ',' << model.n_cells() << ',' << model.n_nodes << ','
         << s.fragments.count << ',' << s.fragments.largest_mass << ',' << s.fragments.total_mass;
   }
@@ -666,7 +689,12 @@ write_summary(const std::string &path,
             << ", \"cracked_facets\": " << c.facets << ", \"crack_area\": " << num(c.area)
             << ", \"crack_release\": " << num(release[p])
             << ", \"crack_insertion\": " << num(c.insertion)
-            << ", \"largest_overshoot\": " << num(c.overshoot) << "}";
+            << ", \"largest_overshoot\": " << num(c.overshoot)
+            << ", \"first_crack\": {\"time\": " << num(c.first_time)
+            << ", \"normal_traction\": " << num(c.first_traction[0])
+            << ", \"shear_traction\": " << num(c.first_traction[1]) << ", \"position\": ["
+            << num(c.first_position[0]) << ", " << num(c.first_position[1]) << ", "
+            << num(c.first_position[2]) << "]}}";
         first_ply = false;
       }
     out << "],\n"

@@ -74,6 +74,10 @@ interface_totals(const Model &model, const State &state, unsigned int k);
 std::vector<double>
 crack_release_per_ply(const Model &model, const State &state);
 
+/// Per ply: the largest interpenetration of its crack faces now (0 where none), m.
+std::vector<double>
+crack_closure_per_ply(const Model &model, const State &state);
+
 /// Largest balance error (fraction of the largest energy) a run passes without a warning.
 constexpr double balance_warning_limit = 0.01;
 

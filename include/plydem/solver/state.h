@@ -80,6 +80,14 @@ struct CrackRecord
   /// Largest sqrt(index) - 1 of an inserted facet: how far its traction had passed its
   /// strength when the check found it (scaled back onto the strength).
   double overshoot = 0;
+  /// The first crack: time (-1: none yet), the normal and shear traction its faces
+  /// started with (Pa) and its facet's centre (reference configuration).
+  double first_time = -1;
+  std::array<double, 2> first_traction{};
+  std::array<double, 3> first_position{};
+
+  /// As doubles, for the checkpoint (fields in the order above).
+  static constexpr unsigned int n_fields = 10;
 };
 
 /// Pieces of the model that hang together (through cells, or interface points that

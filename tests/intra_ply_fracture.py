@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Intra-ply fracture (doc/theory.md §9, doc/verification.md "Intra-ply fracture").
+
+1. Transverse tension of a 90-degree T300/976 bar (prm/verification/transverse_crack.prm)
+   on two meshes of its cross-section: the first cracks are matrix facets normal to x,
+   all in one section; they appear when the mean stress sigma_22 reaches Yt (within
+   1 %); every crack face softens along t_n = Yt (1 - delta / delta_c) from Yt at zero
+   opening to zero at delta_c = 2 G_Ic / Yt (within 2 % of Yt); the energy the bar gives
+   the cracks, release - insertion, is G_Ic x crack area (within 1 %).
+usage: intra_ply_fracture.py PLYDEM SOURCE_DIR WORK_DIR"""
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fracture_scenes import section, run, history, summary, frames, faces  # noqa: E402
+from fracture_tools import Checks  # noqa: E402
+
+plydem, source, work = os.path.abspath(sys.argv[1]), sys.argv[2], os.path.abspath(sys.argv[3])
+os.makedirs(work, exist_ok=True)
+check = Checks()
+Yt, G_Ic = 40e6, 80.0  # T300/976 preset; the scene's matrix G_Ic
+bar = open(os.path.join(source, "prm", "verification", "transverse_crack.prm")).read()
+
+
+def tension(name, ny, nz):
+    out, err, code = run(plydem, bar + section("Mesh", Cells_in_y=ny, Cells_per_ply_thickness=nz)
+                         + section("Output", VTU_interval="0.5e-6", History_interval="0"), work, name)
+    check(code == 0, f"{name}: exit code {code} {err[-300:]}")
+    h, s = history(work, name), summary(work, name)
+    area = 1e-3 * 1e-3
+    first = next(i for i, r in enumerate(h) if r["ply1_cracked_facets"] > 0)
+    facets = h[first]["ply1_cracked_facets"]
+    check(facets == ny * nz, f"{name}: {facets:.0f} facets cracked at once, the {ny} x {nz} of one section")
+    sigma = max(abs(r["bc1_reaction_x"]) for r in h[:first + 1]) / area
+    check(abs(sigma / Yt - 1) < 0.01,
+          f"{name}: first crack at sigma_22 = {sigma / 1e6:.3f} MPa (Yt = {Yt / 1e6:.0f} MPa, "
+          f"{100 * (sigma / Yt - 1):+.2f} %, limit 1 %)")
+    # The faces of every frame: matrix cracks in the plane x = 1 mm, softening linearly.
+    delta_c = 2 * G_Ic / Yt
+    worst, soft, kinds, planes = 0.0, 0, set(), set()
+    for t, f in frames(work, name):
+        a, corners = faces(f)
+        for i, c in enumerate(corners):
+            kinds.add(a["crack_kind"][i][0])
+            # Current positions: a face moves with the bar by microns, cells are 1 mm.
+            planes.add(round(sum(p[0] for p in c) / len(c) * 1e4))
+            d, tn = a["opening"][i][0], a["traction"][i][0]
+            if 0 < a["damage"][i][0] < 1 and 0 < d < delta_c:
+                soft += 1
+                worst = max(worst, abs(tn - Yt * (1 - d / delta_c)) / Yt)
+    check(kinds == {0.0}, f"{name}: every crack face is a matrix crack (kinds {sorted(kinds)})")
+    check(planes == {10},
+          f"{name}: all crack faces in the section x = 1 mm, normal to x")
+    check(soft > 0 and worst < 0.02,
+          f"{name}: {soft} softening faces on t_n = Yt (1 - delta / {delta_c * 1e6:.1f} um) within "
+          f"{100 * worst:.2f} % of Yt (limit 2 %)")
+    c = s["cracks"][0]
+    given = c["crack_release"] - c["crack_insertion"]
+    check(abs(given / (G_Ic * c["crack_area"]) - 1) < 0.01 and abs(c["crack_area"] - area) < 1e-12,
+          f"{name}: energy given to the cracks {given * 1e6:.3f} uJ = G_Ic x area "
+          f"{G_Ic * c['crack_area'] * 1e6:.3f} uJ ({100 * (given / (G_Ic * c['crack_area']) - 1):+.2f} %, "
+          f"limit 1 %); insertion {c['crack_insertion'] * 1e6:.3f} uJ")
+    check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
+    check(s["fragments"] == 2 and abs(s["mass"] - 1540 * 2e-9) < 1e-15,
+          f"{name}: {s['fragments']} fragments of total mass {s['mass']:.6g} kg (bar 3.08e-06 kg)")
+
+
+tension("tension_2x2", 2, 2)
+tension("tension_4x4", 4, 4)
+sys.exit(check.finish())
