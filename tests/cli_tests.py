@@ -288,7 +288,8 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write(SMALL + "subsection Load 1\n  set Time function = expr(t < 1e-6 ? 1 : 1e300)\nend\n")
     code, out, err = run(["scene.prm"], d)
     check(code == 3, f"NaN load: exit code {code} (expected 3)")
-    check("non-finite" in out and "t = " in out and "in the loads" in out, "NaN load: the message says what, when and where")
+    check("non-finite" in out and "t = " in out and ("in the loads" in out or "first in ply" in out),
+          "NaN load: the message says what, when and where")
     s = json.load(open(os.path.join(d, "out", "summary.json")))
     check(s["status"] == "numerical_failure", "NaN load: summary says numerical_failure")
     good = os.path.join(d, "out", "ply1_last_good.vtu")

@@ -19,7 +19,7 @@ from fracture_tools import Checks  # noqa: E402
 plydem, source, work = os.path.abspath(sys.argv[1]), sys.argv[2], os.path.abspath(sys.argv[3])
 os.makedirs(work, exist_ok=True)
 check = Checks()
-Yt, G_Ic = 40e6, 80.0  # T300/976 preset; the scene's matrix G_Ic
+Yt, S12, G_Ic, G_IIc = 40e6, 100e6, 80.0, 1000.0  # T300/976 preset; the scenes' matrix G
 bar = open(os.path.join(source, "prm", "verification", "transverse_crack.prm")).read()
 
 
@@ -66,6 +66,48 @@ def tension(name, ny, nz):
           f"{name}: {s['fragments']} fragments of total mass {s['mass']:.6g} kg (bar 3.08e-06 kg)")
 
 
+def base(length_x, length_y, layup, thickness, nx, ny, nz, end_time, extra=""):
+    return (section("Laminate", Length_x=length_x, Length_y=length_y, Layup=layup,
+                    Ply_thickness=thickness, Material="T300/976")
+            + section("Mesh", Cells_in_x=nx, Cells_in_y=ny, Cells_per_ply_thickness=nz)
+            + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
+                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000,
+                      Friction_coefficient=0, Check_interval=1)
+            + section("Time", End_time=end_time) + extra)
+
+
+def shear():
+    """In-plane shear of a 0-degree ply: the section y = 0.5 mm (a matrix facet plane)
+    cracks in mode II at S12 and gives G_IIc per unit area."""
+    name = "shear"
+    text = base(4e-3, 1e-3, "0", 0.5e-3, 4, 2, 1, 40e-6,
+                section("Boundary condition 1", Type="fixed", Region="y < 1e-9")
+                + section("Boundary condition 2", Type="velocity", Region="y > 1e-3 - 1e-9",
+                          Components="x, y", Value="1, 0, 0", Time_function="ramp(5e-6)")
+                + section("Boundary condition 3", Type="symmetry", Region="z < 1e-9", Components="z")
+                + section("Output", VTU_interval="1e-6", History_interval="0"))
+    out, err, code = run(plydem, text, work, name)
+    check(code == 0, f"{name}: exit code {code} {err[-300:]}")
+    s = summary(work, name)
+    c = s["cracks"][0]
+    first = c["first_crack"]
+    check(abs(first["shear_traction"] / S12 - 1) < 0.01 and abs(first["normal_traction"]) < 0.05 * S12,
+          f"{name}: the first crack starts at shear {first['shear_traction'] / 1e6:.2f} MPa "
+          f"(S12 = {S12 / 1e6:.0f} MPa, limit 1 %), normal {first['normal_traction'] / 1e6:.2f} MPa")
+    a, corners = faces(frames(work, name)[-1][1])
+    planes = {round(sum(p[1] for p in cs) / len(cs) * 1e4) for cs in corners}
+    check(planes == {5} and all(k[0] == 0 for k in a["crack_kind"]),
+          f"{name}: the cracks are matrix facets in the plane y = 0.5 mm")
+    given = c["crack_release"] - c["crack_insertion"]
+    area = 4e-3 * 0.5e-3
+    check(abs(c["crack_area"] - area) < 1e-12 and all(d[0] == 1 for d in a["debonded"])
+          and abs(given / (G_IIc * area) - 1) < 0.01,
+          f"{name}: the whole section debonded, energy given {given * 1e6:.3f} uJ = G_IIc x area "
+          f"{G_IIc * area * 1e6:.3f} uJ ({100 * (given / (G_IIc * area) - 1):+.2f} %, limit 1 %)")
+    check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
+
+
 tension("tension_2x2", 2, 2)
 tension("tension_4x4", 4, 4)
+shear()
 sys.exit(check.finish())

@@ -340,6 +340,8 @@ CrackInsertion::insert(const Model &model_in, State &state, const std::vector<Cr
           const double e = start_at_traction(*after, moved, k, old_size[set] * corners, facets, record);
           record.insertion += e;
           moved.energies.crack_insertion += e;
+          // The springs hold it from now on (the next step computes it again).
+          moved.energies.interface += e;
           record.facets += facets.size();
           for (const CrackedFacet *f : facets)
             record.area += f->area;

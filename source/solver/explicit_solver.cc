@@ -279,6 +279,23 @@ ExplicitSolver::record_external_work(State &state) const
   }
 }
 
+namespace
+{
+/**
+ * The kinetic energy at t^n as central differences keep it,
+ *   K^n = 1/2 m v^{n-1/2} . (v^{n-1/2} + dt^{n-1/2} a^n),  a^n = (v^{n+1/2} - v^{n-1/2}) / h,
+ * which is 1/2 m v^{n-1/2} . v^{n+1/2} at a constant step: its change over a step is the
+ * trapezoid of the forces' work up to a second-order term where the step changes
+ * (doc/theory.md §6). The square of the mean velocity differs from it by (h a)^2 / 4,
+ * a good part of the energy of a mode near the stable step. Returns dt^{n-1/2} / h.
+ */
+double
+kinetic_weight(const State &state, const double h, const bool first)
+{
+  return first ? 0.0 : state.dt_previous / h;
+}
+} // namespace
+
 std::pair<double, double>
 ExplicitSolver::integrate(State &state, const double h, const bool first)
 {
@@ -286,6 +303,7 @@ ExplicitSolver::integrate(State &state, const double h, const bool first)
   const double damp_a = 1 - 0.5 * c * h, damp_b = 1 / (1 + 0.5 * c * h);
   const std::size_t nd = state.u.size();
   double *u = state.u.data(), *v = state.v.data();
+  const double w = kinetic_weight(state, h, first);
   pool.run(
       [&](const unsigned int t)
       {
@@ -297,8 +315,7 @@ ExplicitSolver::integrate(State &state, const double h, const bool first)
           const double mi = m[i / 3];
           const double v_old = v[i];
           const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
-          const double vm = first ? v_old : 0.5 * (v_old + v_new);
-          ke += mi * vm * vm;
+          ke += mi * v_old * (v_old + w * (v_new - v_old));
           dd += mi * v_old * v_old;
           v[i] = v_new;
           u[i] += dt * v_new;
@@ -351,9 +368,8 @@ ExplicitSolver::apply_constraints(State &state,
         break;
     }
     // Replace the free update by the prescribed one in u, v and the energies.
-    const double vm_free = first ? v_old_c[k] : 0.5 * (v_old_c[k] + v_new);
-    const double vm_c = first ? v_old_c[k] : 0.5 * (v_old_c[k] + v_c);
-    ke += 0.5 * mi * (vm_c * vm_c - vm_free * vm_free);
+    // (kinetic energy as in integrate())
+    ke += 0.5 * mi * v_old_c[k] * kinetic_weight(state, h, first) * (v_c - v_new);
     dd -= mi * v_old_c[k] * v_old_c[k];
     state.v[i] = v_c;
     state.u[i] = u_old + dt * v_c;
@@ -395,7 +411,7 @@ ExplicitSolver::record_energies(State &state,
   e.strain = f.strain;
   e.interface = f.interface;
   const double input = e.input();
-  e.largest = std::max({e.largest, ke, f.strain + f.interface, input});
+  e.largest = std::max({e.largest, std::abs(ke), f.strain + f.interface, input});
   state.max_balance_abs = std::max(state.max_balance_abs, std::abs(e.balance()));
 }
 
@@ -403,7 +419,9 @@ void
 ExplicitSolver::check_finite(const State &state) const
 {
   const Energies &e = state.energies;
-  const double stored = e.kinetic + e.strain + e.interface;
+  // |kinetic|: the central-difference kinetic energy v^{n-1/2} . v^{n+1/2} of a mode
+  // beyond the stable step is negative (its velocity flips sign every step) and grows.
+  const double stored = std::abs(e.kinetic) + e.strain + e.interface;
   const auto when = [&]
   { return " at step " + std::to_string(state.n_steps) + ", t = " + format_number(state.time) + " s"; };
   if (!std::isfinite(stored))
