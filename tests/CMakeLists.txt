@@ -66,3 +66,7 @@ add_test(NAME fuzz_scene COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DI
          $<TARGET_FILE:plydem> $<TARGET_FILE:test_fuzz_check> ${CMAKE_SOURCE_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scene)
 set_tests_properties(fuzz_scene PROPERTIES PROCESSORS 2)
+# Intra-ply fracture: transverse tension on two meshes, in-plane shear, fragmentation,
+# fragments pushed back together (seconds).
+add_test(NAME intra_ply_fracture COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/intra_ply_fracture.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/intra_ply_fracture)

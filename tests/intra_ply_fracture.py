@@ -7,6 +7,12 @@
    1 %); every crack face softens along t_n = Yt (1 - delta / delta_c) from Yt at zero
    opening to zero at delta_c = 2 G_Ic / Yt (within 2 % of Yt); the energy the bar gives
    the cracks, release - insertion, is G_Ic x crack area (within 1 %).
+2. In-plane shear of a 0-degree ply: the crack starts at S12 in mode II and takes
+   G_IIc x area.
+3. A bar pulled apart at a high strain rate breaks into fragments: n cracks take
+   n x G_Ic x area, the fragment masses add up to the bar's.
+4. Fragments pushed back together: penalty depth p / K, energy given back.
+Every run keeps its energy balance within 0.5 %.
 usage: intra_ply_fracture.py PLYDEM SOURCE_DIR WORK_DIR"""
 import math
 import os
@@ -107,7 +113,68 @@ def shear():
     check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
 
 
+def fragmentation():
+    """A 10 mm bar of 10 cells pulled apart at a strain rate of 5000/s (ends at 25 m/s):
+    several facets crack at once; every crack opens fully and the bar gives each
+    G_Ic x its area; the fragments are the cracked sections plus one and their masses
+    add up to the bar's at every step."""
+    name = "fragmentation"
+    text = base(10e-3, 1e-3, "90", 1e-3, 10, 1, 1, 10e-6,
+                section("Initial velocity 1", Region=1, Velocity_x="5e3 * (x - 5e-3)")
+                + section("Output", Write_VTU="false", History_interval=0))
+    out, err, code = run(plydem, text, work, name)
+    check(code == 0, f"{name}: exit code {code} {err[-300:]}")
+    h, s = history(work, name), summary(work, name)
+    c = s["cracks"][0]
+    n = c["cracked_facets"]
+    mass = 1540 * 10e-9
+    given = c["crack_release"] - c["crack_insertion"]
+    check(n >= 3 and s["fragments"] == n + 1,
+          f"{name}: {n} cracks, {s['fragments']} fragments (cracks + 1)")
+    check(abs(given / (n * G_Ic * 1e-6) - 1) < 0.01,
+          f"{name}: energy given {given * 1e6:.2f} uJ = {n} x G_Ic x 1 mm^2 = {n * G_Ic:.0f} uJ "
+          f"({100 * (given / (n * G_Ic * 1e-6) - 1):+.2f} %, limit 1 %)")
+    worst = max(abs(r["fragment_mass"] / mass - 1) for r in h)
+    check(worst < 1e-12, f"{name}: fragment masses add up to the bar's at every row (worst {worst:.1e})")
+    check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
+
+
+def push_back():
+    """The bar of transverse_crack.prm cracked (G_Ic = 20 J/m^2, so the crack opens
+    fully), then pushed back shut, compressed and pulled apart again (mass-proportional
+    damping 1e6/s quiets the snap): while the faces touch they interpenetrate by the
+    penalty's depth p / K (p from the reaction, K = alpha E2 / h) within 4 %, and the
+    energy their springs took is given back (the balance does not move)."""
+    name = "push_back"
+    text = bar + section("Mesh", Cells_in_y=2, Cells_per_ply_thickness=2) + section(
+        "Fracture", Matrix_mode_I_fracture_energy=20) + section(
+        "Boundary condition 4", Time_function="table(0:0, 10e-6:1, 42e-6:1, 45e-6:-1, 100e-6:-1, 103e-6:1)") + section(
+        "Time", End_time="130e-6", Damping="1e6") + section("Output", Write_VTU="false", History_interval=0)
+    out, err, code = run(plydem, text, work, name)
+    check(code == 0, f"{name}: exit code {code} {err[-300:]}")
+    h, s = history(work, name), summary(work, name)
+    K = 2 * 9.7e9 / (1e-3 * 0.5e-3 * 0.5e-3) ** (1 / 3)  # default alpha = 2, E2, cell size
+    closing = [r for r in h if r["ply1_crack_closure"] > 0]
+    peak = max((r["ply1_crack_closure"] for r in closing), default=0)
+    depth = [abs(r["ply1_crack_closure"] / (abs(r["bc1_reaction_x"]) / 1e-6 / K) - 1)
+             for r in closing if r["ply1_crack_closure"] > 0.3 * peak]
+    # The reaction at x = 0 is the contact force less the drag c m v of the left half
+    # (1.5 % of it at the largest pressure) and its inertia: 4 %.
+    check(peak > 1e-7 and max(depth) < 0.04,
+          f"{name}: the faces touched (largest interpenetration {peak * 1e9:.0f} nm) and "
+          f"interpenetrated by p / K within {100 * max(depth):.2f} % (limit 4 %)")
+    first, last = h.index(closing[0]), h.index(closing[-1])
+    largest = max(abs(r["reaction_work"]) for r in h)
+    moved = abs(h[last + 2]["balance"] - h[first - 1]["balance"]) / largest
+    check(h[-1]["ply1_crack_opening"] > 0 and h[last + 2]["interface"] == 0 and moved < 1e-4,
+          f"{name}: apart again, the springs' energy given back (the balance moved by "
+          f"{moved:.1e} of the largest reaction work across the contact, limit 1e-4)")
+    check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
+
+
 tension("tension_2x2", 2, 2)
 tension("tension_4x4", 4, 4)
 shear()
+fragmentation()
+push_back()
 sys.exit(check.finish())

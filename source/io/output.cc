@@ -37,25 +37,33 @@ interface_totals(const Model &model, const State &s, const unsigned int k)
   return t;
 }
 
-std::vector<double>
-crack_closure_per_ply(const Model &model, const State &s)
+std::vector<CrackOpening>
+crack_opening_per_ply(const Model &model, const State &s)
 {
-  std::vector<double> closure(model.plies.size(), 0.0);
+  std::vector<CrackOpening> result(model.plies.size());
+  std::vector<double> area(model.plies.size(), 0.0);
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
   {
     const ModelInterface &mi = model.interfaces[k];
     if (!mi.is_crack())
       continue;
     const InterfacePoints &ip = s.interfaces[k].pairing;
-    double &c = closure[mi.paired.below];
+    CrackOpening &c = result[mi.paired.below];
     for (unsigned int p = 0; p < ip.n_points; ++p)
     {
       const InterfacePointState st =
           interface_point_state(ip, mi.cohesive, s.interfaces[k].points[p], p, s.u.data());
-      c = std::max(c, -(st.gap[0] + ip.offset[3 * p]));
+      // The faces' own normal opening: the law's gap plus the offset it started with.
+      const double opening = st.gap[0] + ip.offset[3 * p];
+      c.closure = std::max(c.closure, -opening);
+      c.mean += ip.weight[p] * opening;
+      area[mi.paired.below] += ip.weight[p];
     }
   }
-  return closure;
+  for (unsigned int p = 0; p < result.size(); ++p)
+    if (area[p] > 0)
+      result[p].mean /= area[p];
+  return result;
 }
 
 std::vector<double>
@@ -523,7 +531,7 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
       if (model.scene.fracture.on(p))
         out << ",ply" << p + 1 << "_cracked_facets,ply" << p + 1 << "_crack_area,ply" << p + 1
             << "_crack_release,ply" << p + 1 << "_crack_insertion,ply" << p + 1
-            << "_crack_closure";
+            << "_crack_opening,ply" << p + 1 << "_crack_closure";
     out << ",rebuilds,cells,nodes,fragments,largest_fragment_mass,fragment_mass";
   }
   for (const auto &p : model.probes)
@@ -581,11 +589,11 @@ HistoryWriter::write_row(const Model &model, State &s)
   {
     out << ',' << e.crack_fracture << ',' << e.crack_insertion;
     const std::vector<double> release = crack_release_per_ply(model, s);
-    const std::vector<double> closure = crack_closure_per_ply(model, s);
+    const std::vector<CrackOpening> opening = crack_opening_per_ply(model, s);
     for (unsigned int p = 0; p < model.plies.size(); ++p)
       if (model.scene.fracture.on(p))
         out << ',' << s.cracks[p].facets << ',' << s.cracks[p].area << ',' << release[p] << ','
-            << s.cracks[p].insertion << ',' << closure[p];
+            << s.cracks[p].insertion << ',' << opening[p].mean << ',' << opening[p].closure;
     out << ',' << s.n_rebuilds << ',' << model.n_cells() << ',' << model.n_nodes << ','
         << s.fragments.count << ',' << s.fragments.largest_mass << ',' << s.fragments.total_mass;
   }

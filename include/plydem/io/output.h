@@ -74,9 +74,16 @@ interface_totals(const Model &model, const State &state, unsigned int k);
 std::vector<double>
 crack_release_per_ply(const Model &model, const State &state);
 
-/// Per ply: the largest interpenetration of its crack faces now (0 where none), m.
-std::vector<double>
-crack_closure_per_ply(const Model &model, const State &state);
+/// How far the crack faces of one ply are open: the area-weighted mean normal opening
+/// and the largest interpenetration (0 where none), m.
+struct CrackOpening
+{
+  double mean = 0, closure = 0;
+};
+
+/// Per ply: the opening of its crack faces now.
+std::vector<CrackOpening>
+crack_opening_per_ply(const Model &model, const State &state);
 
 /// Largest balance error (fraction of the largest energy) a run passes without a warning.
 constexpr double balance_warning_limit = 0.01;
