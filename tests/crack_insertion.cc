@@ -1,0 +1,170 @@
+// Crack insertion (fracture/crack_insertion.h) on a free [0/90] plate in flight
+// (translation, spin and a bending mode), hexahedra and wedges, with a debonding ply
+// interface: inserting matrix cracks and fibre breaks in both plies keeps the total
+// mass, linear and angular momentum and kinetic energy to relative 1e-13; every facet
+// becomes crack points at its corners; the run then goes on with 1 and 2 threads to
+// the same state (relative 1e-12).
+#include "test_tools.h"
+
+#include <plydem/fracture/crack_insertion.h>
+#include <plydem/interface/crack_faces.h>
+
+#include <cstdio>
+
+using namespace plydem;
+using namespace plydem::test;
+
+namespace
+{
+std::string
+scene_text(const std::string &cell)
+{
+  return "subsection Laminate\n set Length x = 0.02\n set Length y = 0.01\n set Layup = 0/90\n"
+         " set Ply thickness = 1e-3\n set Material = T300/976\nend\n"
+         "subsection Mesh\n set Cell type = " + cell + "\n set Cells in x = 8\n set Cells in y = 4\n"
+         " set Cells per ply thickness = 2\nend\n"
+         "subsection Interfaces\n set Law = mi-crisfield\n set Normal strength = 20e6\n"
+         " set Shear strength = 30e6\n set Mode I fracture energy = 200\n"
+         " set Mode II fracture energy = 500\nend\n"
+         "subsection Fracture\n set Plies = true\n set Matrix mode I fracture energy = 200\n"
+         " set Matrix mode II fracture energy = 1000\n set Fibre fracture energy = 40000\nend\n"
+         "subsection Initial velocity 1\n set Region = 1\n set Velocity x = 1 - 300 * (y - 0.005)\n"
+         " set Velocity y = 0.5 + 300 * (x - 0.01)\n set Velocity z = 20 * sin(pi * x / 0.02)\nend\n";
+}
+
+struct Moments
+{
+  double mass = 0, kinetic = 0;
+  std::array<double, 3> momentum{}, angular{};
+};
+
+Moments
+moments(const Model &m, const State &s)
+{
+  Moments r;
+  for (unsigned int n = 0; n < m.n_nodes; ++n)
+  {
+    const double mi = m.mass[n];
+    const double *v = &s.v[3 * n];
+    double x[3];
+    for (unsigned int d = 0; d < 3; ++d)
+      x[d] = m.X[3 * n + d] + s.u[3 * n + d];
+    r.mass += mi;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      r.momentum[d] += mi * v[d];
+      r.kinetic += 0.5 * mi * v[d] * v[d];
+    }
+    r.angular[0] += mi * (x[1] * v[2] - x[2] * v[1]);
+    r.angular[1] += mi * (x[2] * v[0] - x[0] * v[2]);
+    r.angular[2] += mi * (x[0] * v[1] - x[1] * v[0]);
+  }
+  return r;
+}
+
+double
+norm(const std::array<double, 3> &a)
+{
+  return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+
+/// Facets of ply @p ply in the plane X[axis] = value: (cell, face) of the cells below it.
+std::vector<CrackedFacet>
+plane_facets(const Model &model, const unsigned int ply, const unsigned int axis,
+             const double value, const CrackKind kind)
+{
+  const PlyMesh &m = model.plies[ply]->mesh;
+  const unsigned int vpc = m.vertices_per_cell, nf = vpc == 8 ? 6 : 5;
+  std::vector<CrackedFacet> result;
+  for (unsigned int c = 0; c < m.n_cells(); ++c)
+  {
+    double centre = 0;
+    for (unsigned int a = 0; a < vpc; ++a)
+      centre += m.vertices[3 * m.cell_vertices[c * vpc + a] + axis] / vpc;
+    if (centre > value)
+      continue;
+    for (unsigned int f = 0; f < nf; ++f)
+    {
+      bool on = true;
+      for (const unsigned int a : face_vertices(vpc, f))
+        on = on && std::abs(m.vertices[3 * m.cell_vertices[c * vpc + a] + axis] - value) < 1e-12;
+      if (on)
+        result.push_back({ply, c, f, kind, {{1e6, 2e6, 0}}, 1, 0});
+    }
+  }
+  return result;
+}
+
+void
+insertion(const std::string &cell)
+{
+  const Scene scene = read_scene_from_string(scene_text(cell), "crack insertion " + cell);
+  const Model model(scene);
+  const double dt = 0.9 * model.stable_step.combined;
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, dt);
+  for (unsigned int i = 0; i < 100; ++i)
+    solver.step(state);
+  // Ply 1 (0 degrees): a matrix crack along the fibres at y = 5 mm and a fibre break at
+  // x = 10 mm; ply 2 (90 degrees): a matrix crack at x = 5 mm. They meet at x = 10 mm.
+  std::vector<CrackedFacet> facets = plane_facets(model, 0, 1, 0.005, CrackKind::matrix);
+  for (const auto &f : plane_facets(model, 0, 0, 0.010, CrackKind::fibre))
+    facets.push_back(f);
+  for (const auto &f : plane_facets(model, 1, 0, 0.005, CrackKind::matrix))
+    facets.push_back(f);
+  std::sort(facets.begin(), facets.end(), [](const CrackedFacet &a, const CrackedFacet &b)
+            { return std::tie(a.ply, a.cell, a.face) < std::tie(b.ply, b.cell, b.face); });
+  const Moments before = moments(model, state);
+  CrackInsertion cracks(model);
+  const auto step = [](const Model &m) { return 0.9 * m.stable_step.combined; };
+  std::unique_ptr<Model> after = cracks.insert(model, state, facets, step);
+  const Moments now = moments(*after, state);
+  std::printf("%s: %zu facets inserted; %u -> %u nodes, %zu crack interfaces\n", cell.c_str(),
+              facets.size(), model.n_nodes, after->n_nodes,
+              after->interfaces.size() - model.interfaces.size());
+  check_relative(cell + ": mass", now.mass, before.mass, 1e-13);
+  check_relative(cell + ": kinetic energy", now.kinetic, before.kinetic, 1e-13);
+  const auto diff = [](const std::array<double, 3> &a, const std::array<double, 3> &b)
+  { return std::array<double, 3>{{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; };
+  check_below(cell + ": linear momentum, relative change",
+              norm(diff(now.momentum, before.momentum)) / norm(before.momentum), 1e-13);
+  check_below(cell + ": angular momentum, relative change",
+              norm(diff(now.angular, before.angular)) / norm(before.angular), 1e-13);
+  unsigned int points = 0, expected = 0;
+  for (const auto &mi : after->interfaces)
+    if (mi.is_crack())
+      points += mi.paired.points.n_points;
+  for (const auto &f : facets)
+    expected += corners_of_face(model.plies[f.ply]->mesh.vertices_per_cell, f.face);
+  check(points == expected && after->n_nodes > model.n_nodes,
+        cell + ": " + std::to_string(points) + " crack points, one per facet corner (" +
+            std::to_string(expected) + ")");
+  // The same continuation with one and with two threads.
+  State one = state, two = state;
+  ExplicitSolver s1(*after, 1), s2(*after, 2);
+  for (unsigned int i = 0; i < 200; ++i)
+  {
+    s1.step(one);
+    s2.step(two);
+  }
+  double largest = 0, differ = 0;
+  for (std::size_t i = 0; i < one.u.size(); ++i)
+  {
+    largest = std::max(largest, std::abs(one.u[i]));
+    differ = std::max(differ, std::abs(one.u[i] - two.u[i]));
+  }
+  check_below(cell + ": 200 steps on, 1 and 2 threads: largest displacement difference / "
+                     "largest displacement",
+              differ / largest, 1e-12);
+  check_below(cell + ": energy balance after 200 steps (fraction of the largest energy)",
+              two.energies.balance_fraction(), 5e-3);
+}
+} // namespace
+
+int
+main()
+{
+  insertion("hexahedron");
+  insertion("wedge");
+  return finish();
+}
