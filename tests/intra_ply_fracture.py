@@ -12,10 +12,11 @@
 3. A bar pulled apart at a high strain rate breaks into fragments: n cracks take
    n x G_Ic x area, the fragment masses add up to the bar's.
 4. Fragments pushed back together: penalty depth p / K, energy given back.
+5. 1 and 2 threads give the same cracks; a restart across an insertion is exact.
 Every run keeps its energy balance within 0.5 %.
 usage: intra_ply_fracture.py PLYDEM SOURCE_DIR WORK_DIR"""
-import math
 import os
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -172,8 +173,39 @@ def push_back():
     check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
 
 
+def threads_and_restart():
+    """The 4 x 4 bar with 2 threads: the same cracks at the same step and the same
+    history to the digits it is written with (test crack_insertion compares the states
+    to 1e-12); a restart from a checkpoint written after the crack
+    continues to the same history.csv, byte for byte."""
+    a = history(work, "tension_4x4")
+    out, err, code = run(plydem, bar + section("Mesh", Cells_in_y=4, Cells_per_ply_thickness=4)
+                         + section("Output", Write_VTU="false", History_interval="0"), work, "threads_2", threads=2)
+    b = history(work, "threads_2")
+    same_crack = [r["ply1_cracked_facets"] for r in a] == [r["ply1_cracked_facets"] for r in b]
+    worst = max(abs(x[k] - y[k]) / max(1e-30, max(abs(r[k]) for r in a))
+                for x, y in zip(a, b) for k in ("kinetic", "strain", "interface", "bc1_reaction_x", "crack_release"))
+    # history.csv prints 10 significant digits: 1e-9 of a column's largest value.
+    check(code == 0 and len(a) == len(b) and same_crack and worst < 1e-9,
+          f"2 threads: the same cracks at the same rows, histories within {worst:.1e} of each "
+          f"column's largest value (limit 1e-9, the file's 10 digits)")
+    name = "restart"
+    text = bar + section("Output", Write_VTU="false", History_interval="0", Checkpoint_interval="50e-6") \
+        + section("Time", Threads=1)
+    out, err, code = run(plydem, text, work, name)
+    d = os.path.join(work, name)
+    whole = open(os.path.join(d, "history.csv")).read()
+    p = subprocess.run([plydem, "--quiet", "--restart", d], capture_output=True, text=True)
+    again = open(os.path.join(d, "history.csv")).read()
+    check(code == 0 and p.returncode == 0 and summary(work, name)["cracks"][0]["cracked_facets"] == 4
+          and whole == again,
+          f"restart from the checkpoint at 50 us (after the crack at 38 us): history.csv identical "
+          f"({len(whole)} bytes), exit codes {code}, {p.returncode}")
+
+
 tension("tension_2x2", 2, 2)
 tension("tension_4x4", 4, 4)
+threads_and_restart()
 shear()
 fragmentation()
 push_back()
