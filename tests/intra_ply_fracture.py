@@ -203,9 +203,91 @@ def threads_and_restart():
           f"({len(whole)} bytes), exit codes {code}, {p.returncode}")
 
 
+def laminate_tension():
+    """A [0/90]s T300/976 laminate pulled along x (half its thickness, [90/0] on the
+    mid-plane z = 0): the first crack is a matrix crack in the 90-degree ply, at the
+    load classical laminate theory gives for sigma_22 = Yt there (within 3 %)."""
+    name = "laminate_0_90s"
+    E1, E2, nu12 = 139.3e9, 9.7e9, 0.3
+    nu21 = nu12 * E2 / E1
+    Q11, Q22, Q12 = E1 / (1 - nu12 * nu21), E2 / (1 - nu12 * nu21), nu12 * E2 / (1 - nu12 * nu21)
+    # N_y = 0: eps_y = -A12 / A22 eps_x with A12 = 2 Q12 t, A22 = A11 = (Q11 + Q22) t.
+    ey = -2 * Q12 / (Q11 + Q22)
+    eps = Yt / (Q22 + Q12 * ey)                       # sigma_xx(90) = Yt
+    N_half = ((Q11 + Q22) * eps + 2 * Q12 * ey * eps) * 0.25e-3  # N_x of the half: 2 plies
+    P = N_half * 1e-3  # over the 1 mm width
+    text = (section("Laminate", Length_x="2e-3", Length_y="1e-3", Layup="90/0", Ply_thickness="0.25e-3",
+                    Material="T300/976")
+            + section("Mesh", Cells_in_x=4, Cells_in_y=2, Cells_per_ply_thickness=1)
+            + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
+                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000, Check_interval=1)
+            + section("Boundary condition 1", Type="symmetry", Region="x < 1e-9", Components="x")
+            + section("Boundary condition 2", Type="symmetry", Region="y < 1e-9", Components="y")
+            + section("Boundary condition 3", Type="symmetry", Region="z < 1e-9", Components="z")
+            + section("Boundary condition 4", Type="velocity", Region="x > 2e-3 - 1e-9", Components="x",
+                      Value="0.25, 0, 0", Time_function="ramp(10e-6)")
+            + section("Time", End_time="45e-6")
+            + section("Output", Write_VTU="false", History_interval=0))
+    out, err, code = run(plydem, text, work, name)
+    check(code == 0, f"{name}: exit code {code} {err[-300:]}")
+    h, s = history(work, name), summary(work, name)
+    c90, c0 = s["cracks"][0], s["cracks"][1]
+    first = next((i for i, r in enumerate(h) if r["ply1_cracked_facets"] > 0), None)
+    check(first is not None and c0["first_crack"]["time"] < 0,
+          f"{name}: the 90-degree ply cracks first ({c90['cracked_facets']} facets), the 0-degree ply not")
+    if first is None:
+        return
+    load = max(abs(r["bc1_reaction_x"]) for r in h[:first + 1])
+    check(abs(load / P - 1) < 0.03,
+          f"{name}: first crack at {load:.3f} N, laminate theory {P:.3f} N for sigma_22 = Yt in the "
+          f"90-degree ply ({100 * (load / P - 1):+.2f} %, limit 3 %)")
+    check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
+
+
+def three_point_bending():
+    """Three-point bending of a 90-degree beam (span 20 mm, 2 mm deep, 1 mm wide, the
+    midspan pressed down slowly): the first crack is the matrix facet at the bottom of
+    midspan, at the load where beam theory gives sigma = Yt at the centres of the two
+    cells whose mean stress gives the facet's traction, P = 2 Yt I / (x_c z_c), x_c = L/2 -
+    dx/2 from the support, z_c = h/2 - dz/2 from the neutral axis (within 3 %)."""
+    name = "three_point_bending"
+    L, b, hh, nx, nz = 20e-3, 1e-3, 2e-3, 80, 8
+    x_c, z_c = L / 2 - L / nx / 2, hh / 2 - hh / nz / 2
+    P = 2 * Yt * (b * hh ** 3 / 12) / (x_c * z_c)
+    text = (section("Laminate", Length_x=L, Length_y=b, Layup="90", Ply_thickness=hh, Material="T300/976")
+            + section("Mesh", Cells_in_x=nx, Cells_in_y=1, Cells_per_ply_thickness=nz)
+            + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
+                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000, Check_interval=1)
+            + section("Boundary condition 1", Type="fixed", Region="x < 1e-9 && z < 1e-9", Components="x, z")
+            + section("Boundary condition 2", Type="fixed", Region="x > 20e-3 - 1e-9 && z < 1e-9", Components="z")
+            + section("Boundary condition 3", Type="symmetry", Region="y < 1e-9", Components="y")
+            + section("Boundary condition 4", Type="velocity", Region="abs(x - 10e-3) < 1e-9 && z > 2e-3 - 1e-9",
+                      Components="z", Value="0, 0, -0.25", Time_function="ramp(50e-6)")
+            + section("Time", End_time="850e-6")
+            + section("Output", Write_VTU="false", History_interval=0))
+    out, err, code = run(plydem, text, work, name)
+    check(code == 0, f"{name}: exit code {code} {err[-300:]}")
+    h, s = history(work, name), summary(work, name)
+    c = s["cracks"][0]
+    first = next((i for i, r in enumerate(h) if r["ply1_cracked_facets"] > 0), None)
+    pos = c["first_crack"]["position"]
+    check(first is not None and abs(pos[0] - L / 2) < 1e-9 and abs(pos[2] - hh / (2 * nz)) < 1e-9,
+          f"{name}: the first crack is the facet at the bottom of midspan (at {pos})")
+    if first is None:
+        return
+    # The load from the supports' reactions (the pressed nodes also carry the inertia of
+    # the vibrations under them).
+    load = max(r["bc1_reaction_z"] + r["bc2_reaction_z"] for r in h[:first + 1])
+    check(abs(load / P - 1) < 0.03,
+          f"{name}: first crack at {load:.4f} N, beam theory {P:.4f} N ({100 * (load / P - 1):+.2f} %, limit 3 %)")
+    check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
+
+
 tension("tension_2x2", 2, 2)
 tension("tension_4x4", 4, 4)
 threads_and_restart()
+laminate_tension()
+three_point_bending()
 shear()
 fragmentation()
 push_back()
