@@ -71,3 +71,4 @@ set_tests_properties(fuzz_scene PROPERTIES PROCESSORS 2)
 add_test(NAME intra_ply_fracture COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/intra_ply_fracture.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/intra_ply_fracture)
 plydem_test(crack_insertion)
+plydem_test(crack_imminence)

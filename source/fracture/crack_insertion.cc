@@ -152,56 +152,48 @@ CrackInsertion::check(const Model &model, const State &state)
     const ElementBlock &b = ply->block;
     const PlyFacets &pf = *facets[ply->index];
     const PlasticState *plastic = state.plastic_of(ply->index);
-    // Cells where a crack is imminent: the largest Hoffman index at their points.
-    std::vector<char> checked(pf.facets.size(), 0);
-    std::map<unsigned int, std::array<double, 6>> mean; // cell -> mean stress
+    // The cells whose facets are checked: all, or (Imminence > 0) those where the
+    // largest Hoffman index at a point reaches it (paper section 5).
+    std::vector<char> candidate(b.n_cells, spec.imminence > 0 ? 0 : 1);
+    if (spec.imminence > 0)
+      for (unsigned int c = 0; c < b.n_cells; ++c)
+        for (unsigned int q = 0; q < b.n_qp && !candidate[c] && !pf.of_cell[c].empty(); ++q)
+        {
+          std::array<double, 6> strain, stress;
+          point_strain_stress(b, plastic, c, q, state.u.data(), strain, stress);
+          const std::array<double, 6> s = to_ply_frame(stress, ply->angle);
+          candidate[c] = hoffman_index(*hoffman[ply->index], s.data()) >= spec.imminence;
+        }
+    // The mean stress of the cells next to a candidate.
+    std::vector<std::array<double, 6>> mean(b.n_cells);
+    std::vector<char> have(b.n_cells, 0);
     const auto mean_stress = [&](unsigned int c) -> const std::array<double, 6> &
     {
-      auto it = mean.find(c);
-      if (it == mean.end())
+      if (!have[c])
       {
-        std::array<double, 6> strain, stress;
-        cell_average_strain_stress(b, plastic, c, state.u.data(), strain, stress);
-        it = mean.emplace(c, stress).first;
+        std::array<double, 6> strain;
+        cell_average_strain_stress(b, plastic, c, state.u.data(), strain, mean[c]);
+        have[c] = 1;
       }
-      return it->second;
+      return mean[c];
     };
     const FacetStrength strength[2] = {facet_strength(spec, ply->material, CrackKind::matrix),
                                        facet_strength(spec, ply->material, CrackKind::fibre)};
-    for (unsigned int c = 0; c < b.n_cells; ++c)
+    for (const Facet &f : pf.facets)
     {
-      if (pf.of_cell[c].empty())
+      if (!candidate[f.cell_a] && !candidate[f.cell_b])
         continue;
-      double index = 0;
-      for (unsigned int q = 0; q < b.n_qp && index < spec.imminence; ++q)
-      {
-        std::array<double, 6> strain, stress;
-        point_strain_stress(b, plastic, c, q, state.u.data(), strain, stress);
-        const std::array<double, 6> s = to_ply_frame(stress, ply->angle);
-        index = std::max(index, hoffman_index(*hoffman[ply->index], s.data()));
-      }
-      if (index < spec.imminence)
-        continue;
-      for (const unsigned int id : pf.of_cell[c])
-      {
-        if (checked[id])
-          continue;
-        checked[id] = 1;
-        const Facet &f = pf.facets[id];
-        const auto &sa = mean_stress(f.cell_a), &sb = mean_stress(f.cell_b);
-        std::array<double, 6> s;
-        for (unsigned int i = 0; i < 6; ++i)
-          s[i] = 0.5 * (sa[i] + sb[i]);
-        const Vec3 t = traction_of(s, f.normal);
-        const double tn = t[0] * f.normal[0] + t[1] * f.normal[1] + t[2] * f.normal[2];
-        const double tau = std::sqrt(std::max(0.0, t[0] * t[0] + t[1] * t[1] + t[2] * t[2] - tn * tn));
-        const FacetStrength &st = strength[static_cast<unsigned int>(f.kind)];
-        const double crit = std::pow(std::max(tn, 0.0) / st.normal, 2) + std::pow(tau / st.shear, 2);
-        // A stress held on the Hoffman surface by plasticity sits at the strength to
-        // the return mapping's tolerance.
-        if (crit >= 1 - 1e-9)
-          result.push_back({ply->index, f.cell_a, f.face_a, f.kind, t, crit, f.area});
-      }
+      const auto &sa = mean_stress(f.cell_a), &sb = mean_stress(f.cell_b);
+      std::array<double, 6> s;
+      for (unsigned int i = 0; i < 6; ++i)
+        s[i] = 0.5 * (sa[i] + sb[i]);
+      const Vec3 t = traction_of(s, f.normal);
+      const double crit =
+          facet_index(strength[static_cast<unsigned int>(f.kind)], t.data(), f.normal.data());
+      // A stress held at the strength by plasticity sits there to the return mapping's
+      // tolerance.
+      if (crit >= 1 - 1e-9)
+        result.push_back({ply->index, f.cell_a, f.face_a, f.kind, t, crit, f.area});
     }
   }
   std::sort(result.begin(), result.end(), [](const CrackedFacet &x, const CrackedFacet &y)

@@ -27,6 +27,15 @@ facet_strength(const FractureSpec &f, const OrthotropicMaterial &m, const CrackK
 }
 
 double
+facet_index(const FacetStrength &strength, const double t[3], const double n[3])
+{
+  const double tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+  const double tau2 = std::max(0.0, t[0] * t[0] + t[1] * t[1] + t[2] * t[2] - tn * tn);
+  const double a = std::max(tn, 0.0) / strength.normal;
+  return a * a + tau2 / (strength.shear * strength.shear);
+}
+
+double
 smallest_cell_size(const Ply &ply)
 {
   const ElementBlock &b = ply.block;

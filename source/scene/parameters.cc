@@ -566,10 +566,13 @@ declare_fracture(Declarations &d, SceneInput &in)
         "Steps between crack checks; more is cheaper and lets a facet's traction overshoot its "
         "strength by what the load adds in that time (doc/verification.md).",
         f.check_interval);
-  d.add("Imminence", "0.9", Patterns::Double(0.01, 1), "",
-        "Facets are checked in the cells whose largest Hoffman index (paper section 5) at the "
-        "quadrature points reaches this; the default is below the index of every facet "
-        "failure of the study in doc/verification.md.",
+  d.add("Imminence", "0", Patterns::Double(0, 1), "",
+        "0: every facet is checked against its strength. > 0: facets are only checked in the "
+        "cells whose largest Hoffman index (paper section 5) at the quadrature points reaches "
+        "this, e.g. 1 for the paper's monitor, a crack then waits until Hoffman's criterion "
+        "says the material fails. Hoffman's single surface couples what the facet criterion "
+        "keeps apart: a fibre break in T300/976 under transverse compression has an index "
+        "down to 0.44 (doc/verification.md), so a gate holds such cracks back.",
         f.imminence);
   d.leave();
 }

@@ -40,6 +40,14 @@ struct FacetStrength
 FacetStrength
 facet_strength(const FractureSpec &fracture, const OrthotropicMaterial &material, CrackKind kind);
 
+/**
+ * The facet criterion (<t_n> / sigma_N)^2 + (|t_t| / sigma_T)^2 of the traction @p t on a
+ * facet of unit normal @p n: the onset surface of the crack-face law (Mi-Crisfield,
+ * eq. 12 at kappa = 0), so that a crack starts where its law starts to soften.
+ */
+double
+facet_index(const FacetStrength &strength, const double t[3], const double n[3]);
+
 /// The smallest cell size of @p ply: the cube root of its smallest cell volume, m.
 double
 smallest_cell_size(const Ply &ply);

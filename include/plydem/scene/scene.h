@@ -163,8 +163,9 @@ struct FractureSpec
   double penalty_factor = 2;
   double friction = 0.3; ///< Coulomb coefficient of crack faces in contact
   unsigned int check_interval = 10; ///< steps between checks
-  /// Facets are checked in cells whose largest Hoffman index reaches this.
-  double imminence = 0.9;
+  /// > 0: facets are only checked in cells whose largest Hoffman index reaches this
+  /// (0: every facet is checked).
+  double imminence = 0;
 
   bool
   on(const unsigned int ply) const
