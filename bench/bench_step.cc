@@ -8,9 +8,14 @@
 //   yielding: the same elastic constants with strengths 1e8 times lower, so that every
 //   point yields in every step (the worst case);
 //   checkpoint: elastic, and after the steps the time to write and to read a checkpoint
-//   of the model (bench_checkpoint.h5 in the working directory, removed after).
+//   of the model (bench_checkpoint.h5 in the working directory, removed after);
+//   fracture, fracture1: crack insertion on in every ply, checked every 10 steps (the
+//   default) or every step; nothing cracks;
+//   insertion: the time to insert one crack facet (rebuild of the model and transfer of
+//   the state) after the steps.
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
+#include <plydem/fracture/crack_insertion.h>
 #include <plydem/interface/interface_kernel.h>
 #include <plydem/io/checkpoint.h>
 #include <plydem/scene/parameters.h>
@@ -43,6 +48,11 @@ main(int argc, char **argv)
                     " set Xt = 11.5\n set Xc = 11.2\n set Yt = 0.4\n set Yc = 1.7\n set Zt = 0.4\n"
                     " set Zc = 1.7\n set S12 = 1\n set S13 = 1\n set S23 = 0.68\nend\n"
                     "subsection Laminate\n set Material = user\nend\n";
+  else if (material_mode == "fracture" || material_mode == "fracture1" || material_mode == "insertion")
+    material_text = "subsection Fracture\n set Plies = true\n set Matrix mode I fracture energy = 200\n"
+                    " set Matrix mode II fracture energy = 1000\n set Fibre fracture energy = 40000\n"
+                    " set Check interval = " +
+                    std::string(material_mode == "fracture1" ? "1" : "10") + "\nend\n";
   const unsigned int nx = std::stoul(argv[1]), nz = std::stoul(argv[2]),
                      steps = std::stoul(argv[3]);
   const unsigned int threads = std::stoul(argv[4]);
@@ -51,7 +61,7 @@ main(int argc, char **argv)
   for (unsigned int k = 0; k < nz; ++k)
     layup += (k ? "/" : "") + std::string(k % 2 ? "90" : "0");
   const std::string text =
-      "subsection Laminate\n set Length x = " + std::to_string(nx * 1e-3) +
+      "subsection Laminate\n set Material = T300/976\n set Length x = " + std::to_string(nx * 1e-3) +
       "\n set Length y = " + std::to_string(nx * 1e-3) + "\n set Layup = " + layup +
       "\n set Ply thickness = 1.25e-4\nend\nsubsection Mesh\n set Cells in x = " +
       std::to_string(nx) + "\n set Cells in y = " + std::to_string(nx) +
@@ -77,10 +87,18 @@ main(int argc, char **argv)
     x = random_velocity(rng);
   set_initial_velocity(model, state, v0);
   solver.step(state); // first (half) step and warm-up
+  std::unique_ptr<CrackInsertion> cracks;
+  if (scene.fracture.any())
+    cracks = std::make_unique<CrackInsertion>(model);
+  unsigned long found = 0;
 
   const auto start = std::chrono::steady_clock::now();
   for (unsigned int s = 0; s < steps; ++s)
+  {
     solver.step(state);
+    if (cracks && cracks->due(state))
+      found += cracks->check(model, state).size();
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cells = model.n_cells();
@@ -90,6 +108,30 @@ main(int argc, char **argv)
               model.n_cells(), model.n_interface_points(), steps, solver.n_threads(), law.c_str(),
               setup, state.energies.kinetic);
   std::printf("%.4f us per element-step\n", seconds / cells / steps * 1e6);
+  if (cracks)
+    std::printf("crack checks found %lu facets to insert\n", found);
+  if (material_mode == "insertion")
+  {
+    // One matrix facet between the first two cells of ply 1 (a y-normal face in a
+    // 0-degree ply).
+    CrackedFacet f;
+    const PlyMesh &m = model.plies[0]->mesh;
+    for (unsigned int face = 0; face < 6; ++face)
+    {
+      bool at_y = true;
+      for (const unsigned int a : face_vertices(8, face))
+        at_y = at_y && std::abs(m.vertices[3 * m.cell_vertices[a] + 1] - 1e-3) < 1e-12;
+      if (at_y)
+        f = {0, 0, face, CrackKind::matrix, {{0, 1e6, 0}}, 1, 1e-6};
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto step = [](const Model &mm) { return 0.9 * mm.stable_step.combined; };
+    const std::unique_ptr<Model> after = cracks->insert(model, state, {f}, step);
+    const double t_insert =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("one insertion at %u cells: %.3f s (model build alone %.3f s), %u -> %u nodes\n",
+                model.n_cells(), t_insert, setup, model.n_nodes, after->n_nodes);
+  }
 
   if (!model.interfaces.empty())
   {

@@ -47,7 +47,69 @@ struct CrackInsertion::PlyFacets
   std::vector<Facet> facets;
   /// The facets of each cell (indices into facets).
   std::vector<std::vector<unsigned int>> of_cell;
+  /// Per cell geometry: the volume means of the shape-function gradients, [g][a][j].
+  std::vector<double> mean_gradient;
 };
+
+namespace
+{
+/// The volume means of dN_a/dX_j of every geometry of @p b.
+std::vector<double>
+mean_gradients(const ElementBlock &b)
+{
+  const unsigned int na = b.nodes_per_cell, nq = b.n_qp, ng = b.jxw.size() / nq;
+  std::vector<double> g(std::size_t(ng) * na * 3, 0.0);
+  for (unsigned int k = 0; k < ng; ++k)
+  {
+    double volume = 0;
+    for (unsigned int q = 0; q < nq; ++q)
+      volume += b.jxw[k * nq + q];
+    for (unsigned int a = 0; a < na; ++a)
+      for (unsigned int j = 0; j < 3; ++j)
+        for (unsigned int q = 0; q < nq; ++q)
+          g[(std::size_t(k) * na + a) * 3 + j] +=
+              b.gradients[((std::size_t(k) * na + a) * 3 + j) * nq + q] * b.jxw[k * nq + q] / volume;
+  }
+  return g;
+}
+
+/**
+ * The 2nd Piola-Kirchhoff stress of cell @p c (laminate frame, components 11 22 33 23 13
+ * 12) from its mean displacement gradient H = sum_a u_a (x) mean(dN_a/dX): the exact
+ * volume mean of the small-strain stress of the cell, at the cost of one point (the
+ * mean of the quadratic part of E differs by the square of the gradient's variation);
+ * less the cell's mean plastic strain.
+ */
+std::array<double, 6>
+mean_cell_stress(const ElementBlock &b, const std::vector<double> &mean_gradient,
+                 const PlasticState *plastic, const unsigned int c, const double *u)
+{
+  const unsigned int na = b.nodes_per_cell;
+  const double *g = &mean_gradient[std::size_t(b.cell_geometry[c]) * na * 3];
+  double H[3][3] = {};
+  for (unsigned int a = 0; a < na; ++a)
+  {
+    const double *ua = &u[3 * std::size_t(b.cell_nodes[std::size_t(c) * na + a])];
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        H[i][j] += ua[i] * g[3 * a + j];
+  }
+  double E[3][3];
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      E[i][j] = 0.5 * (H[i][j] + H[j][i] + H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j]);
+  double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
+  if (plastic && plastic->yielded[c])
+    for (unsigned int q = 0; q < b.n_qp; ++q)
+      for (unsigned int I = 0; I < 6; ++I)
+        e[I] -= plastic->plastic_strain[6 * (std::size_t(c) * b.n_qp + q) + I] / b.n_qp;
+  std::array<double, 6> s{};
+  for (unsigned int I = 0; I < 6; ++I)
+    for (unsigned int J = 0; J < 6; ++J)
+      s[I] += b.C[6 * I + J] * e[J];
+  return s;
+}
+} // namespace
 
 CrackInsertion::CrackInsertion(const Model &model)
 {
@@ -128,6 +190,7 @@ CrackInsertion::build_facets(const Model &model)
         pf->of_cell[ca].push_back(id);
         pf->of_cell[c].push_back(id);
       }
+    pf->mean_gradient = mean_gradients(ply->block);
     facets[ply->index] = std::move(pf);
   }
 }
@@ -171,8 +234,7 @@ CrackInsertion::check(const Model &model, const State &state)
     {
       if (!have[c])
       {
-        std::array<double, 6> strain;
-        cell_average_strain_stress(b, plastic, c, state.u.data(), strain, mean[c]);
+        mean[c] = mean_cell_stress(b, pf.mean_gradient, plastic, c, state.u.data());
         have[c] = 1;
       }
       return mean[c];
