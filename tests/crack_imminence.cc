@@ -83,7 +83,7 @@ index_at_failure(const OrthotropicMaterial &m, const unsigned int samples, const
     const double f = largest_facet_index(matrix, fibre, d, tn);
     // A facet that fails in shear under pressure: Hoffman's index, which pressure raises
     // the strength of (its linear terms), says the material holds, and the crack waits
-    // for it (the gate is part of the criterion, doc/theory.md §9). The study is of the
+    // for it (the gate is part of the criterion, doc/theory.md §8d). The study is of the
     // facets that open: a tensile normal traction.
     if (f <= 0 || tn <= 0)
       continue;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Intra-ply fracture (doc/theory.md §9, doc/verification.md "Intra-ply fracture").
+"""Intra-ply fracture (doc/theory.md §8d, doc/verification.md "Intra-ply fracture").
 
 1. Transverse tension of a 90-degree T300/976 bar (prm/verification/transverse_crack.prm)
    on two meshes of its cross-section: the first cracks are matrix facets normal to x,
@@ -79,7 +79,7 @@ def base(length_x, length_y, layup, thickness, nx, ny, nz, end_time, extra=""):
             + section("Mesh", Cells_in_x=nx, Cells_in_y=ny, Cells_per_ply_thickness=nz)
             + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
                       Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000,
-                      Friction_coefficient=0, Check_interval=1)
+                      Friction_coefficient=0)
             + section("Time", End_time=end_time) + extra)
 
 
@@ -220,7 +220,7 @@ def laminate_tension():
                     Material="T300/976")
             + section("Mesh", Cells_in_x=4, Cells_in_y=2, Cells_per_ply_thickness=1)
             + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
-                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000, Check_interval=1)
+                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000)
             + section("Boundary condition 1", Type="symmetry", Region="x < 1e-9", Components="x")
             + section("Boundary condition 2", Type="symmetry", Region="y < 1e-9", Components="y")
             + section("Boundary condition 3", Type="symmetry", Region="z < 1e-9", Components="z")
@@ -257,7 +257,7 @@ def three_point_bending():
     text = (section("Laminate", Length_x=L, Length_y=b, Layup="90", Ply_thickness=hh, Material="T300/976")
             + section("Mesh", Cells_in_x=nx, Cells_in_y=1, Cells_per_ply_thickness=nz)
             + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
-                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000, Check_interval=1)
+                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000)
             + section("Boundary condition 1", Type="fixed", Region="x < 1e-9 && z < 1e-9", Components="x, z")
             + section("Boundary condition 2", Type="fixed", Region="x > 20e-3 - 1e-9 && z < 1e-9", Components="z")
             + section("Boundary condition 3", Type="symmetry", Region="y < 1e-9", Components="y")

@@ -21,7 +21,7 @@ using Vec3 = std::array<double, 3>;
 
 /// A facet's normal is within this angle of the fibre plane (matrix) or of the fibre
 /// axis (fibre): grid facets of 0 and 90 degree plies are exactly so; a facet at an
-/// angle between the two never cracks (doc/theory.md §9).
+/// angle between the two never cracks (doc/theory.md §8d).
 const double facet_angle_tolerance = std::sin(5 * M_PI / 180);
 
 /// A facet with a neighbour on the other side.
@@ -198,16 +198,45 @@ CrackInsertion::build_facets(const Model &model)
 bool
 CrackInsertion::due(const State &state) const
 {
-  return !state.cracks.empty() && state.n_steps % facets_of->scene.fracture.check_interval == 0;
+  return !state.cracks.empty() && state.n_steps >= state.crack_check.next_step;
 }
 
+namespace
+{
+/**
+ * The step of the next check: sqrt(index) of the most loaded facet grows about
+ * linearly with the load, so from its rate since the last check the step at which it
+ * would reach 1 is estimated, and the next check comes at half the way there (at least
+ * the next step, at most `Check interval` steps on). A facet then passes its strength by
+ * about half a check's load increase at most, however long the interval.
+ */
+void
+schedule_next_check(State &state, const double root, const unsigned int interval)
+{
+  auto &c = state.crack_check;
+  unsigned long wait = interval;
+  if (c.last_root < 0)
+    wait = 1; // a rate needs two checks
+  else if (root > c.last_root && state.n_steps > c.last_step)
+  {
+    const double rate = (root - c.last_root) / double(state.n_steps - c.last_step);
+    const double to_failure = (1 - root) / rate;
+    wait = static_cast<unsigned long>(std::clamp(0.5 * to_failure, 1.0, double(interval)));
+  }
+  c.last_root = root;
+  c.last_step = state.n_steps;
+  c.next_step = state.n_steps + wait;
+}
+} // namespace
+
 std::vector<CrackedFacet>
-CrackInsertion::check(const Model &model, const State &state)
+CrackInsertion::check(const Model &model, State &state)
 {
   if (facets_of != &model)
     build_facets(model);
   const FractureSpec &spec = model.scene.fracture;
   std::vector<CrackedFacet> result;
+  double largest = 0; // the largest index of a facet that stays closed
   for (const auto &ply : model.plies)
   {
     if (!hoffman[ply->index])
@@ -256,8 +285,11 @@ CrackInsertion::check(const Model &model, const State &state)
       // tolerance.
       if (crit >= 1 - 1e-9)
         result.push_back({ply->index, f.cell_a, f.face_a, f.kind, t, crit, f.area});
+      else
+        largest = std::max(largest, crit);
     }
   }
+  schedule_next_check(state, std::sqrt(largest), spec.check_interval);
   std::sort(result.begin(), result.end(), [](const CrackedFacet &x, const CrackedFacet &y)
             { return std::tie(x.ply, x.cell, x.face) < std::tie(y.ply, y.cell, y.face); });
   return result;

@@ -70,7 +70,7 @@ crack_law(const FractureSpec &f, const Ply &ply, const CrackKind kind)
   // well, so it is added to G: the softening branch then releases exactly G_c, and the
   // opening at zero traction is 2 G_c / sigma as for an initially rigid law
   // (Camacho & Ortiz 1996). For a proportional mixed-mode opening this holds with the
-  // mode-mixed G of the law too (doc/theory.md §9).
+  // mode-mixed G of the law too (doc/theory.md §8d).
   const double GI = kind == CrackKind::matrix ? f.matrix_G_Ic : f.fibre_G;
   const double GII = kind == CrackKind::matrix ? f.matrix_G_IIc : f.fibre_G;
   c.G_Ic = GI + s.normal * s.normal / (2 * c.stiffness_normal);

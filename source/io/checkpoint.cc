@@ -422,6 +422,9 @@ write_state(File &file, const State &s)
                                  c.first_traction[0], c.first_traction[1], c.first_position[0],
                                  c.first_position[1], c.first_position[2]});
   file.put("/state/cracks", cracks);
+  file.put("/state/crack_check",
+           std::vector<double>{double(s.crack_check.next_step), double(s.crack_check.last_step),
+                               s.crack_check.last_root});
   file.put("/state/u", s.u);
   file.put("/state/v", s.v);
   file.put("/state/energies", energies_of(s.energies));
@@ -481,6 +484,13 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   s.n_repaired = counts[1];
   s.n_rebuilds = counts[2];
   const auto cracks = file.get<double>("/state/cracks");
+  const auto check = file.get<double>("/state/crack_check");
+  if (check.size() != 3 || !(check[0] >= 0 && check[0] < 1e18) || !(check[1] >= 0 && check[1] < 1e18) ||
+      !std::isfinite(check[2]))
+    file.fail("bad crack check in");
+  s.crack_check.next_step = static_cast<unsigned long>(check[0]);
+  s.crack_check.last_step = static_cast<unsigned long>(check[1]);
+  s.crack_check.last_root = check[2];
   constexpr unsigned int nc = CrackRecord::n_fields;
   if (!cracks.empty() && cracks.size() != nc * n_plies)
     file.fail("bad crack records in");

@@ -542,7 +542,7 @@ declare_fracture(Declarations &d, SceneInput &in)
         f.matrix_strength);
   d.add("Matrix shear strength", "0", Patterns::Double(0, max_double), "Pa",
         "Strength of matrix cracks in shear; 0: the material's S12 (S23 is taken equal: the "
-        "shear strength of one law, doc/theory.md §9).",
+        "shear strength of one law, doc/theory.md §8d).",
         f.matrix_shear_strength);
   d.add("Fibre tensile strength", "0", Patterns::Double(0, max_double), "Pa",
         "Strength of fibre breaks (facets normal to the fibres) in tension; 0: the material's "
@@ -563,8 +563,10 @@ declare_fracture(Declarations &d, SceneInput &in)
   d.add("Friction coefficient", "0.3", Patterns::Double(0, 10), "",
         "Coulomb coefficient of crack faces in contact once fully open.", f.friction);
   d.add("Check interval", "10", Patterns::Integer(1, 1000000), "steps",
-        "Steps between crack checks; more is cheaper and lets a facet's traction overshoot its "
-        "strength by what the load adds in that time (doc/verification.md).",
+        "Most steps between crack checks. The check comes sooner as a facet nears its "
+        "strength (at half the steps the last two checks' rate says it needs), so a facet "
+        "passes its strength by about half a check's load increase; 1 checks every step "
+        "(doc/verification.md).",
         f.check_interval);
   d.add("Imminence", "0", Patterns::Double(0, 1), "",
         "0: every facet is checked against its strength. > 0: facets are only checked in the "

@@ -1,8 +1,8 @@
 #pragma once
 /**
  * @file
- * Intra-ply fracture at run time (paper section 2): every `Fracture / Check interval`
- * steps, the Hoffman index (paper section 5) at the quadrature points flags the cells
+ * Intra-ply fracture at run time (paper section 2): at most every `Fracture / Check
+ * interval` steps, and more often as a facet nears its strength, the Hoffman index (paper section 5) at the quadrature points flags the cells
  * where a crack is imminent; their facets parallel to the fibres (matrix cracks) and
  * normal to them (fibre breaks) are checked against the facet criterion
  *   (<sigma_n> / sigma_N)^2 + (tau / sigma_T)^2 >= 1
@@ -47,9 +47,10 @@ public:
   bool
   due(const State &state) const;
 
-  /// The facets that have reached their strength at @p state, in insertion order.
+  /// The facets that have reached their strength at @p state, in insertion order; sets
+  /// when the next check is due (state.crack_check).
   std::vector<CrackedFacet>
-  check(const Model &model, const State &state);
+  check(const Model &model, State &state);
 
   /**
    * Inserts @p facets: rebuilds @p model with their vertices duplicated and moves

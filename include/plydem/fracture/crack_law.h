@@ -9,7 +9,7 @@
  * and then touch and slide by its penalty contact and Coulomb friction. A new crack
  * point starts at its facet's traction (fracture/crack_insertion.h); the fracture
  * energies of the law are raised by the energy its penalty spring holds there, so
- * that the body gives each crack exactly G per unit area (doc/theory.md §9).
+ * that the body gives each crack exactly G per unit area (doc/theory.md §8d).
  */
 #include <plydem/interface/cohesive_law.h>
 #include <plydem/scene/scene.h>

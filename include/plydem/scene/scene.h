@@ -149,7 +149,7 @@ struct PlasticitySpec
  * Intra-ply fracture (paper section 2): cracks inserted along the cell facets of the
  * plies where it is switched on, when the Hoffman index says a crack is imminent and
  * the facet's traction reaches its strength; the new faces soften by the coupled mode
- * I/II law (doc/theory.md §9).
+ * I/II law (doc/theory.md §8d).
  */
 struct FractureSpec
 {

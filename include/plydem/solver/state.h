@@ -34,7 +34,7 @@ struct Energies
   double fracture = 0, friction = 0;
   /// Released by the faces of intra-ply cracks (their law's record), and the energy
   /// their penalty springs held when they were inserted (the law starts at the
-  /// facet's traction; doc/theory.md §9): the body has given the cracks
+  /// facet's traction; doc/theory.md §8d): the body has given the cracks
   /// crack_fracture - crack_insertion + what their springs hold now.
   double crack_fracture = 0, crack_insertion = 0;
   /// Largest of kinetic, strain + interface and input energy so far.
@@ -143,6 +143,13 @@ struct State
   unsigned long n_rebuilds = 0;
   /// Pieces that hang together, as of the last crack check (count 0: not counted).
   Fragments fragments;
+  /// When the next crack check is due (fracture/crack_insertion.h): its step, and the
+  /// step and the largest sqrt(facet index) of the last check (-1: none yet).
+  struct CrackCheck
+  {
+    unsigned long next_step = 0, last_step = 0;
+    double last_root = -1;
+  } crack_check;
 
   OutputSchedule output;
   /// Largest |energy balance| of the run so far (J).
