@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Benchmark of the explicit step against the baseline kernel of ../shared/bench, in one
 # run on this machine. Prints 'ratio plydem/reference = X' (one thread, no interfaces),
-# the interface share of a step with every ply interface tied, the 2-thread speed-up and
-# the time per element-step from 10^3 to 10^6 cells. Quote the figures of one run.
+# the interface share of a step with every ply interface tied, the 2-thread speed-up,
+# the time per element-step from 10^3 to 10^6 cells, the cost of Hoffman plasticity and
+# of crack checks, and the cost of one crack insertion from 10^3 to 10^6 cells. Quote the
+# figures of one run.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/build.sh" > /dev/null
@@ -53,3 +55,15 @@ yi=$("$bench" 100 8 5 1 free yielding | us)
 echo "elastic                      $el us per element-step"
 echo "plasticity on, none yielding $pl us (ratio to elastic $(ratio "$pl" "$el"))"
 echo "every point yielding         $yi us (ratio to elastic $(ratio "$yi" "$el"))"
+
+echo "== Intra-ply fracture, 100 x 100 x 8, no interfaces, 1 thread, nothing cracking"
+off=$("$bench" 100 8 50 1 free | us)
+on=$("$bench" 100 8 50 1 free fracture | us)
+on1=$("$bench" 100 8 50 1 free fracture1 | us)
+echo "fracture off                            $off us per element-step"
+echo "on, checked at most every 10 steps      $on us (ratio to off $(ratio "$on" "$off"))"
+echo "on, checked every step                  $on1 us (ratio to off $(ratio "$on1" "$off"))"
+echo "== one crack insertion (rebuild and state transfer) against model size, 8 plies"
+for nx in 11 35 112 354; do
+  "$bench" "$nx" 8 2 1 free insertion | grep "one insertion"
+done

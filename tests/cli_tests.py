@@ -126,6 +126,23 @@ HOSTILE = {
                                      ["Output / Probes", "'far'", "one cell size"]),
     "probe names given twice": ("subsection Output\n  set Probes = tip: 0, 0, 0; tip: 0.01, 0, 0\nend\n", "both",
                                 ["Output / Probes", "'tip'", "twice"]),
+    "fracture without fracture energies": ("subsection Fracture\n  set Plies = true\nend\n", "both",
+                                           ["Fracture / Matrix mode I fracture energy' = 0", "allowed"]),
+    "fracture per-ply list of the wrong length": ("subsection Fracture\n  set Plies = true, false, true\nend\n",
+                                                  "both", ["Fracture / Plies", "3 values", "2 plies"]),
+    "fracture in a ply without strengths": (
+        "subsection Laminate\n  set Material = AS4/PEEK\nend\nsubsection Fracture\n  set Plies = true\n"
+        "  set Matrix mode I fracture energy = 200\n  set Matrix mode II fracture energy = 1000\n"
+        "  set Fibre fracture energy = 40000\nend\n", "both", ["Fracture / Plies", "AS4/PEEK", "strengths"]),
+    "fracture with degree-2 elements": (
+        "subsection Laminate\n  set Material = T300/976\nend\nsubsection Mesh\n  set Polynomial degree = 2\nend\n"
+        "subsection Fracture\n  set Plies = true\n  set Matrix mode I fracture energy = 200\n"
+        "  set Matrix mode II fracture energy = 1000\n  set Fibre fracture energy = 40000\nend\n", "both",
+        ["Mesh / Polynomial degree' = 2", "degree 1"]),
+    "NaN fracture energy": ("subsection Fracture\n  set Plies = true\n  set Matrix mode I fracture energy = nan\nend\n",
+                            "both", ["Matrix mode I fracture energy", "nan"]),
+    "negative crack penalty": ("subsection Fracture\n  set Penalty factor = -2\nend\n", "both",
+                               ["Penalty factor", "-2", "0.1...1e+06"]),
     "zero modulus": ("subsection User material\n  set E2 = 0\nend\nsubsection Laminate\n  set Material = user\nend\n",
                      "both", ["User material / E2' = 0"]),
     "fracture energy too small for the strength": (

@@ -1044,7 +1044,7 @@ build_fracture(SceneInput &in)
   need(f.matrix_G_IIc, "Matrix mode II fracture energy");
   need(f.fibre_G, "Fibre fracture energy");
   AssertThrow(s.mesh.degree == 1,
-              ExcMessage("entry 'Mesh / Degree' = " + std::to_string(s.mesh.degree) +
+              ExcMessage("entry 'Mesh / Polynomial degree' = " + std::to_string(s.mesh.degree) +
                          " but '" + in.fracture_plies.name +
                          "' switches fracture on; allowed with fracture: degree 1"));
   for (std::size_t p = 0; p < s.plies.size(); ++p)
