@@ -130,6 +130,14 @@ insertion(const std::string &cell)
               norm(diff(now.momentum, before.momentum)) / norm(before.momentum), 1e-13);
   check_below(cell + ": angular momentum, relative change",
               norm(diff(now.angular, before.angular)) / norm(before.angular), 1e-13);
+  // The ply interface follows the split faces: the twins of ply 1's top face are paired
+  // again, each with the history of the old point (a matrix crack can turn into a
+  // delamination).
+  check(after->interfaces[0].paired.points.n_points > model.interfaces[0].paired.points.n_points &&
+            state.interfaces[0].points.size() == after->interfaces[0].paired.points.n_points,
+        cell + ": the ply interface has " +
+            std::to_string(after->interfaces[0].paired.points.n_points) + " points on the split "
+            "faces (" + std::to_string(model.interfaces[0].paired.points.n_points) + " before)");
   unsigned int points = 0, expected = 0;
   for (const auto &mi : after->interfaces)
     if (mi.is_crack())

@@ -76,6 +76,29 @@ report_interface(const Scene &scene, const Model &model, const ModelInterface &m
   if (mi.debonding)
     report_cohesive_zone(scene, model, mi, out);
 }
+/// The crack-face laws of a ply where fracture is on: strengths, energies, penalty,
+/// the opening at zero traction and the crack stable step (what a first crack costs).
+void
+report_fracture(const Scene &scene, const Model &model, std::ostream &out)
+{
+  for (const auto &ply : model.plies)
+  {
+    if (!scene.fracture.on(ply->index))
+      continue;
+    for (const CrackKind kind : {CrackKind::matrix, CrackKind::fibre})
+    {
+      const CohesiveParameters c = crack_law(scene.fracture, *ply, kind);
+      const double G = kind == CrackKind::matrix ? scene.fracture.matrix_G_Ic : scene.fracture.fibre_G;
+      out << "    ply " << ply->index + 1 << " " << crack_kind_name(kind) << " cracks: strength "
+          << c.strength_normal << " Pa (shear " << c.strength_shear << " Pa), G " << G
+          << " J/m^2 (mode II "
+          << (kind == CrackKind::matrix ? scene.fracture.matrix_G_IIc : scene.fracture.fibre_G)
+          << "), penalty " << c.stiffness_normal << " N/m^3, opening at zero traction "
+          << 2 * G / c.strength_normal << " m (" << 2 * G / c.strength_normal / smallest_cell_size(*ply)
+          << " of the smallest cell)\n";
+    }
+  }
+}
 } // namespace
 
 void
@@ -105,6 +128,19 @@ check_scene(const Scene &scene, std::ostream &out)
         << ply->dt_element << " s\n";
   for (const auto &mi : model.interfaces)
     report_interface(scene, model, mi, out);
+  if (scene.fracture.any())
+  {
+    out << "  fracture         plies";
+    for (const auto &ply : model.plies)
+      if (scene.fracture.on(ply->index))
+        out << " " << ply->index + 1;
+    out << "; checked at most every " << scene.fracture.check_interval << " steps"
+        << (scene.fracture.imminence > 0 ? ", where Hoffman's index reaches " +
+                                               std::to_string(scene.fracture.imminence)
+                                         : std::string())
+        << "\n";
+    report_fracture(scene, model, out);
+  }
   out << "  constrained dofs " << model.constraints.size() << "\n"
       << "  loads            " << model.loads.size() << "\n"
       << "  stable step      " << model.stable_step.combined << " s (elements "

@@ -132,67 +132,91 @@ CrackInsertion::build_facets(const Model &model)
   facets.resize(model.plies.size());
   facets_of = &model;
   for (const auto &ply : model.plies)
+    if (hoffman[ply->index])
+      facets[ply->index] = ply_facets(*ply);
+}
+
+std::unique_ptr<CrackInsertion::PlyFacets>
+CrackInsertion::ply_facets(const Ply &ply)
+{
+  auto pf = std::make_unique<PlyFacets>();
+  const PlyMesh &m = ply.mesh;
+  const unsigned int vpc = m.vertices_per_cell, nf = vpc == 8 ? 6 : 5;
+  const Vec3 fibre = {{std::cos(ply.angle), std::sin(ply.angle), 0}};
+  pf->of_cell.resize(m.n_cells());
+  const auto X = [&](unsigned int v) { return &m.vertices[3 * std::size_t(v)]; };
+  // Every face by its sorted vertices; equal neighbours in the sorted list are the two
+  // sides of an interior face (a face whose vertices a crack has doubled has none).
+  struct Side
   {
-    if (!hoffman[ply->index])
+    std::array<unsigned int, 4> key;
+    unsigned int cell, face;
+  };
+  std::vector<Side> sides;
+  sides.reserve(std::size_t(m.n_cells()) * nf);
+  for (unsigned int c = 0; c < m.n_cells(); ++c)
+    for (unsigned int f = 0; f < nf; ++f)
+    {
+      Side s{{{~0u, ~0u, ~0u, ~0u}}, c, f};
+      const auto local = face_vertices(vpc, f);
+      for (unsigned int i = 0; i < local.size(); ++i)
+        s.key[i] = m.cell_vertices[std::size_t(c) * vpc + local[i]];
+      std::sort(s.key.begin(), s.key.begin() + local.size());
+      sides.push_back(s);
+    }
+  std::sort(sides.begin(), sides.end(), [](const Side &a, const Side &b)
+            { return std::tie(a.key, a.cell) < std::tie(b.key, b.cell); });
+  std::vector<std::pair<unsigned int, unsigned int>> pairs; // (side a, side b)
+  for (std::size_t k = 0; k + 1 < sides.size(); ++k)
+    if (sides[k].key == sides[k + 1].key)
+      pairs.push_back({k, k + 1});
+  // In the order of cell a, face a (deterministic whatever the sort did with ties).
+  std::sort(pairs.begin(), pairs.end(), [&](const auto &x, const auto &y)
+            { return std::tie(sides[x.first].cell, sides[x.first].face) <
+                     std::tie(sides[y.first].cell, sides[y.first].face); });
+  for (const auto &[ia, ib] : pairs)
+  {
+    const Side &a = sides[ia], &b = sides[ib];
+    std::vector<unsigned int> corners;
+    for (const unsigned int v : face_vertices(vpc, a.face))
+      corners.push_back(m.cell_vertices[std::size_t(a.cell) * vpc + v]);
+    const double *x0 = X(corners[0]), *x1 = X(corners[1]), *x2 = X(corners[2]),
+                 *x3 = X(corners.back());
+    // Twice the area vector: (x3 - x0) x (x2 - x1) on a quadrilateral (lexicographic
+    // corners), (x1 - x0) x (x2 - x0) on a triangle.
+    Vec3 p, q;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      p[d] = corners.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
+      q[d] = corners.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
+    }
+    Vec3 n = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
+    const double twice = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (auto &x : n)
+      x /= twice;
+    const double along = std::abs(n[0] * fibre[0] + n[1] * fibre[1] + n[2] * fibre[2]);
+    const bool matrix = along <= facet_angle_tolerance;
+    const bool fibre_break = along >= std::cos(std::asin(facet_angle_tolerance));
+    if (!matrix && !fibre_break)
       continue;
-    auto pf = std::make_unique<PlyFacets>();
-    const PlyMesh &m = ply->mesh;
-    const unsigned int vpc = m.vertices_per_cell, nf = vpc == 8 ? 6 : 5;
-    const Vec3 fibre = {{std::cos(ply->angle), std::sin(ply->angle), 0}};
-    std::map<std::vector<unsigned int>, std::pair<unsigned int, unsigned int>> seen;
-    pf->of_cell.resize(m.n_cells());
-    const auto X = [&](unsigned int v) { return &m.vertices[3 * std::size_t(v)]; };
-    for (unsigned int c = 0; c < m.n_cells(); ++c)
-      for (unsigned int f = 0; f < nf; ++f)
-      {
-        std::vector<unsigned int> key;
-        for (const unsigned int v : face_vertices(vpc, f))
-          key.push_back(m.cell_vertices[std::size_t(c) * vpc + v]);
-        const std::vector<unsigned int> corners = key;
-        std::sort(key.begin(), key.end());
-        const auto [it, fresh] = seen.emplace(key, std::make_pair(c, f));
-        if (fresh)
-          continue;
-        // The second cell of an interior face: the facet from the first to it.
-        const unsigned int ca = it->second.first, fa = it->second.second;
-        const double *x0 = X(corners[0]), *x1 = X(corners[1]), *x2 = X(corners[2]),
-                     *x3 = X(corners.back());
-        // Twice the area vector: (x3 - x0) x (x2 - x1) on a quadrilateral (lexicographic
-        // corners), (x1 - x0) x (x2 - x0) on a triangle.
-        Vec3 p, q;
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          p[d] = corners.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
-          q[d] = corners.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
-        }
-        Vec3 n = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
-        const double twice = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        for (auto &x : n)
-          x /= twice;
-        const double along = std::abs(n[0] * fibre[0] + n[1] * fibre[1] + n[2] * fibre[2]);
-        const bool matrix = along <= facet_angle_tolerance;
-        const bool fibre_break = along >= std::cos(std::asin(facet_angle_tolerance));
-        if (!matrix && !fibre_break)
-          continue;
-        // Orient n from cell a to cell b.
-        Vec3 ab{};
-        for (unsigned int a = 0; a < vpc; ++a)
-          for (unsigned int d = 0; d < 3; ++d)
-            ab[d] += (X(m.cell_vertices[std::size_t(c) * vpc + a])[d] -
-                      X(m.cell_vertices[std::size_t(ca) * vpc + a])[d]) /
-                     vpc;
-        if (n[0] * ab[0] + n[1] * ab[1] + n[2] * ab[2] < 0)
-          for (auto &x : n)
-            x = -x;
-        const unsigned int id = pf->facets.size();
-        pf->facets.push_back({ca, fa, c, matrix ? CrackKind::matrix : CrackKind::fibre, n,
-                              0.5 * twice});
-        pf->of_cell[ca].push_back(id);
-        pf->of_cell[c].push_back(id);
-      }
-    pf->mean_gradient = mean_gradients(ply->block);
-    facets[ply->index] = std::move(pf);
+    // Orient n from cell a to cell b.
+    Vec3 ab{};
+    for (unsigned int v = 0; v < vpc; ++v)
+      for (unsigned int d = 0; d < 3; ++d)
+        ab[d] += (X(m.cell_vertices[std::size_t(b.cell) * vpc + v])[d] -
+                  X(m.cell_vertices[std::size_t(a.cell) * vpc + v])[d]) /
+                 vpc;
+    if (n[0] * ab[0] + n[1] * ab[1] + n[2] * ab[2] < 0)
+      for (auto &x : n)
+        x = -x;
+    const unsigned int id = pf->facets.size();
+    pf->facets.push_back({a.cell, a.face, b.cell, matrix ? CrackKind::matrix : CrackKind::fibre, n,
+                          0.5 * twice});
+    pf->of_cell[a.cell].push_back(id);
+    pf->of_cell[b.cell].push_back(id);
   }
+  pf->mean_gradient = mean_gradients(ply.block);
+  return pf;
 }
 
 bool
@@ -438,7 +462,13 @@ CrackInsertion::insert(const Model &model_in, State &state, const std::vector<Cr
     model = current.get();
   }
   if (current)
-    build_facets(*current);
+  {
+    // Only the cracked plies' facets change (cells keep their numbers elsewhere).
+    facets_of = current.get();
+    for (unsigned int ply = 0; ply < current->plies.size(); ++ply)
+      if (std::any_of(all.begin(), all.end(), [ply](const CrackedFacet &f) { return f.ply == ply; }))
+        facets[ply] = ply_facets(*current->plies[ply]);
+  }
   return current;
 }
 

@@ -3,6 +3,7 @@
 #include <deal.II/grid/reference_cell.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <numeric>
 #include <set>
@@ -25,16 +26,40 @@ face_vertices(const unsigned int vertices_per_cell, const unsigned int f)
 
 namespace
 {
-using FaceKey = std::vector<unsigned int>;
+/// A face by its sorted vertices (the fourth ~0u on a triangle).
+using FaceKey = std::array<unsigned int, 4>;
+
+/// Local vertices of the faces of a cell with @p vpc vertices, computed once.
+const std::vector<std::vector<unsigned int>> &
+faces_of(const unsigned int vpc)
+{
+  static const auto make = [](unsigned int n)
+  {
+    std::vector<std::vector<unsigned int>> f;
+    for (unsigned int k = 0; k < (n == 8 ? 6u : 5u); ++k)
+      f.push_back(face_vertices(n, k));
+    return f;
+  };
+  static const std::vector<std::vector<unsigned int>> hex = make(8), wedge = make(6);
+  return vpc == 8 ? hex : wedge;
+}
 
 FaceKey
 key_of(const PlyMesh &m, const unsigned int c, const unsigned int f)
 {
   FaceKey k;
-  for (const unsigned int v : face_vertices(m.vertices_per_cell, f))
-    k.push_back(m.cell_vertices[std::size_t(c) * m.vertices_per_cell + v]);
-  std::sort(k.begin(), k.end());
+  k.fill(~0u);
+  const auto &local = faces_of(m.vertices_per_cell)[f];
+  for (unsigned int i = 0; i < local.size(); ++i)
+    k[i] = m.cell_vertices[std::size_t(c) * m.vertices_per_cell + local[i]];
+  std::sort(k.begin(), k.begin() + local.size());
   return k;
+}
+
+bool
+holds(const FaceKey &k, const unsigned int v)
+{
+  return std::find(k.begin(), k.end(), v) != k.end();
 }
 
 unsigned int
@@ -44,6 +69,16 @@ find(std::vector<unsigned int> &parent, unsigned int i)
     i = parent[i] = parent[parent[i]];
   return i;
 }
+
+/// The face of cell @p d with key @p k, or ~0u.
+unsigned int
+face_with_key(const PlyMesh &m, const unsigned int d, const FaceKey &k)
+{
+  for (unsigned int g = 0; g < faces_of(m.vertices_per_cell).size(); ++g)
+    if (key_of(m, d, g) == k)
+      return g;
+  return ~0u;
+}
 } // namespace
 
 SeparatedMesh
@@ -51,32 +86,41 @@ separate_faces(const PlyMesh &mesh,
                const std::vector<std::pair<unsigned int, unsigned int>> &faces)
 {
   const unsigned int vpc = mesh.vertices_per_cell, nc = mesh.n_cells();
-  const unsigned int nf = vpc == 8 ? 6 : 5;
-  // Every interior face with its two cells.
-  std::map<FaceKey, std::vector<std::pair<unsigned int, unsigned int>>> cells_of_face;
-  for (unsigned int c = 0; c < nc; ++c)
-    for (unsigned int f = 0; f < nf; ++f)
-      cells_of_face[key_of(mesh, c, f)].push_back({c, f});
-  SeparatedMesh result;
-  std::set<FaceKey> cut;
-  for (const auto &[c, f] : faces)
-  {
-    const FaceKey k = key_of(mesh, c, f);
-    const auto &around = cells_of_face.at(k);
-    if (around.size() != 2 || !cut.insert(k).second)
-      continue;
-    const auto other = around[0].first == c ? around[1] : around[0];
-    result.faces.push_back({c, f, other.first, other.second});
-  }
-  // Around each vertex, unite the cells joined through an uncut face holding it.
+  const unsigned int nf = faces_of(vpc).size();
   std::vector<std::vector<unsigned int>> cells_of_vertex(mesh.n_vertices());
   for (unsigned int c = 0; c < nc; ++c)
     for (unsigned int a = 0; a < vpc; ++a)
       cells_of_vertex[mesh.cell_vertices[std::size_t(c) * vpc + a]].push_back(c);
+  // Each face to cut with the cell on its other side (a face without one is ignored).
+  SeparatedMesh result;
+  std::set<FaceKey> cut;
+  std::vector<unsigned int> touched; // vertices of the cut faces
+  for (const auto &[c, f] : faces)
+  {
+    const FaceKey k = key_of(mesh, c, f);
+    unsigned int other = ~0u, other_face = ~0u;
+    for (const unsigned int d : cells_of_vertex[k[0]])
+      if (d != c && (other_face = face_with_key(mesh, d, k)) != ~0u)
+      {
+        other = d;
+        break;
+      }
+    if (other == ~0u || !cut.insert(k).second)
+      continue;
+    result.faces.push_back({c, f, other, other_face});
+    for (const unsigned int v : k)
+      if (v != ~0u)
+        touched.push_back(v);
+  }
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  // Around each vertex of a cut face, unite the cells joined through an uncut face
+  // holding it (elsewhere nothing changes: earlier cuts were resolved when they were
+  // made).
   result.mesh = mesh;
   std::vector<unsigned int> parent(nc);
   std::iota(parent.begin(), parent.end(), 0u);
-  for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+  for (const unsigned int v : touched)
   {
     const auto &around = cells_of_vertex[v];
     if (around.size() < 2)
@@ -87,10 +131,10 @@ separate_faces(const PlyMesh &mesh,
       for (unsigned int f = 0; f < nf; ++f)
       {
         const FaceKey k = key_of(mesh, c, f);
-        if (!std::binary_search(k.begin(), k.end(), v) || cut.count(k))
+        if (!holds(k, v) || cut.count(k))
           continue;
-        for (const auto &[d, g] : cells_of_face[k])
-          if (d != c)
+        for (const unsigned int d : around)
+          if (d > c && face_with_key(mesh, d, k) != ~0u)
             parent[find(parent, d)] = find(parent, c);
       }
     // The group of the first cell keeps v; every other group gets a copy.

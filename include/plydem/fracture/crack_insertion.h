@@ -24,6 +24,7 @@
 namespace plydem
 {
 class Model;
+class Ply;
 struct HoffmanModel;
 
 /// A facet that has reached its strength.
@@ -76,6 +77,9 @@ private:
 
   void
   build_facets(const Model &model);
+  /// The facets of one ply that may crack, in the order of (cell, face).
+  static std::unique_ptr<PlyFacets>
+  ply_facets(const Ply &ply);
 };
 
 /// The fragments of @p model at @p state.
