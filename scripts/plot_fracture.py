@@ -1,11 +1,11 @@
 #!/usr/bin/python3
-"""Runs the intra-ply fracture tests (tests/intra_ply_fracture.py) and draws
-doc/figures/fracture_tension.png: the transverse tension bar (4 x 4 cells across), the
-mean stress against the pulled end's displacement, and the traction of every
-softening crack face against its opening with the law t_n = Yt (1 - delta / delta_c).
+"""Runs the transverse tension bar of the intra-ply fracture tests
+(prm/verification/transverse_crack.prm with 4 x 4 cells across, a frame every 0.05 us
+to 45 us) and draws doc/figures/fracture_tension.png: the mean stress against the pulled
+end's displacement, and the traction of every softening crack face against its opening
+with the law t_n = Yt (1 - delta / delta_c).
 usage: scripts/plot_fracture.py [build/plydem]   (about a minute on 2 cores)"""
 import os
-import subprocess
 import sys
 import tempfile
 
@@ -19,13 +19,16 @@ plydem = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(top,
 figures = os.path.join(top, "doc", "figures")
 tests = os.path.join(top, "tests")
 sys.path.insert(0, tests)
-from fracture_scenes import history, frames, faces  # noqa: E402
+from fracture_scenes import section, run, history, frames, faces  # noqa: E402
 
 Yt, G_Ic = 40e6, 80.0
 with tempfile.TemporaryDirectory() as work:
-    p = subprocess.run([sys.executable, os.path.join(tests, "intra_ply_fracture.py"), plydem, top, work],
-                       capture_output=True, text=True)
-    print(p.stdout[-2000:])
+    bar = open(os.path.join(top, "prm", "verification", "transverse_crack.prm")).read()
+    out, err, code = run(plydem, bar + section("Mesh", Cells_in_y=4, Cells_per_ply_thickness=4)
+                         + section("Time", End_time="45e-6")
+                         + section("Output", VTU_interval="0.05e-6", History_interval="0"), work, "tension_4x4")
+    if code != 0:
+        sys.exit(f"the run failed: {err}")
     h = history(work, "tension_4x4")
     opening, traction = [], []
     for t, f in frames(work, "tension_4x4"):
