@@ -90,14 +90,19 @@ main(int argc, char **argv)
   std::unique_ptr<CrackInsertion> cracks;
   if (scene.fracture.any())
     cracks = std::make_unique<CrackInsertion>(model);
-  unsigned long found = 0;
+  unsigned long found = 0, debonded = 0;
 
   const auto start = std::chrono::steady_clock::now();
   for (unsigned int s = 0; s < steps; ++s)
   {
     solver.step(state);
     if (cracks && cracks->due(state))
+    {
+      // As a run does (driver/run.cc): the check, and the debonded points that decide
+      // whether the fragments are counted again.
       found += cracks->check(model, state).size();
+      debonded += count_debonded(model, state);
+    }
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -109,7 +114,8 @@ main(int argc, char **argv)
               setup, state.energies.kinetic);
   std::printf("%.4f us per element-step\n", seconds / cells / steps * 1e6);
   if (cracks)
-    std::printf("crack checks found %lu facets to insert\n", found);
+    std::printf("crack checks found %lu facets to insert (%lu debonded points counted)\n", found,
+                debonded);
   if (material_mode == "insertion")
   {
     // One matrix facet between the first two cells of ply 1 (a y-normal face in a

@@ -133,8 +133,10 @@ private:
   std::unique_ptr<ExplicitSolver> solver;
   std::unique_ptr<OutputWriter> writer;
   std::unique_ptr<HistoryWriter> history;
-  /// Crack insertion (null where no ply may crack).
+  /// Crack insertion (null where no ply may crack), and the debonded interface points
+  /// at the last count of the fragments.
   std::unique_ptr<CrackInsertion> cracks;
+  unsigned long last_debonded = 0;
   /// What the failure report writes of the last state known to be good.
   struct Good
   {
@@ -228,6 +230,7 @@ Run::set_up()
   {
     cracks = std::make_unique<CrackInsertion>(*model);
     state.fragments = count_fragments(*model, state);
+    last_debonded = count_debonded(*model, state);
   }
   try
   {
@@ -293,7 +296,12 @@ Run::insert_cracks()
           << found.size() << " facet(s) cracked; " << model->n_cells() << " cells, "
           << model->n_nodes << " nodes, dt = " << format_number(state.dt) << " s" << std::endl;
   }
-  state.fragments = count_fragments(*model, state);
+  // Pieces come apart only when the model or a point's debonding changes (counting them
+  // visits every node; counting debonded points only the interface points).
+  const unsigned long debonded = count_debonded(*model, state);
+  if (!found.empty() || debonded != last_debonded)
+    state.fragments = count_fragments(*model, state);
+  last_debonded = debonded;
 }
 
 void

@@ -506,6 +506,17 @@ root(std::vector<unsigned int> &parent, unsigned int i)
 }
 } // namespace
 
+unsigned long
+count_debonded(const Model &model, const State &state)
+{
+  unsigned long n = 0;
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].debonding)
+      for (const CohesiveState &p : state.interfaces[k].points)
+        n += p.debonded;
+  return n;
+}
+
 Fragments
 count_fragments(const Model &model, const State &state)
 {

@@ -85,4 +85,9 @@ private:
 /// The fragments of @p model at @p state.
 Fragments
 count_fragments(const Model &model, const State &state);
+
+/// Interface points of @p model that are fully debonded at @p state (crack faces and ply
+/// interfaces): the fragments can only have changed when this has or the model has.
+unsigned long
+count_debonded(const Model &model, const State &state);
 } // namespace plydem
