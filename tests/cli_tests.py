@@ -133,7 +133,8 @@ HOSTILE = {
     "fracture in a ply without strengths": (
         "subsection Laminate\n  set Material = AS4/PEEK\nend\nsubsection Fracture\n  set Plies = true\n"
         "  set Matrix mode I fracture energy = 200\n  set Matrix mode II fracture energy = 1000\n"
-        "  set Fibre fracture energy = 40000\nend\n", "both", ["Fracture / Plies", "AS4/PEEK", "strengths"]),
+        "  set Fibre fracture energy = 40000\nend\n", "both",
+        ["Fracture / Plies", "Fracture / Matrix tensile strength' = 0", "AS4/PEEK", "Yt"]),
     "fracture with degree-2 elements": (
         "subsection Laminate\n  set Material = T300/976\nend\nsubsection Mesh\n  set Polynomial degree = 2\nend\n"
         "subsection Fracture\n  set Plies = true\n  set Matrix mode I fracture energy = 200\n"

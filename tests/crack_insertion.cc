@@ -3,7 +3,10 @@
 // interface: inserting matrix cracks and fibre breaks in both plies keeps the total
 // mass, linear and angular momentum and kinetic energy to relative 1e-13; every facet
 // becomes crack points at its corners; the run then goes on with 1 and 2 threads to
-// the same state (relative 1e-12).
+// the same state (relative 1e-12). A crack front inside a ply: one facet whose corners
+// stay shared doubles no vertex, its points rest (no force, no energy), inserting it
+// again adds nothing, and when its neighbours crack its corners come apart and its
+// points start.
 #include "test_tools.h"
 
 #include <plydem/fracture/crack_insertion.h>
@@ -167,6 +170,63 @@ insertion(const std::string &cell)
   check_below(cell + ": energy balance after 200 steps (fraction of the largest energy)",
               two.energies.balance_fraction(), 5e-3);
 }
+
+/// Started points (non-zero offset) and points of crack interfaces in @p m.
+std::pair<unsigned int, unsigned int>
+started_points(const Model &m, const State &s)
+{
+  unsigned int started = 0, all = 0;
+  for (unsigned int k = 0; k < m.interfaces.size(); ++k)
+    if (m.interfaces[k].is_crack())
+      for (unsigned int p = 0; p < s.interfaces[k].points.size(); ++p)
+      {
+        const double *o = &s.interfaces[k].pairing.offset[3 * p];
+        started += o[0] != 0 || o[1] != 0 || o[2] != 0;
+        ++all;
+      }
+  return {started, all};
+}
+
+void
+crack_front()
+{
+  const Scene scene = read_scene_from_string(scene_text("hexahedron"), "crack front");
+  const Model model(scene);
+  ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
+  for (unsigned int i = 0; i < 100; ++i)
+    solver.step(state);
+  // The facets of ply 1 in the plane y = 5 mm: 8 along x, 2 through the thickness.
+  const std::vector<CrackedFacet> plane = plane_facets(model, 0, 1, 0.005, CrackKind::matrix);
+  // One of them in the middle (x = 2-3 mm, the lower cell layer): every corner shared.
+  const std::vector<CrackedFacet> one = {plane[2]};
+  CrackInsertion cracks(model);
+  const auto step = [](const Model &m) { return 0.9 * m.stable_step.combined; };
+  const Moments before = moments(model, state);
+  std::unique_ptr<Model> a = cracks.insert(model, state, one, step);
+  const auto [started_a, points_a] = started_points(*a, state);
+  check(a->n_nodes == model.n_nodes && points_a == 4 && started_a == 0,
+        "crack front: one inner facet doubles no vertex (" + std::to_string(a->n_nodes) +
+            " nodes), its 4 points rest");
+  std::unique_ptr<Model> b = cracks.insert(*a, state, one, step);
+  check(!b && started_points(*a, state).second == 4,
+        "crack front: inserting it again changes nothing (no rebuild)");
+  std::unique_ptr<Model> c = cracks.insert(*a, state, plane, step);
+  const auto [started_c, points_c] = started_points(*c, state);
+  const Moments now = moments(*c, state);
+  check(c->n_nodes > model.n_nodes && points_c == 4 * plane.size() && started_c > 0,
+        "crack front: the whole plane cracked (" + std::to_string(points_c) + " points, " +
+            std::to_string(started_c) + " started where the corners came apart, " +
+            std::to_string(c->n_nodes - model.n_nodes) + " vertices doubled)");
+  // The plane runs through the ply, so every corner of it is doubled.
+  check(started_c == points_c, "crack front: every point of the plane started, the first facet's too");
+  check_relative("crack front: kinetic energy across the three insertions", now.kinetic,
+                 before.kinetic, 1e-13);
+  ExplicitSolver s3(*c, 1);
+  for (unsigned int i = 0; i < 200; ++i)
+    s3.step(state);
+  check_below("crack front: energy balance 200 steps on", state.energies.balance_fraction(), 5e-3);
+}
 } // namespace
 
 int
@@ -174,5 +234,6 @@ main()
 {
   insertion("hexahedron");
   insertion("wedge");
+  crack_front();
   return finish();
 }

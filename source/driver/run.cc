@@ -133,10 +133,8 @@ private:
   std::unique_ptr<ExplicitSolver> solver;
   std::unique_ptr<OutputWriter> writer;
   std::unique_ptr<HistoryWriter> history;
-  /// Crack insertion (null where no ply may crack), and the debonded interface points
-  /// at the last count of the fragments.
+  /// Crack insertion (null where no ply may crack).
   std::unique_ptr<CrackInsertion> cracks;
-  unsigned long last_debonded = 0;
   /// What the failure report writes of the last state known to be good.
   struct Good
   {
@@ -229,8 +227,11 @@ Run::set_up()
   if (scene.fracture.any())
   {
     cracks = std::make_unique<CrackInsertion>(*model);
-    state.fragments = count_fragments(*model, state);
-    last_debonded = count_debonded(*model, state);
+    if (!resumed)
+    {
+      state.fragments = count_fragments(*model, state);
+      state.crack_check.debonded = count_debonded(*model, state);
+    }
   }
   try
   {
@@ -288,6 +289,8 @@ Run::insert_cracks()
       return std::min(state.dt, scene.time.automatic_step ? stable : scene.time.fixed_step);
     };
     std::unique_ptr<Model> rebuilt = cracks->insert(*model, state, found, time_step);
+    if (!rebuilt)
+      return; // nothing new (every facet found was cracked already)
     solver->prepare(*rebuilt);
     model = std::move(rebuilt);
     remember_good();
@@ -299,9 +302,9 @@ Run::insert_cracks()
   // Pieces come apart only when the model or a point's debonding changes (counting them
   // visits every node; counting debonded points only the interface points).
   const unsigned long debonded = count_debonded(*model, state);
-  if (!found.empty() || debonded != last_debonded)
+  if (!found.empty() || debonded != state.crack_check.debonded)
     state.fragments = count_fragments(*model, state);
-  last_debonded = debonded;
+  state.crack_check.debonded = debonded;
 }
 
 void

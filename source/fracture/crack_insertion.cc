@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <set>
 
 namespace plydem
 {
@@ -100,9 +101,15 @@ mean_cell_stress(const ElementBlock &b, const std::vector<double> &mean_gradient
       E[i][j] = 0.5 * (H[i][j] + H[j][i] + H[0][i] * H[0][j] + H[1][i] * H[1][j] + H[2][i] * H[2][j]);
   double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
   if (plastic && plastic->yielded[c])
+  {
+    const double *W = &b.jxw[std::size_t(b.cell_geometry[c]) * b.n_qp];
+    double volume = 0;
+    for (unsigned int q = 0; q < b.n_qp; ++q)
+      volume += W[q];
     for (unsigned int q = 0; q < b.n_qp; ++q)
       for (unsigned int I = 0; I < 6; ++I)
-        e[I] -= plastic->plastic_strain[6 * (std::size_t(c) * b.n_qp + q) + I] / b.n_qp;
+        e[I] -= plastic->plastic_strain[6 * (std::size_t(c) * b.n_qp + q) + I] * W[q] / volume;
+  }
   std::array<double, 6> s{};
   for (unsigned int I = 0; I < 6; ++I)
     for (unsigned int J = 0; J < 6; ++J)
@@ -116,7 +123,7 @@ CrackInsertion::CrackInsertion(const Model &model)
   const FractureSpec &f = model.scene.fracture;
   hoffman.resize(model.plies.size());
   for (const auto &ply : model.plies)
-    if (f.on(ply->index))
+    if (f.on(ply->index) && f.imminence > 0)
       hoffman[ply->index] = std::make_unique<HoffmanModel>(
           make_hoffman_model(ply_stiffness(ply->material), ply->material.strengths, ply->angle, 0,
                              1e-12, 50, 1, ply->material.name.c_str()));
@@ -132,14 +139,24 @@ CrackInsertion::build_facets(const Model &model)
   facets.resize(model.plies.size());
   facets_of = &model;
   for (const auto &ply : model.plies)
-    if (hoffman[ply->index])
-      facets[ply->index] = ply_facets(*ply);
+    if (model.scene.fracture.on(ply->index))
+      facets[ply->index] = ply_facets(model, *ply);
 }
 
 std::unique_ptr<CrackInsertion::PlyFacets>
-CrackInsertion::ply_facets(const Ply &ply)
+CrackInsertion::ply_facets(const Model &model, const Ply &ply)
 {
   auto pf = std::make_unique<PlyFacets>();
+  // Facets cracked already (either side): a crack front inside the ply leaves their
+  // vertices shared, so they look like any other interior face.
+  std::set<std::pair<unsigned int, unsigned int>> cracked;
+  for (const CrackSet &set : model.topology.cracks)
+    if (set.ply == ply.index)
+      for (const FacePair &f : set.faces)
+      {
+        cracked.insert({f.cell_a, f.face_a});
+        cracked.insert({f.cell_b, f.face_b});
+      }
   const PlyMesh &m = ply.mesh;
   const unsigned int vpc = m.vertices_per_cell, nf = vpc == 8 ? 6 : 5;
   const Vec3 fibre = {{std::cos(ply.angle), std::sin(ply.angle), 0}};
@@ -177,6 +194,8 @@ CrackInsertion::ply_facets(const Ply &ply)
   for (const auto &[ia, ib] : pairs)
   {
     const Side &a = sides[ia], &b = sides[ib];
+    if (cracked.count({a.cell, a.face}) || cracked.count({b.cell, b.face}))
+      continue;
     std::vector<unsigned int> corners;
     for (const unsigned int v : face_vertices(vpc, a.face))
       corners.push_back(m.cell_vertices[std::size_t(a.cell) * vpc + v]);
@@ -263,7 +282,7 @@ CrackInsertion::check(const Model &model, State &state)
   double largest = 0; // the largest index of a facet that stays closed
   for (const auto &ply : model.plies)
   {
-    if (!hoffman[ply->index])
+    if (!spec.on(ply->index))
       continue;
     const ElementBlock &b = ply->block;
     const PlyFacets &pf = *facets[ply->index];
@@ -333,65 +352,123 @@ crack_set_of(Topology &topology, const unsigned int ply, const CrackKind kind,
   return topology.cracks.back();
 }
 
+/// The unit normal of face @p f of @p cell (reference configuration), from the cell
+/// towards the face, and the face's area.
+std::pair<Vec3, double>
+face_normal(const Model &model, const Ply &ply, const unsigned int cell, const unsigned int f)
+{
+  const ElementBlock &b = ply.block;
+  const auto local = face_vertices(b.nodes_per_cell, f);
+  const auto X = [&](unsigned int a) { return &model.X[3 * std::size_t(b.cell_nodes[std::size_t(cell) * b.nodes_per_cell + a])]; };
+  const double *x0 = X(local[0]), *x1 = X(local[1]), *x2 = X(local[2]), *x3 = X(local.back());
+  Vec3 p, q, centre{}, mid{};
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    p[d] = local.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
+    q[d] = local.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
+  }
+  Vec3 n = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
+  const double twice = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (unsigned int a = 0; a < b.nodes_per_cell; ++a)
+    for (unsigned int d = 0; d < 3; ++d)
+      centre[d] += X(a)[d] / b.nodes_per_cell;
+  for (const unsigned int a : local)
+    for (unsigned int d = 0; d < 3; ++d)
+      mid[d] += X(a)[d] / local.size();
+  double out = 0;
+  for (unsigned int d = 0; d < 3; ++d)
+    out += n[d] * (mid[d] - centre[d]);
+  for (auto &x : n)
+    x *= (out < 0 ? -1 : 1) / twice;
+  return {n, 0.5 * twice};
+}
+
 /**
- * Starts the new points of crack interface @p k at the traction of their facet:
- * the offset o of the local gap g = R^T d - o is -t / K (K the law's stiffness of each
- * component), so that at zero jump the law gives t. A traction beyond the onset
- * surface (the check found it late) is scaled back onto it. Returns the energy of
- * their springs.
+ * Starts the points of the crack faces of @p ply that have just come apart at the
+ * traction of their facet: a point whose twins a rebuild has made (a new facet, or one
+ * of an earlier crack front whose vertex has now been doubled) and that has not started
+ * yet (offset zero). Its traction t = sigma n comes from the mean stress of the facet's
+ * two cells; the offset o of the local gap g = R^T d - o is -t / K component by
+ * component in the point's frame, so that at zero jump the law gives t; a traction
+ * beyond the onset surface (the check came late) is scaled back onto it. A point whose
+ * corner is still shared stays at rest (offset zero: no force, no energy). Returns the
+ * energy of the springs started.
  */
 double
-start_at_traction(const Model &model, State &state, const unsigned int k,
-                  const unsigned int first_new, const std::vector<const CrackedFacet *> &facet_of,
-                  CrackRecord &record)
+start_crack_points(const Model &model, State &state, const unsigned int ply, CrackRecord &record)
 {
-  const ModelInterface &mi = model.interfaces[k];
-  InterfaceState &is = state.interfaces[k];
-  const CohesiveParameters &c = mi.cohesive;
-  const unsigned int corners = mi.paired.corners_per_face;
+  const Ply &p = *model.plies[ply];
+  const std::vector<double> gradients = mean_gradients(p.block);
+  const PlasticState *plastic = state.plastic_of(ply);
   double energy = 0;
-  for (unsigned int p = first_new; p < is.points.size(); ++p)
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
   {
-    const CrackedFacet &f = *facet_of[p / corners - first_new / corners];
-    const InterfacePointState st =
-        interface_point_state(is.pairing, c, is.points[p], p, state.u.data());
-    const double scale = f.index > 1 ? 1 / std::sqrt(f.index) : 1.0;
-    record.overshoot = std::max(record.overshoot, 1 / scale - 1);
-    double t[3];
-    const double *axes[3] = {st.normal, st.tangent1, st.tangent2};
-    for (unsigned int i = 0; i < 3; ++i)
-      t[i] = scale * (f.traction[0] * axes[i][0] + f.traction[1] * axes[i][1] +
-                      f.traction[2] * axes[i][2]);
-    const double K[3] = {c.stiffness_normal, c.stiffness_shear, c.stiffness_shear};
-    CohesiveState &cs = is.points[p];
-    double stored = 0;
-    for (unsigned int i = 0; i < 3; ++i)
+    const ModelInterface &mi = model.interfaces[k];
+    if (!mi.is_crack() || mi.paired.below != ply)
+      continue;
+    const CrackSet &set = model.topology.cracks[mi.crack_set];
+    const FacetStrength strength = facet_strength(model.scene.fracture, p.material, set.kind);
+    InterfaceState &is = state.interfaces[k];
+    InterfacePoints &ip = is.pairing;
+    const CohesiveParameters &c = mi.cohesive;
+    const unsigned int corners = mi.paired.corners_per_face, nm = ip.master_per_point;
+    for (unsigned int f = 0; f < set.faces.size(); ++f)
     {
-      const double g = t[i] / K[i];
-      is.pairing.offset[3 * p + i] = st.gap[i] - g; // st.gap: the jump's own (round-off) gap
-      cs.last_gap[i] = g;
-      stored += 0.5 * t[i] * g;
-    }
-    cs.last_shear_traction[0] = t[1];
-    cs.last_shear_traction[1] = t[2];
-    energy += is.pairing.weight[p] * stored;
-    if (record.first_time < 0 && p % corners == corners - 1)
-    {
-      // The first facet: its traction (the mean of its points) and centre.
-      record.first_time = state.time;
-      const unsigned int p0 = p + 1 - corners;
-      double tn = 0, tt = 0;
-      Vec3 x{};
-      for (unsigned int q = p0; q <= p; ++q)
+      const FacePair &fp = set.faces[f];
+      std::array<double, 6> sigma;
+      const auto sa = mean_cell_stress(p.block, gradients, plastic, fp.cell_a, state.u.data());
+      const auto sb = mean_cell_stress(p.block, gradients, plastic, fp.cell_b, state.u.data());
+      for (unsigned int i = 0; i < 6; ++i)
+        sigma[i] = 0.5 * (sa[i] + sb[i]);
+      const auto [normal, area] = face_normal(model, p, fp.cell_a, fp.face_a);
+      const Vec3 t = traction_of(sigma, normal);
+      const double index = facet_index(strength, t.data(), normal.data());
+      const double scale = index > 1 ? 1 / std::sqrt(index) : 1.0;
+      bool started = false;
+      for (unsigned int q = f * corners; q < (f + 1) * corners; ++q)
       {
-        tn += -is.pairing.offset[3 * q] * c.stiffness_normal / corners;
-        tt += std::hypot(is.pairing.offset[3 * q + 1], is.pairing.offset[3 * q + 2]) *
-              c.stiffness_shear / corners;
-        for (unsigned int d = 0; d < 3; ++d)
-          x[d] += model.X[3 * is.pairing.slave_nodes[q] + d] / corners;
+        const double *o = &ip.offset[3 * q];
+        unsigned int twin = ~0u;
+        for (unsigned int b = 0; b < nm; ++b)
+          if (ip.master_values[q * nm + b] == 1)
+            twin = ip.master_nodes[q * nm + b];
+        if (twin == ip.slave_nodes[q] || o[0] != 0 || o[1] != 0 || o[2] != 0)
+          continue; // still joined, or started before
+        const InterfacePointState st = interface_point_state(ip, c, is.points[q], q, state.u.data());
+        const double *axes[3] = {st.normal, st.tangent1, st.tangent2};
+        const double K[3] = {c.stiffness_normal, c.stiffness_shear, c.stiffness_shear};
+        CohesiveState &cs = is.points[q];
+        cs = CohesiveState();
+        double stored = 0;
+        for (unsigned int i = 0; i < 3; ++i)
+        {
+          const double ti = scale * (t[0] * axes[i][0] + t[1] * axes[i][1] + t[2] * axes[i][2]);
+          const double g = ti / K[i];
+          ip.offset[3 * q + i] = st.gap[i] - g; // st.gap: the jump's own (round-off) gap
+          cs.last_gap[i] = g;
+          stored += 0.5 * ti * g;
+        }
+        cs.last_shear_traction[0] = -ip.offset[3 * q + 1] * K[1];
+        cs.last_shear_traction[1] = -ip.offset[3 * q + 2] * K[2];
+        energy += ip.weight[q] * stored;
+        started = true;
       }
-      record.first_traction = {{tn, tt}};
-      record.first_position = x;
+      if (!started)
+        continue;
+      record.overshoot = std::max(record.overshoot, 1 / scale - 1);
+      if (record.first_time < 0)
+      {
+        const double tn = scale * (t[0] * normal[0] + t[1] * normal[1] + t[2] * normal[2]);
+        const double tt2 = scale * scale * (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]) - tn * tn;
+        record.first_time = state.time;
+        record.first_traction = {{tn, std::sqrt(std::max(0.0, tt2))}};
+        Vec3 x{};
+        for (const unsigned int a : face_vertices(p.block.nodes_per_cell, fp.face_a))
+          for (unsigned int d = 0; d < 3; ++d)
+            x[d] += model.X[3 * std::size_t(p.block.cell_nodes[std::size_t(fp.cell_a) * p.block.nodes_per_cell + a]) + d] /
+                    corners;
+        record.first_position = x;
+      }
     }
   }
   return energy;
@@ -404,71 +481,78 @@ CrackInsertion::insert(const Model &model_in, State &state, const std::vector<Cr
 {
   std::unique_ptr<Model> current;
   const Model *model = &model_in;
+  // The state is moved ply by ply and taken over only when every ply has been rebuilt
+  // and the new step is known: a failure leaves the caller's model and state as they were.
+  State working = state;
   for (unsigned int ply = 0; ply < model_in.plies.size(); ++ply)
   {
-    std::vector<const CrackedFacet *> mine;
-    std::vector<std::pair<unsigned int, unsigned int>> faces;
+    std::set<std::pair<unsigned int, unsigned int>> cracked, fresh;
+    for (const CrackSet &set : model->topology.cracks)
+      if (set.ply == ply)
+        for (const FacePair &fp : set.faces)
+        {
+          cracked.insert({fp.cell_a, fp.face_a});
+          cracked.insert({fp.cell_b, fp.face_b});
+        }
+    double fresh_area = 0;
     for (const CrackedFacet &f : all)
-      if (f.ply == ply)
-      {
-        mine.push_back(&f);
-        faces.push_back({f.cell, f.face});
-      }
-    if (mine.empty())
+      if (f.ply == ply && !cracked.count({f.cell, f.face}) && fresh.insert({f.cell, f.face}).second)
+        fresh_area += f.area;
+    if (fresh.empty())
       continue;
+    // Every cracked facet of the ply is cut again, so that a vertex between an earlier
+    // crack front and a new facet is doubled now; the new facets are appended.
+    std::vector<std::pair<unsigned int, unsigned int>> faces(fresh.begin(), fresh.end());
+    for (const CrackSet &set : model->topology.cracks)
+      if (set.ply == ply)
+        for (const FacePair &fp : set.faces)
+          faces.push_back({fp.cell_a, fp.face_a});
     const SeparatedMesh sep = separate_faces(model->plies[ply]->mesh, faces);
     Topology t = model->topology;
     t.meshes[ply] = sep.mesh;
-    // separate_faces keeps the order of the faces it separates.
-    std::map<std::pair<unsigned int, unsigned int>, const CrackedFacet *> by_face;
-    for (const CrackedFacet *f : mine)
-      by_face[{f->cell, f->face}] = f;
-    std::map<unsigned int, std::vector<const CrackedFacet *>> added; // crack set -> facets
-    const unsigned int vpc = sep.mesh.vertices_per_cell;
-    std::vector<std::size_t> old_size;
-    for (const CrackSet &s : t.cracks)
-      old_size.push_back(s.faces.size());
+    std::map<std::pair<unsigned int, unsigned int>, CrackKind> kind;
+    for (const CrackedFacet &f : all)
+      if (f.ply == ply)
+        kind[{f.cell, f.face}] = f.kind;
+    unsigned long appended = 0;
     for (const FacePair &fp : sep.faces)
-    {
-      const CrackedFacet *f = by_face.at({fp.cell_a, fp.face_a});
-      CrackSet &set = crack_set_of(t, ply, f->kind, corners_of_face(vpc, fp.face_a));
-      set.faces.push_back(fp);
-      added[&set - t.cracks.data()].push_back(f);
-    }
-    old_size.resize(t.cracks.size(), 0);
+      if (fresh.count({fp.cell_a, fp.face_a}))
+      {
+        crack_set_of(t, ply, kind.at({fp.cell_a, fp.face_a}),
+                     corners_of_face(sep.mesh.vertices_per_cell, fp.face_a))
+            .faces.push_back(fp);
+        ++appended;
+      }
     auto after = std::make_unique<Model>(model->scene, t);
     PlyChange change;
     change.ply = ply;
     change.mesh = sep.mesh;
-    State moved = transfer_state(*model, state, *after, change, time_step(*after));
+    State moved = transfer_state(*model, working, *after, change, working.dt);
     CrackRecord &record = moved.cracks.at(ply);
-    for (const auto &[set, facets] : added)
-      for (unsigned int k = 0; k < after->interfaces.size(); ++k)
-        if (after->interfaces[k].crack_set == set)
-        {
-          const unsigned int corners = after->interfaces[k].paired.corners_per_face;
-          const double e = start_at_traction(*after, moved, k, old_size[set] * corners, facets, record);
-          record.insertion += e;
-          moved.energies.crack_insertion += e;
-          // The springs hold it from now on (the next step computes it again).
-          moved.energies.interface += e;
-          record.facets += facets.size();
-          for (const CrackedFacet *f : facets)
-            record.area += f->area;
-        }
+    const double e = start_crack_points(*after, moved, ply, record);
+    record.insertion += e;
+    record.facets += appended;
+    record.area += fresh_area;
+    moved.energies.crack_insertion += e;
+    // The springs hold it from now on (the next step computes it again).
+    moved.energies.interface += e;
     ++moved.n_rebuilds;
-    state = std::move(moved);
+    working = std::move(moved);
     current = std::move(after);
     model = current.get();
   }
-  if (current)
-  {
-    // Only the cracked plies' facets change (cells keep their numbers elsewhere).
-    facets_of = current.get();
-    for (unsigned int ply = 0; ply < current->plies.size(); ++ply)
-      if (std::any_of(all.begin(), all.end(), [ply](const CrackedFacet &f) { return f.ply == ply; }))
-        facets[ply] = ply_facets(*current->plies[ply]);
-  }
+  if (!current)
+    return current;
+  working.dt = time_step(*current);
+  // The load runs ahead of a new crack: check again at the next step.
+  working.crack_check.last_root = -1;
+  working.crack_check.next_step = working.n_steps + 1;
+  state = std::move(working);
+  // Only the cracked plies' facets change (cells keep their numbers elsewhere).
+  facets_of = current.get();
+  for (unsigned int ply = 0; ply < current->plies.size(); ++ply)
+    if (std::any_of(all.begin(), all.end(), [ply](const CrackedFacet &f) { return f.ply == ply; }))
+      facets[ply] = ply_facets(*current, *current->plies[ply]);
   return current;
 }
 
@@ -488,9 +572,14 @@ CrackInsertion::release_open_offsets(const Model &model, State &state)
       const InterfacePointState st =
           interface_point_state(is.pairing, model.interfaces[k].cohesive, is.points[p], p,
                                 state.u.data());
-      // The faces' own normal separation st.gap + o: open, so no traction either way.
-      if (st.gap[0] + o > 0)
+      // Open by the law's gap and by the faces' own separation st.gap + o: no traction
+      // either way (a point started in compression, o > 0, may be open by the one and
+      // still touching by the other).
+      if (st.gap[0] > 0 && st.gap[0] + o > 0)
+      {
+        is.points[p].last_gap[0] = st.gap[0] + o;
         o = 0;
+      }
     }
   }
 }

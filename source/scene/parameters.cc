@@ -534,7 +534,8 @@ declare_fracture(Declarations &d, SceneInput &in)
   d.add("Plies", "false", Patterns::List(Patterns::Bool(), 1, 1000), "",
         "Whether cracks may be inserted in a ply: one value for every ply or one per ply, "
         "bottom first (e.g. 'false, true, true, false'). A ply where it is off pays nothing. "
-        "Needs the Hoffman strengths of the ply's material and degree-1 elements.",
+        "Needs strengths of the ply's facets (below, or the material's Yt, S12, Xt) and degree-1 "
+        "elements.",
         in.fracture_plies);
   d.add("Matrix tensile strength", "0", Patterns::Double(0, max_double), "Pa",
         "Strength of matrix cracks (facets parallel to the fibres) in tension; 0: the "
@@ -1051,11 +1052,26 @@ build_fracture(SceneInput &in)
     if (f.plies[p])
     {
       const OrthotropicMaterial &m = s.materials.at(s.plies[p].material);
-      AssertThrow(m.strengths.set(),
-                  ExcMessage("entry '" + in.fracture_plies.name + "' switches fracture on in ply " +
-                             std::to_string(p + 1) + ", whose material '" + printable(m.name) +
-                             "' has no Hoffman strengths; allowed: fracture in plies whose "
-                             "material has all nine strengths (User material / Xt ... S23)"));
+      // The facets' strengths: the scene's, or the material's Yt, S12, Xt.
+      const auto strength = [&](const double given, const double material, const char *entry,
+                                const char *name)
+      {
+        AssertThrow(given > 0 || material > 0,
+                    ExcMessage("entry '" + in.fracture_plies.name + "' switches fracture on in ply " +
+                               std::to_string(p + 1) + ", but 'Fracture / " + entry +
+                               "' = 0 and its material '" + printable(m.name) + "' has no " + name +
+                               "; allowed: a strength > 0 there, or a material with strengths "
+                               "(User material / Xt ... S23)"));
+      };
+      strength(f.matrix_strength, m.strengths.Yt, "Matrix tensile strength", "Yt");
+      strength(f.matrix_shear_strength, m.strengths.S12, "Matrix shear strength", "S12");
+      strength(f.fibre_strength, m.strengths.Xt, "Fibre tensile strength", "Xt");
+      AssertThrow(f.imminence == 0 || m.strengths.set(),
+                  ExcMessage("entry 'Fracture / Imminence' > 0 gates cracks by Hoffman's index, but "
+                             "the material '" + printable(m.name) + "' of ply " +
+                             std::to_string(p + 1) +
+                             " has no Hoffman strengths; allowed: 0, or a material with all nine "
+                             "strengths (User material / Xt ... S23)"));
     }
 }
 

@@ -56,7 +56,8 @@ public:
   /**
    * Inserts @p facets: rebuilds @p model with their vertices duplicated and moves
    * @p state onto it, with the next time step from @p time_step (of the new model).
-   * Returns the new model.
+   * Returns the new model, or null when every facet was cracked already (nothing
+   * changes). When @p time_step throws, @p state is left as it was.
    */
   std::unique_ptr<Model>
   insert(const Model &model,
@@ -71,15 +72,16 @@ public:
 
 private:
   struct PlyFacets;
-  std::vector<std::unique_ptr<HoffmanModel>> hoffman; ///< per ply (null: fracture off)
+  std::vector<std::unique_ptr<HoffmanModel>> hoffman; ///< per ply (null: no Hoffman gate)
   std::vector<std::unique_ptr<PlyFacets>> facets;     ///< per ply, of the model last seen
   const Model *facets_of = nullptr;
 
   void
   build_facets(const Model &model);
-  /// The facets of one ply that may crack, in the order of (cell, face).
+  /// The facets of ply @p ply of @p model that may crack (not cracked yet), in the
+  /// order of (cell, face).
   static std::unique_ptr<PlyFacets>
-  ply_facets(const Ply &ply);
+  ply_facets(const Model &model, const Ply &ply);
 };
 
 /// The fragments of @p model at @p state.

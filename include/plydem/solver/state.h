@@ -149,6 +149,8 @@ struct State
   {
     unsigned long next_step = 0, last_step = 0;
     double last_root = -1;
+    /// Debonded interface points when the fragments were last counted.
+    unsigned long debonded = 0;
   } crack_check;
 
   OutputSchedule output;
