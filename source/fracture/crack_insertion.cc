@@ -34,6 +34,52 @@ struct Facet
   double area;
 };
 
+/**
+ * The facet between face @p fa of cell @p ca and cell @p cb of mesh @p m: its unit
+ * normal from cell a to cell b, its area and its kind for a ply with fibres along
+ * @p fibre; false when it is neither parallel nor normal to the fibres.
+ */
+bool
+classify_facet(const PlyMesh &m, const Vec3 &fibre, const unsigned int ca, const unsigned int fa,
+               const unsigned int cb, Facet &facet)
+{
+  const unsigned int vpc = m.vertices_per_cell;
+  const auto X = [&](unsigned int v) { return &m.vertices[3 * std::size_t(v)]; };
+  std::vector<unsigned int> corners;
+  for (const unsigned int v : face_vertices(vpc, fa))
+    corners.push_back(m.cell_vertices[std::size_t(ca) * vpc + v]);
+  const double *x0 = X(corners[0]), *x1 = X(corners[1]), *x2 = X(corners[2]),
+               *x3 = X(corners.back());
+  // Twice the area vector: (x3 - x0) x (x2 - x1) on a quadrilateral (lexicographic
+  // corners), (x1 - x0) x (x2 - x0) on a triangle.
+  Vec3 p, q;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    p[d] = corners.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
+    q[d] = corners.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
+  }
+  Vec3 n = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
+  const double twice = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (auto &x : n)
+    x /= twice;
+  const double along = std::abs(n[0] * fibre[0] + n[1] * fibre[1] + n[2] * fibre[2]);
+  const bool matrix = along <= facet_angle_tolerance;
+  if (!matrix && along < std::cos(std::asin(facet_angle_tolerance)))
+    return false;
+  // Orient n from cell a to cell b.
+  Vec3 ab{};
+  for (unsigned int v = 0; v < vpc; ++v)
+    for (unsigned int d = 0; d < 3; ++d)
+      ab[d] += (X(m.cell_vertices[std::size_t(cb) * vpc + v])[d] -
+                X(m.cell_vertices[std::size_t(ca) * vpc + v])[d]) /
+               vpc;
+  if (n[0] * ab[0] + n[1] * ab[1] + n[2] * ab[2] < 0)
+    for (auto &x : n)
+      x = -x;
+  facet = {ca, fa, cb, matrix ? CrackKind::matrix : CrackKind::fibre, n, 0.5 * twice};
+  return true;
+}
+
 /// sigma . n for a symmetric tensor in components 11 22 33 23 13 12.
 Vec3
 traction_of(const std::array<double, 6> &s, const Vec3 &n)
@@ -161,7 +207,6 @@ CrackInsertion::ply_facets(const Model &model, const Ply &ply)
   const unsigned int vpc = m.vertices_per_cell, nf = vpc == 8 ? 6 : 5;
   const Vec3 fibre = {{std::cos(ply.angle), std::sin(ply.angle), 0}};
   pf->of_cell.resize(m.n_cells());
-  const auto X = [&](unsigned int v) { return &m.vertices[3 * std::size_t(v)]; };
   // Every face by its sorted vertices; equal neighbours in the sorted list are the two
   // sides of an interior face (a face whose vertices a crack has doubled has none).
   struct Side
@@ -178,7 +223,7 @@ CrackInsertion::ply_facets(const Model &model, const Ply &ply)
       const auto local = face_vertices(vpc, f);
       for (unsigned int i = 0; i < local.size(); ++i)
         s.key[i] = m.cell_vertices[std::size_t(c) * vpc + local[i]];
-      std::sort(s.key.begin(), s.key.begin() + local.size());
+      sort_corners(s.key, local.size());
       sides.push_back(s);
     }
   std::sort(sides.begin(), sides.end(), [](const Side &a, const Side &b)
@@ -196,41 +241,11 @@ CrackInsertion::ply_facets(const Model &model, const Ply &ply)
     const Side &a = sides[ia], &b = sides[ib];
     if (cracked.count({a.cell, a.face}) || cracked.count({b.cell, b.face}))
       continue;
-    std::vector<unsigned int> corners;
-    for (const unsigned int v : face_vertices(vpc, a.face))
-      corners.push_back(m.cell_vertices[std::size_t(a.cell) * vpc + v]);
-    const double *x0 = X(corners[0]), *x1 = X(corners[1]), *x2 = X(corners[2]),
-                 *x3 = X(corners.back());
-    // Twice the area vector: (x3 - x0) x (x2 - x1) on a quadrilateral (lexicographic
-    // corners), (x1 - x0) x (x2 - x0) on a triangle.
-    Vec3 p, q;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      p[d] = corners.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
-      q[d] = corners.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
-    }
-    Vec3 n = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
-    const double twice = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    for (auto &x : n)
-      x /= twice;
-    const double along = std::abs(n[0] * fibre[0] + n[1] * fibre[1] + n[2] * fibre[2]);
-    const bool matrix = along <= facet_angle_tolerance;
-    const bool fibre_break = along >= std::cos(std::asin(facet_angle_tolerance));
-    if (!matrix && !fibre_break)
+    Facet facet;
+    if (!classify_facet(m, fibre, a.cell, a.face, b.cell, facet))
       continue;
-    // Orient n from cell a to cell b.
-    Vec3 ab{};
-    for (unsigned int v = 0; v < vpc; ++v)
-      for (unsigned int d = 0; d < 3; ++d)
-        ab[d] += (X(m.cell_vertices[std::size_t(b.cell) * vpc + v])[d] -
-                  X(m.cell_vertices[std::size_t(a.cell) * vpc + v])[d]) /
-                 vpc;
-    if (n[0] * ab[0] + n[1] * ab[1] + n[2] * ab[2] < 0)
-      for (auto &x : n)
-        x = -x;
     const unsigned int id = pf->facets.size();
-    pf->facets.push_back({a.cell, a.face, b.cell, matrix ? CrackKind::matrix : CrackKind::fibre, n,
-                          0.5 * twice});
+    pf->facets.push_back(facet);
     pf->of_cell[a.cell].push_back(id);
     pf->of_cell[b.cell].push_back(id);
   }

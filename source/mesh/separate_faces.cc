@@ -52,7 +52,7 @@ key_of(const PlyMesh &m, const unsigned int c, const unsigned int f)
   const auto &local = faces_of(m.vertices_per_cell)[f];
   for (unsigned int i = 0; i < local.size(); ++i)
     k[i] = m.cell_vertices[std::size_t(c) * m.vertices_per_cell + local[i]];
-  std::sort(k.begin(), k.begin() + local.size());
+  sort_corners(k, local.size());
   return k;
 }
 

@@ -9,6 +9,9 @@
  */
 #include <plydem/scene/scene.h>
 
+#include <array>
+#include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace dealii
@@ -72,6 +75,16 @@ struct SeparatedMesh
  */
 SeparatedMesh
 separate_faces(const PlyMesh &mesh, const std::vector<std::pair<unsigned int, unsigned int>> &faces);
+
+/// Sorts the first @p n (at most 4) vertex numbers of a face key in place (insertion
+/// sort: GCC 12's -Warray-bounds misreads std::sort on such short arrays).
+inline void
+sort_corners(std::array<unsigned int, 4> &key, const std::size_t n)
+{
+  for (std::size_t i = 1; i < n; ++i)
+    for (std::size_t j = i; j > 0 && key[j - 1] > key[j]; --j)
+      std::swap(key[j - 1], key[j]);
+}
 
 /// Local vertices of face @p f of a cell with @p vertices_per_cell vertices (deal.II's
 /// face and vertex numbering of hexahedra and wedges).
