@@ -13,6 +13,7 @@
    n x G_Ic x area, the fragment masses add up to the bar's.
 4. Fragments pushed back together: penalty depth p / K, energy given back.
 5. 1 and 2 threads give the same cracks; a restart across an insertion is exact.
+6. Wedge plies: quadrilateral and triangular crack faces.
 Every run keeps its energy balance within 0.5 %.
 usage: intra_ply_fracture.py PLYDEM SOURCE_DIR WORK_DIR"""
 import os
@@ -283,8 +284,39 @@ def three_point_bending():
     check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
 
 
+def wedges():
+    """Wedge plies: the tension bar of prisms (vertical quadrilateral facets) and a
+    0-degree block pulled through its thickness (horizontal triangular facets, a matrix
+    crack between the cell layers of the ply): one section cracks, the bar gives G_Ic x
+    area (within 1 %), two fragments."""
+    z_pull = (section("Laminate", Length_x="1e-3", Length_y="1e-3", Layup="0", Ply_thickness="2e-3",
+                      Material="T300/976")
+              + section("Mesh", Cells_in_x=2, Cells_in_y=2, Cells_per_ply_thickness=2)
+              + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
+                        Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000)
+              + section("Boundary condition 1", Type="symmetry", Region="z < 1e-9", Components="z")
+              + section("Boundary condition 2", Type="symmetry", Region="x < 1e-9", Components="x")
+              + section("Boundary condition 3", Type="symmetry", Region="y < 1e-9", Components="y")
+              + section("Boundary condition 4", Type="velocity", Region="z > 2e-3 - 1e-9", Components="z",
+                        Value="0, 0, 0.25", Time_function="ramp(10e-6)")
+              + section("Time", End_time="80e-6"))
+    for name, text, facets in (("wedge_bar", bar, 4), ("wedge_through_thickness", z_pull, 8)):
+        out, err, code = run(plydem, text + section("Mesh", Cell_type="wedge")
+                             + section("Output", Write_VTU="false", History_interval="1e-7"), work, name)
+        check(code == 0, f"{name}: exit code {code} {err[-300:]}")
+        s = summary(work, name)
+        c = s["cracks"][0]
+        given = c["crack_release"] - c["crack_insertion"]
+        check(c["cracked_facets"] == facets and abs(c["crack_area"] - 1e-6) < 1e-12 and s["fragments"] == 2,
+              f"{name}: {c['cracked_facets']} facets of one 1 mm^2 section cracked, {s['fragments']} fragments")
+        check(abs(given / (G_Ic * 1e-6) - 1) < 0.01,
+              f"{name}: energy given {given * 1e6:.3f} uJ = G_Ic x 1 mm^2 ({100 * (given / (G_Ic * 1e-6) - 1):+.2f} %, limit 1 %)")
+        check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
+
+
 tension("tension_2x2", 2, 2)
 tension("tension_4x4", 4, 4)
+wedges()
 threads_and_restart()
 laminate_tension()
 three_point_bending()
