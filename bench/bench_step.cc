@@ -128,7 +128,7 @@ main(int argc, char **argv)
       for (const unsigned int a : face_vertices(8, face))
         at_y = at_y && std::abs(m.vertices[3 * m.cell_vertices[a] + 1] - 1e-3) < 1e-12;
       if (at_y)
-        f = {0, 0, face, CrackKind::matrix, {{0, 1e6, 0}}, 1, 1e-6};
+        f = {0, 0, face, CrackKind::matrix, 1e-6};
     }
     const auto t0 = std::chrono::steady_clock::now();
     const auto step = [](const Model &mm) { return 0.9 * mm.stable_step.combined; };

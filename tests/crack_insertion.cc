@@ -35,36 +35,6 @@ scene_text(const std::string &cell)
          " set Velocity y = 0.5 + 300 * (x - 0.01)\n set Velocity z = 20 * sin(pi * x / 0.02)\nend\n";
 }
 
-struct Moments
-{
-  double mass = 0, kinetic = 0;
-  std::array<double, 3> momentum{}, angular{};
-};
-
-Moments
-moments(const Model &m, const State &s)
-{
-  Moments r;
-  for (unsigned int n = 0; n < m.n_nodes; ++n)
-  {
-    const double mi = m.mass[n];
-    const double *v = &s.v[3 * n];
-    double x[3];
-    for (unsigned int d = 0; d < 3; ++d)
-      x[d] = m.X[3 * n + d] + s.u[3 * n + d];
-    r.mass += mi;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      r.momentum[d] += mi * v[d];
-      r.kinetic += 0.5 * mi * v[d] * v[d];
-    }
-    r.angular[0] += mi * (x[1] * v[2] - x[2] * v[1]);
-    r.angular[1] += mi * (x[2] * v[0] - x[0] * v[2]);
-    r.angular[2] += mi * (x[0] * v[1] - x[1] * v[0]);
-  }
-  return r;
-}
-
 double
 norm(const std::array<double, 3> &a)
 {
@@ -92,7 +62,7 @@ plane_facets(const Model &model, const unsigned int ply, const unsigned int axis
       for (const unsigned int a : face_vertices(vpc, f))
         on = on && std::abs(m.vertices[3 * m.cell_vertices[c * vpc + a] + axis] - value) < 1e-12;
       if (on)
-        result.push_back({ply, c, f, kind, {{1e6, 2e6, 0}}, 1, 0});
+        result.push_back({ply, c, f, kind, 0});
     }
   }
   return result;

@@ -84,6 +84,17 @@ def base(length_x, length_y, layup, thickness, nx, ny, nz, end_time, extra=""):
             + section("Time", End_time=end_time) + extra)
 
 
+def symmetric_pull(axis, length):
+    """Symmetry on the planes x = 0, y = 0 and z = 0, and the face @p axis = @p length
+    pulled along @p axis at 0.25 m/s, reached over 10 us."""
+    value = ", ".join("0.25" if a == axis else "0" for a in "xyz")
+    return (section("Boundary condition 1", Type="symmetry", Region="x < 1e-9", Components="x")
+            + section("Boundary condition 2", Type="symmetry", Region="y < 1e-9", Components="y")
+            + section("Boundary condition 3", Type="symmetry", Region="z < 1e-9", Components="z")
+            + section("Boundary condition 4", Type="velocity", Region=f"{axis} > {length} - 1e-9",
+                      Components=axis, Value=value, Time_function="ramp(10e-6)"))
+
+
 def shear():
     """In-plane shear of a 0-degree ply: the section y = 0.5 mm (a matrix facet plane)
     cracks in mode II at S12 and gives G_IIc per unit area."""
@@ -217,18 +228,8 @@ def laminate_tension():
     eps = Yt / (Q22 + Q12 * ey)                       # sigma_xx(90) = Yt
     N_half = ((Q11 + Q22) * eps + 2 * Q12 * ey * eps) * 0.25e-3  # N_x of the half: 2 plies
     P = N_half * 1e-3  # over the 1 mm width
-    text = (section("Laminate", Length_x="2e-3", Length_y="1e-3", Layup="90/0", Ply_thickness="0.25e-3",
-                    Material="T300/976")
-            + section("Mesh", Cells_in_x=4, Cells_in_y=2, Cells_per_ply_thickness=1)
-            + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
-                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000)
-            + section("Boundary condition 1", Type="symmetry", Region="x < 1e-9", Components="x")
-            + section("Boundary condition 2", Type="symmetry", Region="y < 1e-9", Components="y")
-            + section("Boundary condition 3", Type="symmetry", Region="z < 1e-9", Components="z")
-            + section("Boundary condition 4", Type="velocity", Region="x > 2e-3 - 1e-9", Components="x",
-                      Value="0.25, 0, 0", Time_function="ramp(10e-6)")
-            + section("Time", End_time="45e-6")
-            + section("Output", Write_VTU="false", History_interval=0))
+    text = base("2e-3", "1e-3", "90/0", "0.25e-3", 4, 2, 1, "45e-6",
+                symmetric_pull("x", 2e-3) + section("Output", Write_VTU="false", History_interval=0))
     out, err, code = run(plydem, text, work, name)
     check(code == 0, f"{name}: exit code {code} {err[-300:]}")
     h, s = history(work, name), summary(work, name)
@@ -289,17 +290,7 @@ def wedges():
     0-degree block pulled through its thickness (horizontal triangular facets, a matrix
     crack between the cell layers of the ply): one section cracks, the bar gives G_Ic x
     area (within 1 %), two fragments."""
-    z_pull = (section("Laminate", Length_x="1e-3", Length_y="1e-3", Layup="0", Ply_thickness="2e-3",
-                      Material="T300/976")
-              + section("Mesh", Cells_in_x=2, Cells_in_y=2, Cells_per_ply_thickness=2)
-              + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
-                        Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000)
-              + section("Boundary condition 1", Type="symmetry", Region="z < 1e-9", Components="z")
-              + section("Boundary condition 2", Type="symmetry", Region="x < 1e-9", Components="x")
-              + section("Boundary condition 3", Type="symmetry", Region="y < 1e-9", Components="y")
-              + section("Boundary condition 4", Type="velocity", Region="z > 2e-3 - 1e-9", Components="z",
-                        Value="0, 0, 0.25", Time_function="ramp(10e-6)")
-              + section("Time", End_time="80e-6"))
+    z_pull = base("1e-3", "1e-3", "0", "2e-3", 2, 2, 2, "80e-6", symmetric_pull("z", 2e-3))
     for name, text, facets in (("wedge_bar", bar, 4), ("wedge_through_thickness", z_pull, 8)):
         out, err, code = run(plydem, text + section("Mesh", Cell_type="wedge")
                              + section("Output", Write_VTU="false", History_interval="1e-7"), work, name)

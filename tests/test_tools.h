@@ -5,6 +5,7 @@
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -76,6 +77,38 @@ read_text(const char *path)
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// What a free body keeps: total mass, kinetic energy, linear and angular momentum
+/// (about the origin, current positions) of a model's nodes.
+struct Moments
+{
+  double mass = 0, kinetic = 0;
+  std::array<double, 3> momentum{}, angular{};
+};
+
+inline Moments
+moments(const Model &m, const State &s)
+{
+  Moments r;
+  for (unsigned int n = 0; n < m.n_nodes; ++n)
+  {
+    const double mi = m.mass[n];
+    const double *v = &s.v[3 * n];
+    double x[3];
+    for (unsigned int d = 0; d < 3; ++d)
+      x[d] = m.X[3 * n + d] + s.u[3 * n + d];
+    r.mass += mi;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      r.momentum[d] += mi * v[d];
+      r.kinetic += 0.5 * mi * v[d] * v[d];
+    }
+    r.angular[0] += mi * (x[1] * v[2] - x[2] * v[1]);
+    r.angular[1] += mi * (x[2] * v[0] - x[0] * v[2]);
+    r.angular[2] += mi * (x[0] * v[1] - x[1] * v[0]);
+  }
+  return r;
 }
 
 /// Node's reference position.

@@ -275,18 +275,23 @@ Run::insert_cracks()
   const std::vector<CrackedFacet> found = cracks->check(*model, state);
   if (!found.empty())
   {
+    // The step rule of the run's start (choose_time_step); a fixed step the crack faces
+    // have made unstable ends the run as a numerical failure, not as bad input.
     const auto time_step = [this](const Model &m)
     {
-      const double stable = scene.time.automatic_step ? scene.time.safety_factor * m.stable_step.combined
-                                                      : m.stable_step.combined;
-      if (!scene.time.automatic_step && scene.time.fixed_step > stable)
+      try
+      {
+        return std::min(state.dt, choose_time_step(m));
+      }
+      catch (InputError &e)
+      {
         throw NumericalFailure("the crack faces inserted at t = " + format_number(state.time) +
-                               " s lower the stable time step to " + format_number(stable) +
-                               " s (limited by " + m.stable_step.limited_by +
-                               "), below 'Time / Time step' = " +
+                               " s lower the stable time step to " +
+                               format_number(m.stable_step.combined) + " s (limited by " +
+                               m.stable_step.limited_by + "), below 'Time / Time step' = " +
                                format_number(scene.time.fixed_step) +
                                " s; use the automatic step (0) or lower 'Fracture / Penalty factor'");
-      return std::min(state.dt, scene.time.automatic_step ? stable : scene.time.fixed_step);
+      }
     };
     std::unique_ptr<Model> rebuilt = cracks->insert(*model, state, found, time_step);
     if (!rebuilt)

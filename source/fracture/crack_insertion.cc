@@ -34,49 +34,63 @@ struct Facet
   double area;
 };
 
+/// Face @p f of cell @p c of @p m in the reference configuration: its unit normal out of
+/// the cell (towards the cell on its other side), area and centre.
+struct FaceGeometry
+{
+  Vec3 normal, centre;
+  double area;
+};
+
+FaceGeometry
+face_geometry(const PlyMesh &m, const unsigned int c, const unsigned int f)
+{
+  const unsigned int vpc = m.vertices_per_cell;
+  const auto X = [&](unsigned int a) { return &m.vertices[3 * std::size_t(m.cell_vertices[std::size_t(c) * vpc + a])]; };
+  const auto local = face_vertices(vpc, f);
+  const double *x0 = X(local[0]), *x1 = X(local[1]), *x2 = X(local[2]), *x3 = X(local.back());
+  // Twice the area vector: (x3 - x0) x (x2 - x1) on a quadrilateral (lexicographic
+  // corners), (x1 - x0) x (x2 - x0) on a triangle.
+  Vec3 p, q, cell_centre{};
+  FaceGeometry g{};
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    p[d] = local.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
+    q[d] = local.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
+  }
+  g.normal = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
+  const double twice = std::sqrt(g.normal[0] * g.normal[0] + g.normal[1] * g.normal[1] +
+                                 g.normal[2] * g.normal[2]);
+  for (const unsigned int a : local)
+    for (unsigned int d = 0; d < 3; ++d)
+      g.centre[d] += X(a)[d] / local.size();
+  for (unsigned int a = 0; a < vpc; ++a)
+    for (unsigned int d = 0; d < 3; ++d)
+      cell_centre[d] += X(a)[d] / vpc;
+  double out = 0;
+  for (unsigned int d = 0; d < 3; ++d)
+    out += g.normal[d] * (g.centre[d] - cell_centre[d]);
+  for (auto &x : g.normal)
+    x *= (out < 0 ? -1 : 1) / twice;
+  g.area = 0.5 * twice;
+  return g;
+}
+
 /**
- * The facet between face @p fa of cell @p ca and cell @p cb of mesh @p m: its unit
- * normal from cell a to cell b, its area and its kind for a ply with fibres along
- * @p fibre; false when it is neither parallel nor normal to the fibres.
+ * The facet between face @p fa of cell @p ca and cell @p cb of mesh @p m, of a ply with
+ * fibres along @p fibre; false when it is neither parallel nor normal to the fibres.
  */
 bool
 classify_facet(const PlyMesh &m, const Vec3 &fibre, const unsigned int ca, const unsigned int fa,
                const unsigned int cb, Facet &facet)
 {
-  const unsigned int vpc = m.vertices_per_cell;
-  const auto X = [&](unsigned int v) { return &m.vertices[3 * std::size_t(v)]; };
-  std::vector<unsigned int> corners;
-  for (const unsigned int v : face_vertices(vpc, fa))
-    corners.push_back(m.cell_vertices[std::size_t(ca) * vpc + v]);
-  const double *x0 = X(corners[0]), *x1 = X(corners[1]), *x2 = X(corners[2]),
-               *x3 = X(corners.back());
-  // Twice the area vector: (x3 - x0) x (x2 - x1) on a quadrilateral (lexicographic
-  // corners), (x1 - x0) x (x2 - x0) on a triangle.
-  Vec3 p, q;
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    p[d] = corners.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
-    q[d] = corners.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
-  }
-  Vec3 n = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
-  const double twice = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  for (auto &x : n)
-    x /= twice;
+  const FaceGeometry g = face_geometry(m, ca, fa);
+  const Vec3 &n = g.normal;
   const double along = std::abs(n[0] * fibre[0] + n[1] * fibre[1] + n[2] * fibre[2]);
   const bool matrix = along <= facet_angle_tolerance;
   if (!matrix && along < std::cos(std::asin(facet_angle_tolerance)))
     return false;
-  // Orient n from cell a to cell b.
-  Vec3 ab{};
-  for (unsigned int v = 0; v < vpc; ++v)
-    for (unsigned int d = 0; d < 3; ++d)
-      ab[d] += (X(m.cell_vertices[std::size_t(cb) * vpc + v])[d] -
-                X(m.cell_vertices[std::size_t(ca) * vpc + v])[d]) /
-               vpc;
-  if (n[0] * ab[0] + n[1] * ab[1] + n[2] * ab[2] < 0)
-    for (auto &x : n)
-      x = -x;
-  facet = {ca, fa, cb, matrix ? CrackKind::matrix : CrackKind::fibre, n, 0.5 * twice};
+  facet = {ca, fa, cb, matrix ? CrackKind::matrix : CrackKind::fibre, n, g.area};
   return true;
 }
 
@@ -92,8 +106,8 @@ traction_of(const std::array<double, 6> &s, const Vec3 &n)
 struct CrackInsertion::PlyFacets
 {
   std::vector<Facet> facets;
-  /// The facets of each cell (indices into facets).
-  std::vector<std::vector<unsigned int>> of_cell;
+  /// Per cell: it has a facet that may crack (the Hoffman gate skips the others).
+  std::vector<char> has_facet;
   /// Per cell geometry: the volume means of the shape-function gradients, [g][a][j].
   std::vector<double> mean_gradient;
 };
@@ -206,7 +220,7 @@ CrackInsertion::ply_facets(const Model &model, const Ply &ply)
   const PlyMesh &m = ply.mesh;
   const unsigned int vpc = m.vertices_per_cell, nf = vpc == 8 ? 6 : 5;
   const Vec3 fibre = {{std::cos(ply.angle), std::sin(ply.angle), 0}};
-  pf->of_cell.resize(m.n_cells());
+  pf->has_facet.assign(m.n_cells(), 0);
   // Every face by its sorted vertices; equal neighbours in the sorted list are the two
   // sides of an interior face (a face whose vertices a crack has doubled has none).
   struct Side
@@ -244,10 +258,8 @@ CrackInsertion::ply_facets(const Model &model, const Ply &ply)
     Facet facet;
     if (!classify_facet(m, fibre, a.cell, a.face, b.cell, facet))
       continue;
-    const unsigned int id = pf->facets.size();
     pf->facets.push_back(facet);
-    pf->of_cell[a.cell].push_back(id);
-    pf->of_cell[b.cell].push_back(id);
+    pf->has_facet[a.cell] = pf->has_facet[b.cell] = 1;
   }
   pf->mean_gradient = mean_gradients(ply.block);
   return pf;
@@ -307,7 +319,7 @@ CrackInsertion::check(const Model &model, State &state)
     std::vector<char> candidate(b.n_cells, spec.imminence > 0 ? 0 : 1);
     if (spec.imminence > 0)
       for (unsigned int c = 0; c < b.n_cells; ++c)
-        for (unsigned int q = 0; q < b.n_qp && !candidate[c] && !pf.of_cell[c].empty(); ++q)
+        for (unsigned int q = 0; q < b.n_qp && !candidate[c] && pf.has_facet[c]; ++q)
         {
           std::array<double, 6> strain, stress;
           point_strain_stress(b, plastic, c, q, state.u.data(), strain, stress);
@@ -342,7 +354,7 @@ CrackInsertion::check(const Model &model, State &state)
       // A stress held at the strength by plasticity sits there to the return mapping's
       // tolerance.
       if (crit >= 1 - 1e-9)
-        result.push_back({ply->index, f.cell_a, f.face_a, f.kind, t, crit, f.area});
+        result.push_back({ply->index, f.cell_a, f.face_a, f.kind, f.area});
       else
         largest = std::max(largest, crit);
     }
@@ -365,37 +377,6 @@ crack_set_of(Topology &topology, const unsigned int ply, const CrackKind kind,
       return s;
   topology.cracks.push_back({ply, kind, corners, {}});
   return topology.cracks.back();
-}
-
-/// The unit normal of face @p f of @p cell (reference configuration), from the cell
-/// towards the face, and the face's area.
-std::pair<Vec3, double>
-face_normal(const Model &model, const Ply &ply, const unsigned int cell, const unsigned int f)
-{
-  const ElementBlock &b = ply.block;
-  const auto local = face_vertices(b.nodes_per_cell, f);
-  const auto X = [&](unsigned int a) { return &model.X[3 * std::size_t(b.cell_nodes[std::size_t(cell) * b.nodes_per_cell + a])]; };
-  const double *x0 = X(local[0]), *x1 = X(local[1]), *x2 = X(local[2]), *x3 = X(local.back());
-  Vec3 p, q, centre{}, mid{};
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    p[d] = local.size() == 4 ? x3[d] - x0[d] : x1[d] - x0[d];
-    q[d] = local.size() == 4 ? x2[d] - x1[d] : x2[d] - x0[d];
-  }
-  Vec3 n = {{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]}};
-  const double twice = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  for (unsigned int a = 0; a < b.nodes_per_cell; ++a)
-    for (unsigned int d = 0; d < 3; ++d)
-      centre[d] += X(a)[d] / b.nodes_per_cell;
-  for (const unsigned int a : local)
-    for (unsigned int d = 0; d < 3; ++d)
-      mid[d] += X(a)[d] / local.size();
-  double out = 0;
-  for (unsigned int d = 0; d < 3; ++d)
-    out += n[d] * (mid[d] - centre[d]);
-  for (auto &x : n)
-    x *= (out < 0 ? -1 : 1) / twice;
-  return {n, 0.5 * twice};
 }
 
 /**
@@ -435,7 +416,8 @@ start_crack_points(const Model &model, State &state, const unsigned int ply, Cra
       const auto sb = mean_cell_stress(p.block, gradients, plastic, fp.cell_b, state.u.data());
       for (unsigned int i = 0; i < 6; ++i)
         sigma[i] = 0.5 * (sa[i] + sb[i]);
-      const auto [normal, area] = face_normal(model, p, fp.cell_a, fp.face_a);
+      const FaceGeometry face = face_geometry(p.mesh, fp.cell_a, fp.face_a);
+      const Vec3 &normal = face.normal;
       const Vec3 t = traction_of(sigma, normal);
       const double index = facet_index(strength, t.data(), normal.data());
       const double scale = index > 1 ? 1 / std::sqrt(index) : 1.0;
@@ -477,12 +459,7 @@ start_crack_points(const Model &model, State &state, const unsigned int ply, Cra
         const double tt2 = scale * scale * (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]) - tn * tn;
         record.first_time = state.time;
         record.first_traction = {{tn, std::sqrt(std::max(0.0, tt2))}};
-        Vec3 x{};
-        for (const unsigned int a : face_vertices(p.block.nodes_per_cell, fp.face_a))
-          for (unsigned int d = 0; d < 3; ++d)
-            x[d] += model.X[3 * std::size_t(p.block.cell_nodes[std::size_t(fp.cell_a) * p.block.nodes_per_cell + a]) + d] /
-                    corners;
-        record.first_position = x;
+        record.first_position = face.centre;
       }
     }
   }

@@ -27,14 +27,13 @@ class Model;
 class Ply;
 struct HoffmanModel;
 
-/// A facet that has reached its strength.
+/// A facet that has reached its strength (insert() starts its faces at the traction
+/// they carry when it inserts them).
 struct CrackedFacet
 {
   unsigned int ply = 0, cell = 0, face = 0;
   CrackKind kind = CrackKind::matrix;
-  std::array<double, 3> traction{}; ///< sigma . n on side a (global), Pa
-  double index = 0;                 ///< the facet criterion, >= 1
-  double area = 0;                  ///< m^2
+  double area = 0; ///< m^2
 };
 
 class CrackInsertion
