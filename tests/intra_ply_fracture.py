@@ -201,6 +201,14 @@ def threads_and_restart():
     check(code == 0 and len(a) == len(b) and same_crack and worst < 1e-9,
           f"2 threads: the same cracks at the same rows, histories within {worst:.1e} of each "
           f"column's largest value (limit 1e-9, the file's 10 digits)")
+    # A check interval of a million steps (the whole run): the schedule still finds the
+    # crack on time, from the growth of the most loaded facet.
+    out, err, code = run(plydem, bar + section("Fracture", Check_interval=1000000)
+                         + section("Output", Write_VTU="false"), work, "long_interval")
+    c = summary(work, "long_interval")["cracks"][0]
+    check(code == 0 and c["cracked_facets"] == 4 and c["largest_overshoot"] < 1e-2,
+          f"checked at most every 10^6 steps: {c['cracked_facets']} facets cracked, largest overshoot "
+          f"{c['largest_overshoot']:.1e} (limit 1e-2)")
     name = "restart"
     text = bar + section("Output", Write_VTU="false", History_interval="0", Checkpoint_interval="50e-6") \
         + section("Time", Threads=1)

@@ -274,28 +274,41 @@ CrackInsertion::due(const State &state) const
 namespace
 {
 /**
- * The step of the next check: sqrt(index) of the most loaded facet grows about
- * linearly with the load, so from its rate since the last check the step at which it
- * would reach 1 is estimated, and the next check comes at half the way there (at least
- * the next step, at most `Check interval` steps on). A facet then passes its strength by
- * about half a check's load increase at most, however long the interval.
+ * The step of the next check: from how sqrt(index) of the most loaded facet has grown
+ * over the last checks (its rate and, over three checks, the change of the rate, which
+ * a load that speeds up has) the step at which it would reach 1 is estimated, and the
+ * next check comes at half the way there; never more than twice the last interval
+ * later (so the estimate is renewed as the load changes), at least the next step and at
+ * most `Check interval` steps on. A facet then passes its strength by about half a
+ * check's load increase at most, however long the interval.
  */
 void
 schedule_next_check(State &state, const double root, const unsigned int interval)
 {
   auto &c = state.crack_check;
-  unsigned long wait = interval;
-  if (c.last_root < 0)
-    wait = 1; // a rate needs two checks
-  else if (root > c.last_root && state.n_steps > c.last_step)
+  const double since = double(state.n_steps - c.last_step);
+  double wait = 1; // a rate needs two checks
+  double rate = -1;
+  if (c.last_root >= 0 && since > 0)
   {
-    const double rate = (root - c.last_root) / double(state.n_steps - c.last_step);
-    const double to_failure = (1 - root) / rate;
-    wait = static_cast<unsigned long>(std::clamp(0.5 * to_failure, 1.0, double(interval)));
+    rate = (root - c.last_root) / since;
+    wait = std::min(double(interval), 2 * since);
+    if (rate > 0)
+    {
+      double to_failure = (1 - root) / rate;
+      if (c.last_rate > 0 && rate > c.last_rate)
+      {
+        // Constant acceleration a: root + rate s + a s^2 / 2 = 1.
+        const double a = (rate - c.last_rate) / since;
+        to_failure = (std::sqrt(rate * rate + 2 * a * (1 - root)) - rate) / a;
+      }
+      wait = std::min(wait, 0.5 * to_failure);
+    }
   }
+  c.last_rate = rate;
   c.last_root = root;
   c.last_step = state.n_steps;
-  c.next_step = state.n_steps + wait;
+  c.next_step = state.n_steps + static_cast<unsigned long>(std::max(1.0, wait));
 }
 } // namespace
 
@@ -537,7 +550,7 @@ CrackInsertion::insert(const Model &model_in, State &state, const std::vector<Cr
     return current;
   working.dt = time_step(*current);
   // The load runs ahead of a new crack: check again at the next step.
-  working.crack_check.last_root = -1;
+  working.crack_check.last_root = working.crack_check.last_rate = -1;
   working.crack_check.next_step = working.n_steps + 1;
   state = std::move(working);
   // Only the cracked plies' facets change (cells keep their numbers elsewhere).

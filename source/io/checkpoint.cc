@@ -424,7 +424,8 @@ write_state(File &file, const State &s)
   file.put("/state/cracks", cracks);
   file.put("/state/crack_check",
            std::vector<double>{double(s.crack_check.next_step), double(s.crack_check.last_step),
-                               s.crack_check.last_root, double(s.crack_check.debonded),
+                               s.crack_check.last_root, s.crack_check.last_rate,
+                               double(s.crack_check.debonded),
                                double(s.fragments.count), s.fragments.largest_mass,
                                s.fragments.total_mass});
   file.put("/state/u", s.u);
@@ -488,16 +489,18 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   const auto cracks = file.get<double>("/state/cracks");
   const auto check = file.get<double>("/state/crack_check");
   const auto count = [](double x) { return x >= 0 && x < 1e18; };
-  if (check.size() != 7 || !count(check[0]) || !count(check[1]) || !std::isfinite(check[2]) ||
-      !count(check[3]) || !count(check[4]) || !std::isfinite(check[5]) || !std::isfinite(check[6]))
+  if (check.size() != 8 || !count(check[0]) || !count(check[1]) || !std::isfinite(check[2]) ||
+      !std::isfinite(check[3]) || !count(check[4]) || !count(check[5]) || !std::isfinite(check[6]) ||
+      !std::isfinite(check[7]))
     file.fail("bad crack check in");
   s.crack_check.next_step = static_cast<unsigned long>(check[0]);
   s.crack_check.last_step = static_cast<unsigned long>(check[1]);
   s.crack_check.last_root = check[2];
-  s.crack_check.debonded = static_cast<unsigned long>(check[3]);
-  s.fragments.count = static_cast<unsigned int>(check[4]);
-  s.fragments.largest_mass = check[5];
-  s.fragments.total_mass = check[6];
+  s.crack_check.last_rate = check[3];
+  s.crack_check.debonded = static_cast<unsigned long>(check[4]);
+  s.fragments.count = static_cast<unsigned int>(check[5]);
+  s.fragments.largest_mass = check[6];
+  s.fragments.total_mass = check[7];
   constexpr unsigned int nc = CrackRecord::n_fields;
   if (!cracks.empty() && cracks.size() != nc * n_plies)
     file.fail("bad crack records in");

@@ -144,11 +144,12 @@ struct State
   /// Pieces that hang together, as of the last crack check (count 0: not counted).
   Fragments fragments;
   /// When the next crack check is due (fracture/crack_insertion.h): its step, and the
-  /// step and the largest sqrt(facet index) of the last check (-1: none yet).
+  /// step, the largest sqrt(facet index) and its rate per step of the last check (-1:
+  /// none yet).
   struct CrackCheck
   {
     unsigned long next_step = 0, last_step = 0;
-    double last_root = -1;
+    double last_root = -1, last_rate = -1;
     /// Debonded interface points when the fragments were last counted.
     unsigned long debonded = 0;
   } crack_check;
