@@ -72,3 +72,6 @@ add_test(NAME intra_ply_fracture COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_S
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/intra_ply_fracture)
 plydem_test(crack_insertion)
 plydem_test(crack_imminence)
+# The rigid impactor: contact geometry, momentum exchanged to round-off, crack faces as
+# contact surfaces (seconds).
+plydem_test(impactor_contact)

@@ -99,6 +99,36 @@ report_fracture(const Scene &scene, const Model &model, std::ostream &out)
     }
   }
 }
+/// The impactor: its shape, energy and contact, and for a hemisphere what Hertz's
+/// elastic half-space predicts (an isotropic estimate from the top ply's E3 and nu23).
+void
+report_impactor(const Model &model, std::ostream &out)
+{
+  const ImpactorContact &c = *model.impactor;
+  const ImpactorSpec &s = c.spec;
+  const char *names[] = {"none", "hemisphere", "flat", "cylinder"};
+  double k_min = 1e300, k_max = 0;
+  for (const double k : c.stiffness)
+    k_min = std::min(k_min, k), k_max = std::max(k_max, k);
+  out << "  impactor         " << names[static_cast<int>(s.shape)] << ", radius " << s.radius
+      << " m, mass " << s.mass << " kg at " << s.velocity << " m/s: " << 0.5 * s.mass * s.velocity * s.velocity
+      << " J; " << c.nodes.size() << " nodes on outer faces it may touch (k A " << k_min << " to "
+      << k_max << " N/m)\n";
+  if (s.shape != ImpactorSpec::Shape::hemisphere || s.velocity <= 0)
+    return;
+  const Ply &top = *model.plies.back();
+  const double E = top.material.E3, nu = top.material.nu23;
+  const double E_star = E / (1 - nu * nu), sqrt_R = std::sqrt(s.radius);
+  // Hertz: F = 4/3 E* sqrt(R) d^3/2; the energy M v^2 / 2 = 8/15 E* sqrt(R) d_m^5/2.
+  const double energy = 0.5 * s.mass * s.velocity * s.velocity;
+  const double d_m = std::pow(15 * energy / (8 * E_star * sqrt_R), 0.4);
+  const double F_m = 4.0 / 3 * E_star * sqrt_R * std::pow(d_m, 1.5);
+  const double a_m = std::sqrt(s.radius * d_m);
+  out << "    Hertz estimate (isotropic, E3 " << E << " Pa, nu23 " << nu << "): peak force " << F_m
+      << " N, approach " << d_m << " m, contact radius " << a_m << " m ("
+      << a_m / smallest_cell_size(top) << " of the top ply's smallest cell), contact time "
+      << 2.9432 * d_m / s.velocity << " s\n";
+}
 } // namespace
 
 void
@@ -141,6 +171,8 @@ check_scene(const Scene &scene, std::ostream &out)
         << "\n";
     report_fracture(scene, model, out);
   }
+  if (model.impactor)
+    report_impactor(model, out);
   out << "  constrained dofs " << model.constraints.size() << "\n"
       << "  loads            " << model.loads.size() << "\n"
       << "  stable step      " << model.stable_step.combined << " s (elements "

@@ -5,6 +5,7 @@
 #include <hdf5.h>
 #include <hdf5_hl.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -23,7 +24,7 @@ namespace plydem
 namespace
 {
 constexpr unsigned int user_block = 512;
-constexpr const char *magic = "plydem checkpoint, format 2";
+constexpr const char *magic = "plydem checkpoint, format 3";
 
 // The point history is written field by field; a new field must be added here too.
 static_assert(sizeof(CohesiveState) == 96,
@@ -154,8 +155,10 @@ energies_of(const Energies &e)
 {
   return {e.kinetic, e.strain,          e.interface, e.external_work, e.reaction_work, e.damping,
           e.initial_kinetic, e.plastic, e.fracture,  e.friction,      e.largest,
-          e.crack_fracture, e.crack_insertion};
+          e.crack_fracture, e.crack_insertion, e.impactor_kinetic, e.contact};
 }
+
+constexpr std::size_t n_energies = 15;
 
 Energies
 energies_from(const std::vector<double> &v)
@@ -163,8 +166,9 @@ energies_from(const std::vector<double> &v)
   Energies e;
   double *f[] = {&e.kinetic, &e.strain,          &e.interface, &e.external_work, &e.reaction_work,
                  &e.damping, &e.initial_kinetic, &e.plastic,   &e.fracture,      &e.friction,
-                 &e.largest, &e.crack_fracture, &e.crack_insertion};
-  for (std::size_t i = 0; i < 13; ++i)
+                 &e.largest, &e.crack_fracture, &e.crack_insertion, &e.impactor_kinetic,
+                 &e.contact};
+  for (std::size_t i = 0; i < n_energies; ++i)
     *f[i] = v.at(i);
   return e;
 }
@@ -431,6 +435,11 @@ write_state(File &file, const State &s)
   file.put("/state/u", s.u);
   file.put("/state/v", s.v);
   file.put("/state/energies", energies_of(s.energies));
+  const ImpactorState &im = s.impactor;
+  file.put("/state/impactor",
+           std::vector<double>{im.displacement, im.velocity, im.force, double(im.contact_nodes),
+                               im.peak_force, im.peak_time, im.first_contact, im.last_contact,
+                               im.lowest});
   std::vector<double> forces(s.applied_force.begin(), s.applied_force.end());
   forces.insert(forces.end(), s.reaction_force.begin(), s.reaction_force.end());
   for (const auto &r : s.condition_reaction)
@@ -524,9 +533,16 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   s.u = file.get<double>("/state/u");
   s.v = file.get<double>("/state/v");
   const auto e = file.get<double>("/state/energies");
-  if (e.size() != 13)
+  if (e.size() != n_energies)
     file.fail("bad energies in");
   s.energies = energies_from(e);
+  const auto im = file.get<double>("/state/impactor");
+  if (im.size() != ImpactorState::n_fields ||
+      !std::all_of(im.begin(), im.end(), [](const double x) { return std::isfinite(x); }) ||
+      !(im[3] >= 0 && im[3] < 4e9))
+    file.fail("bad impactor state in");
+  s.impactor = {im[0], im[1], im[2], static_cast<unsigned int>(im[3]), im[4], im[5], im[6], im[7],
+                im[8]};
   const auto forces = file.get<double>("/state/forces");
   if (forces.size() < 6 || forces.size() % 3 != 0)
     file.fail("bad forces in");

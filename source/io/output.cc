@@ -1,4 +1,5 @@
 #include <plydem/io/atomic_file.h>
+#include <plydem/io/impactor_vtu.h>
 #include <plydem/io/output.h>
 #include <plydem/solver/explicit_solver.h>
 
@@ -91,7 +92,7 @@ OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
       continue;
     const std::string base = name.substr(0, at);
     const bool ours = base.rfind("ply", 0) == 0 || base.rfind("interfaces", 0) == 0 ||
-                      base.rfind("cracks", 0) == 0 ||
+                      base.rfind("cracks", 0) == 0 || base.rfind("impactor", 0) == 0 ||
                       base == "summary.json" || base == "checkpoint.h5";
     const long pid = std::stol(name.substr(at + 4, 9));
     if (ours && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
@@ -145,6 +146,19 @@ OutputWriter::write_frame(const Model &model, State &state, const std::string &t
     record(records.crack_records, name);
     AtomicFile pvd(directory + "/cracks.pvd");
     dealii::DataOutBase::write_pvd_record(pvd.stream(), records.crack_records);
+    pvd.commit();
+  }
+  // The impactor, frame by frame beside the plies (its records are the plies' times).
+  if (model.impactor)
+  {
+    const std::string name = "impactor_" + tag + ".vtu";
+    write_impactor_vtu(directory + "/" + name, model.impactor->spec,
+                       model.impactor->tip_z0 + state.impactor.displacement, state.impactor.force);
+    std::vector<std::pair<double, std::string>> list;
+    for (const auto &r : records.ply_records)
+      list.emplace_back(r.first, "impactor_" + r.second.substr(6, r.second.size() - 11) + ".vtu");
+    AtomicFile pvd(directory + "/impactor.pvd");
+    dealii::DataOutBase::write_pvd_record(pvd.stream(), list);
     pvd.commit();
   }
   if (tag_in.empty())
@@ -534,6 +548,9 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
             << "_crack_opening,ply" << p + 1 << "_crack_closure";
     out << ",rebuilds,cells,nodes,fragments,largest_fragment_mass,fragment_mass";
   }
+  if (model.impactor)
+    out << ",impactor_kinetic,contact_energy,impactor_force,impactor_displacement,"
+           "impactor_velocity,contact_nodes";
   for (const auto &p : model.probes)
     out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
   out << '\n';
@@ -598,12 +615,48 @@ HistoryWriter::write_row(const Model &model, State &s)
         << s.fragments.count << ',' << s.fragments.largest_mass << ',' << s.fragments.total_mass;
   }
   // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
+  const double back = s.n_steps > 0 ? s.dt_previous : 0.0;
+  if (model.impactor)
+  {
+    // z and v at t^n: v^n = v^{n+1/2} - dt/2 a^n.
+    const ImpactorState &im = s.impactor;
+    const double a = im.force / model.impactor->spec.mass;
+    out << ',' << e.impactor_kinetic << ',' << e.contact << ',' << im.force << ','
+        << im.displacement - back * im.velocity << ',' << im.velocity - 0.5 * back * a << ','
+        << im.contact_nodes;
+  }
   for (const auto &p : model.probes)
     for (unsigned int d = 0; d < 3; ++d)
       out << ',' << s.u[3 * p.node + d] - (s.n_steps > 0 ? s.dt_previous * s.v[3 * p.node + d] : 0.0);
   out << '\n';
   write_text(out.str(), s);
 }
+
+namespace
+{
+/// The impact as a drop-weight test reports it: peak force, contact time, travel,
+/// rebound and the energy the laminate kept.
+template <typename Num>
+void
+write_impactor_summary(std::ostream &out, const Model &model, const State &s, const Num &num)
+{
+  const ImpactorState &im = s.impactor;
+  const ImpactorSpec &spec = model.impactor->spec;
+  const double v0 = spec.velocity, e0 = 0.5 * spec.mass * v0 * v0;
+  const double e_now = 0.5 * spec.mass * im.velocity * im.velocity;
+  // Separated: the last contact lies before the end and the striker moves up.
+  const bool separated = im.last_contact >= 0 && im.last_contact < s.energy_time && im.velocity > 0;
+  out << "  \"impactor\": {\"impact_velocity\": " << num(v0)
+      << ", \"impact_energy\": " << num(e0) << ", \"peak_force\": " << num(im.peak_force)
+      << ", \"peak_force_time\": " << num(im.peak_time)
+      << ", \"first_contact\": " << num(im.first_contact)
+      << ", \"last_contact\": " << num(im.last_contact) << ", \"contact_duration\": "
+      << num(im.first_contact >= 0 ? im.last_contact - im.first_contact : 0.0)
+      << ", \"separated\": " << (separated ? "true" : "false")
+      << ", \"largest_travel\": " << num(-im.lowest) << ", \"velocity\": " << num(im.velocity)
+      << ", \"absorbed_energy\": " << num(e0 - e_now) << "},\n";
+}
+} // namespace
 
 void
 write_summary(const std::string &path,
@@ -669,7 +722,9 @@ write_summary(const std::string &path,
       << ", \"reaction_work\": " << num(e.reaction_work)
       << ", \"initial_kinetic\": " << num(e.initial_kinetic)
       << ", \"crack_release\": " << num(e.crack_fracture)
-      << ", \"crack_insertion\": " << num(e.crack_insertion) << "},\n"
+      << ", \"crack_insertion\": " << num(e.crack_insertion)
+      << ", \"impactor_kinetic\": " << num(e.impactor_kinetic)
+      << ", \"contact\": " << num(e.contact) << "},\n"
       << "  \"interfaces\": [";
   bool first = true;
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
@@ -711,6 +766,8 @@ write_summary(const std::string &path,
         << "  \"largest_fragment_mass\": " << num(s.fragments.largest_mass) << ",\n"
         << "  \"mass\": " << num(s.fragments.total_mass) << ",\n";
   }
+  if (model.impactor)
+    write_impactor_summary(out, model, s, num);
   out << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
       << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << ",\n"
       << "  \"balance_warning\": " << (facts.balance_warning ? "true" : "false") << "\n"

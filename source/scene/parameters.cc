@@ -581,6 +581,52 @@ declare_fracture(Declarations &d, SceneInput &in)
 }
 
 void
+declare_impactor(Declarations &d, ImpactorSpec &im)
+{
+  d.enter("Impactor");
+  d.add("Shape", "none", Patterns::Selection("none|hemisphere|flat|cylinder"), "",
+        "A rigid striker guided along z that falls onto the top of the laminate: a "
+        "hemispherical nose of radius R (on a cylinder of the same radius), a flat-ended "
+        "cylinder of radius R, or a cylinder of radius R and length L lying along x or y; none: "
+        "no impactor. Frictionless penalty contact with every outer face of the plies; no "
+        "gravity (doc/theory.md §8e).",
+        [&im](const std::string &v)
+        {
+          im.shape = v == "hemisphere" ? ImpactorSpec::Shape::hemisphere
+                     : v == "flat"     ? ImpactorSpec::Shape::flat
+                     : v == "cylinder" ? ImpactorSpec::Shape::cylinder
+                                       : ImpactorSpec::Shape::none;
+        });
+  d.add("Radius", "0", Patterns::Double(0, 1e3), "m", "Radius R of the nose.", im.radius);
+  d.add("Length", "0", Patterns::Double(0, 1e3), "m", "Length L of a cylinder.", im.length);
+  d.add("Cylinder axis", "x", Patterns::Selection("x|y"), "",
+        "Direction of a cylinder's axis.", [&im](const std::string &v) { im.along_x = v == "x"; });
+  d.add("Position", "0, 0", Patterns::List(Patterns::Double(-1e3, 1e3), 2, 2), "m",
+        "x, y of the nose's axis (of a cylinder: of its centre); in a quarter model on the "
+        "symmetry planes, e.g. 0, 0.",
+        [&im](const std::string &v)
+        {
+          const auto xy = split(v, ',');
+          im.axis = {{std::stod(xy[0]), std::stod(xy[1])}};
+        });
+  d.add("Gap", "0", Patterns::Double(0, 1e3), "m",
+        "Height of the nose's lowest point above the top of the laminate at t = 0.", im.gap);
+  d.add("Mass", "0", Patterns::Double(0, 1e6), "kg",
+        "Mass of the striker in the model: of a quarter model, a quarter of it.", im.mass);
+  d.add("Velocity", "0", Patterns::Double(0, 1e4), "m/s",
+        "Speed towards the laminate (along -z) at t = 0; the impact energy is M v^2 / 2.",
+        im.velocity);
+  d.add("Penalty factor", "1", Patterns::Double(1e-3, 1e4), "",
+        "alpha of the contact stiffness per unit area k = alpha E3 / h (E3 of the ply touched, "
+        "h its cell's height normal to the face): the contact pressure is k times the "
+        "penetration (doc/verification.md: the Hertz study).",
+        im.penalty_factor);
+  d.add("Contact stiffness", "0", Patterns::Double(0, max_double), "N/m^3",
+        "k for every face; 0: from the penalty factor.", im.contact_stiffness);
+  d.leave();
+}
+
+void
 declare_time(Declarations &d, TimeSpec &t)
 {
   d.enter("Time");
@@ -659,6 +705,7 @@ declare_all(Declarations &d, SceneInput &in)
   }
   declare_plasticity(d, in.scene.plasticity);
   declare_fracture(d, in);
+  declare_impactor(d, in.scene.impactor);
   declare_time(d, in.scene.time);
   declare_output(d, in);
 }
@@ -1075,6 +1122,39 @@ build_fracture(SceneInput &in)
     }
 }
 
+/// The impactor: what its shape needs, and a footprint that meets the laminate.
+void
+build_impactor(SceneInput &in)
+{
+  const Scene &s = in.scene;
+  const ImpactorSpec &im = s.impactor;
+  if (!im.on())
+    return;
+  const auto need = [](const double value, const std::string &entry, const std::string &allowed)
+  {
+    std::ostringstream text;
+    text << value;
+    AssertThrow(value > 0, ExcMessage("entry 'Impactor / " + entry + "' = " + text.str() +
+                                          " but 'Impactor / Shape' sets an impactor; allowed: " +
+                                          allowed));
+  };
+  need(im.radius, "Radius", "a radius > 0 (m)");
+  need(im.mass, "Mass", "a mass > 0 (kg)");
+  if (im.shape == ImpactorSpec::Shape::cylinder)
+    need(im.length, "Length", "a length > 0 (m) for a cylinder");
+  // The nearest point of the laminate's plan to the axis (a cylinder: its centre line).
+  const double half = im.shape == ImpactorSpec::Shape::cylinder ? 0.5 * im.length : 0.0;
+  const double hx = im.along_x ? half : 0.0, hy = im.along_x ? 0.0 : half;
+  const double dx = std::max({0.0, -(im.axis[0] + hx), im.axis[0] - hx - s.length_x});
+  const double dy = std::max({0.0, -(im.axis[1] + hy), im.axis[1] - hy - s.length_y});
+  std::ostringstream where;
+  where << im.axis[0] << ", " << im.axis[1];
+  AssertThrow(std::hypot(dx, dy) < im.radius,
+              ExcMessage("entry 'Impactor / Position' = '" + where.str() +
+                         "' puts the impactor beside the laminate (its footprint misses the plan "
+                         "[0, Lx] x [0, Ly]); allowed: a position whose footprint meets it"));
+}
+
 /// The probes: 'name: x, y, z' items, each name once.
 void
 build_probes(SceneInput &in)
@@ -1121,6 +1201,7 @@ build_scene(SceneInput &in, const std::string &file)
   build_loads(in, box);
   check_plasticity(s);
   build_fracture(in);
+  build_impactor(in);
   s.output.directory = in.directory.value;
   AssertThrow(!s.output.directory.empty(),
               ExcMessage("entry '" + in.directory.name + "' is empty"));

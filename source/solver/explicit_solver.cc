@@ -41,6 +41,12 @@ initial_state(const Model &model, const double dt)
     }
   if (model.scene.fracture.any())
     s.cracks.resize(model.plies.size());
+  if (model.impactor)
+  {
+    const ImpactorSpec &im = model.impactor->spec;
+    s.impactor.velocity = -im.velocity;
+    s.energies.impactor_kinetic = 0.5 * im.mass * im.velocity * im.velocity;
+  }
   set_initial_velocity(model, s, model.initial_velocity);
   return s;
 }
@@ -54,6 +60,8 @@ set_initial_velocity(const Model &model, State &s, const std::vector<double> &ve
   for (std::size_t i = 0; i < s.v.size(); ++i)
     s.energies.initial_kinetic += 0.5 * model.mass[i / 3] * s.v[i] * s.v[i];
   s.energies.kinetic = s.energies.initial_kinetic;
+  // The impactor's part stays in (it is set once, by initial_state).
+  s.energies.initial_kinetic += s.energies.impactor_kinetic;
   s.energies.largest = s.energies.initial_kinetic;
 }
 
@@ -253,7 +261,11 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
             for (std::size_t i = b; i < e; ++i)
               f[i] += buf[i];
         });
-  const ForceTotals sum = sum_thread_totals(state);
+  ForceTotals sum = sum_thread_totals(state);
+  if (model->impactor)
+    sum.contact = add_impactor_forces(*model->impactor,
+                                      model->impactor->tip_z0 + state.impactor.displacement,
+                                      model->X.data(), state.u.data(), f.data());
   add_external_forces(state, f);
   return sum;
 }
@@ -393,6 +405,33 @@ ExplicitSolver::apply_constraints(State &state,
   }
 }
 
+double
+ExplicitSolver::integrate_impactor(State &state, const ForceTotals &f, const double h,
+                                   const bool first) const
+{
+  // The same central difference as the nodes: v^{n+1/2} = v^{n-1/2} + h F / M.
+  ImpactorState &im = state.impactor;
+  const double M = model->impactor->spec.mass;
+  const double v_old = im.velocity, v_new = v_old + h * f.contact.force_z / M;
+  im.velocity = v_new;
+  im.displacement += state.dt * v_new;
+  im.force = f.contact.force_z;
+  im.contact_nodes = f.contact.nodes;
+  if (f.contact.nodes > 0)
+  {
+    if (im.first_contact < 0)
+      im.first_contact = state.time;
+    im.last_contact = state.time;
+  }
+  if (f.contact.force_z > im.peak_force)
+  {
+    im.peak_force = f.contact.force_z;
+    im.peak_time = state.time;
+  }
+  im.lowest = std::min(im.lowest, im.displacement - state.dt * v_new);
+  return 0.5 * M * v_old * (v_old + kinetic_weight(state, h, first) * (v_new - v_old));
+}
+
 void
 ExplicitSolver::record_energies(State &state,
                                 const ForceTotals &f,
@@ -410,8 +449,10 @@ ExplicitSolver::record_energies(State &state,
   e.kinetic = ke;
   e.strain = f.strain;
   e.interface = f.interface;
+  e.contact = f.contact.energy;
   const double input = e.input();
-  e.largest = std::max({e.largest, std::abs(ke), f.strain + f.interface, input});
+  e.largest = std::max({e.largest, std::abs(ke) + std::abs(e.impactor_kinetic),
+                        f.strain + f.interface + e.contact, input});
   state.max_balance_abs = std::max(state.max_balance_abs, std::abs(e.balance()));
 }
 
@@ -421,7 +462,8 @@ ExplicitSolver::check_finite(const State &state) const
   const Energies &e = state.energies;
   // |kinetic|: the central-difference kinetic energy v^{n-1/2} . v^{n+1/2} of a mode
   // beyond the stable step is negative (its velocity flips sign every step) and grows.
-  const double stored = std::abs(e.kinetic) + e.strain + e.interface;
+  const double stored =
+      std::abs(e.kinetic) + std::abs(e.impactor_kinetic) + e.strain + e.interface + e.contact;
   const auto when = [&]
   { return " at step " + std::to_string(state.n_steps) + ", t = " + format_number(state.time) + " s"; };
   if (!std::isfinite(stored))
@@ -459,6 +501,8 @@ ExplicitSolver::step(State &state)
     v_old_constrained[k] = state.v[model->constraints[k].dof];
   auto [ke, dd] = integrate(state, h, first);
   apply_constraints(state, h, first, ke, dd);
+  if (model->impactor)
+    state.energies.impactor_kinetic = integrate_impactor(state, f, h, first);
   state.dt_previous = dt;
   record_energies(state, f, ke, dd, first);
   check_finite(state);

@@ -148,6 +148,7 @@ Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
   build_constraints();
   build_loads();
   build_initial_velocity();
+  build_impactor();
   probes = make_probes(*this);
   compute_stable_step();
 }
@@ -466,6 +467,67 @@ Model::build_initial_velocity()
 }
 
 void
+Model::build_impactor()
+{
+  using namespace dealii;
+  const ImpactorSpec &spec = scene.impactor;
+  if (!spec.on())
+    return;
+  impactor = std::make_unique<ImpactorContact>();
+  impactor->spec = spec;
+  const double top = plies.back()->z1;
+  impactor->tip_z0 = top + spec.gap;
+  std::vector<double> stiffness(n_nodes, 0.0);
+  for (const auto &ply : plies)
+  {
+    const FiniteElement<3> &fe = ply->scalar_element();
+    hp::QCollection<2> q;
+    for (unsigned int f = 0; f < fe.reference_cell().n_faces(); ++f)
+      q.push_back(fe.reference_cell().face_reference_cell(f).is_simplex()
+                      ? Quadrature<2>(QGaussSimplex<2>(ply->degree + 1))
+                      : Quadrature<2>(QGauss<2>(ply->degree + 1)));
+    FEFaceValues<3> fv(ply->mapping(), fe, q,
+                       update_values | update_JxW_values | update_normal_vectors);
+    const double thickness = ply->z1 - ply->z0;
+    for (const auto &cell : ply->triangulation().active_cell_iterators())
+      for (const unsigned int f : cell->face_indices())
+      {
+        if (!cell->face(f)->at_boundary())
+          continue;
+        fv.reinit(cell, f);
+        // Faces on a ply interface are covered by the next ply: not outer faces.
+        const double nz = fv.normal_vector(0)[2], zc = cell->face(f)->center()[2];
+        const bool on_bottom = ply->index > 0 && nz < -0.99 &&
+                               std::abs(zc - ply->z0) < 1e-6 * thickness;
+        const bool on_top = ply->index + 1 < plies.size() && nz > 0.99 &&
+                            std::abs(zc - ply->z1) < 1e-6 * thickness;
+        if (on_bottom || on_top)
+          continue;
+        // k = alpha E3 / h, h the cell's height normal to the face.
+        const double face_area = cell->face(f)->measure();
+        const double k = spec.contact_stiffness > 0
+                             ? spec.contact_stiffness
+                             : spec.penalty_factor * ply->material.E3 * face_area / cell->measure();
+        const unsigned int ci = cell->active_cell_index();
+        for (unsigned int qp = 0; qp < fv.n_quadrature_points; ++qp)
+          for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+          {
+            const double w = fv.shape_value(a, qp) * fv.JxW(qp);
+            stiffness[ply->block.cell_nodes[ci * ply->block.nodes_per_cell + a]] += k * w;
+          }
+      }
+  }
+  // A node's share of its faces: the consistent integral of its shape function (zero
+  // at the corners of quadratic triangles, whose mid-side nodes carry the face).
+  for (unsigned int n = 0; n < n_nodes; ++n)
+    if (stiffness[n] > 0)
+    {
+      impactor->nodes.push_back(n);
+      impactor->stiffness.push_back(stiffness[n]);
+    }
+}
+
+void
 Model::compute_stable_step()
 {
   // Elements: the smallest Irons bound over the plies.
@@ -530,11 +592,43 @@ Model::compute_stable_step()
                           " at node " + format_point(&X[3 * n]);
       }
   }
+  if (impactor)
+    impactor_stable_step(omega2_i, interface_limit);
   const double omega_e = 2 / stable_step.element;
   stable_step.interface =
       omega2_i > 0 ? 2 / std::sqrt(omega2_i) : std::numeric_limits<double>::infinity();
   stable_step.combined = 2 / std::sqrt(omega_e * omega_e + omega2_i);
   stable_step.limited_by = omega2_i > omega_e * omega_e ? interface_limit : element_limit;
+}
+
+void
+Model::impactor_stable_step(double &omega2, std::string &limit) const
+{
+  // Each node's contact spring against its lumped mass, and the impactor's mass against
+  // all the springs it may press at once (those in its footprint). Like the springs of
+  // a debonding interface the contact switches on and off and counts with omega dt <= 1:
+  // with omega dt <= 2 the nodes at the rim of the contact chatter and pump energy (the
+  // Hertz test at alpha = 10 blew up at step 745; doc/verification.md).
+  constexpr double on_off = 4;
+  double all = 0;
+  for (std::size_t k = 0; k < impactor->nodes.size(); ++k)
+  {
+    const unsigned int n = impactor->nodes[k];
+    const double w2 = on_off * impactor->stiffness[k] / mass[n];
+    if (w2 > omega2)
+    {
+      omega2 = w2;
+      limit = "the impactor's contact at node " + format_point(&X[3 * n]);
+    }
+    if (in_footprint(impactor->spec, &X[3 * n], 0))
+      all += impactor->stiffness[k];
+  }
+  const double w2 = on_off * all / impactor->spec.mass;
+  if (w2 > omega2)
+  {
+    omega2 = w2;
+    limit = "the impactor's mass on its contact springs (Impactor / Mass)";
+  }
 }
 
 unsigned int

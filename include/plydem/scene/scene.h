@@ -179,6 +179,39 @@ struct FractureSpec
   }
 };
 
+/**
+ * A rigid striker guided along z (a drop-weight tower's carriage): it moves down onto
+ * the laminate, its nose in frictionless penalty contact with every outer face of the
+ * plies (the top surface, crack faces, fragments), and it rebounds. Gravity is left out
+ * (m g is small beside the contact force of an impact).
+ */
+struct ImpactorSpec
+{
+  enum class Shape
+  {
+    none,       ///< no impactor (nothing is paid for it)
+    hemisphere, ///< a hemispherical nose of radius R on a cylinder of radius R
+    flat,       ///< a flat-ended cylinder of radius R
+    cylinder    ///< a cylinder of radius R and length L lying along x or y
+  };
+  Shape shape = Shape::none;
+  double radius = 0;           ///< m
+  double length = 0;           ///< m (cylinder)
+  bool along_x = true;         ///< cylinder axis along x, else along y
+  std::array<double, 2> axis{}; ///< x, y of the nose's axis (centre of a cylinder)
+  double gap = 0;              ///< m, the nose above the laminate's top at t = 0
+  double mass = 0;             ///< kg, of the modelled part (a quarter model: a quarter)
+  double velocity = 0;         ///< m/s towards the laminate (-z) at t = 0
+  double penalty_factor = 1;   ///< contact stiffness k = alpha E3 / h per unit area
+  double contact_stiffness = 0; ///< N/m^3; 0: from the penalty factor
+
+  bool
+  on() const
+  {
+    return shape != Shape::none;
+  }
+};
+
 struct TimeSpec
 {
   double end_time = 0;
@@ -243,6 +276,7 @@ struct Scene
   std::vector<InterfaceSpec> interfaces;
   PlasticitySpec plasticity;
   FractureSpec fracture;
+  ImpactorSpec impactor;
   TimeSpec time;
   OutputSpec output;
   /// Every entry as read, ("Section / Entry", value): what a restart compares.

@@ -41,6 +41,8 @@ struct ForceTotals
   /// Dissipation of this evaluation (it advances the plastic and interface history), J.
   double plastic = 0, fracture = 0, friction = 0;
   double crack_fracture = 0; ///< released by intra-ply crack faces, J
+  /// The impactor's contact: what it adds up (zero without an impactor).
+  ContactTotals contact;
   /// Interface points that slid off their partner face (to be re-paired).
   unsigned int leaving = 0;
 };
@@ -115,6 +117,9 @@ private:
   /// energy and damping power of the constrained dofs.
   void
   apply_constraints(State &state, double h, bool first, double &kinetic, double &damping);
+  /// The impactor's v and z from its contact force; returns its kinetic energy.
+  double
+  integrate_impactor(State &state, const ForceTotals &f, double h, bool first) const;
   void
   record_energies(State &state, const ForceTotals &f, double kinetic, double damping, bool first);
   void

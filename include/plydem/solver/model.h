@@ -13,6 +13,7 @@
 #include <plydem/interface/interface_builder.h>
 #include <plydem/scene/scene.h>
 #include <plydem/scene/time_function.h>
+#include <plydem/solver/impactor.h>
 #include <plydem/solver/ply.h>
 
 #include <memory>
@@ -139,6 +140,8 @@ public:
   std::vector<TimeFunction> time_functions;
   std::vector<double> initial_velocity; ///< 3 per node
   std::vector<Probe> probes;
+  /// The rigid impactor and the nodes it may touch (null: none in the scene).
+  std::unique_ptr<ImpactorContact> impactor;
   StableStep stable_step;
 
   /// The node nearest to @p point (reference configuration).
@@ -175,6 +178,11 @@ private:
   void
   build_initial_velocity();
   void
+  build_impactor();
+  void
   compute_stable_step();
+  /// Raises @p omega2 (with what limits it) by the impactor's contact springs.
+  void
+  impactor_stable_step(double &omega2, std::string &limit) const;
 };
 } // namespace plydem

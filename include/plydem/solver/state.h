@@ -37,13 +37,15 @@ struct Energies
   /// facet's traction; doc/theory.md §8d): the body has given the cracks
   /// crack_fracture - crack_insertion + what their springs hold now.
   double crack_fracture = 0, crack_insertion = 0;
+  /// The rigid impactor's kinetic energy and the energy of its contact springs.
+  double impactor_kinetic = 0, contact = 0;
   /// Largest of kinetic, strain + interface and input energy so far.
   double largest = 0;
   /// Stored + dissipated - input energy.
   double
   balance() const
   {
-    return kinetic + strain + interface + damping + plastic + fracture + friction + crack_fracture -
+    return kinetic + impactor_kinetic + strain + interface + contact + damping + plastic + fracture + friction + crack_fracture -
            crack_insertion - initial_kinetic - external_work - reaction_work;
   }
   /// Everything put in so far: initial kinetic energy and the work of loads and
@@ -88,6 +90,24 @@ struct CrackRecord
 
   /// As doubles, for the checkpoint (fields in the order above).
   static constexpr unsigned int n_fields = 10;
+};
+
+/// The rigid impactor's motion along z and what its contact has done (solver/impactor.h).
+struct ImpactorState
+{
+  /// Of the nose's lowest point from its start (t), and its velocity (t - dt/2), +z up.
+  double displacement = 0, velocity = 0;
+  /// Contact force on the impactor (+z up, N) and nodes in contact, at the energies' time.
+  double force = 0;
+  unsigned int contact_nodes = 0;
+  double peak_force = 0, peak_time = -1;
+  /// First and last time a node was in contact (-1: never).
+  double first_contact = -1, last_contact = -1;
+  /// Lowest displacement so far (the largest travel down, negative).
+  double lowest = 0;
+
+  /// As doubles, for the checkpoint (fields in the order above).
+  static constexpr unsigned int n_fields = 9;
 };
 
 /// Pieces of the model that hang together (through cells, or interface points that
@@ -153,6 +173,9 @@ struct State
     /// Debonded interface points when the fragments were last counted.
     unsigned long debonded = 0;
   } crack_check;
+
+  /// The impactor (untouched without one).
+  ImpactorState impactor;
 
   OutputSchedule output;
   /// Largest |energy balance| of the run so far (J).

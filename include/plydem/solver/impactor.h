@@ -1,0 +1,59 @@
+#pragma once
+/**
+ * @file
+ * A rigid impactor guided along z in frictionless penalty contact with the outer faces
+ * of the plies (doc/theory.md §8e). Node-to-surface: a node that has entered the
+ * impactor by p is pushed out along the impactor's surface normal with the force
+ * k A p, where A is the node's share of the outer faces it lies on and k the contact
+ * stiffness per unit area; the impactor takes the opposite z-force (a guide takes its
+ * lateral part). The potential k A p^2 / 2 is the contact energy, so a step conserves
+ * energy as central differences do, and the momentum the impactor loses is the
+ * momentum the plies gain, to round-off.
+ */
+#include <plydem/scene/scene.h>
+
+#include <vector>
+
+namespace plydem
+{
+/// The impactor as the step sees it: its shape and every node it may touch.
+struct ImpactorContact
+{
+  ImpactorSpec spec;
+  /// z of the nose's lowest point at t = 0 (reference configuration).
+  double tip_z0 = 0;
+  /// Nodes on outer faces of the plies (global numbers), and their k A, N/m.
+  std::vector<unsigned int> nodes;
+  std::vector<double> stiffness;
+};
+
+/// How far the point @p x has entered the impactor whose lowest point is at @p tip_z
+/// (<= 0: outside), and in @p n the unit direction that pushes it out.
+double
+impactor_penetration(const ImpactorSpec &spec, double tip_z, const double *x, double *n);
+
+/// What the contact adds up at one evaluation.
+struct ContactTotals
+{
+  double force_z = 0; ///< on the impactor, +z up, N
+  double energy = 0;  ///< sum of k A p^2 / 2, J
+  unsigned int nodes = 0; ///< nodes in contact
+};
+
+/**
+ * Adds the contact forces at displacement @p u (reference positions @p X, 3 per node)
+ * to @p force (internal minus external, so a push on a node subtracts), the tip at
+ * @p tip_z.
+ */
+ContactTotals
+add_impactor_forces(const ImpactorContact &contact,
+                    double tip_z,
+                    const double *X,
+                    const double *u,
+                    double *force);
+
+/// Nodes within the impactor's footprint in the plan (those it can reach without
+/// the plies moving sideways by more than @p margin).
+bool
+in_footprint(const ImpactorSpec &spec, const double *x, double margin);
+} // namespace plydem
