@@ -75,3 +75,6 @@ plydem_test(crack_imminence)
 # The rigid impactor: contact geometry, momentum exchanged to round-off, crack faces as
 # contact surfaces (seconds).
 plydem_test(impactor_contact)
+# Hertz impact of a rigid sphere on an elastic block; restart mid-contact (about a minute).
+add_test(NAME impactor COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/impactor.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/impactor)

@@ -144,6 +144,20 @@ HOSTILE = {
                             "both", ["Matrix mode I fracture energy", "nan"]),
     "negative crack penalty": ("subsection Fracture\n  set Penalty factor = -2\nend\n", "both",
                                ["Penalty factor", "-2", "0.1...1e+06"]),
+    "impactor without a mass": ("subsection Impactor\n  set Shape = hemisphere\n  set Radius = 0.004\nend\n",
+                                "both", ["Impactor / Mass' = 0", "allowed"]),
+    "impactor without a radius": ("subsection Impactor\n  set Shape = flat\n  set Mass = 1\nend\n",
+                                  "both", ["Impactor / Radius' = 0", "allowed"]),
+    "cylinder impactor without a length": (
+        "subsection Impactor\n  set Shape = cylinder\n  set Radius = 0.004\n  set Mass = 1\nend\n",
+        "both", ["Impactor / Length' = 0", "allowed"]),
+    "impactor beside the laminate": (
+        "subsection Impactor\n  set Shape = hemisphere\n  set Radius = 0.004\n  set Mass = 1\n"
+        "  set Position = 0.05, 0.005\nend\n", "both", ["Impactor / Position' = '0.05, 0.005'", "misses"]),
+    "NaN impactor velocity": ("subsection Impactor\n  set Velocity = nan\nend\n", "both",
+                              ["Velocity", "nan"]),
+    "negative impactor mass": ("subsection Impactor\n  set Mass = -1\nend\n", "both", ["Mass", "-1"]),
+    "unknown impactor shape": ("subsection Impactor\n  set Shape = cube\nend\n", "both", ["Shape", "cube"]),
     "zero modulus": ("subsection User material\n  set E2 = 0\nend\nsubsection Laminate\n  set Material = user\nend\n",
                      "both", ["User material / E2' = 0"]),
     "fracture energy too small for the strength": (

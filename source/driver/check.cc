@@ -119,15 +119,25 @@ report_impactor(const Model &model, std::ostream &out)
   const Ply &top = *model.plies.back();
   const double E = top.material.E3, nu = top.material.nu23;
   const double E_star = E / (1 - nu * nu), sqrt_R = std::sqrt(s.radius);
+  // The part of the striker the model holds: an axis on an edge of the plan is on a
+  // symmetry plane (a half or a quarter model).
+  const auto on_edge = [](const double x, const double L) {
+    return std::abs(x) < 1e-9 * L || std::abs(x - L) < 1e-9 * L;
+  };
+  const double part = (on_edge(s.axis[0], model.scene.length_x) ? 0.5 : 1.0) *
+                      (on_edge(s.axis[1], model.scene.length_y) ? 0.5 : 1.0);
   // Hertz: F = 4/3 E* sqrt(R) d^3/2; the energy M v^2 / 2 = 8/15 E* sqrt(R) d_m^5/2.
-  const double energy = 0.5 * s.mass * s.velocity * s.velocity;
+  const double energy = 0.5 * s.mass / part * s.velocity * s.velocity;
   const double d_m = std::pow(15 * energy / (8 * E_star * sqrt_R), 0.4);
-  const double F_m = 4.0 / 3 * E_star * sqrt_R * std::pow(d_m, 1.5);
+  const double F_m = part * 4.0 / 3 * E_star * sqrt_R * std::pow(d_m, 1.5);
   const double a_m = std::sqrt(s.radius * d_m);
-  out << "    Hertz estimate (isotropic, E3 " << E << " Pa, nu23 " << nu << "): peak force " << F_m
+  out << "    Hertz estimate for an elastic half-space (isotropic, E3 " << E << " Pa, nu23 " << nu
+      << (part < 1 ? part < 0.5 ? ", a quarter model" : ", a half model" : "")
+      << "): peak force " << F_m
       << " N, approach " << d_m << " m, contact radius " << a_m << " m ("
       << a_m / smallest_cell_size(top) << " of the top ply's smallest cell), contact time "
-      << 2.9432 * d_m / s.velocity << " s\n";
+      << 2.9432 * d_m / s.velocity << " s (a plate's bending lowers the force and lengthens the "
+         "contact)\n";
 }
 } // namespace
 

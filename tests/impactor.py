@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Rigid impactor against Hertz (prm/verification/hertz_impact.prm): a sphere on a thick
+elastic block, peak force and contact time within 5 % of Hertz's half-space (the
+quasi-static theory; waves radiate ~1.6 % of the energy at v/c = 1e-3, the finite block
+and the mesh account for the rest, doc/verification.md), the sphere leaves with at least
+99 % of its speed, the energy balance holds, the history's contact force is the
+impactor's momentum change, and a run stopped by SIGTERM mid-contact and restarted ends
+with the same history byte for byte. usage: impactor.py PLYDEM SOURCE_DIR WORK_DIR"""
+import csv
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+plydem, source, work = sys.argv[1:4]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+failures = 0
+
+
+def check(ok, what):
+    global failures
+    print(("PASS: " if ok else "FAIL: ") + what, flush=True)
+    failures += 0 if ok else 1
+
+
+def scene(name, extra=""):
+    d = os.path.join(work, name)
+    os.makedirs(d, exist_ok=True)
+    text = open(os.path.join(source, "prm/verification/hertz_impact.prm")).read() + extra + \
+        f"\nsubsection Output\n set Directory = {d}\nend\n"
+    path = os.path.join(d, "scene.prm")
+    open(path, "w").write(text)
+    return path, d
+
+
+# Hertz for the quarter model: E* = E / (1 - nu^2), rigid sphere.
+E, nu, R, v0, M = 200e9, 0.3, 0.01, 5.0, 0.023446
+E_star = E / (1 - nu * nu)
+d_m = (15 * 4 * M * v0 * v0 / 2 / (8 * E_star * math.sqrt(R))) ** 0.4
+F_hertz = 4 / 3 * E_star * math.sqrt(R) * d_m ** 1.5 / 4
+t_hertz = 2.9432 * d_m / v0
+print(f"Hertz (quarter): approach {d_m:.5g} m, peak force {F_hertz:.5g} N, contact time {t_hertz:.5g} s")
+
+path, d = scene("hertz", "subsection Output\n set Checkpoint interval = 30e-6\nend\n")
+p = subprocess.run([plydem, "--quiet", path], capture_output=True, text=True)
+check(p.returncode == 0, f"the Hertz scene runs: exit {p.returncode} {p.stderr.strip()[:300]}")
+s = json.load(open(os.path.join(d, "summary.json")))
+im = s["impactor"]
+rows = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
+
+err_F = im["peak_force"] / F_hertz - 1
+err_t = im["contact_duration"] / t_hertz - 1
+check(abs(err_F) < 0.05, f"peak force {im['peak_force']:.5g} N against Hertz {F_hertz:.5g} N: {100 * err_F:+.2f} % (limit 5 %)")
+check(abs(err_t) < 0.05, f"contact time {im['contact_duration']:.5g} s against Hertz {t_hertz:.5g} s: {100 * err_t:+.2f} % (limit 5 %)")
+check(im["separated"] and im["velocity"] > 0.99 * v0,
+      f"the sphere leaves at {im['velocity']:.5g} m/s (>= 99 % of {v0} m/s: an elastic impact)")
+check(s["max_balance_error"] < 1e-3, f"energy balance: largest error {s['max_balance_error']:.3g} of the largest energy (limit 1e-3)")
+# The force in the history is what changes the impactor's momentum: M (v_end - v_0) =
+# integral of F dt (trapezoid over the rows, 2e-7 s apart: the force is smooth).
+impulse = sum(0.5 * (float(a["impactor_force"]) + float(b["impactor_force"])) * (float(b["time"]) - float(a["time"]))
+              for a, b in zip(rows, rows[1:]))
+change = M * (float(rows[-1]["impactor_velocity"]) + v0)
+check(abs(impulse / change - 1) < 2e-3,
+      f"impulse of the history's contact force {impulse:.6g} N s against the momentum change {change:.6g} N s")
+F = [float(r["impactor_force"]) for r in rows]
+t_peak = float(rows[F.index(max(F))]["time"])
+check(abs(t_peak / (t_hertz / 2) - 1) < 0.05, f"the force peaks at mid-contact: {t_peak:.4g} s against {t_hertz / 2:.4g} s")
+for f in ("impactor.pvd", "impactor_00000.vtu", "plies.pvd"):
+    check(os.path.exists(os.path.join(d, f)), f"{f} written")
+
+# SIGTERM mid-contact (after the checkpoint at 30 us), then restart: the same history.
+path, d2 = scene("stopped", "subsection Output\n set Checkpoint interval = 30e-6\nend\n")
+run = subprocess.Popen([plydem, "--quiet", path])
+deadline = time.time() + 600
+while time.time() < deadline and run.poll() is None:
+    if os.path.exists(os.path.join(d2, "checkpoint.h5")):
+        time.sleep(1)
+        run.send_signal(signal.SIGTERM)
+        break
+    time.sleep(0.2)
+code = run.wait()
+check(code in (143, 0), f"SIGTERM mid-run: exit {code}")
+p = subprocess.run([plydem, "--quiet", "--restart", d2], capture_output=True, text=True)
+check(p.returncode == 0, f"restart: exit {p.returncode} {p.stderr.strip()[:300]}")
+same = open(os.path.join(d, "history.csv"), "rb").read() == open(os.path.join(d2, "history.csv"), "rb").read()
+check(same, "the restarted run's history.csv is the uninterrupted one byte for byte")
+print(f"{'OK' if failures == 0 else 'FAILED'}: {failures} check(s) failed")
+sys.exit(1 if failures else 0)
