@@ -12,7 +12,8 @@
 //   fracture, fracture1: crack insertion on in every ply, checked every 10 steps (the
 //   default) or every step; nothing cracks;
 //   insertion: the time to insert one crack facet (rebuild of the model and transfer of
-//   the state) after the steps.
+//   the state) after the steps;
+//   impactor: a rigid hemisphere (R = 10 mm) pressing on the plate's centre.
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
 #include <plydem/fracture/crack_insertion.h>
@@ -48,6 +49,12 @@ main(int argc, char **argv)
                     " set Xt = 11.5\n set Xc = 11.2\n set Yt = 0.4\n set Yc = 1.7\n set Zt = 0.4\n"
                     " set Zc = 1.7\n set S12 = 1\n set S13 = 1\n set S23 = 0.68\nend\n"
                     "subsection Laminate\n set Material = user\nend\n";
+  else if (material_mode == "impactor")
+    // A hemisphere over the plate's centre, pressing on it from the first step.
+    material_text = "subsection Impactor\n set Shape = hemisphere\n set Radius = 0.01\n"
+                    " set Position = " + std::to_string(0.5e-3 * std::stoul(argv[1])) + ", " +
+                    std::to_string(0.5e-3 * std::stoul(argv[1])) +
+                    "\n set Mass = 1\n set Velocity = 1\nend\n";
   else if (material_mode == "fracture" || material_mode == "fracture1" || material_mode == "insertion")
     material_text = "subsection Fracture\n set Plies = true\n set Matrix mode I fracture energy = 200\n"
                     " set Matrix mode II fracture energy = 1000\n set Fibre fracture energy = 40000\n"

@@ -63,6 +63,11 @@ on1=$("$bench" 100 8 50 1 free fracture1 | us)
 echo "fracture off                            $off us per element-step"
 echo "on, checked at most every 10 steps      $on us (ratio to off $(ratio "$on" "$off"))"
 echo "on, checked every step                  $on1 us (ratio to off $(ratio "$on1" "$off"))"
+echo "== Rigid impactor, 100 x 100 x 8, no interfaces, 1 thread, in contact from the first step"
+off=$("$bench" 100 8 50 1 free | us)
+on=$("$bench" 100 8 50 1 free impactor | us)
+echo "no impactor      $off us per element-step"
+echo "impactor         $on us (ratio to none $(ratio "$on" "$off"))"
 echo "== one crack insertion (rebuild and state transfer) against model size, 8 plies"
 for nx in 11 35 112 354; do
   "$bench" "$nx" 8 2 1 free insertion | grep "one insertion"
