@@ -78,3 +78,9 @@ plydem_test(impactor_contact)
 # Hertz impact of a rigid sphere on an elastic block; restart mid-contact (about a minute).
 add_test(NAME impactor COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/impactor.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/impactor)
+# Unstructured ply meshes from Gmsh: patch test on non-matching imported plies, bad
+# meshes refused (seconds).
+add_executable(test_plane_mesh plane_mesh.cc)
+target_link_libraries(test_plane_mesh plydem_lib)
+deal_ii_setup_target(test_plane_mesh)
+add_test(NAME plane_mesh COMMAND test_plane_mesh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plane_mesh)

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -64,6 +66,7 @@ struct SceneInput
   Scene scene;
   OrthotropicMaterial user;
   Entry<std::string> layup, thicknesses, material, materials, ply_cells_x, ply_cells_y;
+  Entry<std::string> mesh_file, ply_mesh_files;
   double thickness = 0;
   unsigned int cells_x = 0, cells_y = 0, cells_z = 0;
   InterfaceLists lists;
@@ -342,6 +345,17 @@ declare_mesh(Declarations &d, SceneInput &in)
         in.ply_cells_x);
   d.add("Ply cells in y", "", integer_list, "", "Optional per-ply cells along y, bottom first.",
         in.ply_cells_y);
+  d.add("Mesh file", "", anything, "",
+        "An in-plane mesh for every ply not listed in 'Ply mesh files': a Gmsh .msh file (ASCII, "
+        "format 2 or 4; relative to the scene's directory) of triangles ('Cell type = wedge') or "
+        "quadrilaterals ('hexahedron') in the x-y plane, inside [0, Lx] x [0, Ly], extruded "
+        "through each ply in 'Cells per ply thickness' layers; grading and distortion do not "
+        "apply to it. Empty: the generated grid.",
+        in.mesh_file);
+  d.add("Ply mesh files", "", Patterns::List(anything, 0, 1000), "",
+        "Optional per-ply in-plane meshes, bottom first: a .msh file, or 'grid' for the generated "
+        "grid of that ply (plies may differ: non-matching meshes).",
+        in.ply_mesh_files);
   d.add("Grading", "none", Patterns::Selection("none|point|line x|line y"), "",
         "In-plane grading: towards the 'Grading point' in x and y, or in x only towards the line "
         "x = x0 ('line x'), or in y only ('line y').",
@@ -862,7 +876,8 @@ build_plies(SceneInput &in)
     return items;
   };
   const auto thick = per_ply(in.thicknesses), mats = per_ply(in.materials),
-             pnx = per_ply(in.ply_cells_x), pny = per_ply(in.ply_cells_y);
+             pnx = per_ply(in.ply_cells_x), pny = per_ply(in.ply_cells_y),
+             pmesh = per_ply(in.ply_mesh_files);
   for (std::size_t p = 0; p < n_plies; ++p)
   {
     PlySpec ply;
@@ -879,6 +894,20 @@ build_plies(SceneInput &in)
     ply.cells_x = pnx.empty() ? in.cells_x : std::stoul(pnx[p]);
     ply.cells_y = pny.empty() ? in.cells_y : std::stoul(pny[p]);
     ply.cells_z = in.cells_z;
+    const std::string file = pmesh.empty() ? in.mesh_file.value : pmesh[p];
+    if (!file.empty() && file != "grid")
+    {
+      ply.mesh_entry = pmesh.empty() ? in.mesh_file.name : in.ply_mesh_files.name;
+      namespace fs = std::filesystem;
+      const fs::path path = fs::path(file).is_absolute() ? fs::path(file)
+                                                        : fs::path(s.file).parent_path() / file;
+      std::error_code ec;
+      AssertThrow(fs::is_regular_file(path, ec) && std::ifstream(path).good(),
+                  ExcMessage("entry '" + ply.mesh_entry + "' = '" + printable(file) +
+                             "': no readable file '" + printable(path.string()) +
+                             "'; allowed: a Gmsh .msh file (relative to the scene's directory)"));
+      ply.mesh_file = path.string();
+    }
     s.plies.push_back(ply);
   }
   for (const auto &[name, m] : s.materials)

@@ -32,6 +32,9 @@ struct PlySpec
   double thickness = 0;     ///< m
   std::string material;     ///< key into Scene::materials
   unsigned int cells_x = 1, cells_y = 1, cells_z = 1;
+  /// An in-plane Gmsh mesh extruded through the ply (empty: the generated grid), and
+  /// the entry that names it (for messages).
+  std::string mesh_file, mesh_entry;
 };
 
 /// In-plane grading of the ply meshes.
