@@ -2,4 +2,4 @@
 # Regenerates doc/parameters.md from the parameter declarations.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
-"$top/build/plydem" --print-parameters > "$top/doc/parameters.md"
+"${PLYDEM:-$top/build/plydem}" --print-parameters > "$top/doc/parameters.md"

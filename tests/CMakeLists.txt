@@ -84,3 +84,6 @@ add_executable(test_plane_mesh plane_mesh.cc)
 target_link_libraries(test_plane_mesh plydem_lib)
 deal_ii_setup_target(test_plane_mesh)
 add_test(NAME plane_mesh COMMAND test_plane_mesh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plane_mesh)
+# The quick-start plate on unstructured meshes against structured grids (about 30 s).
+add_test(NAME unstructured_plate COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unstructured_plate.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/unstructured_plate)

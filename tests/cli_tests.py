@@ -158,6 +158,10 @@ HOSTILE = {
                               ["Velocity", "nan"]),
     "negative impactor mass": ("subsection Impactor\n  set Mass = -1\nend\n", "both", ["Mass", "-1"]),
     "unknown impactor shape": ("subsection Impactor\n  set Shape = cube\nend\n", "both", ["Shape", "cube"]),
+    "missing mesh file": ("subsection Mesh\n  set Cell type = wedge\n  set Mesh file = nothere.msh\nend\n", "both",
+                          ["Mesh / Mesh file' = 'nothere.msh'", "no readable file", "allowed"]),
+    "mesh file of the wrong cells": ("subsection Mesh\n  set Mesh file = notes.prm\nend\n", "both",
+                                     ["Mesh / Mesh file' = ", "not a Gmsh mesh"]),
     "zero modulus": ("subsection User material\n  set E2 = 0\nend\nsubsection Laminate\n  set Material = user\nend\n",
                      "both", ["User material / E2' = 0"]),
     "fracture energy too small for the strength": (

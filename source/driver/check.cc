@@ -165,7 +165,11 @@ check_scene(const Scene &scene, std::ostream &out)
     out << "    ply " << ply->index + 1 << ": " << scene.plies[ply->index].angle_degrees << " deg, "
         << ply->material.name << ", " << ply->block.n_cells << " cells, " << ply->n_nodes
         << " nodes, " << ply->n_geometries() << " distinct cell geometries, element step "
-        << ply->dt_element << " s\n";
+        << ply->dt_element << " s"
+        << (scene.plies[ply->index].mesh_file.empty()
+                ? std::string()
+                : ", in-plane mesh " + scene.plies[ply->index].mesh_file)
+        << "\n";
   for (const auto &mi : model.interfaces)
     report_interface(scene, model, mi, out);
   if (scene.fracture.any())

@@ -90,7 +90,8 @@ make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
 {
   const PlySpec &ply = scene.plies[p];
   if (!ply.mesh_file.empty())
-    return extrude_plane_mesh(ply.mesh_file, ply.mesh_entry, scene.mesh.cell_type, scene.length_x,
+    return extrude_plane_mesh(ply.mesh_file, scene.file, ply.mesh_entry, scene.mesh.cell_type,
+                              scene.length_x,
                               scene.length_y, z0, ply.thickness, ply.cells_z);
   const GradingSpec &g = scene.mesh.grading;
   const bool gx = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_x;

@@ -14,9 +14,9 @@ namespace plydem
 namespace
 {
 std::string
-where(const std::string &entry, const std::string &file)
+where(const std::string &scene_file, const std::string &entry, const std::string &file)
 {
-  return "entry '" + entry + "' = '" + file + "'";
+  return "bad input in " + scene_file + ": entry '" + entry + "' = '" + file + "'";
 }
 
 /// Twice the signed area of the triangle (a, b, c) in the plane.
@@ -84,11 +84,12 @@ plane_cells(const dealii::Triangulation<2> &tria, const std::string &what, const
 } // namespace
 
 PlyMesh
-extrude_plane_mesh(const std::string &file, const std::string &entry, const CellType cell_type,
-                   const double length_x, const double length_y, const double z0,
-                   const double thickness, const unsigned int layers)
+extrude_plane_mesh(const std::string &file, const std::string &scene_file,
+                   const std::string &entry, const CellType cell_type, const double length_x,
+                   const double length_y, const double z0, const double thickness,
+                   const unsigned int layers)
 {
-  const std::string what = where(entry, file);
+  const std::string what = where(scene_file, entry, file);
   dealii::Triangulation<2> tria;
   {
     std::ifstream in(file);
@@ -100,16 +101,12 @@ extrude_plane_mesh(const std::string &file, const std::string &entry, const Cell
     {
       reader.read_msh(in);
     }
-    catch (const std::exception &e)
+    catch (const std::exception &)
     {
-      std::string reason = e.what();
-      const auto at = reason.find("Additional information:");
-      reason = at == std::string::npos ? "not a mesh deal.II can read" : reason.substr(at + 23);
-      while (!reason.empty() && std::isspace(static_cast<unsigned char>(reason.front())))
-        reason.erase(reason.begin());
-      throw InputError(what + " is not a Gmsh mesh plydem can read (" +
-                       reason.substr(0, std::min<std::size_t>(reason.find('\n'), 200)) +
-                       "); allowed: an ASCII .msh (format 2 or 4) of triangles or quadrilaterals");
+      // deal.II's reason quotes the file, which may be anything: not repeated.
+      throw InputError(what + " is not a Gmsh mesh plydem can read (deal.II's GridIn::read_msh "
+                              "refused it); allowed: an ASCII .msh (format 2 or 4) of triangles "
+                              "or quadrilaterals");
     }
   }
   const auto &X = tria.get_vertices();

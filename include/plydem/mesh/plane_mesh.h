@@ -17,10 +17,11 @@ namespace plydem
  * cells. Cells must all be triangles (wedges) or all quadrilaterals (hexahedra); a cell
  * listed clockwise is turned round; a degenerate cell (area below 1e-10 of the mesh's
  * mean), a cell shape other than the scene's @p cell_type, or a mesh outside
- * [0, Lx] x [0, Ly] throws InputError naming @p entry and the cell.
+ * [0, Lx] x [0, Ly] throws InputError naming the scene, @p entry and the cell.
  */
 PlyMesh
-extrude_plane_mesh(const std::string &file, const std::string &entry, CellType cell_type,
+extrude_plane_mesh(const std::string &file, const std::string &scene_file,
+                   const std::string &entry, CellType cell_type,
                    double length_x, double length_y, double z0, double thickness,
                    unsigned int layers);
 } // namespace plydem
