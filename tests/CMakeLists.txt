@@ -87,3 +87,5 @@ add_test(NAME plane_mesh COMMAND test_plane_mesh ${CMAKE_SOURCE_DIR} ${CMAKE_CUR
 # The quick-start plate on unstructured meshes against structured grids (about 30 s).
 add_test(NAME unstructured_plate COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unstructured_plate.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/unstructured_plate)
+# The projected delamination area (seconds).
+plydem_test(impact_measures)

@@ -70,6 +70,12 @@ check(abs(impulse / change - 1) < 2e-3,
 F = [float(r["impactor_force"]) for r in rows]
 t_peak = float(rows[F.index(max(F))]["time"])
 check(abs(t_peak / (t_hertz / 2) - 1) < 0.05, f"the force peaks at mid-contact: {t_peak:.4g} s against {t_hertz / 2:.4g} s")
+# The block's thickness lost under the axis: the approach less the penalty's share,
+# back to nothing once the sphere has left (an elastic block keeps no dent).
+err_d = im["largest_indentation"] / d_m - 1
+check(abs(err_d) < 0.05, f"largest indentation {im['largest_indentation']:.5g} m against Hertz's approach {d_m:.5g} m: "
+      f"{100 * err_d:+.2f} % (limit 5 %)")
+check(abs(im["indentation"]) < 0.01 * d_m, f"no dent after the impact: {im['indentation']:.3g} m (limit 1 % of the approach)")
 for f in ("impactor.pvd", "impactor_00000.vtu", "plies.pvd"):
     check(os.path.exists(os.path.join(d, f)), f"{f} written")
 

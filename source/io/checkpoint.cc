@@ -439,7 +439,7 @@ write_state(File &file, const State &s)
   file.put("/state/impactor",
            std::vector<double>{im.displacement, im.velocity, im.force, double(im.contact_nodes),
                                im.peak_force, im.peak_time, im.first_contact, im.last_contact,
-                               im.lowest});
+                               im.lowest, im.largest_indentation});
   std::vector<double> forces(s.applied_force.begin(), s.applied_force.end());
   forces.insert(forces.end(), s.reaction_force.begin(), s.reaction_force.end());
   for (const auto &r : s.condition_reaction)
@@ -542,7 +542,7 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
       !(im[3] >= 0 && im[3] < 4e9))
     file.fail("bad impactor state in");
   s.impactor = {im[0], im[1], im[2], static_cast<unsigned int>(im[3]), im[4], im[5], im[6], im[7],
-                im[8]};
+                im[8], im[9]};
   const auto forces = file.get<double>("/state/forces");
   if (forces.size() < 6 || forces.size() % 3 != 0)
     file.fail("bad forces in");

@@ -1,4 +1,5 @@
 #include <plydem/io/atomic_file.h>
+#include <plydem/io/impact_measures.h>
 #include <plydem/io/impactor_vtu.h>
 #include <plydem/io/output.h>
 #include <plydem/solver/explicit_solver.h>
@@ -36,6 +37,13 @@ interface_totals(const Model &model, const State &s, const unsigned int k)
     t[2] += w[p] * state[p].friction_work;
   }
   return t;
+}
+
+bool
+has_delamination(const Model &model)
+{
+  return std::any_of(model.interfaces.begin(), model.interfaces.end(),
+                     [](const ModelInterface &mi) { return mi.debonding && !mi.is_crack(); });
 }
 
 std::vector<CrackOpening>
@@ -548,9 +556,11 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
             << "_crack_opening,ply" << p + 1 << "_crack_closure";
     out << ",rebuilds,cells,nodes,fragments,largest_fragment_mass,fragment_mass";
   }
+  if (has_delamination(model))
+    out << ",projected_delamination_area";
   if (model.impactor)
     out << ",impactor_kinetic,contact_energy,impactor_force,impactor_displacement,"
-           "impactor_velocity,contact_nodes";
+           "impactor_velocity,contact_nodes,indentation";
   for (const auto &p : model.probes)
     out << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
   out << '\n';
@@ -616,6 +626,8 @@ HistoryWriter::write_row(const Model &model, State &s)
   }
   // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
   const double back = s.n_steps > 0 ? s.dt_previous : 0.0;
+  if (has_delamination(model))
+    out << ',' << projected_delamination_area(model, s);
   if (model.impactor)
   {
     // z and v at t^n: v^n = v^{n+1/2} - dt/2 a^n.
@@ -623,7 +635,7 @@ HistoryWriter::write_row(const Model &model, State &s)
     const double a = im.force / model.impactor->spec.mass;
     out << ',' << e.impactor_kinetic << ',' << e.contact << ',' << im.force << ','
         << im.displacement - back * im.velocity << ',' << im.velocity - 0.5 * back * a << ','
-        << im.contact_nodes;
+        << im.contact_nodes << ',' << indentation(model, s);
   }
   for (const auto &p : model.probes)
     for (unsigned int d = 0; d < 3; ++d)
@@ -654,7 +666,9 @@ write_impactor_summary(std::ostream &out, const Model &model, const State &s, co
       << num(im.first_contact >= 0 ? im.last_contact - im.first_contact : 0.0)
       << ", \"separated\": " << (separated ? "true" : "false")
       << ", \"largest_travel\": " << num(-im.lowest) << ", \"velocity\": " << num(im.velocity)
-      << ", \"absorbed_energy\": " << num(e0 - e_now) << "},\n";
+      << ", \"absorbed_energy\": " << num(e0 - e_now)
+      << ", \"largest_indentation\": " << num(im.largest_indentation)
+      << ", \"indentation\": " << num(indentation(model, s)) << "},\n";
 }
 } // namespace
 
@@ -737,6 +751,9 @@ write_summary(const std::string &path,
       first = false;
     }
   out << "],\n";
+  if (has_delamination(model))
+    out << "  \"projected_delamination_area\": " << num(projected_delamination_area(model, s))
+        << ",\n";
   if (model.scene.fracture.any())
   {
     // Per ply that may crack: facets, area, the law's release and the springs' energy

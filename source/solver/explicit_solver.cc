@@ -429,6 +429,12 @@ ExplicitSolver::integrate_impactor(State &state, const ForceTotals &f, const dou
     im.peak_time = state.time;
   }
   im.lowest = std::min(im.lowest, im.displacement - state.dt * v_new);
+  // The thickness lost under the axis at t^n (u^n = u^{n+1} - dt v^{n+1/2}).
+  const auto uz = [&](const unsigned int n)
+  { return state.u[3 * n + 2] - state.dt * state.v[3 * n + 2]; };
+  im.largest_indentation =
+      std::max(im.largest_indentation,
+               uz(model->impactor->bottom_node) - uz(model->impactor->top_node));
   return 0.5 * M * v_old * (v_old + kinetic_weight(state, h, first) * (v_new - v_old));
 }
 

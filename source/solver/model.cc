@@ -150,6 +150,12 @@ Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
   build_initial_velocity();
   build_impactor();
   probes = make_probes(*this);
+  if (impactor)
+  {
+    const auto &a = scene.impactor.axis;
+    impactor->top_node = nearest_node({{a[0], a[1], plies.back()->z1}});
+    impactor->bottom_node = nearest_node({{a[0], a[1], 0.0}});
+  }
   compute_stable_step();
 }
 

@@ -70,6 +70,10 @@ private:
 std::array<double, 3>
 interface_totals(const Model &model, const State &state, unsigned int k);
 
+/// The model has a debonding ply interface (crack faces inside plies aside).
+bool
+has_delamination(const Model &model);
+
 /// Per ply: the fracture energy its crack faces have released (their law's record), J.
 std::vector<double>
 crack_release_per_ply(const Model &model, const State &state);

@@ -25,6 +25,8 @@ struct ImpactorContact
   /// Nodes on outer faces of the plies (global numbers), and their k A, N/m.
   std::vector<unsigned int> nodes;
   std::vector<double> stiffness;
+  /// The nodes nearest the axis on the laminate's top and bottom (the indentation).
+  unsigned int top_node = 0, bottom_node = 0;
 };
 
 /// How far the point @p x has entered the impactor whose lowest point is at @p tip_z

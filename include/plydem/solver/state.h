@@ -105,9 +105,11 @@ struct ImpactorState
   double first_contact = -1, last_contact = -1;
   /// Lowest displacement so far (the largest travel down, negative).
   double lowest = 0;
+  /// Largest thickness lost under the axis so far (io/impact_measures.h), m.
+  double largest_indentation = 0;
 
   /// As doubles, for the checkpoint (fields in the order above).
-  static constexpr unsigned int n_fields = 9;
+  static constexpr unsigned int n_fields = 10;
 };
 
 /// Pieces of the model that hang together (through cells, or interface points that
