@@ -108,15 +108,14 @@ with tempfile.TemporaryDirectory() as tmp:
                 f"subsection Output\n set Directory = {tmp}/out\n set VTU interval = 0\nend\n")
     subprocess.run([plydem, "--quiet", prm], check=True)
     last = sorted(n for n in os.listdir(os.path.join(tmp, "out")) if n.startswith("interfaces_"))[-1]
-    text = open(os.path.join(tmp, "out", last)).read()
-
-    def block(name):
-        i = text.find(f'Name="{name}"') if name else text.find("<DataArray", text.find("<Points>"))
-        i = text.find(">", i) + 1
-        return [float(x) for x in text[i:text.find("</DataArray>", i)].split()]
-
-    xyz, conn, off = block(None), block("connectivity"), block("offsets")
-    damage, which = block("damage"), block("interface")
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import vtu
+    a = vtu.arrays(os.path.join(tmp, "out", last))
+    xyz, conn, off = a["Points"], a["connectivity"], a["offsets"]
+    # Fields are constant on each face: its first vertex's value.
+    first = [0] + [int(e) for e in off[:-1]]
+    damage = [a["damage"][int(conn[i])] for i in first]
+    which = [a["interface"][int(conn[i])] for i in first]
     from matplotlib.collections import PolyCollection
     n_if = int(max(which))
     fig, axes = plt.subplots(1, n_if, figsize=(3.6 * n_if, 3.4))

@@ -294,6 +294,10 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
                             DataOut<3>::type_cell_data);
     }
     out.build_patches(ply->mapping(), ply->degree);
+    // zlib's fastest level: a frame is written while the run waits (doc/performance.md).
+    DataOutBase::VtkFlags flags;
+    flags.compression_level = DataOutBase::VtkFlags::best_speed;
+    out.set_flags(flags);
     const std::string piece = "ply" + std::to_string(ply->index + 1) + "_" + tag + ".vtu";
     AtomicFile file(directory + "/" + piece);
     out.write_vtu(file.stream());
@@ -408,41 +412,35 @@ face_fields(const Model &model, const State &state, const std::size_t n_faces,
   return f;
 }
 
-/// Points (current corner positions) and cells of the interface faces.
-void
-write_face_mesh(std::ostream &out, const Model &model, const State &state, const std::size_t n_faces,
-                const std::size_t n_points, const std::vector<unsigned int> &selected)
+/// One patch per face at its current corners (deal.II's order: lexicographic for a
+/// quadrilateral, so the third and fourth corners of the face's round trip swap).
+std::vector<dealii::DataOutBase::Patch<2, 3>>
+face_patches(const Model &model, const State &state, const std::vector<unsigned int> &selected,
+             const unsigned int n_components)
 {
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-         "byte_order=\"LittleEndian\">\n"
-      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << n_points << "\" NumberOfCells=\""
-      << n_faces << "\">\n"
-      << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const unsigned int k : selected)
-    for (const unsigned int node : model.interfaces[k].paired.face_corners)
-      out << model.X[3 * node] + state.u[3 * node] << ' '
-          << model.X[3 * node + 1] + state.u[3 * node + 1] << ' '
-          << model.X[3 * node + 2] + state.u[3 * node + 2] << '\n';
-  out << "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
-         "format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n_points; ++i)
-    out << i << (i % 12 == 11 ? '\n' : ' ');
-  out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  std::size_t off = 0;
+  std::vector<dealii::DataOutBase::Patch<2, 3>> patches;
   for (const unsigned int k : selected)
   {
     const auto &pi = model.interfaces[k].paired;
-    for (std::size_t f = 0; f < pi.face_corners.size() / pi.corners_per_face; ++f)
-      out << (off += pi.corners_per_face) << '\n';
+    const unsigned int nc = pi.corners_per_face;
+    for (std::size_t f = 0; nc > 0 && f < pi.face_corners.size() / nc; ++f)
+    {
+      dealii::DataOutBase::Patch<2, 3> patch;
+      patch.reference_cell = nc == 4 ? dealii::ReferenceCells::Quadrilateral
+                                     : dealii::ReferenceCells::Triangle;
+      const unsigned int order[4] = {0, 1, 3, 2};
+      for (unsigned int c = 0; c < nc; ++c)
+      {
+        const unsigned int node = pi.face_corners[f * nc + (nc == 4 ? order[c] : c)];
+        for (unsigned int d = 0; d < 3; ++d)
+          patch.vertices[c][d] = model.X[3 * node + d] + state.u[3 * node + d];
+      }
+      patch.data.reinit(n_components, nc);
+      patch.patch_index = static_cast<unsigned int>(patches.size());
+      patches.push_back(std::move(patch));
+    }
   }
-  out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (const unsigned int k : selected)
-  {
-    const auto &pi = model.interfaces[k].paired;
-    for (std::size_t f = 0; f < pi.face_corners.size() / pi.corners_per_face; ++f)
-      out << (pi.corners_per_face == 4 ? 9 : 5) << '\n';
-  }
-  out << "</DataArray>\n</Cells>\n";
+  return patches;
 }
 } // namespace
 
@@ -454,60 +452,73 @@ OutputWriter::write_interfaces(const Model &model, const State &state, const std
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     if (model.interfaces[k].is_crack() == cracks)
       selected.push_back(k);
-  // A plain VTU of the slave faces: points at the current corner positions, cell
-  // data averaged over each face's interface points.
-  AtomicFile file(directory + "/" + name);
-  std::ostream &out = file.stream();
-  out << std::setprecision(9);
-  std::size_t n_faces = 0, n_points = 0;
+  // The slave faces through deal.II's VTU writer (binary, zlib-compressed like the
+  // plies'): one patch per face at its current corners, each field averaged over the
+  // face's interface points and constant on it.
+  std::size_t n_faces = 0;
   for (const unsigned int k : selected)
   {
     const auto &pi = model.interfaces[k].paired;
     n_faces += pi.corners_per_face > 0 ? pi.face_corners.size() / pi.corners_per_face : 0;
-    n_points += pi.face_corners.size();
   }
-  write_face_mesh(out, model, state, n_faces, n_points, selected);
   const FaceFields f = face_fields(model, state, n_faces, selected);
-  auto array = [&](const char *label, const std::vector<double> &data, unsigned int comps)
-  {
-    out << "<DataArray type=\"Float64\" Name=\"" << label << "\" NumberOfComponents=\"" << comps
-        << "\" format=\"ascii\">\n";
-    for (std::size_t face = 0; face < n_faces; ++face)
-    {
-      for (unsigned int d = 0; d < comps; ++d)
-        out << data[comps * face + d] << ' ';
-      out << '\n';
-    }
-    out << "</DataArray>\n";
-  };
-  out << "<CellData>\n";
   // Gap and traction in the local frame (normal, tangential 1, 2); damage (0 intact,
   // 1 debonded); the law's damage driver, largest so far (kappa_max of Mi-Crisfield,
   // eq. 12; d_max of Benzeggagh-Kenane); the fraction of the face's points debonded; the
   // mode mixity G_II / (G_I + G_II) of the current gap, E_T g_T^2 / (E_N <g_N>^2 +
   // E_T g_T^2); the interface number.
-  // Crack faces: the opening of the faces instead of the law's gap, and 2 x ply + kind
+  // Crack faces: the opening of the faces instead of the law's gap, and the ply and kind
   // (0 matrix, 1 fibre) for the interface number.
-  array(cracks ? "opening" : "gap", f.gap, 3);
-  array("traction", f.traction, 3);
-  array("damage", f.damage, 1);
-  array("kappa", f.driver, 1);
-  array("debonded", f.debonded, 1);
-  array("mode_mixity", f.mixity, 1);
+  std::vector<std::string> names;
+  std::vector<const std::vector<double> *> fields;
+  std::vector<unsigned int> component;
+  const auto add = [&](const std::string &name, const std::vector<double> &data,
+                       const unsigned int comps)
+  {
+    for (unsigned int d = 0; d < comps; ++d)
+    {
+      names.push_back(name);
+      fields.push_back(&data);
+      component.push_back(comps * 100 + d);
+    }
+  };
+  std::vector<double> ply(n_faces), kind(n_faces);
+  for (std::size_t face = 0; face < n_faces; ++face)
+  {
+    ply[face] = std::floor(f.id[face] / 2);
+    kind[face] = f.id[face] - 2 * ply[face];
+  }
+  add(cracks ? "opening" : "gap", f.gap, 3);
+  add("traction", f.traction, 3);
+  add("damage", f.damage, 1);
+  add("kappa", f.driver, 1);
+  add("debonded", f.debonded, 1);
+  add("mode_mixity", f.mixity, 1);
   if (cracks)
   {
-    std::vector<double> ply(n_faces), kind(n_faces);
-    for (std::size_t face = 0; face < n_faces; ++face)
-    {
-      ply[face] = std::floor(f.id[face] / 2);
-      kind[face] = f.id[face] - 2 * ply[face];
-    }
-    array("ply", ply, 1);
-    array("crack_kind", kind, 1);
+    add("ply", ply, 1);
+    add("crack_kind", kind, 1);
   }
   else
-    array("interface", f.id, 1);
-  out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+    add("interface", f.id, 1);
+  std::vector<dealii::DataOutBase::Patch<2, 3>> patches =
+      face_patches(model, state, selected, static_cast<unsigned int>(names.size()));
+  for (std::size_t face = 0; face < patches.size(); ++face)
+    for (unsigned int c = 0; c < names.size(); ++c)
+    {
+      const unsigned int comps = component[c] / 100, d = component[c] % 100;
+      const float value = static_cast<float>((*fields[c])[comps * face + d]);
+      for (unsigned int v = 0; v < patches[face].data.n_cols(); ++v)
+        patches[face].data(c, v) = value;
+    }
+  using Interpretation = dealii::DataComponentInterpretation::DataComponentInterpretation;
+  const std::vector<std::tuple<unsigned int, unsigned int, std::string, Interpretation>> vectors = {
+      {0, 2, names[0], dealii::DataComponentInterpretation::component_is_part_of_vector},
+      {3, 5, "traction", dealii::DataComponentInterpretation::component_is_part_of_vector}};
+  dealii::DataOutBase::VtkFlags flags;
+  flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
+  AtomicFile file(directory + "/" + name);
+  dealii::DataOutBase::write_vtu(patches, names, vectors, flags, file.stream());
   file.commit();
 }
 
