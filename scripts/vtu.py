@@ -24,15 +24,17 @@ def _decode(text, dtype):
 
 
 def arrays(path):
-    """{name: list of numbers} of every DataArray; the points are under 'Points'."""
+    """{name: list of numbers} of every DataArray; the points are under 'Points'.
+    deal.II writes fields as 32-bit floats: 7 significant digits."""
     text = open(path).read()
-    result = {}
+    # An empty piece has no points and no cells.
+    result = {"Points": [], "connectivity": [], "offsets": []}
     for m in re.finditer(r"<DataArray([^>]*)>(.*?)</DataArray>", text, re.S):
         attrs, body = m.group(1), m.group(2)
         name = re.search(r'Name="([^"]*)"', attrs)
         dtype = re.search(r'type="([^"]*)"', attrs).group(1)
         key = name.group(1) if name else "Points"
-        if 'format="binary"' in attrs:
+        if 'format="binary"' in attrs and body.strip():
             result[key] = _decode(body, dtype)
         else:
             result[key] = [float(x) for x in body.split()]

@@ -1,10 +1,14 @@
 """Helpers of the intra-ply fracture tests: write a scene with overrides, run it, read
-its history, summary and the crack faces of cracks.pvd (plain ASCII VTU)."""
+its history, summary and the crack faces of cracks.pvd (binary VTU, scripts/vtu.py)."""
 import csv
 import json
 import os
 import re
 import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+import vtu as vtu_reader  # noqa: E402
 
 
 def section(name, **entries):
@@ -42,21 +46,20 @@ def frames(work, name, series="cracks"):
 
 
 def faces(vtu):
-    """The cell arrays of a face VTU by name (lists of tuples), and the corner points
-    of every face."""
-    text = open(vtu).read()
-    arrays = {}
-    for name, comps, body in re.findall(
-            r'<DataArray type="Float64" Name="([^"]+)" NumberOfComponents="(\d)" format="ascii">\n(.*?)</DataArray>',
-            text, re.S):
-        v = [float(x) for x in body.split()]
-        c = int(comps)
-        arrays[name] = [tuple(v[i:i + c]) for i in range(0, len(v), c)]
-    pts = re.search(r'<Points><DataArray[^>]*>\n(.*?)</DataArray>', text, re.S).group(1).split()
-    pts = [tuple(map(float, pts[i:i + 3])) for i in range(0, len(pts), 3)]
-    offsets = [int(x) for x in re.search(r'Name="offsets"[^>]*>\n(.*?)</DataArray>', text, re.S).group(1).split()]
-    corners, start = [], 0
+    """The fields of a face VTU by name, one tuple per face (they are constant on each
+    face), and the corner points of every face."""
+    a = vtu_reader.arrays(vtu)
+    pts = a.pop("Points")
+    conn, offsets = [int(x) for x in a.pop("connectivity")], [int(x) for x in a.pop("offsets")]
+    a.pop("types", None)
+    n_points = len(pts) // 3
+    corners, first, start = [], [], 0
     for o in offsets:
-        corners.append(pts[start:o])
+        corners.append([tuple(pts[3 * i:3 * i + 3]) for i in conn[start:o]])
+        first.append(conn[start])
         start = o
+    arrays = {}
+    for name, v in a.items():
+        c = len(v) // n_points if n_points else 1
+        arrays[name] = [tuple(v[c * i:c * i + c]) for i in first]
     return arrays, corners

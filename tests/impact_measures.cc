@@ -2,11 +2,10 @@
 // interfaces of the debonded points' tributary squares, on a raster. On a [0/90/0/90]
 // plate of 20 x 20 cells (0.5 mm) a block of debonded points in one interface covers
 // its debonded area, two overlapping blocks in two interfaces cover their union, the
-// same block in the interface between a 20-cell and a 15-cell ply (its points on the
-// finer ply's faces) covers the same area, so the
-// union is the larger one; each to within the raster: a bin (an eighth of the corner
-// points' half side, 0.5 mm / (2 sqrt 2 x 8) = 0.022 mm) along the outline. Nothing
-// debonded covers nothing.
+// same block in the interface between two 15-cell plies (points 0.667 mm apart, up to
+// 5.333 mm) and in the 20-cell one (up to 5.25 mm) covers the larger of the two; each to
+// within the raster: a bin (an eighth of the corner points' half side,
+// 0.5 mm / (2 sqrt 2 x 8) = 0.022 mm) along the outline. Nothing debonded covers nothing.
 #include "test_tools.h"
 
 #include <plydem/io/impact_measures.h>
@@ -20,7 +19,7 @@ namespace
 const std::string scene_text =
     "subsection Laminate\n set Length x = 0.01\n set Length y = 0.01\n set Layup = 0/90/0/90\n"
     " set Ply thickness = 0.25e-3\n set Material = AS4/PEEK\nend\n"
-    "subsection Mesh\n set Ply cells in x = 20, 20, 20, 15\n set Ply cells in y = 20, 20, 20, 15\nend\n"
+    "subsection Mesh\n set Ply cells in x = 20, 20, 15, 15\n set Ply cells in y = 20, 20, 15, 15\nend\n"
     "subsection Interfaces\n set Law = benzeggagh-kenane\n set Normal strength = 48e6\n"
     " set Shear strength = 64e6\n set Mode I fracture energy = 969\n"
     " set Mode II fracture energy = 1719\nend\n";
@@ -70,7 +69,7 @@ main()
   debond(model, t, 0, 0, 0.005);
   debond(model, t, 2, 0, 0.005);
   const double a0 = interface_totals(model, t, 0)[0], a2 = interface_totals(model, t, 2)[0];
-  // The 15-cell ply's points (the slave side of interface 3): 0.667 mm apart.
+  // Interface 3 joins the two 15-cell plies: its points are 0.667 mm apart.
   const double u = projected_delamination_area(model, t), larger = std::max(a0, a2);
   std::printf("non-matching: %.6g and %.6g mm^2 debonded, %.6g mm^2 projected\n", 1e6 * a0,
               1e6 * a2, 1e6 * u);

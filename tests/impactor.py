@@ -70,11 +70,19 @@ check(abs(impulse / change - 1) < 2e-3,
 F = [float(r["impactor_force"]) for r in rows]
 t_peak = float(rows[F.index(max(F))]["time"])
 check(abs(t_peak / (t_hertz / 2) - 1) < 0.05, f"the force peaks at mid-contact: {t_peak:.4g} s against {t_hertz / 2:.4g} s")
-# The block's thickness lost under the axis: the approach less the penalty's share,
+# The sphere's travel is Hertz's approach; the block's thickness lost under the axis is
+# that less the penalty's penetration there, about Hertz's central pressure
+# p0 = 3 F / (2 pi a^2) over k = alpha E / h (alpha 1, h = 0.125 mm: the top cells);
 # back to nothing once the sphere has left (an elastic block keeps no dent).
-err_d = im["largest_indentation"] / d_m - 1
-check(abs(err_d) < 0.05, f"largest indentation {im['largest_indentation']:.5g} m against Hertz's approach {d_m:.5g} m: "
+err_d = im["largest_travel"] / d_m - 1
+check(abs(err_d) < 0.05, f"largest travel {im['largest_travel']:.5g} m against Hertz's approach {d_m:.5g} m: "
       f"{100 * err_d:+.2f} % (limit 5 %)")
+p0 = 3 * 4 * F_hertz / (2 * math.pi * R * d_m)
+penetration = p0 / (E / 0.125e-3)
+seen = im["largest_travel"] - im["largest_indentation"]
+check(abs(seen / penetration - 1) < 0.2,
+      f"travel - largest indentation {seen:.4g} m against p0 / k = {penetration:.4g} m (limit 20 %: the "
+      f"pressure is Hertz's, the spring the axis node's)")
 check(abs(im["indentation"]) < 0.01 * d_m, f"no dent after the impact: {im['indentation']:.3g} m (limit 1 % of the approach)")
 for f in ("impactor.pvd", "impactor_00000.vtu", "plies.pvd"):
     check(os.path.exists(os.path.join(d, f)), f"{f} written")
@@ -91,6 +99,9 @@ while time.time() < deadline and run.poll() is None:
     time.sleep(0.2)
 code = run.wait()
 check(code in (143, 0), f"SIGTERM mid-run: exit {code}")
+stopped = json.load(open(os.path.join(d2, "summary.json")))
+check(im["first_contact"] < stopped["end_time"] < im["last_contact"],
+      f"stopped at {stopped['end_time']:.4g} s, within the contact ({im['first_contact']:.3g} to {im['last_contact']:.4g} s)")
 p = subprocess.run([plydem, "--quiet", "--restart", d2], capture_output=True, text=True)
 check(p.returncode == 0, f"restart: exit {p.returncode} {p.stderr.strip()[:300]}")
 same = open(os.path.join(d, "history.csv"), "rb").read() == open(os.path.join(d2, "history.csv"), "rb").read()

@@ -111,7 +111,7 @@ exchange(const ImpactorSpec::Shape shape)
   ExplicitSolver solver(model, 1);
   State state = initial_state(model, 0.9 * model.stable_step.combined);
   const double p0 = momenta(model, state).second;
-  double worst = 0, peak = 0;
+  double worst = 0, peak = 0, largest_balance = 0;
   unsigned int steps = 0, apart = 0;
   // Through the whole contact: until the striker has bounced and stayed clear for a
   // hundred steps (a light striker on a free plate: it touches, the plate flexes, it
@@ -125,6 +125,7 @@ exchange(const ImpactorSpec::Shape shape)
     const auto [plate_p, impactor_p] = momenta(model, state);
     worst = std::max(worst, std::abs(plate_p + impactor_p - p0) / std::abs(p0));
     peak = std::max(peak, state.impactor.force);
+    largest_balance = std::max(largest_balance, state.energies.balance_fraction());
     ++steps;
   }
   const std::string n = name_of(shape);
@@ -133,8 +134,9 @@ exchange(const ImpactorSpec::Shape shape)
             fmt("%.4g N", peak));
   check_below(n + ": |plate + impactor z-momentum - initial| / initial, largest over the steps",
               worst, 1e-12);
-  check_below(n + ": energy balance (fraction of the largest energy)",
-              state.energies.balance_fraction(), 5e-3);
+  check_below(n + ": largest energy balance error over the steps (fraction of the largest "
+                  "energy)",
+              largest_balance, 5e-3);
   const double rebound = state.impactor.velocity / scene.impactor.velocity;
   check(rebound > 0 && rebound < 1, n + ": it rebounds slower than it came (" +
                                         fmt("%.4g of the impact speed", rebound) + ")");
@@ -152,7 +154,7 @@ crack_faces()
   CrackInsertion cracks(model);
   const auto step = [](const Model &m) { return 0.9 * m.stable_step.combined; };
   const std::unique_ptr<Model> after = cracks.insert(model, state, facets, step);
-  // 11 x 3 vertices of the crack plane in the top ply (8 cells in y, 2 through),
+  // 9 x 3 vertices of the crack plane in the top ply (8 cells in y, 2 through),
   // doubled, all on the new faces; the old ones were inside the ply.
   const std::size_t before = model.impactor->nodes.size(), now = after->impactor->nodes.size();
   std::size_t on_plane = 0;

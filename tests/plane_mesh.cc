@@ -5,8 +5,8 @@
 // stress at every point, no force at any node off the outer boundary, and the strain
 // energy of the exact stress over the plate's volume. A mesh listed clockwise gives the
 // same model. Bad meshes are refused with a message naming the entry and the cell:
-// degenerate, inverted quadrilaterals, quadrilaterals for wedges, outside the plan,
-// not a mesh.
+// degenerate, non-convex quadrilaterals, quadrilaterals for wedges, outside the plan,
+// part of the plan, not a mesh.
 //
 // usage: test_plane_mesh SOURCE_DIR WORK_DIR
 #include "test_tools.h"
@@ -249,8 +249,10 @@ main(int argc, char **argv)
           {"Ply mesh files", "outside the laminate's plan"});
   refused("quadrilaterals for wedges", "wedge", small_mesh("quad", 0, 0.025, true),
           {"Ply mesh files", "quadrilaterals", "allowed"});
-  refused("inverted quadrilateral", "hexahedron", small_mesh("inverted", 0.02, 0.002, true),
-          {"Ply mesh files"});
+  refused("non-convex quadrilateral", "hexahedron", small_mesh("inverted", 0.02, 0.002, true),
+          {"Ply mesh files", "not convex"});
+  refused("a mesh of part of the plan", "wedge", small_mesh("part", 0, 0.02),
+          {"Ply mesh files", "covers", "whole plan"});
   {
     const std::string garbage = work + "/garbage.msh";
     std::ofstream(garbage) << "this is not a mesh\n";

@@ -98,6 +98,14 @@ mesh_causes(const Model &model, const Ply &ply, std::vector<std::string> &causes
 void
 interface_causes(const Model &model, std::ostream &out)
 {
+  if (model.stable_step.limited_by.find("impactor") != std::string::npos)
+  {
+    out << "The impactor's contact springs limit the step (" << model.stable_step.limited_by
+        << "): raise 'Impactor / Mass' or lower 'Impactor / Penalty factor' (now "
+        << model.scene.impactor.penalty_factor << ") or 'Impactor / Contact stiffness' (now "
+        << model.scene.impactor.contact_stiffness << " N/m^3)";
+    return;
+  }
   out << "The interface springs limit the step (" << model.stable_step.limited_by
       << "): their penalty stiffness ('Interfaces / Normal stiffness', 'Tangential stiffness', "
          "'Penalty factor', 'Contact stiffness') is";

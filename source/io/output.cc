@@ -638,7 +638,7 @@ HistoryWriter::write_row(const Model &model, State &s)
   // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
   const double back = s.n_steps > 0 ? s.dt_previous : 0.0;
   if (has_delamination(model))
-    out << ',' << projected_delamination_area(model, s);
+    out << ',' << delamination.area(model, s);
   if (model.impactor)
   {
     // z and v at t^n: v^n = v^{n+1/2} - dt/2 a^n.

@@ -126,6 +126,18 @@ extrude_plane_mesh(const std::string &file, const std::string &scene_file,
     }
   const bool triangles = cell_type == CellType::wedge;
   const auto cells = plane_cells(tria, what, triangles);
+  // The whole plan: loads, conditions and the impactor are placed on it.
+  double area = 0;
+  for (const auto &cell : tria.active_cell_iterators())
+    area += std::abs(cell->measure());
+  if (std::abs(area - length_x * length_y) > 1e-6 * length_x * length_y)
+  {
+    std::ostringstream s;
+    s << what << " covers " << area << " m^2 of the laminate's plan [0, " << length_x << "] x [0, "
+      << length_y << "] (" << length_x * length_y
+      << " m^2); allowed: a mesh of the whole plan (Laminate / Length x, Length y)";
+    throw InputError(s.str());
+  }
   // Only the vertices the cells use (a file may list others), numbered in order.
   std::vector<unsigned int> number(X.size(), static_cast<unsigned int>(-1));
   std::vector<unsigned int> used;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -855,6 +856,25 @@ known_materials(SceneInput &in)
   return known;
 }
 
+/// FNV-1a of a file's bytes, in hexadecimal.
+std::string
+content_digest(const std::string &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t h = 14695981039346656037ull;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
+  {
+    for (std::streamsize i = 0; i < in.gcount(); ++i)
+      h = (h ^ static_cast<unsigned char>(buffer[i])) * 1099511628211ull;
+    if (!in)
+      break;
+  }
+  std::ostringstream out;
+  out << std::hex << h;
+  return out.str();
+}
+
 /// The plies from the layup and the per-ply lists, with admissible materials.
 void
 build_plies(SceneInput &in)
@@ -1254,6 +1274,12 @@ read_text(const SceneText &text)
     Scene s = build_scene(in, name);
     s.overridden = text.overridden;
     s.entries = values;
+    // An imported mesh is part of the model: its content, so that a restart with the
+    // file changed is refused like a changed entry.
+    for (std::size_t p = 0; p < s.plies.size(); ++p)
+      if (!s.plies[p].mesh_file.empty())
+        s.entries.emplace_back("Mesh / content of ply " + std::to_string(p + 1) + "'s mesh file",
+                               content_digest(s.plies[p].mesh_file));
     return s;
   }
   catch (InputError &)

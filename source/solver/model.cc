@@ -483,6 +483,12 @@ Model::build_impactor()
   impactor->spec = spec;
   const double top = plies.back()->z1;
   impactor->tip_z0 = top + spec.gap;
+  // Components held by a constraint: a face whose nodes are all held along its normal
+  // lies on a symmetry plane (or a support), where the mirror half or the support is,
+  // and the striker cannot push it.
+  std::vector<bool> held(3 * std::size_t(n_nodes), false);
+  for (const Constraint &c : constraints)
+    held[c.dof] = true;
   std::vector<double> stiffness(n_nodes, 0.0);
   for (const auto &ply : plies)
   {
@@ -495,6 +501,8 @@ Model::build_impactor()
     FEFaceValues<3> fv(ply->mapping(), fe, q,
                        update_values | update_JxW_values | update_normal_vectors);
     const double thickness = ply->z1 - ply->z0;
+    const unsigned int npc = ply->block.nodes_per_cell;
+    std::vector<double> share(fe.n_dofs_per_cell());
     for (const auto &cell : ply->triangulation().active_cell_iterators())
       for (const unsigned int f : cell->face_indices())
       {
@@ -502,31 +510,46 @@ Model::build_impactor()
           continue;
         fv.reinit(cell, f);
         // Faces on a ply interface are covered by the next ply: not outer faces.
-        const double nz = fv.normal_vector(0)[2], zc = cell->face(f)->center()[2];
-        const bool on_bottom = ply->index > 0 && nz < -0.99 &&
-                               std::abs(zc - ply->z0) < 1e-6 * thickness;
-        const bool on_top = ply->index + 1 < plies.size() && nz > 0.99 &&
+        const Tensor<1, 3> n = fv.normal_vector(0);
+        const double zc = cell->face(f)->center()[2];
+        const bool on_bottom =
+            ply->index > 0 && n[2] < -0.99 && std::abs(zc - ply->z0) < 1e-6 * thickness;
+        const bool on_top = ply->index + 1 < plies.size() && n[2] > 0.99 &&
                             std::abs(zc - ply->z1) < 1e-6 * thickness;
         if (on_bottom || on_top)
           continue;
-        // k = alpha E3 / h, h the cell's height normal to the face.
-        const double face_area = cell->face(f)->measure();
-        const double k = spec.contact_stiffness > 0
-                             ? spec.contact_stiffness
-                             : spec.penalty_factor * ply->material.E3 * face_area / cell->measure();
         const unsigned int ci = cell->active_cell_index();
+        std::fill(share.begin(), share.end(), 0.0);
         for (unsigned int qp = 0; qp < fv.n_quadrature_points; ++qp)
           for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+            share[a] += fv.shape_value(a, qp) * fv.JxW(qp);
+        bool on_held_plane = false;
+        for (unsigned int d = 0; d < 3; ++d)
+          if (std::abs(n[d]) > 0.99)
           {
-            const double w = fv.shape_value(a, qp) * fv.JxW(qp);
-            stiffness[ply->block.cell_nodes[ci * ply->block.nodes_per_cell + a]] += k * w;
+            on_held_plane = true;
+            for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+              if (std::abs(share[a]) > 1e-12 * cell->face(f)->measure() &&
+                  !held[3 * std::size_t(ply->block.cell_nodes[ci * npc + a]) + d])
+                on_held_plane = false;
           }
+        if (on_held_plane)
+          continue;
+        // k = alpha E3 / h, h the cell's height normal to the face.
+        const double k = spec.contact_stiffness > 0 ? spec.contact_stiffness
+                                                    : spec.penalty_factor * ply->material.E3 *
+                                                          cell->face(f)->measure() / cell->measure();
+        for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+          stiffness[ply->block.cell_nodes[ci * npc + a]] += k * share[a];
       }
   }
   // A node's share of its faces: the consistent integral of its shape function (zero
   // at the corners of quadratic triangles, whose mid-side nodes carry the face).
+  double largest = 0;
+  for (const double k : stiffness)
+    largest = std::max(largest, k);
   for (unsigned int n = 0; n < n_nodes; ++n)
-    if (stiffness[n] > 0)
+    if (stiffness[n] > 1e-12 * largest)
     {
       impactor->nodes.push_back(n);
       impactor->stiffness.push_back(stiffness[n]);

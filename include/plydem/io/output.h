@@ -8,6 +8,8 @@
  * records of what has been written are kept in the State, so that a restart continues
  * the series. Throws OutputError (io/atomic_file.h) when a file cannot be written.
  */
+#include <plydem/io/impact_measures.h>
+
 #include <array>
 #include <iosfwd>
 #include <string>
@@ -63,6 +65,8 @@ private:
   write_text(const std::string &text, State &state);
   std::string file;
   int fd = -1;
+  /// The projected delamination area, kept up row by row.
+  DelaminationMap delamination;
 };
 
 /// Debonded area (m^2), released fracture energy and frictional work (J) of debonding
