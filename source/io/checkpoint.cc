@@ -64,10 +64,15 @@ public:
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     if (write)
     {
-      const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+      // Built in memory (HDF5's core driver, no backing store): the file on disk is
+      // written by write_checkpoint() in one piece, so a full disk is an ordinary write
+      // error there, never an HDF5 file left half-closed (which crashed HDF5 at exit).
+      const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE), fapl = H5Pcreate(H5P_FILE_ACCESS);
       H5Pset_userblock(fcpl, user_block);
-      id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+      H5Pset_fapl_core(fapl, 1 << 20, 0);
+      id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
       H5Pclose(fcpl);
+      H5Pclose(fapl);
     }
     else
       id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -85,6 +90,19 @@ public:
     if (H5Fclose(id) < 0)
       fail("cannot close");
     id = -1;
+  }
+  /// The bytes of a file built in memory.
+  std::vector<char>
+  image()
+  {
+    if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0)
+      fail("cannot flush");
+    const ssize_t n = H5Fget_file_image(id, nullptr, 0);
+    std::vector<char> bytes(n > 0 ? static_cast<std::size_t>(n) : 0);
+    if (n <= static_cast<ssize_t>(user_block) ||
+        H5Fget_file_image(id, bytes.data(), bytes.size()) != n)
+      fail("cannot take the image of");
+    return bytes;
   }
   void
   group(const std::string &name)
@@ -615,6 +633,7 @@ write_checkpoint(const std::string &path, const Model &model, const State &state
   const std::string temporary = path + ".tmp" + std::to_string(::getpid());
   try
   {
+    std::vector<char> bytes;
     {
       File file(temporary, true);
       file.group("/scene");
@@ -628,22 +647,31 @@ write_checkpoint(const std::string &path, const Model &model, const State &state
                std::vector<unsigned int>{unsigned(model.interfaces.size())});
       write_topology(file, model);
       write_state(file, state);
+      bytes = file.image();
       file.close();
     }
-    std::uint64_t size = 0;
-    const std::uint64_t h = hash_after_user_block(temporary, size);
-    char header[user_block] = {};
-    std::snprintf(header, sizeof header, "%s\nsize %llu\nfnv1a %016llx\n", magic,
+    const std::uint64_t size = bytes.size();
+    const std::uint64_t h = fnv1a(bytes.data() + user_block, bytes.size() - user_block);
+    std::snprintf(bytes.data(), user_block, "%s\nsize %llu\nfnv1a %016llx\n", magic,
                   static_cast<unsigned long long>(size), static_cast<unsigned long long>(h));
-    // The header, then the file on disk before it replaces the previous checkpoint, so
-    // that even a power loss leaves one of the two whole.
-    const int fd = ::open(temporary.c_str(), O_WRONLY);
-    const bool ok = fd >= 0 && ::pwrite(fd, header, sizeof header, 0) == ssize_t(sizeof header) &&
-                    ::fsync(fd) == 0;
+    // The whole file on disk before it replaces the previous checkpoint, so that even a
+    // power loss leaves one of the two whole.
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    bool ok = fd >= 0;
+    for (std::size_t done = 0; ok && done < bytes.size();)
+    {
+      const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR)
+        continue;
+      ok = n > 0;
+      done += ok ? static_cast<std::size_t>(n) : 0;
+    }
+    ok = ok && ::fsync(fd) == 0;
+    const int error = errno;
     if (fd >= 0)
       ::close(fd);
     if (!ok)
-      throw OutputError("writing '" + temporary + "' failed (" + std::strerror(errno) + ")");
+      throw OutputError("writing '" + temporary + "' failed (" + std::strerror(error) + ")");
   }
   catch (InputError &e)
   {
