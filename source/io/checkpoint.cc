@@ -99,8 +99,7 @@ public:
       fail("cannot flush");
     const ssize_t n = H5Fget_file_image(id, nullptr, 0);
     std::vector<char> bytes(n > 0 ? static_cast<std::size_t>(n) : 0);
-    if (n <= static_cast<ssize_t>(user_block) ||
-        H5Fget_file_image(id, bytes.data(), bytes.size()) != n)
+    if (n <= 0 || H5Fget_file_image(id, bytes.data(), bytes.size()) != n)
       fail("cannot take the image of");
     return bytes;
   }
@@ -650,10 +649,14 @@ write_checkpoint(const std::string &path, const Model &model, const State &state
       bytes = file.image();
       file.close();
     }
-    const std::uint64_t size = bytes.size();
-    const std::uint64_t h = fnv1a(bytes.data() + user_block, bytes.size() - user_block);
-    std::snprintf(bytes.data(), user_block, "%s\nsize %llu\nfnv1a %016llx\n", magic,
+    // The core driver's image starts at the superblock: the user block (the header)
+    // goes in front of it.
+    const std::uint64_t size = user_block + bytes.size();
+    const std::uint64_t h = fnv1a(bytes.data(), bytes.size());
+    std::vector<char> header(user_block, 0);
+    std::snprintf(header.data(), user_block, "%s\nsize %llu\nfnv1a %016llx\n", magic,
                   static_cast<unsigned long long>(size), static_cast<unsigned long long>(h));
+    bytes.insert(bytes.begin(), header.begin(), header.end());
     // The whole file on disk before it replaces the previous checkpoint, so that even a
     // power loss leaves one of the two whole.
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
