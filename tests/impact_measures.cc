@@ -6,6 +6,7 @@
 // 5.333 mm) and in the 20-cell one (up to 5.25 mm) covers the larger of the two; each to
 // within the raster: a bin (an eighth of the corner points' half side,
 // 0.5 mm / (2 sqrt 2 x 8) = 0.022 mm) along the outline. Nothing debonded covers nothing.
+// On a graded mesh (cells elongated near the edges) a block covers its debonded area too.
 #include "test_tools.h"
 
 #include <plydem/io/impact_measures.h>
@@ -75,5 +76,23 @@ main()
               1e6 * a2, 1e6 * u);
   check_below("the same block on a non-matching interface: |union - larger| / larger",
               std::abs(u - larger) / larger, raster(4 * 5.25e-3, larger));
+  // A graded mesh (cells from 0.11 mm at the origin to 0.8 mm, elongated near the
+  // edges): each point's share of its faces, not a square, so the union of one
+  // interface's block is its debonded area (squares of the points' areas overlapped by
+  // 18 % on the quick-start plate).
+  {
+    const Scene g = read_scene_from_string(
+        scene_text + "subsection Mesh\n set Grading = point\n set Grading point = 0, 0\n"
+                     " set Grading exponent = 1.5\nend\n",
+        "graded");
+    const Model gm(g);
+    State gs = initial_state(gm, 1e-9);
+    debond(gm, gs, 0, 0, 0.005);
+    const double debonded = interface_totals(gm, gs, 0)[0];
+    const double first = 0.01 * std::pow(1.0 / 20, 1.5), gbin = first / (2 * std::sqrt(2.0) * 8);
+    check_relative("graded mesh: projected area = the block's debonded area",
+                   projected_delamination_area(gm, gs), debonded,
+                   4 * std::sqrt(debonded) * gbin / debonded);
+  }
   return finish();
 }

@@ -1,3 +1,4 @@
+#include <plydem/interface/interface_builder.h>
 #include <plydem/io/impact_measures.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
@@ -49,6 +50,51 @@ counts(const ModelInterface &mi)
 }
 } // namespace
 
+/// For every point of @p pi, the pieces of slave faces it stands for (see
+/// projected_delamination_area()): 4 corners (x, y) each, CSR by point.
+void
+collect_pieces(const Model &m, const PairedInterface &pi, std::vector<std::size_t> &offsets,
+               std::vector<double> &pieces)
+{
+  const InterfacePoints &ip = pi.points;
+  const unsigned int nc = pi.corners_per_face;
+  std::vector<std::vector<double>> of_point(ip.n_points);
+  for (std::size_t f = 0; nc > 0 && f + 1 < pi.face_offsets.size(); ++f)
+  {
+    const unsigned int *corner = &pi.face_corners[f * nc];
+    double centre[2] = {0, 0};
+    for (unsigned int c = 0; c < nc; ++c)
+      for (unsigned int d = 0; d < 2; ++d)
+        centre[d] += m.X[3 * corner[c] + d] / nc;
+    const double size = std::hypot(m.X[3 * corner[1]] - m.X[3 * corner[0]],
+                                   m.X[3 * corner[1] + 1] - m.X[3 * corner[0] + 1]);
+    for (std::size_t q = pi.face_offsets[f]; q < pi.face_offsets[f + 1]; ++q)
+    {
+      const unsigned int p = pi.face_points[q];
+      double x[3];
+      point_position(m, ip, p, x);
+      for (unsigned int c = 0; c < nc; ++c)
+      {
+        const double *P = &m.X[3 * corner[c]];
+        if (std::hypot(P[0] - x[0], P[1] - x[1]) > 1e-9 * size)
+          continue;
+        // The corner, the midpoint of the next edge, the centroid, the previous edge's.
+        const double *N = &m.X[3 * corner[(c + 1) % nc]], *B = &m.X[3 * corner[(c + nc - 1) % nc]];
+        of_point[p].insert(of_point[p].end(),
+                           {P[0], P[1], 0.5 * (P[0] + N[0]), 0.5 * (P[1] + N[1]), centre[0],
+                            centre[1], 0.5 * (P[0] + B[0]), 0.5 * (P[1] + B[1])});
+      }
+    }
+  }
+  offsets.assign(1, 0);
+  pieces.clear();
+  for (const auto &v : of_point)
+  {
+    pieces.insert(pieces.end(), v.begin(), v.end());
+    offsets.push_back(pieces.size());
+  }
+}
+
 void
 DelaminationMap::reset(const Model &m, const State &s)
 {
@@ -68,9 +114,47 @@ DelaminationMap::reset(const Model &m, const State &s)
   bins.assign(static_cast<std::size_t>(nx * ny), false);
   covered = 0;
   marked.assign(m.interfaces.size(), {});
+  piece_offsets.assign(m.interfaces.size(), {});
+  pieces.assign(m.interfaces.size(), {});
   for (unsigned int k = 0; k < m.interfaces.size(); ++k)
     if (counts(m.interfaces[k]))
+    {
       marked[k].assign(m.interfaces[k].paired.points.n_points, false);
+      collect_pieces(m, m.interfaces[k].paired, piece_offsets[k], pieces[k]);
+    }
+}
+
+void
+DelaminationMap::mark_polygon(const double *xy, const unsigned int n)
+{
+  // Bins whose centre lies in the convex polygon (either orientation).
+  double lo[2] = {xy[0], xy[1]}, hi[2] = {xy[0], xy[1]};
+  for (unsigned int c = 1; c < n; ++c)
+    for (unsigned int d = 0; d < 2; ++d)
+      lo[d] = std::min(lo[d], xy[2 * c + d]), hi[d] = std::max(hi[d], xy[2 * c + d]);
+  const long long i0 = std::max(0LL, static_cast<long long>(std::floor(lo[0] / bin))),
+                  i1 = std::min(nx, static_cast<long long>(std::ceil(hi[0] / bin))),
+                  j0 = std::max(0LL, static_cast<long long>(std::floor(lo[1] / bin))),
+                  j1 = std::min(ny, static_cast<long long>(std::ceil(hi[1] / bin)));
+  for (long long j = j0; j < j1; ++j)
+    for (long long i = i0; i < i1; ++i)
+    {
+      const double px = (i + 0.5) * bin, py = (j + 0.5) * bin;
+      bool positive = false, negative = false;
+      for (unsigned int c = 0; c < n; ++c)
+      {
+        const double *a = xy + 2 * c, *b = xy + 2 * ((c + 1) % n);
+        const double cross = (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]);
+        positive = positive || cross > 0;
+        negative = negative || cross < 0;
+      }
+      const auto at = static_cast<std::size_t>(j * nx + i);
+      if (!(positive && negative) && !bins[at])
+      {
+        bins[at] = true;
+        ++covered;
+      }
+    }
 }
 
 double
@@ -91,6 +175,13 @@ DelaminationMap::area(const Model &m, const State &s)
       if (!points[p].debonded || marked[k][p])
         continue;
       marked[k][p] = true;
+      // Its pieces of the faces at whose corners it sits; else its square.
+      if (piece_offsets[k][p + 1] > piece_offsets[k][p])
+      {
+        for (std::size_t q = piece_offsets[k][p]; q < piece_offsets[k][p + 1]; q += 8)
+          mark_polygon(&pieces[k][q], 4);
+        continue;
+      }
       double x[3];
       point_position(m, ip, static_cast<unsigned int>(p), x);
       const auto [sx, sy] = square_sides(x, ip.weight[p], Lx, Ly);

@@ -35,17 +35,25 @@ private:
   long long nx = 0, ny = 0;
   std::vector<bool> bins;
   unsigned long long covered = 0;
-  /// Per interface of the model, per point: its square is in the raster.
+  /// Per interface of the model, per point: its region is in the raster.
   std::vector<std::vector<bool>> marked;
+  /// Per interface, per point (CSR): the quadrilaterals it stands for, 4 corners of
+  /// (x, y) each: its share of each slave face at whose corner it sits.
+  std::vector<std::vector<std::size_t>> piece_offsets;
+  std::vector<std::vector<double>> pieces;
+
+  void
+  mark_polygon(const double *xy, unsigned int n);
 };
 
 /**
  * The area of the plan covered by the debonded points of all ply interfaces (crack
- * faces inside plies do not count), m^2. Each debonded point covers the square of its
- * weight's area about its reference position (on an edge of the plan the half-cell
- * beside it, in a corner the quarter-cell); the union is counted on a raster of an
- * eighth of the smallest side of any point of those interfaces (no coarser than 1/4000
- * of the plan's mean side), doc/theory.md §8e.
+ * faces inside plies do not count), m^2. A point at a corner of slave faces covers its
+ * share of each (the quadrilateral of the corner, the two edge midpoints and the face's
+ * centroid: the faces' exact partition among their corners); another point (Gauss
+ * points, mid-side nodes) the square of its weight about it. The union is counted on a
+ * raster of an eighth of the smallest point's half side (no coarser than 1/4000 of the
+ * plan's mean side), doc/theory.md §8e.
  */
 double
 projected_delamination_area(const Model &model, const State &state);
