@@ -14,18 +14,14 @@ import shutil
 import signal
 import subprocess
 import sys
+
+from fracture_tools import Checks
 import time
 
 plydem, source, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
-failures = 0
-
-
-def check(ok, what):
-    global failures
-    print(("PASS: " if ok else "FAIL: ") + what, flush=True)
-    failures += 0 if ok else 1
+check = Checks()
 
 
 def scene(name, extra=""):
@@ -125,5 +121,4 @@ check(float(last["impactor_force"]) > 0 and int(float(last["contact_nodes"])) > 
       f"{float(last['impactor_force']):.4g} N and has given {lost:.4g} N s")
 check(float(last["centre_bottom_uz"]) < 0, f"drop weight: the plate's centre moves down ({float(last['centre_bottom_uz']):.3g} m)")
 check(s["max_balance_error"] < 1e-3, f"drop weight: largest energy balance error {s['max_balance_error']:.3g} (limit 1e-3)")
-print(f"{'OK' if failures == 0 else 'FAILED'}: {failures} check(s) failed")
-sys.exit(1 if failures else 0)
+sys.exit(check.finish())

@@ -56,12 +56,7 @@ patch(const Scene &scene, const std::string &what)
     }
   std::vector<double> f(state.u.size());
   const ForceTotals ft = solver.compute_forces(state, f);
-  double E[3][3];
-  for (unsigned int i = 0; i < 3; ++i)
-    for (unsigned int j = 0; j < 3; ++j)
-      E[i][j] =
-          0.5 * (A[i][j] + A[j][i] + A[0][i] * A[0][j] + A[1][i] * A[1][j] + A[2][i] * A[2][j]);
-  const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
+  const std::array<double, 6> e = affine_strain(A);
   double err = 0, energy = 0, stress[2][3][3];
   for (const auto &ply : model.plies)
   {

@@ -62,12 +62,7 @@ patch_test(const std::string &cell, unsigned int degree)
   (void)ie;
 
   // Exact stress: E = (H + H^T + H^T H) / 2 with H = A.
-  double E[3][3];
-  for (unsigned int i = 0; i < 3; ++i)
-    for (unsigned int j = 0; j < 3; ++j)
-      E[i][j] =
-          0.5 * (A[i][j] + A[j][i] + A[0][i] * A[0][j] + A[1][i] * A[1][j] + A[2][i] * A[2][j]);
-  const double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
+  const std::array<double, 6> e = affine_strain(A);
   const auto &b = model.plies[0]->block;
   double S[6], smax = 0;
   for (unsigned int I = 0; I < 6; ++I)

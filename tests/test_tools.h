@@ -111,6 +111,19 @@ moments(const Model &m, const State &s)
   return r;
 }
 
+/// The Green-Lagrange strain of u = A X, E = (A + A^T + A^T A) / 2, in Voigt order
+/// 11 22 33 23 13 12 with engineering shears (what the element kernel reports).
+inline std::array<double, 6>
+affine_strain(const double A[3][3])
+{
+  double E[3][3];
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      E[i][j] =
+          0.5 * (A[i][j] + A[j][i] + A[0][i] * A[0][j] + A[1][i] * A[1][j] + A[2][i] * A[2][j]);
+  return {{E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]}};
+}
+
 /// Node's reference position.
 inline const double *
 position(const Model &m, unsigned int n)

@@ -14,16 +14,12 @@ import shutil
 import subprocess
 import sys
 
+from fracture_tools import Checks
+
 plydem, source, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
-failures = 0
-
-
-def check(ok, what):
-    global failures
-    print(("PASS: " if ok else "FAIL: ") + what, flush=True)
-    failures += 0 if ok else 1
+check = Checks()
 
 
 meshes = os.path.join(source, "prm/meshes")
@@ -59,5 +55,4 @@ off = abs(result["fine"][0] - ref)
 check(off < 0.25 * spread,
       f"fine unstructured mesh: {1e6 * off:.3f} um from the 40 x 40 grid, against the 20 x 20 grid's {1e6 * spread:.3f} um "
       f"(limit a quarter of it)")
-print(f"{'OK' if failures == 0 else 'FAILED'}: {failures} check(s) failed")
-sys.exit(1 if failures else 0)
+sys.exit(check.finish())
