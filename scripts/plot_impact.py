@@ -71,7 +71,7 @@ for k in range(1, n_if + 2):
         # The projection: the largest damage over the interfaces at each face of the
         # first interface's mesh is not defined for non-matching meshes, so every face
         # of every interface is drawn, fully damaged ones on top.
-        order = sorted(range(len(faces)), key=lambda i: damage[i])
+        order = sorted((i for i in range(len(faces)) if which[i] > 0), key=lambda i: damage[i])
         polys = [faces[i] for i in order]
         vals = [damage[i] for i in order]
         label = "projection"

@@ -89,3 +89,8 @@ add_test(NAME unstructured_plate COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_S
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/unstructured_plate)
 # The projected delamination area (seconds).
 plydem_test(impact_measures)
+# FE/DE regions: a discrete centre and a continuum rim against the all-discrete plate
+# (two runs side by side, then one with damage; about a minute).
+add_test(NAME fe_de_regions COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fe_de_regions.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fe_de_regions)
+set_tests_properties(fe_de_regions PROPERTIES PROCESSORS 2)

@@ -158,6 +158,26 @@ HOSTILE = {
                               ["Velocity", "nan"]),
     "negative impactor mass": ("subsection Impactor\n  set Mass = -1\nend\n", "both", ["Mass", "-1"]),
     "unknown impactor shape": ("subsection Impactor\n  set Shape = cube\nend\n", "both", ["Shape", "cube"]),
+    "discrete region outside the plan": ("subsection Regions\n  set Discrete region = 0, 0.02, 0, 0.005\n"
+                                         "  set Continuum cell size = 0.002\nend\n", "both",
+                                         ["Regions / Discrete region' = '0, 0.02, 0, 0.005'", "allowed"]),
+    "discrete region covering the plan": ("subsection Regions\n  set Discrete region = 0, 0.01, 0, 0.01\n"
+                                          "  set Continuum cell size = 0.002\nend\n", "both",
+                                          ["Regions / Discrete region'", "no continuum", "allowed"]),
+    "discrete region of three values": ("subsection Regions\n  set Discrete region = 0, 0.005, 0\nend\n", "both",
+                                        ["Regions / Discrete region' = '0, 0.005, 0'", "four"]),
+    "discrete region without a continuum cell size": (
+        "subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\nend\n", "both",
+        ["Regions / Continuum cell size' = 0", "allowed"]),
+    "NaN continuum cell size": ("subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\n"
+                                "  set Continuum cell size = nan\nend\n", "both", ["Continuum cell size", "nan"]),
+    "absurdly small continuum cells": ("subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\n"
+                                       "  set Continuum cell size = 1e-9\nend\n", "both",
+                                       ["Regions / Continuum cell size'", "at most"]),
+    "discrete region with an imported mesh": (
+        "subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\n  set Continuum cell size = 0.002\nend\n"
+        "subsection Mesh\n  set Cell type = wedge\n  set Mesh file = " + os.path.join(source, "prm", "meshes", "quarter_plate_coarse.msh") +
+        "\nend\n", "both", ["Regions / Discrete region'", "imported mesh", "allowed"]),
     "missing mesh file": ("subsection Mesh\n  set Cell type = wedge\n  set Mesh file = nothere.msh\nend\n", "both",
                           ["Mesh / Mesh file' = 'nothere.msh'", "no readable file", "allowed"]),
     "mesh file of the wrong cells": ("subsection Mesh\n  set Mesh file = notes.prm\nend\n", "both",

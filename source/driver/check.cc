@@ -22,7 +22,9 @@ report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterfac
   const double E2 = std::min(a.material.E2, b.material.E2);
   const auto &sp = scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
   // Largest cells of the ply along x and y (the crack may run either way).
-  const double hx = scene.length_x / sp.cells_x, hy = scene.length_y / sp.cells_y;
+  const RegionSpec &r = scene.regions;
+  const double hx = (r.on ? r.x1 - r.x0 : scene.length_x) / sp.cells_x,
+               hy = (r.on ? r.y1 - r.y0 : scene.length_y) / sp.cells_y;
   const auto &c = mi.cohesive;
   for (int mode = 0; mode < 2; ++mode)
   {
@@ -62,9 +64,12 @@ void
 report_interface(const Scene &scene, const Model &model, const ModelInterface &mi,
                  std::ostream &out)
 {
-  out << "    interface " << mi.paired.below + 1 << " (plies " << mi.paired.below + 1 << "/"
-      << mi.paired.above + 1 << "): "
-      << (!mi.debonding                                              ? "tied"
+  if (mi.transition)
+    out << "    transition tie of ply " << mi.paired.below + 1 << " to the continuum: ";
+  else
+    out << "    interface " << mi.paired.below + 1 << " (plies " << mi.paired.below + 1 << "/"
+        << mi.paired.above + 1 << "): ";
+  out << (!mi.debonding                                              ? "tied"
           : mi.cohesive.law == CohesiveParameters::Law::mi_crisfield ? "mi-crisfield"
                                                                      : "benzeggagh-kenane")
       << ", " << mi.paired.points.n_points << " points, normal stiffness "
@@ -155,13 +160,23 @@ check_scene(const Scene &scene, std::ostream &out)
   for (const auto &o : scene.overridden)
     out << "  overridden: '" << o.entry << "' = " << o.value << " (" << o.place << ") by "
         << o.new_value << " (" << o.new_place << ")\n";
-  out << "  plies            " << model.plies.size() << "\n"
+  out << "  plies            " << scene.plies.size() << (model.continuum() ? " and a continuum body" : "") << "\n"
       << "  cells            " << model.n_cells() << "\n"
       << "  nodes            " << model.n_nodes << " (" << 3 * model.n_nodes
       << " degrees of freedom)\n"
       << "  interface pairs  " << model.n_interface_points() << " points on "
       << model.interfaces.size() << " interfaces\n";
   for (const auto &ply : model.plies)
+  {
+    if (ply->continuum())
+    {
+      out << "    continuum: " << ply->layer_plies.size() << " layers of "
+          << scene.regions.plies_per_layer << " plies outside the discrete region ["
+          << scene.regions.x0 << ", " << scene.regions.x1 << "] x [" << scene.regions.y0 << ", "
+          << scene.regions.y1 << "], " << ply->block.n_cells << " cells, " << ply->n_nodes
+          << " nodes, element step " << ply->dt_element << " s\n";
+      continue;
+    }
     out << "    ply " << ply->index + 1 << ": " << scene.plies[ply->index].angle_degrees << " deg, "
         << ply->material.name << ", " << ply->block.n_cells << " cells, " << ply->n_nodes
         << " nodes, " << ply->n_geometries() << " distinct cell geometries, element step "
@@ -170,6 +185,7 @@ check_scene(const Scene &scene, std::ostream &out)
                 ? std::string()
                 : ", in-plane mesh " + scene.plies[ply->index].mesh_file)
         << "\n";
+  }
   for (const auto &mi : model.interfaces)
     report_interface(scene, model, mi, out);
   if (scene.fracture.any())

@@ -70,6 +70,21 @@ estimate_model_size(const Scene &scene, const unsigned int threads)
     if (scene.interfaces[k].law != InterfaceSpec::Law::tied)
       m.debonding_points += points;
   }
+  if (scene.regions.on)
+  {
+    // The continuum's grid over the plan (an upper bound: its box is left out), a layer
+    // per group of plies, and its transition ties (one point per edge node of each ply).
+    const RegionSpec &r = scene.regions;
+    const double nx = std::ceil(scene.length_x / r.cell_size) + 2,
+                 ny = std::ceil(scene.length_y / r.cell_size) + 2,
+                 layers = std::ceil(double(scene.plies.size()) / r.plies_per_layer);
+    const double cells = nx * ny * layers * (wedge ? 2 : 1);
+    m.cells += cells;
+    m.nodes += (d * nx + 1) * (d * ny + 1) * (d * layers + 1);
+    m.largest_ply_values = std::max(m.largest_ply_values, cells * nodes_per_cell);
+    for (const auto &ply : scene.plies)
+      m.interface_points += 2.0 * (d * (ply.cells_x + ply.cells_y) + 2) * (d * ply.cells_z + 1);
+  }
   m.bytes = 160.0 * 1048576 + 720 * m.cells + 405 * m.nodes + 215 * m.interface_points +
             500 * m.debonding_points + 90 * m.plastic_points + 24.0 * threads * m.nodes +
             274 * m.largest_ply_values;

@@ -246,7 +246,8 @@ Run::set_up()
   const double steps = state.n_steps + std::ceil((scene.time.end_time - state.time) / state.dt - 1e-9);
   if (!options.quiet)
   {
-    log << "plydem: " << scene.file << ": " << model->plies.size() << " plies, "
+    log << "plydem: " << scene.file << ": " << scene.plies.size() << " plies"
+        << (model->continuum() ? " and a continuum" : "") << ", "
         << model->n_cells() << " cells, " << model->n_nodes << " nodes, "
         << model->n_interface_points() << " interface points; dt = " << format_number(state.dt)
         << " s (limited by " << model->stable_step.limited_by << "), " << steps << " steps, "

@@ -54,10 +54,20 @@ void
 mesh_causes(const Model &model, const Ply &ply, std::vector<std::string> &causes, std::ostream &out)
 {
   const Scene &scene = model.scene;
+  if (ply.continuum())
+  {
+    out << "The continuum of the FE/DE regions limits the step: its element step is "
+        << ply.dt_element << " s with 'Regions / Continuum cell size' = "
+        << scene.regions.cell_size << " m and 'Plies per continuum layer' = "
+        << scene.regions.plies_per_layer << " (a layer as thick as its plies)";
+    return;
+  }
   const PlySpec &spec = scene.plies[ply.index];
   const GradingSpec &g = scene.mesh.grading;
   const char *axis[2] = {"x", "y"};
-  const double length[2] = {scene.length_x, scene.length_y};
+  // With FE/DE regions the ply covers the discrete box.
+  const RegionSpec &r = scene.regions;
+  const double length[2] = {r.on ? r.x1 - r.x0 : scene.length_x, r.on ? r.y1 - r.y0 : scene.length_y};
   const unsigned int cells[2] = {spec.cells_x, spec.cells_y};
   std::ostringstream what;
   what.precision(3);
@@ -111,7 +121,11 @@ interface_causes(const Model &model, std::ostream &out)
          "'Penalty factor', 'Contact stiffness') is";
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     out << (k > 0 ? "," : "") << " " << model.interfaces[k].law.normal_stiffness
-        << " N/m^3 (interface " << model.interfaces[k].paired.below + 1 << ")";
+        << (model.interfaces[k].transition ? " N/m^3 (the transition tie of ply " : " N/m^3 (interface ")
+        << model.interfaces[k].paired.below + 1 << ")";
+  if (model.scene.regions.on)
+    out << "; the transition ties' follows 'Regions / Transition penalty factor' (now "
+        << model.scene.regions.penalty_factor << ")";
 }
 } // namespace
 

@@ -117,6 +117,15 @@ LayerPairing::bin_master_faces()
     ymin = std::min(ymin, box[f][2]);
     ymax = std::max(ymax, box[f][3]);
   }
+  // Faces standing upright (the edges of an FE/DE region) have no extent along x or y:
+  // pad every box so that a point a round-off off the face's plane still finds it.
+  const double pad = 1e-9 * (std::max(xmax - xmin, ymax - ymin) + 1e-300);
+  for (auto &b : box)
+    b = {{b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad}};
+  xmin -= pad;
+  xmax += pad;
+  ymin -= pad;
+  ymax += pad;
   nb = std::max(1u, static_cast<unsigned int>(std::sqrt(double(master.n_faces()))));
   bx = (xmax - xmin) / nb * (1 + 1e-12) + 1e-300;
   by = (ymax - ymin) / nb * (1 + 1e-12) + 1e-300;

@@ -100,6 +100,7 @@ OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
       continue;
     const std::string base = name.substr(0, at);
     const bool ours = base.rfind("ply", 0) == 0 || base.rfind("interfaces", 0) == 0 ||
+                      base.rfind("continuum", 0) == 0 ||
                       base.rfind("cracks", 0) == 0 || base.rfind("impactor", 0) == 0 ||
                       base == "summary.json" || base == "checkpoint.h5";
     const long pid = std::stol(name.substr(at + 4, 9));
@@ -204,7 +205,8 @@ fill_mechanics(const Ply &ply, const State &state, CellFields &f)
       f.strain[k][c] = e[k];
       f.stress[k][c] = s[k];
     }
-    f.ply_id[c] = ply.index + 1;
+    // A continuum cell shows the (first) ply of its layer.
+    f.ply_id[c] = ply.continuum() ? ply.layer_plies[b.cell_layer[c]].front() + 1 : ply.index + 1;
   }
 }
 
@@ -298,7 +300,9 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
     DataOutBase::VtkFlags flags;
     flags.compression_level = DataOutBase::VtkFlags::best_speed;
     out.set_flags(flags);
-    const std::string piece = "ply" + std::to_string(ply->index + 1) + "_" + tag + ".vtu";
+    const std::string piece =
+        (ply->continuum() ? std::string("continuum") : "ply" + std::to_string(ply->index + 1)) +
+        "_" + tag + ".vtu";
     AtomicFile file(directory + "/" + piece);
     out.write_vtu(file.stream());
     file.commit();
@@ -394,7 +398,8 @@ face_fields(const Model &model, const State &state, const std::size_t n_faces,
       f.id[face] = model.interfaces[k].is_crack()
                        ? 2 * (pi.below + 1) +
                              static_cast<double>(model.topology.cracks[model.interfaces[k].crack_set].kind)
-                       : pi.below + 1;
+                   : model.interfaces[k].transition ? 0.0 // the ties of FE/DE regions
+                                                    : pi.below + 1;
     }
     base += nf;
   }
@@ -731,7 +736,10 @@ write_summary(const std::string &path,
       << "  \"time_step\": " << num(s.dt_previous > 0 ? s.dt_previous : s.dt) << ",\n"
       << "  \"stable_time_step\": " << num(model.stable_step.combined) << ",\n"
       << "  \"time_step_limited_by\": " << quote(model.stable_step.limited_by) << ",\n"
-      << "  \"plies\": " << model.plies.size() << ",\n"
+      << "  \"plies\": " << model.scene.plies.size() << ",\n"
+      << (model.continuum() ? "  \"continuum_cells\": " +
+                                  std::to_string(model.continuum()->block.n_cells) + ",\n"
+                            : std::string())
       << "  \"cells\": " << model.n_cells() << ",\n"
       << "  \"nodes\": " << model.n_nodes << ",\n"
       << "  \"interface_points\": " << model.n_interface_points() << ",\n"

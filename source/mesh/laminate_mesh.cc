@@ -4,6 +4,7 @@
 #include <deal.II/grid/tria.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -83,49 +84,29 @@ distort(const double f,
           x[2] += f * spacing(zs, k) * dz;
       }
 }
-} // namespace
 
+/// The cells of an nx x ny x nz vertex grid (x fastest) whose column (i, j) @p keep
+/// accepts: hexahedra, or two wedges per hexahedron.
 PlyMesh
-make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
+box_grid_mesh(const CellType type, const unsigned int nx, const unsigned int ny,
+              const unsigned int nz, const std::vector<dealii::Point<3>> &vertices,
+              const std::function<bool(unsigned int, unsigned int)> &keep)
 {
-  const PlySpec &ply = scene.plies[p];
-  if (!ply.mesh_file.empty())
-    return extrude_plane_mesh(ply.mesh_file, scene.file, ply.mesh_entry, scene.mesh.cell_type,
-                              scene.length_x,
-                              scene.length_y, z0, ply.thickness, ply.cells_z);
-  const GradingSpec &g = scene.mesh.grading;
-  const bool gx = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_x;
-  const bool gy = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_y;
-  const auto xs = graded_coordinates(scene.length_x, ply.cells_x, g.point[0], g.exponent, gx);
-  const auto ys = graded_coordinates(scene.length_y, ply.cells_y, g.point[1], g.exponent, gy);
-  std::vector<double> zs(ply.cells_z + 1);
-  for (unsigned int k = 0; k <= ply.cells_z; ++k)
-    zs[k] = z0 + ply.thickness * k / ply.cells_z;
-
-  const unsigned int nx = ply.cells_x + 1, ny = ply.cells_y + 1;
-  std::vector<dealii::Point<3>> vertices;
-  vertices.reserve(nx * ny * zs.size());
-  for (const double z : zs)
-    for (const double y : ys)
-      for (const double x : xs)
-        vertices.emplace_back(x, y, z);
   auto v = [&](unsigned int i, unsigned int j, unsigned int k) { return i + nx * (j + ny * k); };
-
-  if (scene.mesh.distortion > 0)
-    distort(scene.mesh.distortion, p, xs, ys, zs, vertices);
-
   PlyMesh mesh;
-  const bool hex = scene.mesh.cell_type == CellType::hexahedron;
+  const bool hex = type == CellType::hexahedron;
   mesh.vertices_per_cell = hex ? 8 : 6;
   mesh.vertices.reserve(3 * vertices.size());
   for (const auto &x : vertices)
     mesh.vertices.insert(mesh.vertices.end(), {x[0], x[1], x[2]});
-  mesh.cell_vertices.reserve(std::size_t(ply.cells_x) * ply.cells_y * ply.cells_z * 8);
+  mesh.cell_vertices.reserve(std::size_t(nx) * ny * nz * 8);
   auto &cells = mesh.cell_vertices;
-  for (unsigned int k = 0; k < ply.cells_z; ++k)
-    for (unsigned int j = 0; j < ply.cells_y; ++j)
-      for (unsigned int i = 0; i < ply.cells_x; ++i)
+  for (unsigned int k = 0; k + 1 < nz; ++k)
+    for (unsigned int j = 0; j + 1 < ny; ++j)
+      for (unsigned int i = 0; i + 1 < nx; ++i)
       {
+        if (!keep(i, j))
+          continue;
         if (hex)
           // deal.II's lexicographic vertex order: x fastest, then y, then z.
           cells.insert(cells.end(), {v(i, j, k), v(i + 1, j, k), v(i, j + 1, k),
@@ -148,6 +129,124 @@ make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
       }
   return mesh;
 }
+
+/// Removes the vertices no cell uses (the box of the continuum's grid), keeping the order.
+void
+compact_vertices(PlyMesh &mesh)
+{
+  std::vector<unsigned int> renumber(mesh.n_vertices(), ~0u);
+  for (const unsigned int v : mesh.cell_vertices)
+    renumber[v] = 0;
+  std::vector<double> kept;
+  unsigned int n = 0;
+  for (unsigned int v = 0; v < renumber.size(); ++v)
+    if (renumber[v] == 0)
+    {
+      renumber[v] = n++;
+      kept.insert(kept.end(), &mesh.vertices[3 * v], &mesh.vertices[3 * v] + 3);
+    }
+  for (unsigned int &v : mesh.cell_vertices)
+    v = renumber[v];
+  mesh.vertices = std::move(kept);
+}
+} // namespace
+
+PlyMesh
+make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
+{
+  const PlySpec &ply = scene.plies[p];
+  if (!ply.mesh_file.empty())
+    return extrude_plane_mesh(ply.mesh_file, scene.file, ply.mesh_entry, scene.mesh.cell_type,
+                              scene.length_x,
+                              scene.length_y, z0, ply.thickness, ply.cells_z);
+  const GradingSpec &g = scene.mesh.grading;
+  const bool gx = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_x;
+  const bool gy = g.kind == GradingSpec::Kind::point || g.kind == GradingSpec::Kind::line_y;
+  // With FE/DE regions the discrete plies cover the box only.
+  const RegionSpec &r = scene.regions;
+  const double ox = r.on ? r.x0 : 0, oy = r.on ? r.y0 : 0;
+  auto xs = graded_coordinates(r.on ? r.x1 - r.x0 : scene.length_x, ply.cells_x, g.point[0] - ox,
+                               g.exponent, gx);
+  auto ys = graded_coordinates(r.on ? r.y1 - r.y0 : scene.length_y, ply.cells_y, g.point[1] - oy,
+                               g.exponent, gy);
+  for (double &x : xs)
+    x += ox;
+  for (double &y : ys)
+    y += oy;
+  std::vector<double> zs(ply.cells_z + 1);
+  for (unsigned int k = 0; k <= ply.cells_z; ++k)
+    zs[k] = z0 + ply.thickness * k / ply.cells_z;
+  std::vector<dealii::Point<3>> vertices;
+  vertices.reserve(xs.size() * ys.size() * zs.size());
+  for (const double z : zs)
+    for (const double y : ys)
+      for (const double x : xs)
+        vertices.emplace_back(x, y, z);
+  if (scene.mesh.distortion > 0)
+    distort(scene.mesh.distortion, p, xs, ys, zs, vertices);
+  return box_grid_mesh(scene.mesh.cell_type, xs.size(), ys.size(), zs.size(), vertices,
+                       [](unsigned int, unsigned int) { return true; });
+}
+
+namespace
+{
+/// Equal cells not larger than @p h on each stretch between consecutive @p breaks.
+std::vector<double>
+stretch_coordinates(const std::vector<double> &breaks, const double h)
+{
+  std::vector<double> x{breaks.front()};
+  for (std::size_t k = 0; k + 1 < breaks.size(); ++k)
+  {
+    const double a = breaks[k], b = breaks[k + 1];
+    if (b - a <= 1e-12 * (breaks.back() - breaks.front()))
+      continue;
+    const unsigned int n = std::max(1u, static_cast<unsigned int>(std::ceil((b - a) / h - 1e-9)));
+    for (unsigned int i = 1; i <= n; ++i)
+      x.push_back(i == n ? b : a + (b - a) * i / n);
+  }
+  return x;
+}
+} // namespace
+
+PlyMesh
+make_continuum_mesh(const Scene &scene, std::vector<std::vector<unsigned int>> &layer_plies)
+{
+  const RegionSpec &r = scene.regions;
+  Assert(r.on, dealii::ExcInternalError());
+  const auto xs = stretch_coordinates({0, r.x0, r.x1, scene.length_x}, r.cell_size);
+  const auto ys = stretch_coordinates({0, r.y0, r.y1, scene.length_y}, r.cell_size);
+  std::vector<double> zs{0};
+  layer_plies.clear();
+  double z = 0;
+  for (unsigned int p = 0; p < scene.plies.size(); ++p)
+  {
+    if (p % r.plies_per_layer == 0)
+      layer_plies.emplace_back();
+    layer_plies.back().push_back(p);
+    z += scene.plies[p].thickness;
+    if (layer_plies.back().size() == r.plies_per_layer || p + 1 == scene.plies.size())
+      zs.push_back(z);
+  }
+  std::vector<dealii::Point<3>> vertices;
+  for (const double zz : zs)
+    for (const double y : ys)
+      for (const double x : xs)
+        vertices.emplace_back(x, y, zz);
+  const double tol = 1e-9 * std::max(scene.length_x, scene.length_y);
+  PlyMesh mesh = box_grid_mesh(scene.mesh.cell_type, xs.size(), ys.size(), zs.size(), vertices,
+                               [&](const unsigned int i, const unsigned int j)
+                               {
+                                 return !r.inside(0.5 * (xs[i] + xs[i + 1]),
+                                                  0.5 * (ys[j] + ys[j + 1]), -tol);
+                               });
+  // The cells are made layer by layer, the same number in each.
+  const unsigned int per_layer = mesh.n_cells() / (zs.size() - 1);
+  for (unsigned int c = 0; c < mesh.n_cells(); ++c)
+    mesh.cell_layers.push_back(c / per_layer);
+  compact_vertices(mesh);
+  return mesh;
+}
+
 
 void
 create_triangulation(const PlyMesh &mesh, dealii::Triangulation<3, 3> &tria)

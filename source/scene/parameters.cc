@@ -78,6 +78,9 @@ struct SceneInput
   std::array<SlotInput, n_velocity_slots> velocities;
   Entry<std::string> directory, probes;
   Entry<std::string> fracture_plies;
+  Entry<std::string> discrete_region;
+  Entry<double> continuum_cell_size;
+  Entry<unsigned int> plies_per_layer;
 };
 
 /// What --print-parameters shows of one entry.
@@ -642,6 +645,35 @@ declare_impactor(Declarations &d, ImpactorSpec &im)
 }
 
 void
+declare_regions(Declarations &d, SceneInput &in)
+{
+  RegionSpec &r = in.scene.regions;
+  d.enter("Regions");
+  d.add("Discrete region", "", Patterns::List(Patterns::Double(-1e3, 1e3), 0, 4), "m",
+        "x0, x1, y0, y1 of the box of the plan in which the plies are discrete bodies "
+        "(debonding interfaces, cracks); outside it the laminate is one continuum body, the "
+        "plies merged through the thickness on a coarser grid, joined to the discrete plies by "
+        "tied transition interfaces (paper section 2, doc/theory.md §2b). The ply meshes "
+        "('Cells in x', ...) then cover the box. Empty: the whole laminate is discrete.",
+        in.discrete_region);
+  d.add("Continuum cell size", "0", Patterns::Double(0, 1e3), "m",
+        "In-plane cell size of the continuum: each stretch of the plan between the box's edges "
+        "and the laminate's gets the fewest equal cells not larger than this.",
+        in.continuum_cell_size);
+  d.add("Plies per continuum layer", "1", Patterns::Integer(1, 1000), "",
+        "Plies merged into one cell layer of the continuum, bottom first (the last layer takes "
+        "what is left); a layer of several plies has their thickness-averaged stiffness and "
+        "density (a smeared sub-laminate).",
+        in.plies_per_layer);
+  d.add("Transition penalty factor", "10", Patterns::Double(1e-3, 1e4), "",
+        "alpha of the transition ties' stiffness per unit area k = alpha E_max / h, E_max the "
+        "largest Young's modulus of the plies and h the discrete cells' size normal to the "
+        "region's edge (doc/theory.md §2b).",
+        r.penalty_factor);
+  d.leave();
+}
+
+void
 declare_time(Declarations &d, TimeSpec &t)
 {
   d.enter("Time");
@@ -721,6 +753,7 @@ declare_all(Declarations &d, SceneInput &in)
   declare_plasticity(d, in.scene.plasticity);
   declare_fracture(d, in);
   declare_impactor(d, in.scene.impactor);
+  declare_regions(d, in);
   declare_time(d, in.scene.time);
   declare_output(d, in);
 }
@@ -1204,6 +1237,60 @@ build_impactor(SceneInput &in)
                          "[0, Lx] x [0, Ly]); allowed: a position whose footprint meets it"));
 }
 
+/// The FE/DE regions: a box inside the plan that leaves a continuum around it.
+void
+build_regions(SceneInput &in)
+{
+  Scene &s = in.scene;
+  RegionSpec &r = s.regions;
+  const auto items = split(in.discrete_region.value, ',');
+  r.on = !(items.empty() || (items.size() == 1 && items[0].empty()));
+  if (!r.on)
+    return;
+  const std::string given = "entry '" + in.discrete_region.name + "' = '" +
+                            printable(in.discrete_region.value) + "'";
+  AssertThrow(items.size() == 4,
+              ExcMessage(given + " has " + std::to_string(items.size()) +
+                         " values; allowed: four, x0, x1, y0, y1 (m), or empty"));
+  r.x0 = std::stod(items[0]);
+  r.x1 = std::stod(items[1]);
+  r.y0 = std::stod(items[2]);
+  r.y1 = std::stod(items[3]);
+  const double tol = 1e-9 * std::max(s.length_x, s.length_y);
+  std::ostringstream plan;
+  plan << "[0, " << s.length_x << "] x [0, " << s.length_y << "]";
+  AssertThrow(r.x0 >= -tol && r.x1 <= s.length_x + tol && r.y0 >= -tol &&
+                  r.y1 <= s.length_y + tol && r.x1 - r.x0 > tol && r.y1 - r.y0 > tol,
+              ExcMessage(given + " is not a box inside the laminate's plan " + plan.str() +
+                         "; allowed: 0 <= x0 < x1 <= Lx, 0 <= y0 < y1 <= Ly"));
+  r.x0 = std::max(r.x0, 0.0);
+  r.y0 = std::max(r.y0, 0.0);
+  r.x1 = std::min(r.x1, s.length_x);
+  r.y1 = std::min(r.y1, s.length_y);
+  AssertThrow(r.x0 > tol || r.y0 > tol || r.x1 < s.length_x - tol || r.y1 < s.length_y - tol,
+              ExcMessage(given + " covers the whole plan " + plan.str() +
+                         ", which leaves no continuum; allowed: a smaller box, or empty for an "
+                         "all-discrete laminate"));
+  r.cell_size = in.continuum_cell_size.value;
+  AssertThrow(r.cell_size > 0,
+              ExcMessage("entry '" + in.continuum_cell_size.name + "' = " +
+                         std::to_string(r.cell_size) + " but " + given +
+                         " sets a continuum; allowed: a cell size > 0 (m)"));
+  // Cells of the continuum's grid over the whole plan (those in the box are left out).
+  const double n = std::ceil(s.length_x / r.cell_size + 2) * std::ceil(s.length_y / r.cell_size + 2);
+  AssertThrow(n <= 1e7, ExcMessage("entry '" + in.continuum_cell_size.name + "' = " +
+                                       std::to_string(r.cell_size) + " gives about " +
+                                       std::to_string(n) + " cells per layer; allowed: at most "
+                                       "1e7 (a larger cell size)"));
+  r.plies_per_layer = std::min<unsigned int>(in.plies_per_layer.value, s.plies.size());
+  for (const auto &ply : s.plies)
+    AssertThrow(ply.mesh_file.empty(),
+                ExcMessage(given + " sets FE/DE regions, but '" + ply.mesh_entry + "' = '" +
+                           printable(ply.mesh_file) +
+                           "' gives a ply an imported mesh; allowed with regions: the generated "
+                           "grids over the box ('Cells in x', 'Cells in y')"));
+}
+
 /// The probes: 'name: x, y, z' items, each name once.
 void
 build_probes(SceneInput &in)
@@ -1251,6 +1338,7 @@ build_scene(SceneInput &in, const std::string &file)
   check_plasticity(s);
   build_fracture(in);
   build_impactor(in);
+  build_regions(in);
   s.output.directory = in.directory.value;
   AssertThrow(!s.output.directory.empty(),
               ExcMessage("entry '" + in.directory.name + "' is empty"));

@@ -83,7 +83,7 @@ point_stress(const ElementBlock &b,
              KernelTotals &totals,
              const double jxw)
 {
-  const double *C = b.C.data();
+  const double *C = b.stiffness(c);
   double *ep = nullptr, *kappa = nullptr;
   const std::size_t k = static_cast<std::size_t>(c) * b.n_qp + q;
   if constexpr (PLASTIC)
@@ -302,7 +302,7 @@ forces_fixed(const ElementBlock &b,
           for (int I = 0; I < 6; ++I)
             e[I][q] -= ep[6 * q + I];
       }
-    elastic_stress<NQ>(b.C.data(), e, sv);
+    elastic_stress<NQ>(b.stiffness(c), e, sv);
     if constexpr (PLASTIC)
       plastic_correction<NQ>(b, *ps, c, W, e, sv, totals);
     totals.strain_energy += first_piola<NQ>(H, e, sv, W, P);
@@ -427,11 +427,12 @@ point_strain_stress(const ElementBlock &b,
   if (ps)
     for (unsigned int I = 0; I < 6; ++I)
       e[I] -= ps->plastic_strain[6 * (static_cast<std::size_t>(c) * b.n_qp + q) + I];
+  const double *C = b.stiffness(c);
   for (unsigned int I = 0; I < 6; ++I)
   {
     stress[I] = 0;
     for (unsigned int J = 0; J < 6; ++J)
-      stress[I] += b.C[6 * I + J] * e[J];
+      stress[I] += C[6 * I + J] * e[J];
   }
 }
 

@@ -174,6 +174,14 @@ Model::build_plies()
     z += scene.plies[p].thickness;
     n_nodes += plies.back()->n_nodes;
   }
+  if (scene.regions.on)
+  {
+    std::vector<std::vector<unsigned int>> layers;
+    PlyMesh body = make_continuum_mesh(scene, layers);
+    plies.push_back(
+        std::make_unique<Ply>(scene, plies.size(), std::move(body), std::move(layers), n_nodes));
+    n_nodes += plies.back()->n_nodes;
+  }
   X.reserve(3 * n_nodes);
   mass.reserve(n_nodes);
   for (const auto &ply : plies)
@@ -186,9 +194,55 @@ Model::build_plies()
 void
 Model::build_interfaces()
 {
-  for (unsigned int p = 0; p + 1 < plies.size(); ++p)
+  for (unsigned int p = 0; p + 1 < scene.plies.size(); ++p)
     if (scene.interfaces[p].law != InterfaceSpec::Law::free)
       interfaces.push_back(make_interface(p));
+  if (scene.regions.on)
+    build_transitions();
+}
+
+void
+Model::build_transitions()
+{
+  const RegionSpec &r = scene.regions;
+  const Ply &body = *continuum();
+  double E = 0;
+  for (const auto &[name, m] : scene.materials)
+    E = std::max({E, m.E1, m.E2, m.E3});
+  for (unsigned int p = 0; p < scene.plies.size(); ++p)
+  {
+    const Ply &ply = *plies[p];
+    const FaceLayer slave =
+        region_edge_layer(ply, r, scene.length_x, scene.length_y, ply.z0, ply.z1);
+    const FaceLayer master =
+        region_edge_layer(body, r, scene.length_x, scene.length_y, ply.z0, ply.z1);
+    ModelInterface mi;
+    mi.transition = true;
+    // The discrete ply is the finer side: its nodes are the points.
+    mi.paired = pair_layers(slave, master, true, InterfaceQuadrature::nodal, false);
+    AssertThrow(slave.n_faces() > 0 && master.n_faces() > 0 && mi.paired.n_unpaired == 0,
+                dealii::ExcMessage("the edge of the discrete region of ply " +
+                                   std::to_string(p + 1) + " does not meet the continuum"));
+    // k = alpha E_max / h with h the smallest depth of the ply's cells normal to the
+    // edge (cell volume over face area): the tie is as stiff as alpha cells of the
+    // stiffest material in series (doc/theory.md §2b).
+    double h = std::numeric_limits<double>::max();
+    for (unsigned int f = 0; f < slave.n_faces(); ++f)
+    {
+      const double *p0 = slave.position(f, 0), *p1 = slave.position(f, 1), *p2 = slave.position(f, 2);
+      const double a[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]},
+                   b[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+      const double area = std::hypot(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                                     a[0] * b[1] - a[1] * b[0]);
+      const unsigned int c = slave.cells[f], nq = ply.block.n_qp;
+      double volume = 0;
+      for (unsigned int q = 0; q < nq; ++q)
+        volume += ply.block.jxw[std::size_t(ply.block.cell_geometry[c]) * nq + q];
+      h = std::min(h, volume / area);
+    }
+    mi.law.normal_stiffness = mi.law.tangential_stiffness = r.penalty_factor * E / h;
+    interfaces.push_back(std::move(mi));
+  }
 }
 
 ModelInterface
@@ -512,11 +566,16 @@ Model::build_impactor()
         // Faces on a ply interface are covered by the next ply: not outer faces.
         const Tensor<1, 3> n = fv.normal_vector(0);
         const double zc = cell->face(f)->center()[2];
-        const bool on_bottom =
-            ply->index > 0 && n[2] < -0.99 && std::abs(zc - ply->z0) < 1e-6 * thickness;
-        const bool on_top = ply->index + 1 < plies.size() && n[2] > 0.99 &&
+        // So are the faces where a discrete ply meets the continuum of FE/DE regions.
+        const bool ply_face = !ply->continuum();
+        const bool on_bottom = ply_face && ply->index > 0 && n[2] < -0.99 &&
+                               std::abs(zc - ply->z0) < 1e-6 * thickness;
+        const bool on_top = ply_face && ply->index + 1 < scene.plies.size() && n[2] > 0.99 &&
                             std::abs(zc - ply->z1) < 1e-6 * thickness;
-        if (on_bottom || on_top)
+        const Point<3> fc = cell->face(f)->center();
+        if (on_bottom || on_top ||
+            (std::abs(n[2]) < 0.01 &&
+             on_region_edge(scene.regions, scene.length_x, scene.length_y, fc[0], fc[1])))
           continue;
         const unsigned int ci = cell->active_cell_index();
         std::fill(share.begin(), share.end(), 0.0);
@@ -613,6 +672,8 @@ Model::compute_stable_step()
         const unsigned int below = interfaces[k].paired.below;
         interface_limit = (interfaces[k].is_crack()
                                ? "the crack faces in ply " + std::to_string(below + 1)
+                           : interfaces[k].transition
+                               ? "the transition tie of ply " + std::to_string(below + 1)
                            : interfaces[k].internal
                                ? "the crack tie in ply " + std::to_string(below + 1)
                                : "interface " + std::to_string(below + 1) + " (plies " +

@@ -37,7 +37,8 @@ namespace
 double
 element_max_eigenvalue(const ElementBlock &b,
                        const unsigned int geo,
-                       const std::vector<double> &element_mass)
+                       const std::vector<double> &element_mass,
+                       const double *stiffness)
 {
   const unsigned int npc = b.nodes_per_cell, nq = b.n_qp, n = 3 * npc;
   const double *G = &b.gradients[static_cast<std::size_t>(geo) * npc * 3 * nq];
@@ -46,7 +47,7 @@ element_max_eigenvalue(const ElementBlock &b,
   Eigen::Matrix<double, 6, 6> C;
   for (unsigned int i = 0; i < 6; ++i)
     for (unsigned int j = 0; j < 6; ++j)
-      C(i, j) = b.C[6 * i + j];
+      C(i, j) = stiffness[6 * i + j];
   for (unsigned int q = 0; q < nq; ++q)
   {
     Eigen::MatrixXd B = Eigen::MatrixXd::Zero(6, n);
@@ -73,6 +74,21 @@ element_max_eigenvalue(const ElementBlock &b,
   const Eigen::MatrixXd A = s.asDiagonal() * K * s.asDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A, Eigen::EigenvaluesOnly);
   return es.eigenvalues().maxCoeff();
+}
+
+/// @p C with the couplings between 11 22 33 12 and 23 13 set to zero, which a stiffness
+/// rotated about z (or an average of such) has up to round-off: the element kernel
+/// relies on this monoclinic structure.
+std::array<double, 36>
+monoclinic(std::array<double, 36> C)
+{
+  for (const unsigned int I : {0u, 1u, 2u, 5u})
+    for (const unsigned int J : {3u, 4u})
+    {
+      AssertThrow(std::abs(C[6 * I + J]) <= 1e-12 * C[0], dealii::ExcInternalError());
+      C[6 * I + J] = C[6 * J + I] = 0;
+    }
+  return C;
 }
 
 /// Hash of a geometry table, quantised so that translated copies of a cell coincide.
@@ -117,12 +133,14 @@ lumped_cell_mass(const dealii::FEValues<3> &fm, const double density, const bool
 class GeometryIndex
 {
 public:
-  GeometryIndex(ElementBlock &b, std::vector<std::vector<double>> &masses) : b(b), masses(masses)
+  GeometryIndex(ElementBlock &b, std::vector<std::vector<double>> &masses,
+                std::vector<unsigned int> &layers)
+      : b(b), masses(masses), layers(layers)
   {
   }
   unsigned int
   find_or_add(const std::vector<double> &table, const dealii::FEValues<3> &fv,
-              const std::vector<double> &me)
+              const std::vector<double> &me, const unsigned int layer)
   {
     const unsigned int nq = b.n_qp, npc = b.nodes_per_cell;
     if (scale == 0)
@@ -133,7 +151,7 @@ public:
     {
       const double *g = &b.gradients[static_cast<std::size_t>(it->second) * table.size()];
       const double *w = &b.jxw[static_cast<std::size_t>(it->second) * nq];
-      bool same = true;
+      bool same = layers[it->second] == layer;
       for (std::size_t i = 0; i < table.size() && same; ++i)
         same = std::abs(g[i] - table[i]) <= 1e-12 * scale;
       for (unsigned int q = 0; q < nq && same; ++q)
@@ -149,12 +167,14 @@ public:
     for (unsigned int q = 0; q < nq; ++q)
       b.jxw.push_back(fv.JxW(q));
     masses.push_back(me);
+    layers.push_back(layer);
     return geo;
   }
 
 private:
   ElementBlock &b;
   std::vector<std::vector<double>> &masses;
+  std::vector<unsigned int> &layers;
   std::unordered_multimap<std::size_t, unsigned int> known;
   double scale = 0;
 };
@@ -174,6 +194,23 @@ Ply::Ply(const Scene &scene,
   make_space(scene);
   build_cell_tables();
   make_plasticity(scene);
+  compute_stable_step();
+}
+
+Ply::Ply(const Scene &scene,
+         const unsigned int idx,
+         PlyMesh body_mesh,
+         std::vector<std::vector<unsigned int>> layers,
+         const unsigned int offset)
+    : index(idx), layer_plies(std::move(layers)), angle(0), z0(0), z1(0),
+      material(scene.materials.at(scene.plies.back().material)), degree(scene.mesh.degree),
+      mesh(std::move(body_mesh)), node_offset(offset), impl(std::make_unique<Impl>())
+{
+  for (const auto &ply : scene.plies)
+    z1 += ply.thickness;
+  create_triangulation(mesh, impl->tria);
+  make_space(scene);
+  build_cell_tables();
   compute_stable_step();
 }
 
@@ -202,15 +239,36 @@ Ply::make_space(const Scene &scene)
   block.nodes_per_cell = impl->fe_scalar->n_dofs_per_cell();
   block.n_qp = impl->quadrature.size();
   block.n_cells = impl->tria.n_active_cells();
-  block.C = rotate_about_z(ply_stiffness(material), angle);
-  // The element kernel relies on the monoclinic structure of a stiffness rotated about
-  // z: no coupling between the components 11 22 33 12 and 23 13.
-  for (const unsigned int I : {0u, 1u, 2u, 5u})
-    for (const unsigned int J : {3u, 4u})
+  if (!continuum())
+  {
+    block.C = monoclinic(rotate_about_z(ply_stiffness(material), angle));
+    layer_density = {material.density};
+    return;
+  }
+  // A layer of several plies takes their thickness-weighted stiffness and density (the
+  // Voigt average of a smeared sub-laminate, doc/theory.md §2b).
+  for (const auto &plies : layer_plies)
+  {
+    std::array<double, 36> C{};
+    double thickness = 0, density = 0;
+    for (const unsigned int p : plies)
     {
-      AssertThrow(std::abs(block.C[6 * I + J]) <= 1e-12 * block.C[0], ExcInternalError());
-      block.C[6 * I + J] = block.C[6 * J + I] = 0;
+      const PlySpec &spec = scene.plies[p];
+      const OrthotropicMaterial &m = scene.materials.at(spec.material);
+      const auto Cp = rotate_about_z(ply_stiffness(m), spec.angle_degrees * M_PI / 180);
+      for (unsigned int i = 0; i < 36; ++i)
+        C[i] += spec.thickness * Cp[i];
+      density += spec.thickness * m.density;
+      thickness += spec.thickness;
     }
+    for (double &c : C)
+      c /= thickness;
+    block.layer_C.push_back(monoclinic(C));
+    layer_density.push_back(density / thickness);
+  }
+  block.C = block.layer_C.front();
+  block.cell_layer = mesh.cell_layers;
+  AssertThrow(block.cell_layer.size() == block.n_cells, ExcInternalError());
 }
 
 void
@@ -234,6 +292,7 @@ Ply::build_cell_tables()
   block.gradients.clear();
   block.jxw.clear();
   geometry_mass.clear();
+  geometry_layer.clear();
   X.assign(3 * n_nodes, 0);
   mass.assign(n_nodes, 0);
 
@@ -242,7 +301,7 @@ Ply::build_cell_tables()
   FEValues<3> fx(mp, fs, Quadrature<3>(fs.get_unit_support_points()), update_quadrature_points);
   std::vector<types::global_dof_index> dofs(impl->fe->n_dofs_per_cell());
   std::vector<double> table(npc * 3 * nq), me(npc);
-  GeometryIndex geometries(block, geometry_mass);
+  GeometryIndex geometries(block, geometry_mass, geometry_layer);
   for (const auto &cell : impl->dof_handler.active_cell_iterators())
   {
     const unsigned int c = cell->active_cell_index();
@@ -260,7 +319,8 @@ Ply::build_cell_tables()
       for (unsigned int d = 0; d < 3; ++d)
         X[3 * local_node(c, a) + d] = fx.quadrature_point(a)[d];
     fm.reinit(cell);
-    lumped_cell_mass(fm, material.density, hrz, me);
+    const unsigned int layer = block.cell_layer.empty() ? 0 : block.cell_layer[c];
+    lumped_cell_mass(fm, layer_density[layer], hrz, me);
     for (unsigned int a = 0; a < npc; ++a)
     {
       Assert(me[a] > 0, ExcInternalError());
@@ -271,7 +331,7 @@ Ply::build_cell_tables()
       for (unsigned int j = 0; j < 3; ++j)
         for (unsigned int q = 0; q < nq; ++q)
           table[(a * 3 + j) * nq + q] = fv.shape_grad(a, q)[j];
-    block.cell_geometry[c] = geometries.find_or_add(table, fv, me);
+    block.cell_geometry[c] = geometries.find_or_add(table, fv, me, layer);
   }
 }
 
@@ -309,7 +369,10 @@ Ply::compute_stable_step()
   // Stable step per geometry, then the smallest over the cells.
   std::vector<double> geometry_dt(geometry_mass.size());
   for (unsigned int g = 0; g < geometry_mass.size(); ++g)
-    geometry_dt[g] = 2 / std::sqrt(element_max_eigenvalue(block, g, geometry_mass[g]));
+    geometry_dt[g] = 2 / std::sqrt(element_max_eigenvalue(
+                             block, g, geometry_mass[g],
+                             block.layer_C.empty() ? block.C.data()
+                                                   : block.layer_C[geometry_layer[g]].data()));
   dt_element = std::numeric_limits<double>::max();
   for (unsigned int c = 0; c < block.n_cells; ++c)
     if (geometry_dt[block.cell_geometry[c]] < dt_element)
@@ -370,6 +433,124 @@ face_layer(const Ply &ply, const bool top)
   }
   const Quadrature<2> q = layer.triangles ? Quadrature<2>(QGaussSimplex<2>(ply.degree + 1))
                                           : Quadrature<2>(QGauss<2>(ply.degree + 1));
+  for (unsigned int k = 0; k < q.size(); ++k)
+  {
+    layer.gauss_unit.insert(layer.gauss_unit.end(), {q.point(k)[0], q.point(k)[1]});
+    layer.gauss_weight.push_back(q.weight(k));
+  }
+  return layer;
+}
+
+namespace
+{
+/// The planes of the discrete box's edges that lie inside the plan: (axis, value).
+std::vector<std::pair<unsigned int, double>>
+region_edges(const RegionSpec &r, const double length_x, const double length_y, const double tol)
+{
+  std::vector<std::pair<unsigned int, double>> planes;
+  if (r.x0 > tol)
+    planes.emplace_back(0, r.x0);
+  if (r.x1 < length_x - tol)
+    planes.emplace_back(0, r.x1);
+  if (r.y0 > tol)
+    planes.emplace_back(1, r.y0);
+  if (r.y1 < length_y - tol)
+    planes.emplace_back(1, r.y1);
+  return planes;
+}
+
+/// Unit-face coordinates of a side face's nodes in the canonical order: corners first
+/// ((0,0) (1,0) (0,1) (1,1)), then for degree 2 the edge midpoints and the centre.
+std::vector<double>
+side_face_units(const unsigned int degree)
+{
+  if (degree == 1)
+    return {0, 0, 1, 0, 0, 1, 1, 1};
+  return {0, 0, 1, 0, 0, 1, 1, 1, 0.5, 0, 0, 0.5, 1, 0.5, 0.5, 1, 0.5, 0.5};
+}
+} // namespace
+
+bool
+on_region_edge(const RegionSpec &r, const double length_x, const double length_y, const double x,
+               const double y)
+{
+  if (!r.on)
+    return false;
+  const double tol = 1e-9 * std::max(length_x, length_y);
+  if (!r.inside(x, y, tol))
+    return false;
+  for (const auto &[axis, value] : region_edges(r, length_x, length_y, tol))
+    if (std::abs((axis == 0 ? x : y) - value) < tol)
+      return true;
+  return false;
+}
+
+FaceLayer
+region_edge_layer(const Ply &ply, const RegionSpec &r, const double length_x, const double length_y,
+                  const double z_low, const double z_high)
+{
+  using namespace dealii;
+  FaceLayer layer;
+  layer.ply = ply.index;
+  layer.degree = ply.degree;
+  layer.triangles = false;
+  layer.node_unit = side_face_units(ply.degree);
+  layer.nodes_per_face = layer.node_unit.size() / 2;
+  const double tol = 1e-9 * std::max(length_x, length_y);
+  const auto planes = region_edges(r, length_x, length_y, tol);
+  const auto unit = ply.scalar_element().get_unit_support_points();
+  const unsigned int npc = ply.block.nodes_per_cell;
+  for (const auto &cell : ply.triangulation().active_cell_iterators())
+    for (const unsigned int f : cell->face_indices())
+    {
+      if (!cell->face(f)->at_boundary() || cell->face(f)->n_vertices() != 4)
+        continue;
+      const Point<3> centre = cell->face(f)->center();
+      double z_min = 1e300, z_max = -1e300;
+      for (const unsigned int v : cell->face(f)->vertex_indices())
+      {
+        z_min = std::min(z_min, cell->face(f)->vertex(v)[2]);
+        z_max = std::max(z_max, cell->face(f)->vertex(v)[2]);
+      }
+      // The faces on the edges whose height overlaps [z_low, z_high].
+      if (!r.inside(centre[0], centre[1], tol) || z_max < z_low + tol || z_min > z_high - tol)
+        continue;
+      for (const auto &[axis, value] : planes)
+      {
+        bool on = true;
+        for (const unsigned int v : cell->face(f)->vertex_indices())
+          on = on && std::abs(cell->face(f)->vertex(v)[axis] - value) < tol;
+        if (!on)
+          continue;
+        // The face's nodes: those on the plane; r along the edge and s = the unit cell's
+        // third axis, which points up through the ply.
+        const unsigned int c = cell->active_cell_index();
+        std::vector<unsigned int> on_face;
+        for (unsigned int a = 0; a < npc; ++a)
+          if (std::abs(ply.X[3 * ply.local_node(c, a) + axis] - value) < tol)
+            on_face.push_back(a);
+        AssertThrow(on_face.size() == layer.nodes_per_face, ExcInternalError());
+        bool r_is_x = false;
+        for (const unsigned int a : on_face)
+          r_is_x = r_is_x || std::abs(unit[a][0] - unit[on_face[0]][0]) > 1e-12;
+        layer.cells.push_back(c);
+        for (unsigned int b = 0; b < layer.nodes_per_face; ++b)
+        {
+          const double rb = layer.node_unit[2 * b], sb = layer.node_unit[2 * b + 1];
+          unsigned int found = npc;
+          for (const unsigned int a : on_face)
+            if (std::abs((r_is_x ? unit[a][0] : unit[a][1]) - rb) < 1e-9 &&
+                std::abs(unit[a][2] - sb) < 1e-9)
+              found = a;
+          AssertThrow(found < npc, ExcInternalError());
+          layer.nodes.push_back(ply.block.cell_nodes[std::size_t(c) * npc + found]);
+          const double *x = &ply.X[3 * ply.local_node(c, found)];
+          layer.X.insert(layer.X.end(), x, x + 3);
+        }
+        break;
+      }
+    }
+  const QGauss<2> q(ply.degree + 1);
   for (unsigned int k = 0; k < q.size(); ++k)
   {
     layer.gauss_unit.insert(layer.gauss_unit.end(), {q.point(k)[0], q.point(k)[1]});

@@ -36,6 +36,8 @@ struct PlyMesh
   std::vector<double> vertices;            ///< 3 per vertex
   std::vector<unsigned int> cell_vertices; ///< vertices_per_cell per cell
   unsigned int vertices_per_cell = 8;      ///< 8 hexahedra, 6 wedges
+  /// The material layer of each cell of a continuum body (empty: one material).
+  std::vector<unsigned int> cell_layers;
 
   unsigned int
   n_vertices() const
@@ -94,6 +96,12 @@ face_vertices(unsigned int vertices_per_cell, unsigned int f);
 /// The generated mesh of ply @p ply of @p scene, whose bottom is at height @p z0.
 PlyMesh
 make_ply_mesh(const Scene &scene, unsigned int ply, double z0);
+
+/// The continuum body of the scene's FE/DE regions (Scene::regions): a grid over the
+/// plan without the discrete box, one cell layer per group of plies through the
+/// thickness; @p layer_plies receives the plies of each layer, bottom first.
+PlyMesh
+make_continuum_mesh(const Scene &scene, std::vector<std::vector<unsigned int>> &layer_plies);
 
 /// Fills @p tria from @p mesh; its cells keep the order and vertex order of @p mesh.
 void

@@ -215,6 +215,30 @@ struct ImpactorSpec
   }
 };
 
+/**
+ * FE/DE regions (paper section 2, Fig. 1): the plies are discrete bodies only inside a
+ * box of the plan (the damage-prone region: debonding interfaces, cracks); outside it
+ * the laminate is one continuum body, the plies merged through the thickness on a
+ * coarser in-plane grid, with no interfaces and no fracture. Tied, non-matching
+ * transition interfaces join each discrete ply's side faces to the continuum.
+ */
+struct RegionSpec
+{
+  bool on = false; ///< off: the whole laminate is discrete
+  /// The discrete box in the plan: x0 <= x <= x1, y0 <= y <= y1.
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  double cell_size = 0;             ///< m, in-plane cell size of the continuum
+  unsigned int plies_per_layer = 1; ///< plies merged into one continuum cell layer
+  double penalty_factor = 10;       ///< transition tie k = alpha E_max / h
+
+  /// (x, y) lies inside the discrete box (within @p tol).
+  bool
+  inside(const double x, const double y, const double tol = 0) const
+  {
+    return x > x0 - tol && x < x1 + tol && y > y0 - tol && y < y1 + tol;
+  }
+};
+
 struct TimeSpec
 {
   double end_time = 0;
@@ -280,6 +304,7 @@ struct Scene
   PlasticitySpec plasticity;
   FractureSpec fracture;
   ImpactorSpec impactor;
+  RegionSpec regions;
   TimeSpec time;
   OutputSpec output;
   /// Every entry as read, ("Section / Entry", value): what a restart compares.

@@ -56,10 +56,22 @@ struct ElementBlock
   /// Per geometry g: dN_a/dX_j at point q, stored [g][a][j][q] (q fastest).
   std::vector<double> gradients;
   /// Per geometry g: JxW at point q, stored [g][q].
-  std::vector<double> jxw; /// Laminate-frame stiffness, Voigt 11 22 33 23 13 12, engineering shear.
+  std::vector<double> jxw;
+  /// Laminate-frame stiffness, Voigt 11 22 33 23 13 12, engineering shear.
   std::array<double, 36> C;
+  /// A body of several materials (the continuum of FE/DE regions): the stiffness of
+  /// each material layer and each cell's layer; empty: every cell has C.
+  std::vector<std::array<double, 36>> layer_C;
+  std::vector<unsigned int> cell_layer;
   /// Hoffman plasticity of this ply; null: elastic (and no cost for plasticity).
   const HoffmanModel *hoffman = nullptr;
+
+  /// The stiffness of cell @p c.
+  const double *
+  stiffness(const unsigned int c) const
+  {
+    return cell_layer.empty() ? C.data() : layer_C[cell_layer[c]].data();
+  }
 };
 
 /**

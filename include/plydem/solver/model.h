@@ -38,6 +38,9 @@ struct ModelInterface
   bool internal = false;
   /// The crack set of the topology whose faces this interface joins (crack faces only).
   unsigned int crack_set = static_cast<unsigned int>(-1);
+  /// Ties a discrete ply's side faces to the continuum of FE/DE regions (below: the ply,
+  /// above: the continuum body); never debonds.
+  bool transition = false;
 
   bool
   is_crack() const
@@ -131,6 +134,8 @@ public:
 
   const Scene &scene;
   Topology topology;
+  /// The plies, bottom first (model ply p is scene ply p), then the continuum body of
+  /// FE/DE regions if the scene has one.
   std::vector<std::unique_ptr<Ply>> plies;
   std::vector<ModelInterface> interfaces;
   unsigned int n_nodes = 0;
@@ -150,6 +155,12 @@ public:
 
   unsigned int
   n_cells() const;
+  /// The continuum body of FE/DE regions, or null.
+  const Ply *
+  continuum() const
+  {
+    return !plies.empty() && plies.back()->continuum() ? plies.back().get() : nullptr;
+  }
   /// Interface points over all interfaces.
   unsigned int
   n_interface_points() const;
@@ -167,6 +178,9 @@ private:
   build_interfaces();
   ModelInterface
   make_interface(unsigned int below) const;
+  /// The transition ties of FE/DE regions: each ply's side faces to the continuum.
+  void
+  build_transitions();
   void
   build_ties();
   void

@@ -31,6 +31,14 @@ public:
   /// mesh, or a rebuilt one); its nodes are numbered node_offset, node_offset + 1, ...
   /// in the model.
   Ply(const Scene &scene, unsigned int index, double z0, PlyMesh mesh, unsigned int node_offset);
+  /// Builds the continuum body of the scene's FE/DE regions (Scene::regions) as body
+  /// @p index of the model on @p mesh (make_continuum_mesh), whose material layer k
+  /// merges the plies @p layer_plies[k].
+  Ply(const Scene &scene,
+      unsigned int index,
+      PlyMesh mesh,
+      std::vector<std::vector<unsigned int>> layer_plies,
+      unsigned int node_offset);
   ~Ply();
 
   /// Renumbers the ply's nodes from @p offset (another ply before it has grown).
@@ -39,8 +47,16 @@ public:
 
 
   unsigned int index;
-  double angle; ///< radians
+  /// The plies merged in each material layer of a continuum body (empty: a ply).
+  std::vector<std::vector<unsigned int>> layer_plies;
+  bool
+  continuum() const
+  {
+    return !layer_plies.empty();
+  }
+  double angle; ///< radians (0 for a continuum body)
   double z0, z1;
+  /// The ply's material; of a continuum body, that of the laminate's top ply.
   OrthotropicMaterial material;
   unsigned int degree;
   /// The mesh this ply was built on.
@@ -90,8 +106,11 @@ public:
 private:
   struct Impl;
   std::unique_ptr<Impl> impl;
-  /// Per distinct cell geometry: the lumped masses of its nodes.
+  /// Per distinct cell geometry: the lumped masses of its nodes and its material layer.
   std::vector<std::vector<double>> geometry_mass;
+  std::vector<unsigned int> geometry_layer;
+  /// Density of each material layer (one for a ply).
+  std::vector<double> layer_density;
 
   void
   make_space(const Scene &scene);
@@ -105,4 +124,23 @@ private:
 /// The top (@p top) or bottom faces of @p ply as the pairing sees them.
 FaceLayer
 face_layer(const Ply &ply, bool top);
+
+/**
+ * The boundary faces of @p ply on the edges of the discrete box of @p regions that lie
+ * inside the laminate's plan [0, @p length_x] x [0, @p length_y] (where a discrete ply
+ * meets the continuum) whose heights overlap [@p z_low, @p z_high]. Quadrilaterals with
+ * unit-face coordinates r along the edge and s up through the thickness.
+ */
+/// The point (@p x, @p y) lies on an edge of the discrete box of @p regions inside the
+/// plan (a face there joins a discrete ply to the continuum).
+bool
+on_region_edge(const RegionSpec &regions, double length_x, double length_y, double x, double y);
+
+FaceLayer
+region_edge_layer(const Ply &ply,
+                  const RegionSpec &regions,
+                  double length_x,
+                  double length_y,
+                  double z_low,
+                  double z_high);
 } // namespace plydem

@@ -1,0 +1,99 @@
+"""FE/DE regions (paper section 2): the quick-start plate with a discrete 12 x 12 mm centre
+and a continuum rim (prm/verification/fe_de_plate.prm) against the all-discrete plate of
+the same 1 mm degree-2 cells.
+
+- Under a fifth of the pulse (no damage) the centre deflection follows the all-discrete
+  plate's within 1 % of its peak over the first 30 us (the issue's criterion; the study of
+  doc/verification.md measured 0.36 % to 40 us for this continuum, 1.2 % for one twice as
+  coarse), with fewer cells, and both keep the energy balance (elastic: 1e-4).
+- Under the full pulse the plies debond inside the box (the only place with debonding
+  interfaces) and the energy balance holds within 0.5 % (as in energy_under_damage).
+- The continuum is written as its own VTU piece of the plies' record.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
+os.makedirs(work, exist_ok=True)
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def start(name, extra, regions=True):
+    d = os.path.join(work, name)
+    os.makedirs(d, exist_ok=True)
+    base = os.path.join(source, "prm", "verification", "fe_de_plate.prm")
+    text = f"include {base}\n" + extra + f"subsection Output\n set Directory = {d}\nend\n"
+    if not regions:
+        text += ("subsection Regions\n set Discrete region =\nend\n"
+                 "subsection Mesh\n set Cells in x = 25\n set Cells in y = 25\nend\n")
+    path = os.path.join(d, "scene.prm")
+    with open(path, "w") as f:
+        f.write(text)
+    return d, subprocess.Popen([plydem, "--quiet", "--threads", "1", path], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+
+
+def finish(run):
+    d, p = run
+    out, err = p.communicate()
+    check(p.returncode == 0, f"{os.path.basename(d)} completes: exit {p.returncode} {err.strip()[:300]}")
+    with open(os.path.join(d, "history.csv")) as f:
+        rows = list(csv.DictReader(f))
+    with open(os.path.join(d, "summary.json")) as f:
+        summary = json.load(f)
+    return d, rows, summary
+
+
+def interp(t, ts, us):
+    lo, hi = 0, len(ts) - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (mid, hi) if ts[mid] <= t else (lo, mid)
+    w = (t - ts[lo]) / (ts[hi] - ts[lo])
+    return us[lo] * (1 - w) + us[hi] * w
+
+
+quiet = ("subsection Load 1\n set Force = 0, 0, -250\nend\n"
+         "subsection Time\n set End time = 30e-6\nend\n")
+runs = [start("all_discrete", quiet + "subsection Output\n set Write VTU = false\nend\n", regions=False),
+        start("regions", quiet)]
+(_, ref, sref), (dreg, reg, sreg) = (finish(r) for r in runs)
+tr = [float(r["time"]) for r in ref]
+ur = [float(r["centre_top_uz"]) for r in ref]
+peak = max(abs(u) for u in ur)
+error = max(abs(float(r["centre_top_uz"]) - interp(float(r["time"]), tr, ur)) for r in reg) / peak
+check(peak > 1e-5, f"the plate deflects: peak {peak:.3e} m")
+check(error <= 0.01, f"centre deflection within 1 % of the all-discrete plate's peak: {100 * error:.3f} %")
+check(sreg["cells"] < sref["cells"], f"fewer cells: {sreg['cells']} against {sref['cells']}")
+print(f"     wall time: {sreg['wall_seconds']:.1f} s against {sref['wall_seconds']:.1f} s (one core each, side by side)")
+check(sreg.get("continuum_cells", 0) > 0, f"summary reports the continuum's cells: {sreg.get('continuum_cells')}")
+for name, s in (("regions", sreg), ("all discrete", sref)):
+    check(s["max_balance_error"] < 1e-4, f"{name}: elastic energy balance {s['max_balance_error']:.2e} < 1e-4")
+check(sreg["energies"]["fracture_energy"] == 0 or max(float(r["interface2_debonded_area"]) for r in reg) == 0,
+      "a fifth of the pulse debonds nothing")
+pvtu = os.path.join(dreg, "plies_00000.pvtu")
+check(os.path.exists(os.path.join(dreg, "continuum_00000.vtu")) and "continuum_00000.vtu" in open(pvtu).read(),
+      "the continuum is a piece of the plies' VTU record")
+
+# The full pulse: delamination inside the discrete box.
+d, rows, s = finish(start("damage", "subsection Time\n set End time = 20e-6\nend\n"
+                                    "subsection Output\n set Write VTU = false\nend\n"))
+area = float(rows[-1]["projected_delamination_area"])
+check(area > 0, f"the full pulse delaminates the discrete centre: projected area {area:.3e} m^2")
+check(s["status"] == "completed" and s["max_balance_error"] < 0.005,
+      f"energy balance under damage {s['max_balance_error']:.2e} < 0.5 %")
+first = next(r for r in rows if float(r["projected_delamination_area"]) > 0)
+print(f"     first delamination at t = {float(first['time']):.3e} s")
+
+if failures:
+    print(f"{len(failures)} check(s) failed")
+    sys.exit(1)
