@@ -6,6 +6,7 @@ interface of the fine mesh at 0.12 and 0.18 ms (Fig. 8).
 usage: plot_plate_6_2.py COARSE_OUTPUT FINE_OUTPUT FIGURE_PREFIX
   writes FIGURE_PREFIX_deflection.png, _deformed.png and _delamination.png"""
 import csv
+import math
 import os
 import sys
 
@@ -41,7 +42,8 @@ fig.savefig(prefix + "_deflection.png", dpi=100)
 
 
 def frames(out, stem):
-    return sorted(f for f in os.listdir(out) if f.startswith(stem + "_") and f[len(stem) + 1:-4].isdigit())
+    return sorted(f for f in os.listdir(out)
+                  if f.startswith(stem + "_") and os.path.splitext(f)[0][len(stem) + 1:].isdigit())
 
 
 def faces_of(path, field):
@@ -59,30 +61,33 @@ def faces_of(path, field):
     return polys, values, which
 
 
-# The deformed top surface: the top faces of every ply piece and the continuum, coloured
-# by u_z (cells of the top layer: their points at the largest z).
+# The deformed top surface: the top faces of the top ply and the continuum, coloured by
+# u_z, on the reference plan.
 last = frames(fine, "plies")[-1][len("plies_"):-len(".pvtu")]
+n_plies = max(int(p[3:p.index("_")]) for p in os.listdir(fine) if p.startswith("ply") and "_" in p)
 fig, ax = plt.subplots(figsize=(6.4, 4.2))
 polys, values = [], []
 for piece in sorted(os.listdir(fine)):
     if not piece.endswith("_" + last + ".vtu") or piece.startswith(("interfaces", "cracks", "impactor")):
         continue
+    if piece.startswith("ply") and piece != f"ply{n_plies}_{last}.vtu":
+        continue
     a = vtu.arrays(os.path.join(fine, piece))
     pts, disp = a["Points"], a["displacement"]
     conn, off = a["connectivity"], a["offsets"]
     first = [0] + [int(e) for e in off[:-1]]
-    z_top = max(pts[3 * i + 2] - disp[3 * i + 2] for i in range(len(pts) // 3))
+    # Points are the reference positions (Float32): the top layer's are at the largest z.
+    z_top = max(pts[3 * i + 2] for i in range(len(pts) // 3))
     for c, start in enumerate(first):
         ids = [int(v) for v in conn[start:int(off[c])]]
-        top = [i for i in ids if abs(pts[3 * i + 2] - disp[3 * i + 2] - z_top) < 1e-9]
+        top = [i for i in ids if abs(pts[3 * i + 2] - z_top) < 1e-6 * z_top]
         if len(top) < 3:
             continue
         # Corner order round the face: by angle about its centre.
         cx = sum(pts[3 * i] for i in top) / len(top)
         cy = sum(pts[3 * i + 1] for i in top) / len(top)
-        import math
         top.sort(key=lambda i: math.atan2(pts[3 * i + 1] - cy, pts[3 * i] - cx))
-        polys.append([(1e3 * (pts[3 * i] - disp[3 * i]), 1e3 * (pts[3 * i + 1] - disp[3 * i + 1])) for i in top])
+        polys.append([(1e3 * pts[3 * i], 1e3 * pts[3 * i + 1]) for i in top])
         values.append(1e3 * sum(disp[3 * i + 2] for i in top) / len(top))
 pc = PolyCollection(polys, array=values, cmap="viridis", edgecolors="face", linewidths=0.1)
 ax.add_collection(pc)

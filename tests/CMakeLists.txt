@@ -94,3 +94,7 @@ plydem_test(impact_measures)
 add_test(NAME fe_de_regions COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fe_de_regions.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fe_de_regions)
 set_tests_properties(fe_de_regions PROPERTIES PROCESSORS 2)
+# The paper's section 6.2 plate, coarse and fine mesh side by side, to 12 us (about 20 s).
+add_test(NAME paper_plate_6_2 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_plate_6_2.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_plate_6_2)
+set_tests_properties(paper_plate_6_2 PROPERTIES PROCESSORS 2)
