@@ -98,3 +98,7 @@ set_tests_properties(fe_de_regions PROPERTIES PROCESSORS 2)
 add_test(NAME paper_plate_6_2 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_plate_6_2.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_plate_6_2)
 set_tests_properties(paper_plate_6_2 PROPERTIES PROCESSORS 2)
+# The paper's section 6.1 beam with fracture on a coarser mesh, to just past its first
+# crack (about 30 s).
+add_test(NAME paper_beam_6_1 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_beam_6_1.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_beam_6_1)

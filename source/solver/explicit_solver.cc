@@ -484,12 +484,14 @@ ExplicitSolver::check_finite(const State &state) const
   if (state.n_steps > 1 && stored > 10 * input + 1e-30)
     throw NumericalFailure("energy blow-up: stored energy " + format_number(stored) +
                            " J exceeds ten times the energy put in (" + format_number(input) +
-                           " J)" + when());
+                           " J)" + when() + "; " + locate_fastest(state));
   if (state.n_steps > 10 && e.largest > 0 && std::abs(e.balance()) > 0.5 * e.largest)
     throw NumericalFailure("energy blow-up: the energy balance is off by " +
                            format_number(e.balance()) + " J, more than half the largest energy of "
-                           "the run (" + format_number(e.largest) + " J)" + when() +
-                           " (the time step is unstable: lower Time / Safety factor)");
+                           "the run (" + format_number(e.largest) + " J)" + when() + "; " +
+                           locate_fastest(state) +
+                           " (an unstable step, or a piece of the model set loose there: lower "
+                           "Time / Safety factor, or look at the last good frame there)");
 }
 
 double
@@ -518,16 +520,45 @@ ExplicitSolver::step(State &state)
   return dt;
 }
 
+namespace
+{
+/// "ply k at (x, y, z) m" (or "the continuum at ...") of @p node.
+std::string
+node_place(const Model &model, const unsigned int node)
+{
+  const double *x = &model.X[3 * node];
+  const unsigned int p = model.ply_of_node(node);
+  return (model.plies[p]->continuum() ? std::string("the continuum") : "ply " + std::to_string(p + 1)) +
+         " at (" + format_number(x[0]) + ", " + format_number(x[1]) + ", " + format_number(x[2]) + ") m";
+}
+} // namespace
+
+std::string
+ExplicitSolver::locate_fastest(const State &state) const
+{
+  unsigned int fastest = 0;
+  double v2 = -1;
+  for (unsigned int n = 0; n < model->n_nodes; ++n)
+  {
+    const double *v = &state.v[3 * std::size_t(n)];
+    const double s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    if (s > v2)
+    {
+      v2 = s;
+      fastest = n;
+    }
+  }
+  return "the fastest node is in " + node_place(*model, fastest) + ", " +
+         format_number(std::sqrt(v2)) + " m/s";
+}
+
 std::string
 ExplicitSolver::locate_non_finite(const State &state) const
 {
   for (std::size_t i = 0; i < state.u.size(); ++i)
     if (!std::isfinite(state.u[i]) || !std::isfinite(state.v[i]))
     {
-      const unsigned int node = i / 3;
-      const double *x = &model->X[3 * node];
-      return "ply " + std::to_string(model->ply_of_node(node) + 1) + " at (" +
-             format_number(x[0]) + ", " + format_number(x[1]) + ", " + format_number(x[2]) + ") m";
+      return node_place(*model, static_cast<unsigned int>(i / 3));
     }
   return "the loads (no displacement is non-finite yet)";
 }

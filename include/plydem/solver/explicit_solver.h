@@ -130,6 +130,9 @@ private:
   /// "ply P at (x, y, z)" of the first non-finite displacement or velocity.
   std::string
   locate_non_finite(const State &state) const;
+  /// Where the fastest node is, and its speed (where a blow-up grows).
+  std::string
+  locate_fastest(const State &state) const;
 };
 
 /// Thrown on NaN/Inf or energy blow-up; says where and when.
