@@ -13,7 +13,8 @@
 //   default) or every step; nothing cracks;
 //   insertion: the time to insert one crack facet (rebuild of the model and transfer of
 //   the state) after the steps;
-//   impactor: a rigid hemisphere (R = 10 mm) pressing on the plate's centre.
+//   impactor: a rigid hemisphere (R = 10 mm) pressing on the plate's centre;
+//   wedge: elastic, each hexahedron split into two degree-1 wedges.
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
 #include <plydem/fracture/crack_insertion.h>
@@ -55,6 +56,9 @@ main(int argc, char **argv)
                     " set Position = " + std::to_string(0.5e-3 * std::stoul(argv[1])) + ", " +
                     std::to_string(0.5e-3 * std::stoul(argv[1])) +
                     "\n set Mass = 1\n set Velocity = 1\nend\n";
+  else if (material_mode == "wedge")
+    // Each hexahedron split into two wedges (degree 1, 8 points each).
+    material_text = "subsection Mesh\n set Cell type = wedge\nend\n";
   else if (material_mode == "fracture" || material_mode == "fracture1" || material_mode == "insertion")
     material_text = "subsection Fracture\n set Plies = true\n set Matrix mode I fracture energy = 200\n"
                     " set Matrix mode II fracture energy = 1000\n set Fibre fracture energy = 40000\n"

@@ -68,6 +68,11 @@ off=$("$bench" 100 8 50 1 free | us)
 on=$("$bench" 100 8 50 1 free impactor | us)
 echo "no impactor      $off us per element-step"
 echo "impactor         $on us (ratio to none $(ratio "$on" "$off"))"
+echo "== Wedges, 100 x 100 x 8 hexahedra each split in two, degree 1, no interfaces, 1 thread"
+hex=$("$bench" 100 8 50 1 free | us)
+wedge=$("$bench" 100 8 50 1 free wedge | us)
+echo "hexahedra        $hex us per element-step"
+echo "wedges           $wedge us per element-step (ratio to a hexahedron $(ratio "$wedge" "$hex"))"
 echo "== one crack insertion (rebuild and state transfer) against model size, 8 plies"
 for nx in 11 35 112 354; do
   "$bench" "$nx" 8 2 1 free insertion | grep "one insertion"

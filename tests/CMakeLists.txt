@@ -102,3 +102,7 @@ set_tests_properties(paper_plate_6_2 PROPERTIES PROCESSORS 2)
 # crack (about 30 s).
 add_test(NAME paper_beam_6_1 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_beam_6_1.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_beam_6_1)
+# The paper's section 6.3 plate (32 000 wedges, delamination and fracture) to 5 us (about 40 s).
+add_test(NAME paper_plate_6_3 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_plate_6_3.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_plate_6_3)
+set_tests_properties(paper_plate_6_3 PROPERTIES PROCESSORS 2)

@@ -12,6 +12,48 @@ namespace plydem
 {
 namespace
 {
+/// The same for a ply on an imported (unstructured) mesh: the zone against the smallest
+/// and the largest in-plane cell of the interface's faces (a triangle of area A counts
+/// as sqrt(2 A) wide, half a square; a quadrilateral sqrt(A)); the warning uses the
+/// smallest, since an imported mesh is refined where damage is expected.
+void
+report_imported_zone(const Scene &scene, const Model &model, const ModelInterface &mi,
+                     const double E2, std::ostream &out)
+{
+  const auto &pi = mi.paired;
+  const unsigned int nc = pi.corners_per_face;
+  double h_min = std::numeric_limits<double>::max(), h_max = 0;
+  for (std::size_t f = 0; nc > 0 && f < pi.face_corners.size() / nc; ++f)
+  {
+    const double *p0 = &model.X[3 * pi.face_corners[f * nc]];
+    double area = 0;
+    for (unsigned int k = 1; k + 1 < nc; ++k)
+    {
+      const double *p1 = &model.X[3 * pi.face_corners[f * nc + k]],
+                   *p2 = &model.X[3 * pi.face_corners[f * nc + k + 1]];
+      area += 0.5 * std::abs((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p2[0] - p0[0]) * (p1[1] - p0[1]));
+    }
+    const double h = std::sqrt(nc == 3 ? 2 * area : area);
+    h_min = std::min(h_min, h);
+    h_max = std::max(h_max, h);
+  }
+  const auto &c = mi.cohesive;
+  for (int mode = 0; mode < 2; ++mode)
+  {
+    const double G = mode == 0 ? c.G_Ic : c.G_IIc,
+                 tau = mode == 0 ? c.strength_normal : c.strength_shear;
+    const double l = E2 * G / (tau * tau);
+    out << "      mode " << (mode == 0 ? "I " : "II") << " cohesive zone length " << l << " m: "
+        << l / h_min << " cells (" << l / h_min * scene.mesh.degree
+        << " interface point spacings) of the smallest in-plane size " << h_min << " m, "
+        << l / h_max << " of the largest " << h_max << " m (imported mesh)";
+    if (l / h_min * scene.mesh.degree < 3)
+      out << "  WARNING: fewer than 3 interface point spacings even in the finest cells; "
+             "refine or lower the strength (Turon et al.: tau0 = sqrt(9 pi E2 G_c / (32 N_e l_e)))";
+    out << "\n";
+  }
+}
+
 /// The cohesive zone length (Turon et al. 2007), l_cz = M E2 G_c / tau0^2 with M = 1, of
 /// both modes of a debonding interface against the cells of its finer ply along x and y.
 void
@@ -26,6 +68,11 @@ report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterfac
   const double hx = (r.on ? r.x1 - r.x0 : scene.length_x) / sp.cells_x,
                hy = (r.on ? r.y1 - r.y0 : scene.length_y) / sp.cells_y;
   const auto &c = mi.cohesive;
+  if (!sp.mesh_file.empty())
+  {
+    report_imported_zone(scene, model, mi, E2, out);
+    return;
+  }
   for (int mode = 0; mode < 2; ++mode)
   {
     const double G = mode == 0 ? c.G_Ic : c.G_IIc,
@@ -178,7 +225,8 @@ check_scene(const Scene &scene, std::ostream &out)
       continue;
     }
     out << "    ply " << ply->index + 1 << ": " << scene.plies[ply->index].angle_degrees << " deg, "
-        << ply->material.name << ", " << ply->block.n_cells << " cells, " << ply->n_nodes
+        << ply->material.name << ", " << ply->block.n_cells << " cells of "
+        << ply->block.nodes_per_cell << " nodes and " << ply->block.n_qp << " points, " << ply->n_nodes
         << " nodes, " << ply->n_geometries() << " distinct cell geometries, element step "
         << ply->dt_element << " s"
         << (scene.plies[ply->index].mesh_file.empty()

@@ -79,6 +79,8 @@ struct SceneInput
   Entry<std::string> directory, probes;
   Entry<std::string> fracture_plies;
   Entry<std::string> discrete_region;
+  /// Where the mesh file entries were set (relative names are taken from there).
+  std::string mesh_file_directory, ply_mesh_files_directory;
   Entry<double> continuum_cell_size;
   Entry<unsigned int> plies_per_layer;
 };
@@ -351,7 +353,7 @@ declare_mesh(Declarations &d, SceneInput &in)
         in.ply_cells_y);
   d.add("Mesh file", "", anything, "",
         "An in-plane mesh for every ply not listed in 'Ply mesh files': a Gmsh .msh file (ASCII, "
-        "format 2 or 4; relative to the scene's directory) of triangles ('Cell type = wedge') or "
+        "format 2 or 4; relative to the directory of the scene file that sets it) of triangles ('Cell type = wedge') or "
         "quadrilaterals ('hexahedron') in the x-y plane, inside [0, Lx] x [0, Ly], extruded "
         "through each ply in 'Cells per ply thickness' layers; grading and distortion do not "
         "apply to it. Empty: the generated grid.",
@@ -952,13 +954,16 @@ build_plies(SceneInput &in)
     {
       ply.mesh_entry = pmesh.empty() ? in.mesh_file.name : in.ply_mesh_files.name;
       namespace fs = std::filesystem;
-      const fs::path path = fs::path(file).is_absolute() ? fs::path(file)
-                                                        : fs::path(s.file).parent_path() / file;
+      // A relative name is taken from the directory of the file that set the entry
+      // (an included scene names its meshes from where it lies).
+      const std::string &set_in = pmesh.empty() ? in.mesh_file_directory : in.ply_mesh_files_directory;
+      const fs::path base = set_in.empty() ? fs::path(s.file).parent_path() : fs::path(set_in);
+      const fs::path path = fs::path(file).is_absolute() ? fs::path(file) : base / file;
       std::error_code ec;
       AssertThrow(fs::is_regular_file(path, ec) && std::ifstream(path).good(),
                   ExcMessage("entry '" + ply.mesh_entry + "' = '" + printable(file) +
                              "': no readable file '" + printable(path.string()) +
-                             "'; allowed: a Gmsh .msh file (relative to the scene's directory)"));
+                             "'; allowed: a Gmsh .msh file (a relative name is taken from the directory of the scene file that sets it)"));
       ply.mesh_file = path.string();
     }
     s.plies.push_back(ply);
@@ -1359,6 +1364,8 @@ read_text(const SceneText &text)
     std::istringstream stream(text.text);
     prm.parse_input(stream, name, "", false);
     const auto values = d.read(prm);
+    in.mesh_file_directory = text.directory_of("Mesh / Mesh file");
+    in.ply_mesh_files_directory = text.directory_of("Mesh / Ply mesh files");
     Scene s = build_scene(in, name);
     s.overridden = text.overridden;
     s.entries = values;

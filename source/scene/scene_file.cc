@@ -162,7 +162,7 @@ Expander::expand(const std::string &text, const std::string &name, const fs::pat
     for (std::size_t k = first; k < next; ++k)
     {
       out.text += raw[k] + "\n";
-      out.origin.push_back({name, static_cast<unsigned int>(k + 1)});
+      out.origin.push_back({name, static_cast<unsigned int>(k + 1), directory.string()});
     }
     if (s.empty())
       continue;
@@ -209,6 +209,7 @@ Expander::record_set(const std::string &rest, const unsigned int text_line)
     out.overridden.push_back(
         {key, it->second.first, out.place(it->second.second), value, out.place(text_line)});
   last_set[key] = {value, text_line};
+  out.last_line[key] = text_line;
 }
 
 void
@@ -283,6 +284,15 @@ expand(const std::string &text,
   return out;
 }
 } // namespace
+
+std::string
+SceneText::directory_of(const std::string &entry) const
+{
+  const auto it = last_line.find(entry);
+  if (it == last_line.end() || it->second == 0 || it->second > origin.size())
+    return std::string();
+  return origin[it->second - 1].directory;
+}
 
 std::string
 SceneText::place(const unsigned int text_line) const

@@ -395,12 +395,14 @@ add_internal_forces(const ElementBlock &b,
     case 27 * 1000 + 27: // hexahedron, degree 2, 3x3x3 Gauss
       return ps ? forces_fixed<27, 27, true>(b, ps, begin, end, u, force)
                        : forces_fixed<27, 27, false>(b, ps, begin, end, u, force);
-    case 6 * 1000 + 6: // wedge, degree 1
-      return ps ? forces_fixed<6, 6, true>(b, ps, begin, end, u, force)
-                       : forces_fixed<6, 6, false>(b, ps, begin, end, u, force);
-    case 18 * 1000 + 18: // wedge, degree 2
-      return ps ? forces_fixed<18, 18, true>(b, ps, begin, end, u, force)
-                       : forces_fixed<18, 18, false>(b, ps, begin, end, u, force);
+    // Wedges: QGaussWedge(p + 1) is a triangle rule of 4 (p = 1) or 7 (p = 2) points
+    // times QGauss<1>(p + 1); measured with --check, which prints the points per cell.
+    case 6 * 1000 + 8: // wedge, degree 1
+      return ps ? forces_fixed<6, 8, true>(b, ps, begin, end, u, force)
+                       : forces_fixed<6, 8, false>(b, ps, begin, end, u, force);
+    case 18 * 1000 + 21: // wedge, degree 2
+      return ps ? forces_fixed<18, 21, true>(b, ps, begin, end, u, force)
+                       : forces_fixed<18, 21, false>(b, ps, begin, end, u, force);
     default:
       return forces_generic(b, ps, begin, end, u, force);
   }

@@ -14,6 +14,8 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <cstdint>
+#include <mutex>
 #include <unordered_map>
 
 namespace plydem
@@ -363,13 +365,93 @@ Ply::initial_plastic_state() const
   return s;
 }
 
+namespace
+{
+/**
+ * The largest element eigenvalue of a cell geometry, remembered across Models: a rebuild
+ * (crack insertion) builds every ply anew on the same cells, and on an unstructured
+ * mesh every cell is a geometry of its own, so that without this the eigenvalue
+ * problems of all cells would be solved again at every crack (measured: 40 % of the
+ * section 6.3 scene's run). Keyed by two independent 64-bit hashes of everything the
+ * eigenvalue depends on (gradients, weights, masses, stiffness), quantised to 1e-12 of
+ * each array's largest entry: a hit is the same problem to that accuracy.
+ */
+class EigenvalueCache
+{
+public:
+  double
+  largest(const ElementBlock &b, const unsigned int g, const std::vector<double> &mass,
+          const double *C)
+  {
+    const std::size_t npc = b.nodes_per_cell, nq = b.n_qp;
+    const double *G = &b.gradients[g * npc * 3 * nq];
+    const double *W = &b.jxw[g * nq];
+    std::array<std::uint64_t, 2> key{{1469598103934665603ull, 0x9e3779b97f4a7c15ull}};
+    add(key, G, npc * 3 * nq);
+    add(key, W, nq);
+    add(key, mass.data(), mass.size());
+    add(key, C, 36);
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (const auto it = known.find(key); it != known.end())
+        return it->second;
+    }
+    const double lambda = element_max_eigenvalue(b, g, mass, C);
+    const std::lock_guard<std::mutex> lock(mutex);
+    // Bounded: a long run with many distinct meshes does not grow it without limit.
+    if (known.size() > 4000000)
+      known.clear();
+    known.emplace(key, lambda);
+    return lambda;
+  }
+
+private:
+  struct Hash
+  {
+    std::size_t
+    operator()(const std::array<std::uint64_t, 2> &k) const
+    {
+      return static_cast<std::size_t>(k[0] ^ (k[1] << 1));
+    }
+  };
+  static void
+  add(std::array<std::uint64_t, 2> &key, const double *v, const std::size_t n)
+  {
+    double scale = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      scale = std::max(scale, std::abs(v[i]));
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      // Truncation, not rounding: cheaper (this runs over every cell at every rebuild),
+      // and equal values still give equal keys.
+      const auto q = static_cast<std::uint64_t>(
+          static_cast<std::int64_t>(scale > 0 ? v[i] / scale * 1e12 : 0.0));
+      key[0] = (key[0] ^ q) * 1099511628211ull;                                      // FNV-1a
+      key[1] ^= q + 0x9e3779b97f4a7c15ull + (key[1] << 6) + (key[1] >> 2); // boost-style
+    }
+    const auto s = static_cast<std::uint64_t>(std::llround(std::log2(scale + 1e-300) * 1e6));
+    key[0] = (key[0] ^ s) * 1099511628211ull;
+    key[1] ^= s + 0x9e3779b97f4a7c15ull + (key[1] << 6) + (key[1] >> 2);
+  }
+  std::mutex mutex;
+  std::unordered_map<std::array<std::uint64_t, 2>, double, Hash> known;
+};
+
+EigenvalueCache &
+eigenvalue_cache()
+{
+  static EigenvalueCache cache;
+  return cache;
+}
+} // namespace
+
 void
 Ply::compute_stable_step()
 {
   // Stable step per geometry, then the smallest over the cells.
   std::vector<double> geometry_dt(geometry_mass.size());
   for (unsigned int g = 0; g < geometry_mass.size(); ++g)
-    geometry_dt[g] = 2 / std::sqrt(element_max_eigenvalue(
+    geometry_dt[g] = 2 / std::sqrt(eigenvalue_cache().largest(
                              block, g, geometry_mass[g],
                              block.layer_C.empty() ? block.C.data()
                                                    : block.layer_C[geometry_layer[g]].data()));

@@ -8,6 +8,7 @@
  */
 #include <plydem/scene/scene.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ struct SourceLine
 {
   std::string file;  ///< as named on the command line or in the INCLUDE line
   unsigned int line; ///< 1-based
+  /// The directory of that file, from which the file names it sets are taken.
+  std::string directory;
 };
 
 /// A scene's text with its INCLUDE lines expanded.
@@ -29,6 +32,13 @@ struct SceneText
   /// One per line of @p text.
   std::vector<SourceLine> origin;
   std::vector<OverriddenEntry> overridden;
+  /// The text line (1-based) that last set each entry ("Section / Entry").
+  std::map<std::string, unsigned int> last_line;
+
+  /// The directory of the file whose line last set @p entry ("Section / Entry"); empty
+  /// if no line sets it. A file name set in an included scene is taken from there.
+  std::string
+  directory_of(const std::string &entry) const;
 
   /// "line 12" in the top-level file, "common.prm line 3" in an included one.
   std::string

@@ -1,0 +1,55 @@
+"""The paper's section 6.3 scene (prm/paper/plate_6_3.prm: a square plate on an imported
+mesh of more than 30 000 wedges, delamination and fracture), shortened to its first 5 us
+(the first crack comes at 2 us), run from another directory so that the scene's relative
+mesh file is found from the scene's own directory:
+
+- the model has at least the paper's 30 000 cells;
+- the first crack lies under the load (within 4 mm of the centre; the loaded patch is
+  2 mm wide in the quarter), and the plies delaminate;
+- crack insertion grows the node count (twins) and not the cell count;
+- the energy balance stays within 0.5 %.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
+os.makedirs(work, exist_ok=True)
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+path = os.path.join(work, "scene.prm")
+with open(path, "w") as f:
+    f.write(f"include {os.path.join(source, 'prm', 'paper', 'plate_6_3.prm')}\n"
+            "subsection Time\n set End time = 5e-6\nend\n"
+            f"subsection Output\n set Directory = {work}\n set Write VTU = false\nend\n")
+p = subprocess.run([plydem, "--quiet", "--threads", "2", path], capture_output=True, text=True)
+check(p.returncode == 0, f"completes (exit {p.returncode}) {p.stderr.strip()[:300]}")
+rows = list(csv.DictReader(open(os.path.join(work, "history.csv"))))
+summary = json.load(open(os.path.join(work, "summary.json")))
+first_row, last_row = rows[0], rows[-1]
+check(int(float(first_row["cells"])) >= 30000, f"at least 30 000 cells: {first_row['cells']}")
+cracks = [c for c in summary["cracks"] if c["cracked_facets"] > 0]
+check(bool(cracks), f"plies crack: {[(c['ply'], c['cracked_facets']) for c in summary['cracks']]}")
+if cracks:
+    fc = min(cracks, key=lambda c: c["first_crack"]["time"])["first_crack"]
+    r = (fc["position"][0] ** 2 + fc["position"][1] ** 2) ** 0.5
+    check(r < 4e-3, f"the first crack lies under the load: {1e3 * r:.2f} mm from the centre")
+grew = int(float(last_row["nodes"])) - int(float(first_row["nodes"]))
+check(grew > 0 and last_row["cells"] == first_row["cells"],
+      f"cracks add nodes ({grew}) and no cells ({first_row['cells']} -> {last_row['cells']})")
+check(float(last_row["projected_delamination_area"]) > 0,
+      f"the plies delaminate: {1e6 * float(last_row['projected_delamination_area']):.2f} mm^2")
+check(summary["max_balance_error"] < 0.005, f"energy balance {summary['max_balance_error']:.2e} < 0.5 %")
+
+if failures:
+    print(f"{len(failures)} check(s) failed")
+    sys.exit(1)
