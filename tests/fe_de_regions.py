@@ -9,6 +9,7 @@ the same 1 mm degree-2 cells.
 - Under the full pulse the plies debond inside the box (the only place with debonding
   interfaces) and the energy balance holds within 0.5 % (as in energy_under_damage).
 - The continuum is written as its own VTU piece of the plies' record.
+- A run interrupted by SIGTERM and restarted gives the uninterrupted history byte for byte.
 """
 import csv
 import json
@@ -93,6 +94,28 @@ check(s["status"] == "completed" and s["max_balance_error"] < 0.005,
       f"energy balance under damage {s['max_balance_error']:.2e} < 0.5 %")
 first = next(r for r in rows if float(r["projected_delamination_area"]) > 0)
 print(f"     first delamination at t = {float(first['time']):.3e} s")
+
+# A restart of the regions model: SIGTERM mid-run, continue, the same history as a run
+# straight through (the continuum and the transition ties are rebuilt from the scene).
+straight = start("straight", "subsection Time\n set End time = 6e-6\nend\n"
+                              "subsection Output\n set Write VTU = false\nend\n")
+d_cut, p_cut = start("interrupted", "subsection Time\n set End time = 6e-6\nend\n"
+                                    "subsection Output\n set Write VTU = false\n"
+                                    " set Checkpoint interval = 1e-6\nend\n")
+import signal  # noqa: E402
+import time  # noqa: E402
+while not os.path.exists(os.path.join(d_cut, "checkpoint.h5")) and p_cut.poll() is None:
+    time.sleep(0.05)
+time.sleep(0.5)
+p_cut.send_signal(signal.SIGTERM)
+p_cut.communicate()
+check(p_cut.returncode in (0, 143), f"interrupted run stops (exit {p_cut.returncode})")
+again = subprocess.run([plydem, "--quiet", "--threads", "1", "--restart", d_cut,
+                        os.path.join(d_cut, "scene.prm")], capture_output=True, text=True)
+check(again.returncode == 0, f"restart completes (exit {again.returncode}) {again.stderr.strip()[:200]}")
+d_straight, _, _ = finish(straight)
+same = open(os.path.join(d_straight, "history.csv")).read() == open(os.path.join(d_cut, "history.csv")).read()
+check(same, "the restarted history equals the uninterrupted one, byte for byte")
 
 if failures:
     print(f"{len(failures)} check(s) failed")
