@@ -6,7 +6,6 @@ debonded interfaces (red) and inserted crack faces (blue), at their current plac
 paper's Fig. 5.
 usage: plot_beam_6_1.py DELAMINATION_OUTPUT FRACTURE_OUTPUT FIGURE.png TITLE"""
 import csv
-import math
 import os
 import sys
 
@@ -24,16 +23,13 @@ figure, title = sys.argv[3], sys.argv[4]
 
 
 def last_frame(out, stem):
-    names = sorted(f for f in os.listdir(out)
-                   if f.startswith(stem + "_") and os.path.splitext(f)[0][len(stem) + 1:].isdigit())
+    names = vtu.frames(out, stem)
     return names[-1] if names else None
 
 
 def cells_of(path):
     a = vtu.arrays(path)
-    conn, off = a["connectivity"], a["offsets"]
-    first = [0] + [int(e) for e in off[:-1]]
-    return a, [[int(v) for v in conn[s:int(off[c])]] for c, s in enumerate(first)]
+    return a, vtu.cells(a)
 
 
 def side_view(out):
@@ -50,9 +46,7 @@ def side_view(out):
             side = [i for i in ids if abs(p[3 * i + 1]) < 1e-9]
             if len(side) < 3:
                 continue
-            cx = sum(p[3 * i] for i in side) / len(side)
-            cz = sum(p[3 * i + 2] for i in side) / len(side)
-            side.sort(key=lambda i: math.atan2(p[3 * i + 2] - cz, p[3 * i] - cx))
+            side = vtu.ring(p, side, 0, 2)
             polys.append([(1e3 * (p[3 * i] + u[3 * i]), 1e3 * (p[3 * i + 2] + u[3 * i + 2])) for i in side])
     lines = {"interfaces": [], "cracks": []}
     for stem in lines:
@@ -60,9 +54,8 @@ def side_view(out):
         if name is None:
             continue
         a, cells = cells_of(os.path.join(out, name))
-        damage = a["damage"]
         for c, ids in enumerate(cells):
-            d = damage[c] if len(damage) == len(cells) else damage[ids[0]]
+            d = vtu.cell_value(a, "damage", c, ids)
             # Every inserted crack face; interfaces where they have debonded.
             if stem == "interfaces" and d < 0.99:
                 continue

@@ -21,24 +21,15 @@ title = sys.argv[3] if len(sys.argv) > 3 else os.path.basename(os.path.normpath(
 rows = list(csv.DictReader(open(os.path.join(out, "history.csv"))))
 col = {k: [float(r[k]) for r in rows] for k in rows[0]}
 t_ms = [1e3 * t for t in col["time"]]
-frames = sorted(f for f in os.listdir(out) if f.startswith("interfaces_") and f[11:16].isdigit())
+frames = vtu.frames(out, "interfaces")
 a = vtu.arrays(os.path.join(out, frames[-1]))
-conn, off = a["connectivity"], a["offsets"]
-first = [0] + [int(e) for e in off[:-1]]
 # The faces in the plan: their reference in-plane corners are not stored, so the
 # current x, y (in-plane motion is small beside a cell).
 faces, which, damage = [], [], []
-def face_value(name, c, ids):
-    """A face's value: cell data (one per face) or point data constant on the face."""
-    v = a[name]
-    return v[c] if len(v) == len(off) else v[ids[0]]
-
-
-for c, start in enumerate(first):
-    ids = [int(v) for v in conn[start:int(off[c])]]
+for c, ids in enumerate(vtu.cells(a)):
     faces.append([(1e3 * a["Points"][3 * i], 1e3 * a["Points"][3 * i + 1]) for i in ids])
-    which.append(int(face_value("interface", c, ids)))
-    damage.append(face_value("damage", c, ids))
+    which.append(int(vtu.cell_value(a, "interface", c, ids)))
+    damage.append(vtu.cell_value(a, "damage", c, ids))
 n_if = max(which)
 # The maps show the damaged region (with a margin), at least 10 mm square.
 hurt = [xy for f, d in zip(faces, damage) if d > 0.01 for xy in f] or [(0.0, 0.0)]

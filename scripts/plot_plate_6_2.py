@@ -6,7 +6,6 @@ interface of the fine mesh at 0.12 and 0.18 ms (Fig. 8).
 usage: plot_plate_6_2.py COARSE_OUTPUT FINE_OUTPUT FIGURE_PREFIX
   writes FIGURE_PREFIX_deflection.png, _deformed.png and _delamination.png"""
 import csv
-import math
 import os
 import sys
 
@@ -41,23 +40,17 @@ fig.tight_layout()
 fig.savefig(prefix + "_deflection.png", dpi=100)
 
 
-def frames(out, stem):
-    return sorted(f for f in os.listdir(out)
-                  if f.startswith(stem + "_") and os.path.splitext(f)[0][len(stem) + 1:].isdigit())
+frames = vtu.frames
 
 
 def faces_of(path, field):
     """Faces (current x, y in mm), their field value and their interface number."""
     a = vtu.arrays(path)
-    conn, off = a["connectivity"], a["offsets"]
-    first = [0] + [int(e) for e in off[:-1]]
     polys, values, which = [], [], []
-    for c, start in enumerate(first):
-        ids = [int(v) for v in conn[start:int(off[c])]]
+    for c, ids in enumerate(vtu.cells(a)):
         polys.append([(1e3 * a["Points"][3 * i], 1e3 * a["Points"][3 * i + 1]) for i in ids])
-        pick = (lambda v: v[c] if len(v) == len(off) else v[ids[0]])
-        values.append(pick(a[field]))
-        which.append(int(pick(a["interface"])))
+        values.append(vtu.cell_value(a, field, c, ids))
+        which.append(int(vtu.cell_value(a, "interface", c, ids)))
     return polys, values, which
 
 
@@ -74,19 +67,13 @@ for piece in sorted(os.listdir(fine)):
         continue
     a = vtu.arrays(os.path.join(fine, piece))
     pts, disp = a["Points"], a["displacement"]
-    conn, off = a["connectivity"], a["offsets"]
-    first = [0] + [int(e) for e in off[:-1]]
     # Points are the reference positions (Float32): the top layer's are at the largest z.
     z_top = max(pts[3 * i + 2] for i in range(len(pts) // 3))
-    for c, start in enumerate(first):
-        ids = [int(v) for v in conn[start:int(off[c])]]
+    for ids in vtu.cells(a):
         top = [i for i in ids if abs(pts[3 * i + 2] - z_top) < 1e-6 * z_top]
         if len(top) < 3:
             continue
-        # Corner order round the face: by angle about its centre.
-        cx = sum(pts[3 * i] for i in top) / len(top)
-        cy = sum(pts[3 * i + 1] for i in top) / len(top)
-        top.sort(key=lambda i: math.atan2(pts[3 * i + 1] - cy, pts[3 * i] - cx))
+        top = vtu.ring(pts, top)
         polys.append([(1e3 * pts[3 * i], 1e3 * pts[3 * i + 1]) for i in top])
         values.append(1e3 * sum(disp[3 * i + 2] for i in top) / len(top))
 pc = PolyCollection(polys, array=values, cmap="viridis", edgecolors="face", linewidths=0.1)

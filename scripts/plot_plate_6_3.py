@@ -22,22 +22,24 @@ out, prefix = sys.argv[1:3]
 
 
 def last(stem):
-    names = sorted(f for f in os.listdir(out)
-                   if f.startswith(stem + "_") and os.path.splitext(f)[0][len(stem) + 1:].isdigit())
+    names = vtu.frames(out, stem)
     return os.path.join(out, names[-1]) if names else None
 
 
 def faces(path, fields):
+    """Each face's corners (current x, y in mm) and its values of @p fields."""
     a = vtu.arrays(path)
-    conn, off = a["connectivity"], a["offsets"]
-    first = [0] + [int(e) for e in off[:-1]]
-    result = []
-    for c, s in enumerate(first):
-        ids = [int(v) for v in conn[s:int(off[c])]]
-        pick = (lambda v: v[c] if len(v) == len(off) else v[ids[0]])
-        result.append(([(1e3 * a["Points"][3 * i], 1e3 * a["Points"][3 * i + 1]) for i in ids],
-                       [pick(a[f]) for f in fields]))
-    return result
+    return [([(1e3 * a["Points"][3 * i], 1e3 * a["Points"][3 * i + 1]) for i in ids],
+             [vtu.cell_value(a, f, c, ids) for f in fields]) for c, ids in enumerate(vtu.cells(a))]
+
+
+def plan(ax, span, title):
+    """An axis over the plan [0, span]^2 mm, equal scales."""
+    ax.set_xlim(0, span)
+    ax.set_ylim(0, span)
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=9)
+    ax.tick_params(labelsize=7)
 
 
 rows = list(csv.DictReader(open(os.path.join(out, "history.csv"))))
@@ -57,11 +59,7 @@ for p in range(1, n_plies + 1):
                         linewidths=1.2)
     lc.set_clim(0, 1)
     ax.add_collection(lc)
-    ax.set_xlim(0, span)
-    ax.set_ylim(0, span)
-    ax.set_aspect("equal")
-    ax.set_title(f"ply {p}: {len(segs)} crack faces", fontsize=9)
-    ax.tick_params(labelsize=7)
+    plan(ax, span, f"ply {p}: {len(segs)} crack faces")
 for k in range(1, n_if + 1):
     ax = axes[1][k - 1]
     pc = PolyCollection([f for f, v in interfaces if int(v[1]) == k],
@@ -69,11 +67,7 @@ for k in range(1, n_if + 1):
                         edgecolors="face", linewidths=0.1)
     pc.set_clim(0, 1)
     ax.add_collection(pc)
-    ax.set_xlim(0, span)
-    ax.set_ylim(0, span)
-    ax.set_aspect("equal")
-    ax.set_title(f"interface {k} (plies {k}/{k + 1}): damage", fontsize=9)
-    ax.tick_params(labelsize=7)
+    plan(ax, span, f"interface {k} (plies {k}/{k + 1}): damage")
 for ax in axes[1][n_if:]:
     ax.axis("off")
 t_end = 1e3 * float(rows[-1]["time"])

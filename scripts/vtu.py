@@ -39,3 +39,33 @@ def arrays(path):
         else:
             result[key] = [float(x) for x in body.split()]
     return result
+
+
+def cells(a):
+    """The point ids of each cell of @p a (what arrays() returns)."""
+    off = [int(e) for e in a["offsets"]]
+    conn = a["connectivity"]
+    return [[int(v) for v in conn[s:e]] for s, e in zip([0] + off[:-1], off)]
+
+
+def cell_value(a, name, c, ids):
+    """Cell @p c's value of field @p name: its cell datum, or for point data (plydem writes
+    interface and crack fields constant on each face) the value at its first point @p ids[0]."""
+    v = a[name]
+    return v[c] if len(v) == len(a["offsets"]) else v[ids[0]]
+
+
+def frames(directory, stem):
+    """The numbered frames stem_NNNNN.* of @p directory, in order (not 'last_good')."""
+    import os
+    return sorted(f for f in os.listdir(directory)
+                  if f.startswith(stem + "_") and os.path.splitext(f)[0][len(stem) + 1:].isdigit())
+
+
+def ring(points, ids, a=0, b=1):
+    """@p ids ordered round their centre in the plane of coordinates @p a and @p b (the
+    corners of a flat face, for drawing it as a polygon)."""
+    import math
+    ca = sum(points[3 * i + a] for i in ids) / len(ids)
+    cb = sum(points[3 * i + b] for i in ids) / len(ids)
+    return sorted(ids, key=lambda i: math.atan2(points[3 * i + b] - cb, points[3 * i + a] - ca))

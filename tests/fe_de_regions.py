@@ -11,47 +11,25 @@ the same 1 mm degree-2 cells.
 - The continuum is written as its own VTU piece of the plies' record.
 - A run interrupted by SIGTERM and restarted gives the uninterrupted history byte for byte.
 """
-import csv
-import json
 import os
+import signal
 import subprocess
 import sys
+import time
+
+from fracture_tools import Checks, finish, start_included
 
 plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
 os.makedirs(work, exist_ok=True)
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+check = Checks()
+scene = os.path.join(source, "prm", "verification", "fe_de_plate.prm")
 
 
 def start(name, extra, regions=True):
-    d = os.path.join(work, name)
-    os.makedirs(d, exist_ok=True)
-    base = os.path.join(source, "prm", "verification", "fe_de_plate.prm")
-    text = f"include {base}\n" + extra + f"subsection Output\n set Directory = {d}\nend\n"
     if not regions:
-        text += ("subsection Regions\n set Discrete region =\nend\n"
-                 "subsection Mesh\n set Cells in x = 25\n set Cells in y = 25\nend\n")
-    path = os.path.join(d, "scene.prm")
-    with open(path, "w") as f:
-        f.write(text)
-    return d, subprocess.Popen([plydem, "--quiet", "--threads", "1", path], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
-
-
-def finish(run):
-    d, p = run
-    out, err = p.communicate()
-    check(p.returncode == 0, f"{os.path.basename(d)} completes: exit {p.returncode} {err.strip()[:300]}")
-    with open(os.path.join(d, "history.csv")) as f:
-        rows = list(csv.DictReader(f))
-    with open(os.path.join(d, "summary.json")) as f:
-        summary = json.load(f)
-    return d, rows, summary
+        extra += ("subsection Regions\n set Discrete region =\nend\n"
+                  "subsection Mesh\n set Cells in x = 25\n set Cells in y = 25\nend\n")
+    return start_included(plydem, scene, work, name, extra)
 
 
 def interp(t, ts, us):
@@ -67,7 +45,7 @@ quiet = ("subsection Load 1\n set Force = 0, 0, -250\nend\n"
          "subsection Time\n set End time = 30e-6\nend\n")
 runs = [start("all_discrete", quiet + "subsection Output\n set Write VTU = false\nend\n", regions=False),
         start("regions", quiet)]
-(_, ref, sref), (dreg, reg, sreg) = (finish(r) for r in runs)
+(_, ref, sref), (dreg, reg, sreg) = (finish(check, r) for r in runs)
 tr = [float(r["time"]) for r in ref]
 ur = [float(r["centre_top_uz"]) for r in ref]
 peak = max(abs(u) for u in ur)
@@ -86,7 +64,7 @@ check(os.path.exists(os.path.join(dreg, "continuum_00000.vtu")) and "continuum_0
       "the continuum is a piece of the plies' VTU record")
 
 # The full pulse: delamination inside the discrete box.
-d, rows, s = finish(start("damage", "subsection Time\n set End time = 20e-6\nend\n"
+d, rows, s = finish(check, start("damage", "subsection Time\n set End time = 20e-6\nend\n"
                                     "subsection Output\n set Write VTU = false\nend\n"))
 area = float(rows[-1]["projected_delamination_area"])
 check(area > 0, f"the full pulse delaminates the discrete centre: projected area {area:.3e} m^2")
@@ -102,8 +80,6 @@ straight = start("straight", "subsection Time\n set End time = 6e-6\nend\n"
 d_cut, p_cut = start("interrupted", "subsection Time\n set End time = 6e-6\nend\n"
                                     "subsection Output\n set Write VTU = false\n"
                                     " set Checkpoint interval = 1e-6\nend\n")
-import signal  # noqa: E402
-import time  # noqa: E402
 while not os.path.exists(os.path.join(d_cut, "checkpoint.h5")) and p_cut.poll() is None:
     time.sleep(0.05)
 time.sleep(0.5)
@@ -113,10 +89,8 @@ check(p_cut.returncode in (0, 143), f"interrupted run stops (exit {p_cut.returnc
 again = subprocess.run([plydem, "--quiet", "--threads", "1", "--restart", d_cut,
                         os.path.join(d_cut, "scene.prm")], capture_output=True, text=True)
 check(again.returncode == 0, f"restart completes (exit {again.returncode}) {again.stderr.strip()[:200]}")
-d_straight, _, _ = finish(straight)
+d_straight, _, _ = finish(check, straight)
 same = open(os.path.join(d_straight, "history.csv")).read() == open(os.path.join(d_cut, "history.csv")).read()
 check(same, "the restarted history equals the uninterrupted one, byte for byte")
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
+sys.exit(check.finish())

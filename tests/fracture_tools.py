@@ -5,6 +5,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import subprocess
 
 
@@ -32,6 +33,31 @@ def start(plydem, prm, work, name, overrides=""):
     with open(path, "w") as f:
         f.write(text)
     return subprocess.Popen([plydem, "--quiet", path], cwd=work)
+
+
+def start_included(plydem, scene, work, name, overrides="", threads=1):
+    """Starts plydem in work/name on a scene that INCLUDEs @p scene (so that file names in
+    it are taken from its own directory) followed by @p overrides, its output there;
+    returns (directory, process), stdout and stderr captured. The directory starts empty
+    (no output of an earlier run, e.g. a checkpoint, is taken for this one's)."""
+    d = os.path.join(work, name)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    path = os.path.join(d, "scene.prm")
+    with open(path, "w") as f:
+        f.write(f"include {scene}\n" + overrides + f"subsection Output\n set Directory = {d}\nend\n")
+    return d, subprocess.Popen([plydem, "--quiet", "--threads", str(threads), path],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def finish(check, run):
+    """Waits for a run of start_included and checks that it completed; returns its
+    directory, history rows and summary."""
+    d, p = run
+    _, err = p.communicate()
+    check(p.returncode == 0, f"{os.path.basename(d)} completes: exit {p.returncode} {err.strip()[:300]}")
+    rows, summary = results(*os.path.split(d))
+    return d, rows, summary
 
 
 def results(work, name):

@@ -11,43 +11,19 @@ beam cracks at 2.17 mm instead of 2.94 mm, the beam lagging behind its load line
   beam theory leaves out shear and the load line's local bending, and the stress is taken
   at the facet, not at the surface); no 0-degree ply cracks; energy balance within 0.5 %.
 """
-import csv
-import json
 import os
-import subprocess
 import sys
+
+from fracture_tools import Checks, finish, start_included
 
 plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
 os.makedirs(work, exist_ok=True)
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
-
-
-def run(name, scene, extra):
-    d = os.path.join(work, name)
-    os.makedirs(d, exist_ok=True)
-    path = os.path.join(d, "scene.prm")
-    with open(path, "w") as f:
-        f.write(f"include {os.path.join(source, 'prm', 'paper', scene)}\n" + extra +
-                f"subsection Output\n set Directory = {d}\n set Write VTU = false\nend\n")
-    return d, subprocess.Popen([plydem, "--quiet", "--threads", "1", path], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
-
-
-ramp = "expr(t < {T} ? t / {T} - sin(2 * pi * t / {T}) / (2 * pi) : 1)"
-beam_a = run("beam_a", "beam_6_1_a_fracture.prm",
-             "subsection Mesh\n set Cells in x = 25\nend\n"
-             "subsection Time\n set End time = 4.3e-3\nend\n")
-d, p = beam_a
-out, err = p.communicate()
-check(p.returncode == 0, f"first beam: completes (exit {p.returncode}) {err.strip()[:300]}")
-rows = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
-summary = json.load(open(os.path.join(d, "summary.json")))
+check = Checks()
+d, rows, summary = finish(check, start_included(
+    plydem, os.path.join(source, "prm", "paper", "beam_6_1_a_fracture.prm"), work, "beam_a",
+    "subsection Mesh\n set Cells in x = 25\nend\n"
+    "subsection Time\n set End time = 4.3e-3\nend\n"
+    "subsection Output\n set Write VTU = false\nend\n"))
 cracks = {c["ply"]: c for c in summary["cracks"]}
 check(1 in cracks and cracks[1]["cracked_facets"] > 0, "the bottom ply cracks")
 first = min(cracks.values(), key=lambda c: c["first_crack"]["time"] if c["cracked_facets"] else 1e9)
@@ -60,10 +36,8 @@ at = min(rows, key=lambda r: abs(float(r["time"]) - fc["time"]))
 deflection = -float(at["load_line_uz"])
 check(abs(deflection - 2.85e-3) < 0.15 * 2.85e-3,
       f"at a midspan deflection of {1e3 * deflection:.3f} mm (beam theory 2.85 mm)")
-check(all(cracks.get(p, {"cracked_facets": 0})["cracked_facets"] == 0 for p in (4, 5, 6)),
+check(all(cracks.get(k, {"cracked_facets": 0})["cracked_facets"] == 0 for k in (4, 5, 6)),
       "no 0-degree ply cracks")
 check(summary["max_balance_error"] < 0.005, f"energy balance {summary['max_balance_error']:.2e} < 0.5 %")
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
+sys.exit(check.finish())

@@ -12,45 +12,24 @@ its first 12 us (the pulse and the first delamination; doc/scenes.md shows the w
   patch is 2 mm wide in the quarter), in the interface the figure shows first;
 - both runs keep the energy balance within 0.5 %.
 """
-import csv
-import json
 import os
-import subprocess
 import sys
+
+from fracture_tools import Checks, finish, start_included
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
 import vtu  # noqa: E402
 
 plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
 os.makedirs(work, exist_ok=True)
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
-
-
-def start(mesh):
-    d = os.path.join(work, mesh)
-    os.makedirs(d, exist_ok=True)
-    path = os.path.join(d, "scene.prm")
-    with open(path, "w") as f:
-        f.write(f"include {os.path.join(source, 'prm', 'paper', f'plate_6_2_{mesh}.prm')}\n"
-                "subsection Time\n set End time = 12e-6\nend\n"
-                f"subsection Output\n set Directory = {d}\n set VTU interval = 0.5e-6\nend\n")
-    return d, subprocess.Popen([plydem, "--quiet", "--threads", "1", path], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
-
-
-runs = {mesh: start(mesh) for mesh in ("coarse", "fine")}
+check = Checks()
+runs = {mesh: start_included(plydem, os.path.join(source, "prm", "paper", f"plate_6_2_{mesh}.prm"),
+                             work, mesh, "subsection Time\n set End time = 12e-6\nend\n"
+                             "subsection Output\n set VTU interval = 0.5e-6\nend\n")
+        for mesh in ("coarse", "fine")}
 results = {}
-for mesh, (d, p) in runs.items():
-    out, err = p.communicate()
-    check(p.returncode == 0, f"{mesh}: completes (exit {p.returncode}) {err.strip()[:300]}")
-    rows = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
-    summary = json.load(open(os.path.join(d, "summary.json")))
+for mesh, run in runs.items():
+    d, rows, summary = finish(check, run)
     check(summary["max_balance_error"] < 0.005,
           f"{mesh}: energy balance {summary['max_balance_error']:.2e} < 0.5 %")
     results[mesh] = (d, rows)
@@ -68,20 +47,15 @@ check(diff < 0.02, f"centre deflection before damage (t < {onset:.3e} s): coarse
 
 # Where the fine mesh first debonds: its first interfaces frame with a face of damage 1.
 d, _ = results["fine"]
-frames = sorted(f for f in os.listdir(d) if f.startswith("interfaces_") and f.endswith(".vtu"))
 found = None
-for name in frames:
+for name in vtu.frames(d, "interfaces"):
     a = vtu.arrays(os.path.join(d, name))
-    conn, off = a["connectivity"], a["offsets"]
-    first = [0] + [int(e) for e in off[:-1]]
     hits = []
-    for c, s in enumerate(first):
-        ids = [int(v) for v in conn[s:int(off[c])]]
-        pick = (lambda v: v[c] if len(v) == len(off) else v[ids[0]])
-        if pick(a["damage"]) >= 0.999 and pick(a["interface"]) > 0:
+    for c, ids in enumerate(vtu.cells(a)):
+        if vtu.cell_value(a, "damage", c, ids) >= 0.999 and vtu.cell_value(a, "interface", c, ids) > 0:
             x = sum(a["Points"][3 * i] for i in ids) / len(ids)
             y = sum(a["Points"][3 * i + 1] for i in ids) / len(ids)
-            hits.append((int(pick(a["interface"])), (x * x + y * y) ** 0.5))
+            hits.append((int(vtu.cell_value(a, "interface", c, ids)), (x * x + y * y) ** 0.5))
     if hits:
         found = (name, hits)
         break
@@ -92,6 +66,4 @@ if found:
     print(f"     first debonded faces in {name}: interfaces {sorted(set(k for k, _ in hits))}")
     check(far < 4e-3, f"the first debonded faces lie under the load: farthest {1e3 * far:.2f} mm from the centre")
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
+sys.exit(check.finish())

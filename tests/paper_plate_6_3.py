@@ -9,32 +9,18 @@ mesh file is found from the scene's own directory:
 - crack insertion grows the node count (twins) and not the cell count;
 - the energy balance stays within 0.5 %.
 """
-import csv
-import json
 import os
-import subprocess
 import sys
+
+from fracture_tools import Checks, finish, start_included
 
 plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
 os.makedirs(work, exist_ok=True)
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
-
-
-path = os.path.join(work, "scene.prm")
-with open(path, "w") as f:
-    f.write(f"include {os.path.join(source, 'prm', 'paper', 'plate_6_3.prm')}\n"
-            "subsection Time\n set End time = 5e-6\nend\n"
-            f"subsection Output\n set Directory = {work}\n set Write VTU = false\nend\n")
-p = subprocess.run([plydem, "--quiet", "--threads", "2", path], capture_output=True, text=True)
-check(p.returncode == 0, f"completes (exit {p.returncode}) {p.stderr.strip()[:300]}")
-rows = list(csv.DictReader(open(os.path.join(work, "history.csv"))))
-summary = json.load(open(os.path.join(work, "summary.json")))
+check = Checks()
+d, rows, summary = finish(check, start_included(
+    plydem, os.path.join(source, "prm", "paper", "plate_6_3.prm"), work, "plate",
+    "subsection Time\n set End time = 5e-6\nend\nsubsection Output\n set Write VTU = false\nend\n",
+    threads=2))
 first_row, last_row = rows[0], rows[-1]
 check(int(float(first_row["cells"])) >= 30000, f"at least 30 000 cells: {first_row['cells']}")
 cracks = [c for c in summary["cracks"] if c["cracked_facets"] > 0]
@@ -50,6 +36,4 @@ check(float(last_row["projected_delamination_area"]) > 0,
       f"the plies delaminate: {1e6 * float(last_row['projected_delamination_area']):.2f} mm^2")
 check(summary["max_balance_error"] < 0.005, f"energy balance {summary['max_balance_error']:.2e} < 0.5 %")
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
+sys.exit(check.finish())

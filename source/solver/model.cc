@@ -89,6 +89,28 @@ cohesive_input_error(const Scene &scene,
   return m.str();
 }
 
+/// The smallest depth of @p ply's cells normal to the (flat, quadrilateral) faces of
+/// @p layer: cell volume over face area.
+double
+smallest_depth(const Ply &ply, const FaceLayer &layer)
+{
+  double h = std::numeric_limits<double>::max();
+  const unsigned int nq = ply.block.n_qp;
+  for (unsigned int f = 0; f < layer.n_faces(); ++f)
+  {
+    const double *p0 = layer.position(f, 0), *p1 = layer.position(f, 1), *p2 = layer.position(f, 2);
+    const double a[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]},
+                 b[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    const double area =
+        std::hypot(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
+    double volume = 0;
+    for (unsigned int q = 0; q < nq; ++q)
+      volume += ply.block.jxw[std::size_t(ply.block.cell_geometry[layer.cells[f]]) * nq + q];
+    h = std::min(h, volume / area);
+  }
+  return h;
+}
+
 /// The probes of the scene at their nearest nodes.
 /// The largest cell diameter of the model.
 double
@@ -223,24 +245,10 @@ Model::build_transitions()
     AssertThrow(slave.n_faces() > 0 && master.n_faces() > 0 && mi.paired.n_unpaired == 0,
                 dealii::ExcMessage("the edge of the discrete region of ply " +
                                    std::to_string(p + 1) + " does not meet the continuum"));
-    // k = alpha E_max / h with h the smallest depth of the ply's cells normal to the
-    // edge (cell volume over face area): the tie is as stiff as alpha cells of the
-    // stiffest material in series (doc/theory.md §2b).
-    double h = std::numeric_limits<double>::max();
-    for (unsigned int f = 0; f < slave.n_faces(); ++f)
-    {
-      const double *p0 = slave.position(f, 0), *p1 = slave.position(f, 1), *p2 = slave.position(f, 2);
-      const double a[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]},
-                   b[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-      const double area = std::hypot(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                                     a[0] * b[1] - a[1] * b[0]);
-      const unsigned int c = slave.cells[f], nq = ply.block.n_qp;
-      double volume = 0;
-      for (unsigned int q = 0; q < nq; ++q)
-        volume += ply.block.jxw[std::size_t(ply.block.cell_geometry[c]) * nq + q];
-      h = std::min(h, volume / area);
-    }
-    mi.law.normal_stiffness = mi.law.tangential_stiffness = r.penalty_factor * E / h;
+    // k = alpha E_max / h: the tie is as stiff as alpha cells of the stiffest material in
+    // series (doc/theory.md §2b).
+    mi.law.normal_stiffness = mi.law.tangential_stiffness =
+        r.penalty_factor * E / smallest_depth(ply, slave);
     interfaces.push_back(std::move(mi));
   }
 }

@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <mutex>
@@ -474,6 +475,24 @@ Ply::set_node_offset(const unsigned int offset)
 
 Ply::~Ply() = default;
 
+namespace
+{
+/// The Gauss rule of @p layer's faces, degree + 1 points a direction.
+void
+set_gauss_rule(FaceLayer &layer)
+{
+  using namespace dealii;
+  const unsigned int n = layer.degree + 1;
+  const Quadrature<2> q =
+      layer.triangles ? Quadrature<2>(QGaussSimplex<2>(n)) : Quadrature<2>(QGauss<2>(n));
+  for (unsigned int k = 0; k < q.size(); ++k)
+  {
+    layer.gauss_unit.insert(layer.gauss_unit.end(), {q.point(k)[0], q.point(k)[1]});
+    layer.gauss_weight.push_back(q.weight(k));
+  }
+}
+} // namespace
+
 FaceLayer
 face_layer(const Ply &ply, const bool top)
 {
@@ -513,13 +532,7 @@ face_layer(const Ply &ply, const bool top)
       layer.X.insert(layer.X.end(), x, x + 3);
     }
   }
-  const Quadrature<2> q = layer.triangles ? Quadrature<2>(QGaussSimplex<2>(ply.degree + 1))
-                                          : Quadrature<2>(QGauss<2>(ply.degree + 1));
-  for (unsigned int k = 0; k < q.size(); ++k)
-  {
-    layer.gauss_unit.insert(layer.gauss_unit.end(), {q.point(k)[0], q.point(k)[1]});
-    layer.gauss_weight.push_back(q.weight(k));
-  }
+  set_gauss_rule(layer);
   return layer;
 }
 
@@ -549,6 +562,41 @@ side_face_units(const unsigned int degree)
   if (degree == 1)
     return {0, 0, 1, 0, 0, 1, 1, 1};
   return {0, 0, 1, 0, 0, 1, 1, 1, 0.5, 0, 0, 0.5, 1, 0.5, 0.5, 1, 0.5, 0.5};
+}
+
+/**
+ * Appends to @p layer the face of cell @p c of @p ply that lies on the plane
+ * x_axis = @p value: its nodes in the layer's canonical order, with r the unit
+ * coordinate that varies along the edge and s the unit cell's third axis, which points
+ * up through the ply.
+ */
+void
+add_side_face(const Ply &ply, const unsigned int c, const unsigned int axis, const double value,
+              const double tol, FaceLayer &layer)
+{
+  const auto &unit = ply.scalar_element().get_unit_support_points();
+  const unsigned int npc = ply.block.nodes_per_cell;
+  std::vector<unsigned int> on_face;
+  for (unsigned int a = 0; a < npc; ++a)
+    if (std::abs(ply.X[3 * ply.local_node(c, a) + axis] - value) < tol)
+      on_face.push_back(a);
+  AssertThrow(on_face.size() == layer.nodes_per_face, dealii::ExcInternalError());
+  bool r_is_x = false;
+  for (const unsigned int a : on_face)
+    r_is_x = r_is_x || std::abs(unit[a][0] - unit[on_face[0]][0]) > 1e-12;
+  layer.cells.push_back(c);
+  for (unsigned int b = 0; b < layer.nodes_per_face; ++b)
+  {
+    const double rb = layer.node_unit[2 * b], sb = layer.node_unit[2 * b + 1];
+    const auto at = std::find_if(on_face.begin(), on_face.end(), [&](const unsigned int a) {
+      return std::abs((r_is_x ? unit[a][0] : unit[a][1]) - rb) < 1e-9 &&
+             std::abs(unit[a][2] - sb) < 1e-9;
+    });
+    AssertThrow(at != on_face.end(), dealii::ExcInternalError());
+    layer.nodes.push_back(ply.block.cell_nodes[std::size_t(c) * npc + *at]);
+    const double *x = &ply.X[3 * ply.local_node(c, *at)];
+    layer.X.insert(layer.X.end(), x, x + 3);
+  }
 }
 } // namespace
 
@@ -580,8 +628,6 @@ region_edge_layer(const Ply &ply, const RegionSpec &r, const double length_x, co
   layer.nodes_per_face = layer.node_unit.size() / 2;
   const double tol = 1e-9 * std::max(length_x, length_y);
   const auto planes = region_edges(r, length_x, length_y, tol);
-  const auto unit = ply.scalar_element().get_unit_support_points();
-  const unsigned int npc = ply.block.nodes_per_cell;
   for (const auto &cell : ply.triangulation().active_cell_iterators())
     for (const unsigned int f : cell->face_indices())
     {
@@ -604,40 +650,11 @@ region_edge_layer(const Ply &ply, const RegionSpec &r, const double length_x, co
           on = on && std::abs(cell->face(f)->vertex(v)[axis] - value) < tol;
         if (!on)
           continue;
-        // The face's nodes: those on the plane; r along the edge and s = the unit cell's
-        // third axis, which points up through the ply.
-        const unsigned int c = cell->active_cell_index();
-        std::vector<unsigned int> on_face;
-        for (unsigned int a = 0; a < npc; ++a)
-          if (std::abs(ply.X[3 * ply.local_node(c, a) + axis] - value) < tol)
-            on_face.push_back(a);
-        AssertThrow(on_face.size() == layer.nodes_per_face, ExcInternalError());
-        bool r_is_x = false;
-        for (const unsigned int a : on_face)
-          r_is_x = r_is_x || std::abs(unit[a][0] - unit[on_face[0]][0]) > 1e-12;
-        layer.cells.push_back(c);
-        for (unsigned int b = 0; b < layer.nodes_per_face; ++b)
-        {
-          const double rb = layer.node_unit[2 * b], sb = layer.node_unit[2 * b + 1];
-          unsigned int found = npc;
-          for (const unsigned int a : on_face)
-            if (std::abs((r_is_x ? unit[a][0] : unit[a][1]) - rb) < 1e-9 &&
-                std::abs(unit[a][2] - sb) < 1e-9)
-              found = a;
-          AssertThrow(found < npc, ExcInternalError());
-          layer.nodes.push_back(ply.block.cell_nodes[std::size_t(c) * npc + found]);
-          const double *x = &ply.X[3 * ply.local_node(c, found)];
-          layer.X.insert(layer.X.end(), x, x + 3);
-        }
+        add_side_face(ply, cell->active_cell_index(), axis, value, tol, layer);
         break;
       }
     }
-  const QGauss<2> q(ply.degree + 1);
-  for (unsigned int k = 0; k < q.size(); ++k)
-  {
-    layer.gauss_unit.insert(layer.gauss_unit.end(), {q.point(k)[0], q.point(k)[1]});
-    layer.gauss_weight.push_back(q.weight(k));
-  }
+  set_gauss_rule(layer);
   return layer;
 }
 
