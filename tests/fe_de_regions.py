@@ -8,6 +8,11 @@ the same 1 mm degree-2 cells.
   coarse), with fewer cells, and both keep the energy balance (elastic: 1e-4).
 - Under the full pulse the plies debond inside the box (the only place with debonding
   interfaces) and the energy balance holds within 0.5 % (as in energy_under_damage).
+- With crack insertion in the discrete plies (wedges, T300/976) they crack and debond and
+  the energy balance holds within 0.1 % (the all-discrete model of the same cells: 0.06 %).
+  Crack-face points slide past their crack's front and come back inside the other face;
+  before they came back without a contact force they had not built up, this run's
+  balance stepped to 1.3 %.
 - The continuum is written as its own VTU piece of the plies' record.
 - A run interrupted by SIGTERM and restarted gives the uninterrupted history byte for byte.
 """
@@ -72,6 +77,24 @@ check(s["status"] == "completed" and s["max_balance_error"] < 0.005,
       f"energy balance under damage {s['max_balance_error']:.2e} < 0.5 %")
 first = next(r for r in rows if float(r["projected_delamination_area"]) > 0)
 print(f"     first delamination at t = {float(first['time']):.3e} s")
+
+# Crack insertion in the discrete box: T300/976 wedges, matrix and fibre cracks.
+fracture = ("subsection Laminate\n set Material = T300/976\nend\n"
+            "subsection Mesh\n set Cell type = wedge\n set Polynomial degree = 1\nend\n"
+            "subsection Interfaces\n set Normal strength = 40e6\n set Shear strength = 56e6\n"
+            " set Mode I fracture energy = 280\n set Mode II fracture energy = 560\nend\n"
+            "subsection Fracture\n set Plies = true\n set Matrix mode I fracture energy = 280\n"
+            " set Matrix mode II fracture energy = 560\n set Fibre fracture energy = 40000\nend\n"
+            "subsection Regions\n set Discrete region = 0, 0.01, 0, 0.012\n"
+            " set Continuum cell size = 1e-3\nend\n"
+            "subsection Time\n set End time = 15e-6\nend\n"
+            "subsection Output\n set Write VTU = false\nend\n")
+d, rows, s = finish(check, start_included(plydem, scene, work, "fracture", fracture, threads=2))
+facets = sum(c["cracked_facets"] for c in s.get("cracks", []))
+check(facets > 20 and s["rebuilds"] > 10, f"the discrete plies crack: {facets} facets, {s['rebuilds']} rebuilds")
+check(float(rows[-1]["projected_delamination_area"]) > 0, "and delaminate")
+check(s["status"] == "completed" and s["max_balance_error"] < 1e-3,
+      f"energy balance with cracks in the discrete box {s['max_balance_error']:.2e} < 0.1 %")
 
 # A restart of the regions model: SIGTERM mid-run, continue, the same history as a run
 # straight through (the continuum and the transition ties are rebuilt from the scene).

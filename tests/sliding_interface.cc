@@ -4,6 +4,10 @@
 // stays stable, the normal force passes through the contact, the friction force is mu
 // times it, and the energy balance with the frictional work closes.
 // Matching and non-matching meshes, degree 1 and 2.
+// A point that comes back over the other ply inside it starts without contact energy,
+// and touches again at its faces' own zero opening once it has been open.
+#include <plydem/interface/interface_builder.h>
+
 #include "test_tools.h"
 
 using namespace plydem;
@@ -92,6 +96,62 @@ slide(const unsigned int degree, const bool matching)
   check(state.energies.friction > 0,
         what + fmt(": frictional work %.4g J", state.energies.friction));
 }
+
+/// Debonded points re-paired "fresh" (coming back from past the other ply's edge) with
+/// the top ply pressed @p depth into the bottom one: they start at zero normal gap (no
+/// contact energy out of nothing); opened, their offset is released, and pressed again
+/// they touch at the faces' own zero opening. One coming back open keeps its gap.
+void
+come_back(const double depth)
+{
+  const std::string text =
+      "subsection Laminate\n set Length x = 4e-3\n set Length y = 2e-3\n set Layup = 0/0\n"
+      " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
+      "subsection Mesh\n set Cells in x = 4\n set Cells in y = 2\nend\n"
+      "subsection Interfaces\n set Law = mi-crisfield\n set Normal strength = 80e6\n"
+      " set Shear strength = 100e6\n set Mode I fracture energy = 969\n"
+      " set Mode II fracture energy = 1719\n set Initial crack = 1\nend\n";
+  const Scene scene = read_scene_from_string(text, "plies coming back");
+  const Model model(scene);
+  const ExplicitSolver solver(model, 1);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
+  const auto lift = [&](const double dz)
+  {
+    for (unsigned int n = 0; n < model.n_nodes; ++n)
+      state.u[3 * n + 2] = model.ply_of_node(n) == 1 ? dz : 0.0;
+  };
+  auto &ip = state.interfaces[0].pairing;
+  const auto &law = model.interfaces[0].cohesive;
+  const auto normal = [&](const unsigned int p, const bool traction)
+  {
+    const auto st = interface_point_state(ip, law, state.interfaces[0].points[p], p, state.u.data());
+    return traction ? st.traction[0] : st.gap[0];
+  };
+  double worst_gap = 0, worst_traction = 0, open_gap = 1, released = 0, pressed = 1;
+  for (unsigned int p = 0; p < ip.n_points; ++p)
+  {
+    lift(-depth);
+    repair_point(model.interfaces[0].paired, ip, p, model.X.data(), state.u.data(), true);
+    worst_gap = std::max(worst_gap, std::abs(normal(p, false)));
+    worst_traction = std::max(worst_traction, std::abs(normal(p, true)));
+  }
+  lift(depth);
+  solver.release_open_offsets(state);
+  for (unsigned int p = 0; p < ip.n_points; ++p)
+  {
+    released = std::max(released, std::abs(ip.offset[3 * p]));
+    open_gap = std::min(open_gap, normal(p, false) / depth);
+  }
+  lift(-0.5 * depth);
+  for (unsigned int p = 0; p < ip.n_points; ++p)
+    pressed = std::min(pressed, -normal(p, true) / (0.5 * depth * law.contact_normal));
+  const std::string what = fmt("pressed %.0e m in: ", depth);
+  check_below(what + "normal gap at the fresh re-pairing / depth", worst_gap / depth, 1e-9);
+  check_below(what + "normal traction then (Pa)", worst_traction, 1e-9 * law.contact_normal * depth);
+  check_below(what + "normal offset once open again (m)", released, 0);
+  check_relative(what + "open gap after the release / lift", open_gap, 1.0, 1e-9);
+  check_relative(what + "contact traction pressed in again / K depth", pressed, 1.0, 1e-9);
+}
 } // namespace
 
 int
@@ -100,5 +160,7 @@ main()
   for (const unsigned int degree : {1u, 2u})
     for (const bool matching : {true, false})
       slide(degree, matching);
+  for (const double depth : {1e-8, 1e-5})
+    come_back(depth);
   return finish();
 }

@@ -272,7 +272,7 @@ Run::insert_cracks()
 {
   if (!cracks || !cracks->due(state))
     return;
-  CrackInsertion::release_open_offsets(*model, state);
+  solver->release_open_offsets(state);
   const std::vector<CrackedFacet> found = cracks->check(*model, state);
   if (!found.empty())
   {

@@ -561,34 +561,6 @@ CrackInsertion::insert(const Model &model_in, State &state, const std::vector<Cr
   return current;
 }
 
-void
-CrackInsertion::release_open_offsets(const Model &model, State &state)
-{
-  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-  {
-    if (!model.interfaces[k].is_crack())
-      continue;
-    InterfaceState &is = state.interfaces[k];
-    for (unsigned int p = 0; p < is.points.size(); ++p)
-    {
-      double &o = is.pairing.offset[3 * p];
-      if (!is.points[p].debonded || o == 0)
-        continue;
-      const InterfacePointState st =
-          interface_point_state(is.pairing, model.interfaces[k].cohesive, is.points[p], p,
-                                state.u.data());
-      // Open by the law's gap and by the faces' own separation st.gap + o: no traction
-      // either way (a point started in compression, o > 0, may be open by the one and
-      // still touching by the other).
-      if (st.gap[0] > 0 && st.gap[0] + o > 0)
-      {
-        is.points[p].last_gap[0] = st.gap[0] + o;
-        o = 0;
-      }
-    }
-  }
-}
-
 namespace
 {
 unsigned int

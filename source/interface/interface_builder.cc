@@ -498,9 +498,15 @@ repair_point(const PairedInterface &pairing,
     ip.offset[3 * p + d] = 0;
   }
   // The gap is continuous: the new pair's separation in its frame, less the old gap.
+  // A point coming back (fresh) starts at zero tangential gap, and at its physical normal
+  // gap when open; one that comes back inside the other body starts at zero normal gap,
+  // so its penetration is no contact energy out of nothing (the offset is released once
+  // it is open, ExplicitSolver::release_open_offsets).
   const InterfacePointState after = interface_point_state(ip, no_law, p, u);
   for (unsigned int d = 0; d < 3; ++d)
-    ip.offset[3 * p + d] = fresh ? (d == 0 ? 0.0 : after.gap[d]) : after.gap[d] - before.gap[d];
+    ip.offset[3 * p + d] = !fresh                  ? after.gap[d] - before.gap[d]
+                           : d == 0 ? std::min(0.0, after.gap[0])
+                                    : after.gap[d];
   return true;
 }
 } // namespace plydem

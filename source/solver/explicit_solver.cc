@@ -505,6 +505,8 @@ ExplicitSolver::step(State &state)
   const ForceTotals f = compute_forces(state, force);
   if (f.leaving > 0)
     repair_interfaces(state);
+  if (state.n_steps % offset_release_interval == 0)
+    release_open_offsets(state);
   for (std::size_t k = 0; k < model->constraints.size(); ++k)
     v_old_constrained[k] = state.v[model->constraints[k].dof];
   auto [ke, dd] = integrate(state, h, first);
@@ -590,6 +592,34 @@ ExplicitSolver::repair_interfaces(State &state) const
       }
       else
         cs.past_edge = true;
+    }
+  }
+}
+
+void
+ExplicitSolver::release_open_offsets(State &state) const
+{
+  for (unsigned int k = 0; k < model->interfaces.size(); ++k)
+  {
+    const auto &mi = model->interfaces[k];
+    InterfaceState &is = state.interfaces[k];
+    if (!mi.debonding || !is.pairing.separated)
+      continue;
+    for (unsigned int p = 0; p < is.points.size(); ++p)
+    {
+      double &o = is.pairing.offset[3 * p];
+      if (!is.points[p].debonded || o == 0)
+        continue;
+      const InterfacePointState st =
+          interface_point_state(is.pairing, mi.cohesive, is.points[p], p, state.u.data());
+      // Open by the law's gap and by the faces' own separation st.gap + o: no traction
+      // either way (a crack point started in compression, o > 0, or one that came back
+      // penetrated, o < 0, may be open by the one and still touching by the other).
+      if (st.gap[0] > 0 && st.gap[0] + o > 0)
+      {
+        is.points[p].last_gap[0] = st.gap[0] + o;
+        o = 0;
+      }
     }
   }
 }

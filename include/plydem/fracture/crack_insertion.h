@@ -64,11 +64,6 @@ public:
          const std::vector<CrackedFacet> &facets,
          const std::function<double(const Model &)> &time_step);
 
-  /// Lets fully debonded crack points that are open touch again at zero opening (their
-  /// starting offset is no longer needed); called with each check.
-  static void
-  release_open_offsets(const Model &model, State &state);
-
 private:
   struct PlyFacets;
   std::vector<std::unique_ptr<HoffmanModel>> hoffman; ///< per ply (null: no Hoffman gate)

@@ -68,7 +68,9 @@ pair_layers(const FaceLayer &slave,
  * accepted (on the extended face), so that points on a boundary both plies share keep
  * their contact. Returns false (and changes nothing) when none holds the projection:
  * the point has slid past the edge of the master ply. @p fresh (a point coming back over
- * the master ply): the gap starts from the new pair's separation, tangential part zero.
+ * the master ply): the gap starts from the new pair's separation, tangential part zero;
+ * a point that comes back penetrated starts at zero normal gap (its penetration kept as
+ * an offset until it is open again), not with a contact force it did not build up.
  */
 bool
 repair_point(const PairedInterface &pairing,

@@ -76,6 +76,18 @@ public:
     return pool.size();
   }
 
+  /// Lets fully debonded points that are open touch again at their faces' own zero
+  /// opening: the normal offset that started a crack point at its traction, or that a
+  /// point coming back over the other ply penetrated keeps, is no longer needed. No
+  /// traction changes (the point is open either way). step() calls it every
+  /// offset_release_interval steps, crack insertion before each check.
+  void
+  release_open_offsets(State &state) const;
+
+  /// Steps between release_open_offsets() calls: an open point keeps its offset at most
+  /// this long, a cost of a few flops per debonded point per interval.
+  static constexpr unsigned int offset_release_interval = 16;
+
 private:
   struct WorkItem
   {
