@@ -15,6 +15,7 @@
 //   the state) after the steps;
 //   impactor: a rigid hemisphere (R = 10 mm) pressing on the plate's centre;
 //   wedge: elastic, each hexahedron split into two degree-1 wedges.
+//   reduced: elastic, one-point hexahedra with hourglass control.
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
 #include <plydem/fracture/crack_insertion.h>
@@ -56,6 +57,9 @@ main(int argc, char **argv)
                     " set Position = " + std::to_string(0.5e-3 * std::stoul(argv[1])) + ", " +
                     std::to_string(0.5e-3 * std::stoul(argv[1])) +
                     "\n set Mass = 1\n set Velocity = 1\nend\n";
+  else if (material_mode == "reduced")
+    // One-point hexahedra with hourglass control.
+    material_text = "subsection Mesh\n set Integration = reduced\nend\n";
   else if (material_mode == "wedge")
     // Each hexahedron split into two wedges (degree 1, 8 points each).
     material_text = "subsection Mesh\n set Cell type = wedge\nend\n";

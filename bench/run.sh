@@ -73,6 +73,13 @@ hex=$("$bench" 100 8 50 1 free | us)
 wedge=$("$bench" 100 8 50 1 free wedge | us)
 echo "hexahedra        $hex us per element-step"
 echo "wedges           $wedge us per element-step (ratio to a hexahedron $(ratio "$wedge" "$hex"))"
+echo "== One-point hexahedra with hourglass control, 100 x 100 x 8, no interfaces"
+full=$("$bench" 100 8 50 1 free | us)
+red1=$("$bench" 100 8 50 1 free reduced | us)
+red2=$("$bench" 100 8 50 2 free reduced | us)
+echo "full integration   $full us per element-step (1 thread)"
+echo "one-point          $red1 us (1 thread)   $red2 us (2 threads); ratio to full $(ratio "$red1" "$full")"
+[ -n "$ref" ] && echo "one-point ratio to reference = $(ratio "$red1" "$ref")"
 echo "== one crack insertion (rebuild and state transfer) against model size, 8 plies"
 for nx in 11 35 112 354; do
   "$bench" "$nx" 8 2 1 free insertion | grep "one insertion"

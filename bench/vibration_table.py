@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Speed-accuracy table of the simply supported beam vibration
 (prm/verification/ss_beam_vibration.prm): polynomial degree and mesh against the error
-of the first frequency (reference: Timoshenko beam theory) and wall time.
+of the first frequency (reference: Timoshenko beam theory) and wall time; degree 1 with
+full and with one-point integration (Mesh / Integration = reduced).
 usage: bench/vibration_table.py [build/plydem]   (prints a Markdown table)"""
 import csv
 import json
@@ -26,15 +27,17 @@ def timoshenko_f1(E, G, rho, L, b, h):
 
 f_ref = timoshenko_f1(139.3e9, 5.58e9, 1540, 0.05, 0.002, 0.002)
 print(f"Reference (Timoshenko beam): f1 = {f_ref:.1f} Hz\n")
-print("| degree | cells (half span x thickness) | nodes | steps | f1 (Hz) | error | wall time (s) |")
+print("| element | cells (half span x thickness) | nodes | steps | f1 (Hz) | error | wall time (s) |")
 print("|---|---|---|---|---|---|---|")
 with tempfile.TemporaryDirectory() as tmp:
-    for degree, cz, cxs in [(1, 4, [10, 20, 40, 80]), (2, 2, [5, 10, 20])]:
+    for degree, integration, cz, cxs in [(1, "full", 4, [10, 20, 40, 80]), (1, "reduced", 4, [5, 10, 20]),
+                                         (1, "reduced", 2, [10]), (2, "full", 2, [5, 10, 20])]:
         for cx in cxs:
             prm = os.path.join(tmp, "s.prm")
             with open(prm, "w") as f:
                 f.write(base + f"subsection Mesh\n set Polynomial degree = {degree}\n set Cells in x = {cx}\n"
-                        f" set Cells per ply thickness = {cz}\nend\nsubsection Output\n set Directory = {tmp}/o\nend\n")
+                        f" set Cells per ply thickness = {cz}\n set Integration = {integration}\nend\n"
+                        f"subsection Output\n set Directory = {tmp}/o\nend\n")
             subprocess.run([plydem, "--quiet", "--threads", "1", prm], check=True)
             rows = list(csv.DictReader(open(os.path.join(tmp, "o", "history.csv"))))
             t = [float(r["time"]) for r in rows]
@@ -43,5 +46,6 @@ with tempfile.TemporaryDirectory() as tmp:
                     for i in range(1, len(w)) if w[i - 1] > 0 >= w[i]]
             f1 = (len(down) - 1) / (down[-1] - down[0])
             s = json.load(open(os.path.join(tmp, "o", "summary.json")))
-            print(f"| {degree} | {cx} x {cz} | {s['nodes']} | {s['steps']} | {f1:.1f} | {100 * (f1 / f_ref - 1):+.2f} % "
+            name = f"degree {degree}" + (", one-point" if integration == "reduced" else "")
+            print(f"| {name} | {cx} x {cz} | {s['nodes']} | {s['steps']} | {f1:.1f} | {100 * (f1 / f_ref - 1):+.2f} % "
                   f"| {s['wall_seconds']:.2f} |")

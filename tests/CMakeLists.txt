@@ -28,6 +28,7 @@ add_test(NAME energy_under_damage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/energy_under_damage)
 plydem_test(boundary_conditions)
 plydem_test(hoffman_point)
+plydem_test(hourglass_cell)
 plydem_test(hoffman_cell)
 # The section 6.1 beam, elastic and with Hoffman plasticity (two runs in parallel).
 add_test(NAME beam_plasticity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/beam_plasticity.py

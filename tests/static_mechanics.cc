@@ -15,7 +15,8 @@ scene_text(const std::string &cell,
            unsigned int degree,
            const std::string &layup,
            double distortion,
-           const std::string &law = "tied")
+           const std::string &law = "tied",
+           const bool reduced = false)
 {
   return "subsection Laminate\n set Length x = 0.003\n set Length y = 0.002\n set Layup = " +
          layup +
@@ -24,7 +25,8 @@ scene_text(const std::string &cell,
          cell + "\n set Polynomial degree = " + std::to_string(degree) +
          "\n set Cells in x = 3\n set Cells in y = 3\n set Cells per ply thickness = 2\n set "
          "Random distortion = " +
-         std::to_string(distortion) + "\nend\nsubsection Interfaces\n set Law = " + law + "\nend\n";
+         std::to_string(distortion) + (reduced ? "\n set Integration = reduced" : "") +
+         "\nend\nsubsection Interfaces\n set Law = " + law + "\nend\n";
 }
 
 /// u = A X at every node.
@@ -41,10 +43,10 @@ set_affine(const Model &m, std::vector<double> &u, const double A[3][3])
 }
 
 void
-patch_test(const std::string &cell, unsigned int degree)
+patch_test(const std::string &cell, unsigned int degree, const bool reduced = false)
 {
   // One ply at 30 degrees so that the stiffness is fully populated in-plane.
-  const Scene scene = read_scene_from_string(scene_text(cell, degree, "30", 0.25), "patch");
+  const Scene scene = read_scene_from_string(scene_text(cell, degree, "30", 0.25, "tied", reduced), "patch");
   const Model model(scene);
   ExplicitSolver solver(model, 1);
   State state = initial_state(model, 1e-9);
@@ -96,17 +98,18 @@ patch_test(const std::string &cell, unsigned int degree)
         finterior = std::max(finterior, std::abs(f[3 * n + i]));
     }
   }
-  const std::string what = "patch test, " + cell + " degree " + std::to_string(degree) + ", " +
+  const std::string what = "patch test, " + cell + " degree " + std::to_string(degree) +
+                           (reduced ? " one-point" : "") + ", " +
                            std::to_string(model.plies[0]->n_geometries()) + " distinct cells";
   check_below(what + ": max stress deviation / max stress", err, 1e-10);
   check_below(what + ": max interior nodal force / max nodal force", finterior / fmax, 1e-10);
 }
 
 void
-rigid_rotation(const std::string &cell, unsigned int degree)
+rigid_rotation(const std::string &cell, unsigned int degree, const bool reduced = false)
 {
   // Two tied plies: neither the plies nor the interface may store energy.
-  const Scene scene = read_scene_from_string(scene_text(cell, degree, "0/45", 0.2), "rotation");
+  const Scene scene = read_scene_from_string(scene_text(cell, degree, "0/45", 0.2, "tied", reduced), "rotation");
   const Model model(scene);
   ExplicitSolver solver(model, 1);
   State state = initial_state(model, 1e-9);
@@ -132,7 +135,8 @@ rigid_rotation(const std::string &cell, unsigned int degree)
   const double volume = 0.003 * 0.002 * 1e-3;
   const double e_ref = 0.5 * model.plies[0]->block.C[0] * 1e-6 * volume;
   const std::string what =
-      "90 degree rigid rotation, " + cell + " degree " + std::to_string(degree);
+      "90 degree rigid rotation, " + cell + " degree " + std::to_string(degree) +
+      (reduced ? " one-point" : "");
   check_below(what + ": strain energy / energy of a 0.1 % stretch", se / e_ref, 1e-12);
   check_below(what + ": interface energy / energy of a 0.1 % stretch", ie / e_ref, 1e-12);
   double fmax = 0;
@@ -192,6 +196,10 @@ main()
       patch_test(cell, degree);
       rigid_rotation(cell, degree);
     }
+  // One-point hexahedra with hourglass control (on distorted cells: the hourglass
+  // vectors are orthogonal to every linear field, so the patch is exact).
+  patch_test("hexahedron", 1, true);
+  rigid_rotation("hexahedron", 1, true);
   // T300/976: E1 139.3 GPa, E2 9.7 GPa, nu12 = nu13 = 0.3, nu23 = 0.4.
   const double E1 = 139.3e9, E2 = 9.7e9;
   ply_rotation(0, E1, 0.3, 0.3);

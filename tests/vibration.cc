@@ -27,7 +27,7 @@ timoshenko_omega(double E, double G, double rho, double L, double b, double h)
 
 struct Result
 {
-  double omega, max_balance;
+  double omega, max_balance, max_hourglass_ratio;
   unsigned int steps;
 };
 
@@ -61,6 +61,7 @@ run(const std::string &overrides, double omega_guess, unsigned int steps)
                 ? 2 * M_PI * (crossings.size() - 1) / (crossings.back() - crossings.front())
                 : 0;
   r.max_balance = max_abs_balance / state.energies.largest;
+  r.max_hourglass_ratio = state.energies.max_hourglass_ratio;
   return r;
 }
 } // namespace
@@ -105,6 +106,33 @@ main(int argc, char **argv)
     check(error > 0 && r.omega < previous,
           std::string("degree 1, ") + cx + " cells: stiffer than the beam, converging from above");
     previous = r.omega;
+  }
+
+  // One-point hexahedra with hourglass control (doc/theory.md §2c) do not lock: at the
+  // 10 x 4 cells where full integration is far too stiff they give the converged
+  // degree-2 frequency within 1 %. Their hourglass energy is the part of the bending
+  // energy that varies linearly across a cell: of n cells through the thickness each
+  // holds (h/n)^2 / 12 of the curvature's energy density, 1/n^2 of the bending energy
+  // (6.25 % at n = 4), plus a little shear: between 0.9 and 1.2 times 1/n^2.
+  const Result fine = run("subsection Mesh\n set Cells in x = 20\n set Cells per ply thickness = 2\nend\n",
+                          omega, 0);
+  for (const char *cz : {"4", "2"})
+  {
+    const Result r = run(std::string("subsection Mesh\n set Polynomial degree = 1\n set Integration = "
+                                     "reduced\n set Cells in x = 10\n set Cells per ply thickness = ") +
+                             cz + "\nend\n",
+                         omega, 0);
+    const std::string what = std::string("one-point, 10 x ") + cz + " cells: ";
+    std::printf("%sf1 = %.2f Hz (%+.2f %% from the 20 x 2 degree-2 beam, %+.2f %% from Timoshenko)\n",
+                what.c_str(), r.omega / (2 * M_PI), 100 * (r.omega / fine.omega - 1),
+                100 * (r.omega / omega - 1));
+    if (std::string(cz) == "4")
+      check_relative(what + "first frequency / the converged degree-2 beam's", r.omega / fine.omega,
+                     1.0, 0.01);
+    const double n = std::stod(cz);
+    check(r.max_hourglass_ratio > 0.9 / (n * n) && r.max_hourglass_ratio < 1.2 / (n * n),
+          what + fmt("largest hourglass / strain energy %.4f, about 1/n^2 of the bending", r.max_hourglass_ratio));
+    check_below(what + "max |energy balance| / largest energy", r.max_balance, 1e-6);
   }
 
   // Energy balance of the undamped run over 10^4 steps: 0.1 %.

@@ -13,12 +13,13 @@ namespace
 std::string base_text; // prm/verification/wave_bar.prm
 
 void
-wave(const std::string &cell, unsigned int degree, unsigned int cells)
+wave(const std::string &cell, unsigned int degree, unsigned int cells, const bool reduced = false)
 {
   const double L = 0.1, v0 = 1.0;
   const std::string text = base_text + "subsection Mesh\n set Cell type = " + cell +
                            "\n set Polynomial degree = " + std::to_string(degree) +
-                           "\n set Cells in x = " + std::to_string(cells) + "\nend\n";
+                           "\n set Cells in x = " + std::to_string(cells) +
+                           (reduced ? "\n set Integration = reduced" : "") + "\nend\n";
   const Scene scene = read_scene_from_string(text, "wave");
   const Model model(scene);
   ExplicitSolver solver(model, 1);
@@ -67,7 +68,8 @@ wave(const std::string &cell, unsigned int degree, unsigned int cells)
   }
   const double slope = (n * stu - st * su) / (n * stt - st * st);
   const double arrival = (st * slope - su) / (n * slope); // the fit's zero
-  const std::string what = "wave in a bar, " + cell + " degree " + std::to_string(degree) + ", " +
+  const std::string what = "wave in a bar, " + cell + " degree " + std::to_string(degree) +
+                           (reduced ? " one-point" : "") + ", " +
                            std::to_string(cells) + " cells";
   // 2 %: the front is smeared over a few cells by the discrete dispersion; the fitted
   // line is insensitive to the ringing behind it.
@@ -76,6 +78,11 @@ wave(const std::string &cell, unsigned int degree, unsigned int cells)
   // 3 %: the mean over the plateau filters the Gibbs ringing of central differences.
   check_relative(what + ": stress behind the front (Pa)", reaction_sum / reaction_n / area, sigma,
                  0.03);
+  // A plane wave strains every cell uniformly but for the front's few cells: the
+  // hourglass control holds almost nothing (below the 5 % that flags a one-point model).
+  if (reduced)
+    check_below(what + ": largest hourglass / strain energy", state.energies.max_hourglass_ratio,
+                0.05);
 }
 } // namespace
 
@@ -90,6 +97,7 @@ main(int argc, char **argv)
   base_text = read_text(argv[1]);
   wave("hexahedron", 1, 100);
   wave("hexahedron", 2, 50);
+  wave("hexahedron", 1, 100, true);
   wave("wedge", 1, 100);
   return finish();
 }

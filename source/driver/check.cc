@@ -226,7 +226,8 @@ check_scene(const Scene &scene, std::ostream &out)
     }
     out << "    ply " << ply->index + 1 << ": " << scene.plies[ply->index].angle_degrees << " deg, "
         << ply->material.name << ", " << ply->block.n_cells << " cells of "
-        << ply->block.nodes_per_cell << " nodes and " << ply->block.n_qp << " points, " << ply->n_nodes
+        << ply->block.nodes_per_cell << " nodes and " << ply->block.n_qp
+        << (ply->block.hourglass.empty() ? " points, " : " point with hourglass control, ") << ply->n_nodes
         << " nodes, " << ply->n_geometries() << " distinct cell geometries, element step "
         << ply->dt_element << " s"
         << (scene.plies[ply->index].mesh_file.empty()

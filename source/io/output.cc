@@ -572,6 +572,8 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
             << "_crack_opening,ply" << p + 1 << "_crack_closure";
     out << ",rebuilds,cells,nodes,fragments,largest_fragment_mass,fragment_mass";
   }
+  if (model.scene.mesh.reduced_integration)
+    out << ",hourglass";
   if (has_delamination(model))
     out << ",projected_delamination_area";
   if (model.impactor)
@@ -642,6 +644,8 @@ HistoryWriter::write_row(const Model &model, State &s)
   }
   // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
   const double back = s.n_steps > 0 ? s.dt_previous : 0.0;
+  if (model.scene.mesh.reduced_integration)
+    out << ',' << e.hourglass;
   if (has_delamination(model))
     out << ',' << delamination.area(model, s);
   if (model.impactor)
@@ -770,6 +774,10 @@ write_summary(const std::string &path,
       first = false;
     }
   out << "],\n";
+  if (model.scene.mesh.reduced_integration)
+    out << "  \"hourglass\": {\"energy\": " << num(e.hourglass)
+        << ", \"fraction_of_strain\": " << num(e.strain > 0 ? e.hourglass / e.strain : 0.0)
+        << ", \"max_fraction_of_strain\": " << num(e.max_hourglass_ratio) << "},\n";
   if (has_delamination(model))
     out << "  \"projected_delamination_area\": " << num(projected_delamination_area(model, s))
         << ",\n";

@@ -339,6 +339,11 @@ declare_mesh(Declarations &d, SceneInput &in)
         { m.cell_type = v == "wedge" ? CellType::wedge : CellType::hexahedron; });
   d.add("Polynomial degree", "1", Patterns::Integer(1, 2), "",
         "Degree of the Lagrange elements (FE_Q or FE_WedgeP).", m.degree);
+  d.add("Integration", "full", Patterns::Selection("full|reduced"), "",
+        "Cell quadrature: 'full' Gauss (degree + 1 points per direction), or 'reduced': one "
+        "point per cell with assumed-strain hourglass control (degree-1 hexahedra only; cheaper, "
+        "and without the full element's shear locking in bending).",
+        [&m](const std::string &v) { m.reduced_integration = v == "reduced"; });
   d.add("Cells in x", "10", Patterns::Integer(1), "",
         "Cells along x in every ply not listed in 'Ply cells in x'.", in.cells_x);
   d.add("Cells in y", "10", Patterns::Integer(1), "",
@@ -1327,6 +1332,20 @@ build_probes(SceneInput &in)
   }
 }
 
+/// One-point integration exists for degree-1 hexahedra only.
+void
+check_integration(const Scene &s)
+{
+  if (!s.mesh.reduced_integration)
+    return;
+  AssertThrow(s.mesh.cell_type == CellType::hexahedron,
+              ExcMessage("entry 'Mesh / Integration' = 'reduced' but 'Mesh / Cell type' = 'wedge'; "
+                         "allowed with wedges: 'full'"));
+  AssertThrow(s.mesh.degree == 1,
+              ExcMessage("entry 'Mesh / Integration' = 'reduced' but 'Mesh / Polynomial degree' = " +
+                         std::to_string(s.mesh.degree) + "; allowed with 'reduced': degree 1"));
+}
+
 /// The scene from what the file says: each section checked, then combined.
 Scene
 build_scene(SceneInput &in, const std::string &file)
@@ -1341,6 +1360,7 @@ build_scene(SceneInput &in, const std::string &file)
   build_boundary_conditions(in, box);
   build_loads(in, box);
   check_plasticity(s);
+  check_integration(s);
   build_fracture(in);
   build_impactor(in);
   build_regions(in);

@@ -1,6 +1,8 @@
 #include <plydem/solver/element_kernel.h>
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 
 namespace plydem
 {
@@ -311,6 +313,80 @@ forces_fixed(const ElementBlock &b,
   return totals;
 }
 
+/**
+ * One-point hexahedra with hourglass control (doc/theory.md §2c): the stress of the
+ * uniform gradient H = sum_a u_a (x) b_a at the one point (total Lagrangian, with
+ * plasticity as at any point), f_a = V (I + H) S b_a, plus the hourglass forces
+ * Gamma K_hg q of the amplitudes q_ia = gamma_a . u_i, linear in u (zero for rigid
+ * motions and every linear field), both scattered at once.
+ */
+template <bool PLASTIC>
+KernelTotals
+forces_one_point(const ElementBlock &b,
+                 PlasticState *ps,
+                 const unsigned int begin,
+                 const unsigned int end,
+                 const double *__restrict u,
+                 double *__restrict force)
+{
+  constexpr int n_q = 3 * n_hourglass_modes;
+  KernelTotals totals;
+  for (unsigned int c = begin; c < end; ++c)
+  {
+    const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * 8];
+    const std::size_t geo = b.cell_geometry[c];
+    const double *__restrict G = &b.gradients[geo * 24];
+    const HourglassCell &hg = b.hourglass[geo];
+
+    double ue[8][3];
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+        ue[a][i] = u[3 * nodes[a] + i];
+    alignas(64) double H[9][1] = {}, e[6][1], sv[6][1], P[9][1];
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          H[3 * i + j][0] += ue[a][i] * G[a * 3 + j];
+    green_lagrange<1>(H, e);
+    if constexpr (PLASTIC)
+      if (ps->yielded[c])
+        for (int I = 0; I < 6; ++I)
+          e[I][0] -= ps->plastic_strain[6 * static_cast<std::size_t>(c) + I];
+    elastic_stress<1>(b.stiffness(c), e, sv);
+    if constexpr (PLASTIC)
+      plastic_correction<1>(b, *ps, c, &b.jxw[geo], e, sv, totals);
+    totals.strain_energy += first_piola<1>(H, e, sv, &b.jxw[geo], P);
+    // Hourglass amplitudes, their forces and energy.
+    double q[n_q] = {};
+    for (int alpha = 0; alpha < static_cast<int>(n_hourglass_modes); ++alpha)
+      for (int a = 0; a < 8; ++a)
+        for (int i = 0; i < 3; ++i)
+          q[3 * alpha + i] += hg.gamma[alpha * 8 + a] * ue[a][i];
+    double fq[n_q] = {}, energy = 0;
+    const std::size_t nnz = b.hourglass_row.size();
+    const double *__restrict Kv = &b.hourglass_values[geo * nnz];
+    for (std::size_t k = 0; k < nnz; ++k)
+      fq[b.hourglass_row[k]] += Kv[k] * q[b.hourglass_col[k]];
+    for (int r = 0; r < n_q; ++r)
+      energy += q[r] * fq[r];
+    totals.hourglass_energy += 0.5 * energy;
+    totals.strain_energy += 0.5 * energy;
+    for (int a = 0; a < 8; ++a)
+    {
+      double *fa = force + 3 * nodes[a];
+      for (int i = 0; i < 3; ++i)
+      {
+        double v = P[3 * i][0] * G[a * 3] + P[3 * i + 1][0] * G[a * 3 + 1] +
+                   P[3 * i + 2][0] * G[a * 3 + 2];
+        for (int alpha = 0; alpha < static_cast<int>(n_hourglass_modes); ++alpha)
+          v += hg.gamma[alpha * 8 + a] * fq[3 * alpha + i];
+        fa[i] += v;
+      }
+    }
+  }
+  return totals;
+}
+
 /// Displacement gradient at point q of a cell, any size (output path, not hot).
 void
 gradient_at(const ElementBlock &b,
@@ -387,6 +463,12 @@ add_internal_forces(const ElementBlock &b,
                     double *force)
 {
   const unsigned int key = b.nodes_per_cell * 1000 + b.n_qp;
+  if (!b.hourglass.empty())
+  {
+    assert(key == 8 * 1000 + 1 && "hourglass control needs one-point hexahedra");
+    return ps ? forces_one_point<true>(b, ps, begin, end, u, force)
+              : forces_one_point<false>(b, ps, begin, end, u, force);
+  }
   switch (key)
   {
     case 8 * 1000 + 8: // hexahedron, degree 1, 2x2x2 Gauss
@@ -466,5 +548,34 @@ cell_average_strain_stress(const ElementBlock &b,
     strain[I] /= volume;
     stress[I] /= volume;
   }
+}
+
+void
+ElementBlock::set_hourglass_pattern()
+{
+  constexpr unsigned int n_q = 3 * n_hourglass_modes;
+  hourglass_row.clear();
+  hourglass_col.clear();
+  hourglass_values.clear();
+  // An entry zero to round-off (1e-13 of its geometry's largest) in every geometry is
+  // zero by symmetry, not by chance.
+  std::array<bool, n_q * n_q> used{};
+  for (const HourglassCell &h : hourglass)
+  {
+    double scale = 0;
+    for (const double k : h.K)
+      scale = std::max(scale, std::abs(k));
+    for (unsigned int i = 0; i < n_q * n_q; ++i)
+      used[i] = used[i] || std::abs(h.K[i]) > 1e-13 * scale;
+  }
+  for (unsigned int i = 0; i < n_q * n_q; ++i)
+    if (used[i])
+    {
+      hourglass_row.push_back(static_cast<unsigned char>(i / n_q));
+      hourglass_col.push_back(static_cast<unsigned char>(i % n_q));
+    }
+  for (const HourglassCell &h : hourglass)
+    for (std::size_t k = 0; k < hourglass_row.size(); ++k)
+      hourglass_values.push_back(h.K[n_q * hourglass_row[k] + hourglass_col[k]]);
 }
 } // namespace plydem

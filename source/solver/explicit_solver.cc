@@ -196,6 +196,7 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
                                                   state.plastic_of(w.index), w.begin, w.end,
                                                   state.u.data(), out);
       tt.forces.strain += kt.strain_energy;
+      tt.forces.hourglass += kt.hourglass_energy;
       tt.forces.plastic += kt.plastic_dissipation;
       if (kt.failed_cell != static_cast<unsigned int>(-1) && !tt.failed)
       {
@@ -214,6 +215,7 @@ ExplicitSolver::sum_thread_totals(const State &state)
   for (const ThreadTotals &tt : totals)
   {
     sum.strain += tt.forces.strain;
+    sum.hourglass += tt.forces.hourglass;
     sum.interface += tt.forces.interface;
     sum.plastic += tt.forces.plastic;
     sum.fracture += tt.forces.fracture;
@@ -454,6 +456,9 @@ ExplicitSolver::record_energies(State &state,
   e.friction += f.friction;
   e.kinetic = ke;
   e.strain = f.strain;
+  e.hourglass = f.hourglass;
+  if (f.hourglass > 0 && f.strain >= 0.01 * e.largest)
+    e.max_hourglass_ratio = std::max(e.max_hourglass_ratio, f.hourglass / f.strain);
   e.interface = f.interface;
   e.contact = f.contact.energy;
   const double input = e.input();

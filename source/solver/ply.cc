@@ -70,6 +70,13 @@ element_max_eigenvalue(const ElementBlock &b,
     }
     K += B.transpose() * C * B * W[q];
   }
+  if (!b.hourglass.empty())
+  {
+    const std::array<double, 576> Khg = hourglass_stiffness(b.hourglass[geo]);
+    for (unsigned int r = 0; r < n; ++r)
+      for (unsigned int c = 0; c < n; ++c)
+        K(r, c) += Khg[24 * r + c];
+  }
   Eigen::VectorXd s(n);
   for (unsigned int a = 0; a < npc; ++a)
     for (unsigned int i = 0; i < 3; ++i)
@@ -141,9 +148,12 @@ public:
       : b(b), masses(masses), layers(layers)
   {
   }
+  /// The geometry of a cell with gradient @p table, weights @p w_cell, lumped masses
+  /// @p me, material layer @p layer and (one-point cells) hourglass control @p hg.
   unsigned int
-  find_or_add(const std::vector<double> &table, const dealii::FEValues<3> &fv,
-              const std::vector<double> &me, const unsigned int layer)
+  find_or_add(const std::vector<double> &table, const std::vector<double> &w_cell,
+              const std::vector<double> &me, const unsigned int layer,
+              const HourglassCell *hg)
   {
     const unsigned int nq = b.n_qp, npc = b.nodes_per_cell;
     if (scale == 0)
@@ -158,28 +168,95 @@ public:
       for (std::size_t i = 0; i < table.size() && same; ++i)
         same = std::abs(g[i] - table[i]) <= 1e-12 * scale;
       for (unsigned int q = 0; q < nq && same; ++q)
-        same = std::abs(w[q] - fv.JxW(q)) <= 1e-12 * std::abs(fv.JxW(q));
+        same = std::abs(w[q] - w_cell[q]) <= 1e-12 * std::abs(w_cell[q]);
       for (unsigned int a = 0; a < npc && same; ++a)
         same = std::abs(masses[it->second][a] - me[a]) <= 1e-12 * me[a];
+      // The centre gradients do not fix a trilinear cell's shape: compare its hourglass
+      // control too.
+      if (hg && same)
+        same = close(b.hourglass[it->second].gamma, hg->gamma) &&
+               close(b.hourglass[it->second].K, hg->K);
       if (same)
         return it->second;
     }
     const unsigned int geo = static_cast<unsigned int>(masses.size());
     known.emplace(h, geo);
     b.gradients.insert(b.gradients.end(), table.begin(), table.end());
-    for (unsigned int q = 0; q < nq; ++q)
-      b.jxw.push_back(fv.JxW(q));
+    b.jxw.insert(b.jxw.end(), w_cell.begin(), w_cell.begin() + nq);
     masses.push_back(me);
     layers.push_back(layer);
+    if (hg)
+      b.hourglass.push_back(*hg);
     return geo;
   }
 
 private:
+  /// Equal to 1e-12 of the largest entry.
+  template <std::size_t N>
+  static bool
+  close(const std::array<double, N> &x, const std::array<double, N> &y)
+  {
+    double scale = 0;
+    for (const double v : y)
+      scale = std::max(scale, std::abs(v));
+    for (std::size_t i = 0; i < N; ++i)
+      if (std::abs(x[i] - y[i]) > 1e-12 * scale)
+        return false;
+    return true;
+  }
+
   ElementBlock &b;
   std::vector<std::vector<double>> &masses;
   std::vector<unsigned int> &layers;
   std::unordered_multimap<std::size_t, unsigned int> known;
   double scale = 0;
+};
+} // namespace
+
+namespace
+{
+/// The hourglass control of the cells of one ply, computed once per cell shape (the
+/// vertices relative to the first, equal to 1e-12 of the cell's size) and material layer:
+/// a uniform or graded grid has a few shapes.
+class HourglassMemo
+{
+public:
+  template <class PlyType>
+  HourglassCell
+  hourglass(const PlyType &ply, const unsigned int c, const unsigned int layer)
+  {
+    std::array<double, 24> shape;
+    double size = 0;
+    for (unsigned int a = 0; a < 8; ++a)
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        shape[3 * a + d] = ply.X[3 * ply.local_node(c, a) + d] - ply.X[3 * ply.local_node(c, 0) + d];
+        size = std::max(size, std::abs(shape[3 * a + d]));
+      }
+    const std::size_t h = table_hash(shape.data(), shape.size(), size) ^ layer;
+    for (auto [it, e] = known.equal_range(h); it != e; ++it)
+    {
+      const Entry &k = entries[it->second];
+      bool same = k.layer == layer;
+      for (unsigned int i = 0; i < 24 && same; ++i)
+        same = std::abs(k.shape[i] - shape[i]) <= 1e-12 * size;
+      if (same)
+        return k.hg;
+    }
+    known.emplace(h, entries.size());
+    entries.push_back({shape, layer, ply.hourglass_of(c, layer)});
+    return entries.back().hg;
+  }
+
+private:
+  struct Entry
+  {
+    std::array<double, 24> shape;
+    unsigned int layer;
+    HourglassCell hg;
+  };
+  std::vector<Entry> entries;
+  std::unordered_multimap<std::size_t, std::size_t> known;
 };
 } // namespace
 
@@ -226,6 +303,7 @@ Ply::make_space(const Scene &scene)
   {
     impl->fe_scalar = std::make_unique<FE_Q<3>>(degree);
     impl->mapping = std::make_unique<MappingQ<3>>(1);
+    reduced = scene.mesh.reduced_integration && degree == 1;
     impl->quadrature = QGauss<3>(degree + 1);
   }
   else
@@ -240,7 +318,8 @@ Ply::make_space(const Scene &scene)
   n_nodes = impl->dof_handler.n_dofs() / 3;
   block = ElementBlock();
   block.nodes_per_cell = impl->fe_scalar->n_dofs_per_cell();
-  block.n_qp = impl->quadrature.size();
+  // One-point cells keep the full rule for their mass and their mean gradient.
+  block.n_qp = reduced ? 1 : impl->quadrature.size();
   block.n_cells = impl->tria.n_active_cells();
   if (!continuum())
   {
@@ -303,8 +382,9 @@ Ply::build_cell_tables()
   FEValues<3> fm(mp, fs, mass_quadrature, update_values | update_JxW_values);
   FEValues<3> fx(mp, fs, Quadrature<3>(fs.get_unit_support_points()), update_quadrature_points);
   std::vector<types::global_dof_index> dofs(impl->fe->n_dofs_per_cell());
-  std::vector<double> table(npc * 3 * nq), me(npc);
+  std::vector<double> table(npc * 3 * nq), me(npc), weights(nq);
   GeometryIndex geometries(block, geometry_mass, geometry_layer);
+  HourglassMemo shapes;
   for (const auto &cell : impl->dof_handler.active_cell_iterators())
   {
     const unsigned int c = cell->active_cell_index();
@@ -330,12 +410,53 @@ Ply::build_cell_tables()
       mass[local_node(c, a)] += me[a];
     }
     fv.reinit(cell);
-    for (unsigned int a = 0; a < npc; ++a)
-      for (unsigned int j = 0; j < 3; ++j)
-        for (unsigned int q = 0; q < nq; ++q)
-          table[(a * 3 + j) * nq + q] = fv.shape_grad(a, q)[j];
-    block.cell_geometry[c] = geometries.find_or_add(table, fv, me, layer);
+    HourglassCell hg;
+    if (reduced)
+    {
+      // The one point: the cell's volume and its uniform gradient (1/V) int grad N dV.
+      weights.assign(1, 0);
+      std::fill(table.begin(), table.end(), 0.0);
+      for (unsigned int q = 0; q < fv.n_quadrature_points; ++q)
+        weights[0] += fv.JxW(q);
+      for (unsigned int q = 0; q < fv.n_quadrature_points; ++q)
+        for (unsigned int a = 0; a < npc; ++a)
+          for (unsigned int j = 0; j < 3; ++j)
+            table[a * 3 + j] += fv.shape_grad(a, q)[j] * fv.JxW(q) / weights[0];
+      hg = shapes.hourglass(*this, c, layer);
+    }
+    else
+      for (unsigned int q = 0; q < nq; ++q)
+      {
+        weights[q] = fv.JxW(q);
+        for (unsigned int a = 0; a < npc; ++a)
+          for (unsigned int j = 0; j < 3; ++j)
+            table[(a * 3 + j) * nq + q] = fv.shape_grad(a, q)[j];
+      }
+    block.cell_geometry[c] =
+        geometries.find_or_add(table, weights, me, layer, reduced ? &hg : nullptr);
   }
+  if (reduced)
+    block.set_hourglass_pattern();
+}
+
+HourglassCell
+Ply::hourglass_of(const unsigned int c, const unsigned int layer) const
+{
+  double Xv[24];
+  for (unsigned int a = 0; a < 8; ++a)
+    for (unsigned int d = 0; d < 3; ++d)
+      Xv[3 * a + d] = X[3 * local_node(c, a) + d];
+  try
+  {
+    return hourglass_cell(Xv, block.layer_C.empty() ? block.C.data() : block.layer_C[layer].data());
+  }
+  catch (const std::runtime_error &e)
+  {
+    AssertThrow(false, dealii::ExcMessage(std::string(continuum() ? "the continuum" : "ply " + std::to_string(index + 1)) +
+                                          ", cell " + std::to_string(c) + ": " + e.what() +
+                                          " (inverted or degenerate); allowed: cells of positive volume"));
+  }
+  return {};
 }
 
 void
@@ -392,6 +513,11 @@ public:
     add(key, W, nq);
     add(key, mass.data(), mass.size());
     add(key, C, 36);
+    if (!b.hourglass.empty())
+    {
+      add(key, b.hourglass[g].gamma.data(), b.hourglass[g].gamma.size());
+      add(key, b.hourglass[g].K.data(), b.hourglass[g].K.size());
+    }
     {
       const std::lock_guard<std::mutex> lock(mutex);
       if (const auto it = known.find(key); it != known.end())

@@ -60,6 +60,9 @@ struct MeshSpec
   /// Random vertex displacement as a fraction of the local cell size (robustness and
   /// patch tests); the outer box and the ply faces stay plane.
   double distortion = 0;
+  /// One-point hexahedra with hourglass control (degree-1 hexahedra only; doc/theory.md
+  /// §2c) instead of the full Gauss rule.
+  bool reduced_integration = false;
 };
 
 /// Boundary condition on the nodes selected by a region expression.

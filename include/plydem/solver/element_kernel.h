@@ -11,6 +11,7 @@
  * configuration), W = S : E / 2 JxW.
  */
 #include <plydem/material/hoffman.h>
+#include <plydem/solver/hourglass.h>
 
 #include <array>
 #include <vector>
@@ -33,7 +34,8 @@ struct PlasticState
 /// What one call of the force kernel adds up.
 struct KernelTotals
 {
-  double strain_energy = 0;
+  double strain_energy = 0;     ///< including the hourglass energy
+  double hourglass_energy = 0;  ///< of one-point cells' hourglass control
   double plastic_dissipation = 0; ///< sigma . d eps_p JxW of this call
   unsigned int failed_cell = static_cast<unsigned int>(-1);
   unsigned int failed_point = 0;
@@ -63,6 +65,18 @@ struct ElementBlock
   /// each material layer and each cell's layer; empty: every cell has C.
   std::vector<std::array<double, 36>> layer_C;
   std::vector<unsigned int> cell_layer;
+  /// One-point hexahedra (n_qp = 1, `Mesh / Integration = reduced`): the hourglass
+  /// control of each geometry; empty: the full quadrature, no hourglass modes.
+  std::vector<HourglassCell> hourglass;
+  /// The entries of K_hg that are non-zero in some geometry of the block (row 12 r + c
+  /// packed as r, c), and per geometry their values in that order: a parallelepiped
+  /// cell of a ply rotated about z has 34 of the 144 (set_hourglass_pattern()).
+  std::vector<unsigned char> hourglass_row, hourglass_col;
+  std::vector<double> hourglass_values;
+
+  /// Finds the non-zero pattern of the hourglass stiffnesses and packs their values.
+  void
+  set_hourglass_pattern();
   /// Hoffman plasticity of this ply; null: elastic (and no cost for plasticity).
   const HoffmanModel *hoffman = nullptr;
 

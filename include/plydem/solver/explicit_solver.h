@@ -38,6 +38,7 @@ interface_points(const Model &model, const State &state, unsigned int k);
 struct ForceTotals
 {
   double strain = 0, interface = 0; ///< stored energies, J
+  double hourglass = 0;             ///< of which the one-point cells' hourglass control, J
   /// Dissipation of this evaluation (it advances the plastic and interface history), J.
   double plastic = 0, fracture = 0, friction = 0;
   double crack_fracture = 0; ///< released by intra-ply crack faces, J

@@ -103,6 +103,11 @@ public:
   PlasticState
   initial_plastic_state() const;
 
+  /// The hourglass control of one-point cell @p cell of material layer @p layer (its
+  /// nodes' X set); an inverted or degenerate cell is an input error.
+  HourglassCell
+  hourglass_of(unsigned int cell, unsigned int layer) const;
+
 private:
   struct Impl;
   std::unique_ptr<Impl> impl;
@@ -111,6 +116,8 @@ private:
   std::vector<unsigned int> geometry_layer;
   /// Density of each material layer (one for a ply).
   std::vector<double> layer_density;
+  /// One-point cells with hourglass control (`Mesh / Integration = reduced`).
+  bool reduced = false;
 
   void
   make_space(const Scene &scene);

@@ -41,6 +41,10 @@ struct Energies
   double impactor_kinetic = 0, contact = 0;
   /// Largest of kinetic, strain + interface and input energy so far.
   double largest = 0;
+  /// Of the strain energy, the part held by the hourglass control of one-point cells,
+  /// and the largest ratio hourglass / strain so far (counted while the strain energy
+  /// is at least 1 % of the largest energy).
+  double hourglass = 0, max_hourglass_ratio = 0;
   /// Stored + dissipated - input energy.
   double
   balance() const
