@@ -178,6 +178,12 @@ HOSTILE = {
         "subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\n  set Continuum cell size = 0.002\nend\n"
         "subsection Mesh\n  set Cell type = wedge\n  set Mesh file = " + os.path.join(source, "prm", "meshes", "quarter_plate_coarse.msh") +
         "\nend\n", "both", ["Regions / Discrete region'", "imported mesh", "allowed"]),
+    "one-point wedges": ("subsection Mesh\n  set Cell type = wedge\n  set Integration = reduced\nend\n", "both",
+                         ["Mesh / Integration' = 'reduced'", "wedge", "allowed"]),
+    "one-point degree 2": ("subsection Mesh\n  set Polynomial degree = 2\n  set Integration = reduced\nend\n", "both",
+                           ["Mesh / Integration' = 'reduced'", "degree' = 2", "allowed"]),
+    "unknown integration": ("subsection Mesh\n  set Integration = selective\nend\n", "both",
+                            ["Integration", "selective", "full|reduced"]),
     "missing mesh file": ("subsection Mesh\n  set Cell type = wedge\n  set Mesh file = nothere.msh\nend\n", "both",
                           ["Mesh / Mesh file' = 'nothere.msh'", "no readable file", "allowed"]),
     "mesh file of the wrong cells": ("subsection Mesh\n  set Mesh file = notes.prm\nend\n", "both",

@@ -6,6 +6,8 @@ the same 1 mm degree-2 cells.
   plate's within 1 % of its peak over the first 30 us (the issue's criterion; the study of
   doc/verification.md measured 0.36 % to 40 us for this continuum, 1.2 % for one twice as
   coarse), with fewer cells, and both keep the energy balance (elastic: 1e-4).
+- With one-point hexahedra (degree 1) in the plies and the continuum, the same within
+  1 %, and within 3 % of the degree-2 plate's peak (measured 0.47 % and -1.8 %).
 - Under the full pulse the plies debond inside the box (the only place with debonding
   interfaces) and the energy balance holds within 0.5 % (as in energy_under_damage).
 - With crack insertion in the discrete plies (wedges, T300/976) they crack and debond and
@@ -67,6 +69,21 @@ check(sreg["energies"]["fracture_energy"] == 0 or max(float(r["interface2_debond
 pvtu = os.path.join(dreg, "plies_00000.pvtu")
 check(os.path.exists(os.path.join(dreg, "continuum_00000.vtu")) and "continuum_00000.vtu" in open(pvtu).read(),
       "the continuum is a piece of the plies' VTU record")
+
+# One-point hexahedra (doc/theory.md §2c), plies and continuum: degree 1 without the
+# locking that puts fully integrated degree 1 9 % off here (doc/verification.md).
+one_point = quiet + ("subsection Mesh\n set Polynomial degree = 1\n set Integration = reduced\nend\n"
+                     "subsection Output\n set Write VTU = false\nend\n")
+runs = [start("all_discrete_one_point", one_point, regions=False), start("regions_one_point", one_point)]
+(_, ref1, _), (_, reg1, sreg1) = (finish(check, r) for r in runs)
+t1 = [float(r["time"]) for r in ref1]
+u1 = [float(r["centre_top_uz"]) for r in ref1]
+peak1 = max(abs(u) for u in u1)
+error1 = max(abs(float(r["centre_top_uz"]) - interp(float(r["time"]), t1, u1)) for r in reg1) / peak1
+check(error1 <= 0.01, f"one-point cells: centre deflection within 1 % of the all-discrete plate's peak: {100 * error1:.3f} %")
+check(abs(peak1 / peak - 1) <= 0.03,
+      f"one-point all-discrete peak within 3 % of the degree-2 plate's: {100 * (peak1 / peak - 1):+.2f} %")
+check(sreg1["max_balance_error"] < 1e-4, f"one-point regions: elastic energy balance {sreg1['max_balance_error']:.2e} < 1e-4")
 
 # The full pulse: delamination inside the discrete box.
 d, rows, s = finish(check, start("damage", "subsection Time\n set End time = 20e-6\nend\n"
