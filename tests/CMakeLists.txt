@@ -107,3 +107,7 @@ add_test(NAME paper_beam_6_1 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURC
 add_test(NAME paper_plate_6_3 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_plate_6_3.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_plate_6_3)
 set_tests_properties(paper_plate_6_3 PROPERTIES PROCESSORS 2)
+# The sweep tool (scripts/sweep.py) on the beam: table, errors, Pareto front, failures.
+add_test(NAME sweep_tool COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_tool.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_tool)
+set_tests_properties(sweep_tool PROPERTIES PROCESSORS 2)
