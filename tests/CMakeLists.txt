@@ -111,3 +111,6 @@ set_tests_properties(paper_plate_6_3 PROPERTIES PROCESSORS 2)
 add_test(NAME sweep_tool COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_tool.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_tool)
 set_tests_properties(sweep_tool PROPERTIES PROCESSORS 2)
+# Selective mass scaling on a graded beam: the step, where the mass goes, the frequency.
+add_test(NAME mass_scaling COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mass_scaling.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mass_scaling)

@@ -105,6 +105,26 @@ report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterfac
   }
 }
 
+/// What mass scaling added, ply by ply, with a warning beyond a few per cent.
+void
+report_mass_scaling(const Model &model, std::ostream &out)
+{
+  const MassScaling &ms = model.mass_scaling;
+  if (!(ms.step > 0))
+    return;
+  out << "  mass scaling     step " << ms.step << " s: " << ms.added << " kg added ("
+      << 100 * ms.added / ms.model_mass << " % of " << ms.model_mass << " kg) on " << ms.cells
+      << " cells and " << ms.nodes << " nodes\n";
+  for (unsigned int p = 0; p < ms.added_per_ply.size(); ++p)
+    if (ms.added_per_ply[p] > 0)
+      out << "    " << (model.plies[p]->continuum() ? std::string("continuum") : "ply " + std::to_string(p + 1))
+          << ": " << ms.added_per_ply[p] << " kg\n";
+  if (ms.added > mass_scaling_warning * ms.model_mass)
+    out << "  WARNING: mass scaling adds more than " << 100 * mass_scaling_warning
+        << " % of the mass: inertia where it was added is no longer the material's; watch "
+           "added_mass_kinetic in history.csv against the strain energy\n";
+}
+
 /// One interface: its plies, law, points and stiffnesses; the cohesive zone of a
 /// debonding one.
 void
@@ -261,6 +281,7 @@ check_scene(const Scene &scene, std::ostream &out)
       << "  time step        " << dt << " s ("
       << (scene.time.automatic_step ? "automatic" : "fixed") << ")\n"
       << "  steps            " << n_steps << " to " << scene.time.end_time << " s\n";
+  report_mass_scaling(model, out);
   // A frame a step (or more often) is asked for where a frame every few hundred steps
   // shows the motion: say what it costs.
   if (scene.output.write_vtu && scene.output.vtu_interval > 0 && scene.output.vtu_interval < dt)

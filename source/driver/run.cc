@@ -252,6 +252,16 @@ Run::set_up()
         << model->n_interface_points() << " interface points; dt = " << format_number(state.dt)
         << " s (limited by " << model->stable_step.limited_by << "), " << steps << " steps, "
         << solver->n_threads() << " thread(s)" << std::endl;
+    const MassScaling &ms = model->mass_scaling;
+    if (ms.added > 0)
+      log << "plydem: mass scaling adds " << format_number(ms.added) << " kg, "
+          << format_number(100 * ms.added / ms.model_mass) << " % of the mass, on " << ms.cells
+          << " cells and " << ms.nodes << " nodes"
+          << (ms.added > mass_scaling_warning * ms.model_mass
+                  ? std::string(" (WARNING: more than ") + format_number(100 * mass_scaling_warning) +
+                        " %: watch added_mass_kinetic in history.csv)"
+                  : std::string())
+          << std::endl;
     if (resumed)
       log << "plydem: continuing from " << checkpoint_path(options.restart_directory)
           << " at step " << state.n_steps << ", t = " << format_number(state.time) << " s"

@@ -24,6 +24,25 @@
 
 namespace plydem
 {
+namespace
+{
+/// The kinetic energy that mass scaling's added mass carries, 1/2 sum dm |v|^2 (v at
+/// the half step): what the scaling changes in the motion.
+double
+added_mass_kinetic(const Model &model, const State &s)
+{
+  const std::vector<double> &dm = model.mass_scaling.added_mass;
+  double e = 0;
+  for (std::size_t n = 0; n < dm.size(); ++n)
+    if (dm[n] > 0)
+    {
+      const double *v = &s.v[3 * n];
+      e += 0.5 * dm[n] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    }
+  return e;
+}
+} // namespace
+
 std::array<double, 3>
 interface_totals(const Model &model, const State &s, const unsigned int k)
 {
@@ -574,6 +593,8 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
   }
   if (model.scene.mesh.reduced_integration)
     out << ",hourglass";
+  if (model.mass_scaling.step > 0)
+    out << ",added_mass_kinetic";
   if (has_delamination(model))
     out << ",projected_delamination_area";
   if (model.impactor)
@@ -646,6 +667,8 @@ HistoryWriter::write_row(const Model &model, State &s)
   const double back = s.n_steps > 0 ? s.dt_previous : 0.0;
   if (model.scene.mesh.reduced_integration)
     out << ',' << e.hourglass;
+  if (model.mass_scaling.step > 0)
+    out << ',' << added_mass_kinetic(model, s);
   if (has_delamination(model))
     out << ',' << delamination.area(model, s);
   if (model.impactor)
@@ -774,6 +797,16 @@ write_summary(const std::string &path,
       first = false;
     }
   out << "],\n";
+  if (model.mass_scaling.step > 0)
+  {
+    const MassScaling &ms = model.mass_scaling;
+    out << "  \"mass_scaling\": {\"step\": " << num(ms.step) << ", \"model_mass\": " << num(ms.model_mass)
+        << ", \"added_mass\": " << num(ms.added) << ", \"fraction\": " << num(ms.added / ms.model_mass)
+        << ", \"cells\": " << ms.cells << ", \"nodes\": " << ms.nodes << ", \"added_per_ply\": [";
+    for (std::size_t p = 0; p < ms.added_per_ply.size(); ++p)
+      out << (p ? ", " : "") << num(ms.added_per_ply[p]);
+    out << "], \"added_mass_kinetic\": " << num(added_mass_kinetic(model, s)) << "},\n";
+  }
   if (model.scene.mesh.reduced_integration)
     out << "  \"hourglass\": {\"energy\": " << num(e.hourglass)
         << ", \"fraction_of_strain\": " << num(e.strain > 0 ? e.hourglass / e.strain : 0.0)

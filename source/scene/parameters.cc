@@ -701,6 +701,15 @@ declare_time(Declarations &d, TimeSpec &t)
         t.damping);
   d.add("Threads", "0", Patterns::Integer(0, 256), "",
         "Threads of the explicit step; 0: all cores.", t.threads);
+  d.add("Mass scaling step", "0", Patterns::Double(0, max_double), "s",
+        "Selective mass scaling: the time step the run should take; mass is added to the cells "
+        "and interface nodes whose stable step is below it, and nowhere else (quasi-static "
+        "runs; check the kinetic energy of the added mass in history.csv). 0: off.",
+        t.mass_scaling_step);
+  d.add("Maximum added mass", "0.1", Patterns::Double(0, 1e6), "",
+        "With mass scaling: the most mass it may add, as a fraction of the model's; a scene that "
+        "needs more is refused (a larger fraction, or a smaller step).",
+        t.max_added_mass);
   d.leave();
 }
 
@@ -1346,6 +1355,25 @@ check_integration(const Scene &s)
                          std::to_string(s.mesh.degree) + "; allowed with 'reduced': degree 1"));
 }
 
+/// Mass scaling is fixed when the model is built; a rebuild (crack insertion) would
+/// re-lump the mass and change it.
+void
+check_mass_scaling(const Scene &s)
+{
+  if (!(s.time.mass_scaling_step > 0))
+    return;
+  std::ostringstream v;
+  v << s.time.mass_scaling_step;
+  AssertThrow(!s.fracture.any(),
+              ExcMessage("entry 'Time / Mass scaling step' = " + v.str() +
+                         " s with 'Fracture / Plies' on: crack insertion rebuilds the model and "
+                         "would change the added mass; allowed with fracture: 0 (off)"));
+  AssertThrow(s.time.automatic_step || s.time.fixed_step <= s.time.mass_scaling_step,
+              ExcMessage("entry 'Time / Time step' = " + std::to_string(s.time.fixed_step) +
+                         " s is above 'Time / Mass scaling step' = " + v.str() +
+                         " s; allowed: a fixed step up to the scaled one, or 0 (automatic)"));
+}
+
 /// The scene from what the file says: each section checked, then combined.
 Scene
 build_scene(SceneInput &in, const std::string &file)
@@ -1362,6 +1390,7 @@ build_scene(SceneInput &in, const std::string &file)
   check_plasticity(s);
   check_integration(s);
   build_fracture(in);
+  check_mass_scaling(s);
   build_impactor(in);
   build_regions(in);
   s.output.directory = in.directory.value;

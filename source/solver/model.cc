@@ -13,7 +13,9 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/hp/q_collection.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <limits>
 #include <sstream>
 
@@ -179,6 +181,7 @@ Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
     impactor->bottom_node = nearest_node({{a[0], a[1], 0.0}});
   }
   compute_stable_step();
+  apply_mass_scaling();
 }
 
 Model::~Model() = default;
@@ -623,6 +626,40 @@ Model::build_impactor()
     }
 }
 
+namespace
+{
+/// Adds to @p row, per node, the Gershgorin row of interface @p mi's springs: a
+/// debonding interface switches its contact penalty on and off, and central differences
+/// keep the energy only if that oscillation is resolved, so its springs count with
+/// omega dt <= 1 rather than 2 (four times the stiffness in the bound). Crack faces inside
+/// a ply touch and part at the scale of a cell, many times after a crack snaps open: they
+/// count with omega dt <= 1/2 (measured on the in-plane shear test of
+/// doc/verification.md with G_IIc = 250 J/m^2: the largest energy balance error of the
+/// rattling faces is 1.9 % at omega dt <= 1 and 0.32 % at 1/2).
+void
+add_spring_rows(const ModelInterface &mi, std::vector<double> &row)
+{
+  const auto &ip = mi.paired.points;
+  const double kmax = (mi.is_crack() ? 16.0 : mi.debonding ? 4.0 : 1.0) *
+                      std::max(mi.law.normal_stiffness, mi.law.tangential_stiffness);
+  for (unsigned int p = 0; p < ip.n_points; ++p)
+  {
+    const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
+    double sum = 0;
+    for (unsigned int a = 0; a < ns; ++a)
+      sum += std::abs(ip.slave_values[p * ns + a]);
+    for (unsigned int b = 0; b < nm; ++b)
+      sum += std::abs(ip.master_values[p * nm + b]);
+    for (unsigned int a = 0; a < ns; ++a)
+      row[ip.slave_nodes[p * ns + a]] +=
+          kmax * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
+    for (unsigned int b = 0; b < nm; ++b)
+      row[ip.master_nodes[p * nm + b]] +=
+          kmax * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
+  }
+}
+} // namespace
+
 void
 Model::compute_stable_step()
 {
@@ -640,39 +677,19 @@ Model::compute_stable_step()
       element_limit = "ply " + std::to_string(ply->index + 1) + " cell " +
                       std::to_string(ply->dt_cell) + " at " + format_point(p);
     }
+  if (scaled_element_step > 0)
+  {
+    stable_step.element = scaled_element_step;
+    element_limit = "the mass-scaled cells";
+  }
   // Interface springs: Gershgorin bound of M^-1 K_penalty, node by node.
   double omega2_i = 0;
   std::string interface_limit;
   std::vector<double> row(n_nodes);
   for (unsigned int k = 0; k < interfaces.size(); ++k)
   {
-    const auto &ip = interfaces[k].paired.points;
-    // A debonding interface switches its contact penalty on and off; central differences
-    // keep the energy only if that oscillation is resolved, so its springs count with
-    // omega dt <= 1 rather than 2 (four times the stiffness in the bound).
-    // Crack faces inside a ply touch and part at the scale of a cell, many times after a
-    // crack snaps open: they count with omega dt <= 1/2 (measured on the in-plane shear
-    // test of doc/verification.md with G_IIc = 250 J/m^2: the largest energy balance
-    // error of the rattling faces is 1.9 % at omega dt <= 1 and 0.32 % at 1/2).
-    const double kmax =
-        (interfaces[k].is_crack() ? 16.0 : interfaces[k].debonding ? 4.0 : 1.0) *
-        std::max(interfaces[k].law.normal_stiffness, interfaces[k].law.tangential_stiffness);
     std::fill(row.begin(), row.end(), 0.0);
-    for (unsigned int p = 0; p < ip.n_points; ++p)
-    {
-      const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
-      double sum = 0;
-      for (unsigned int a = 0; a < ns; ++a)
-        sum += std::abs(ip.slave_values[p * ns + a]);
-      for (unsigned int b = 0; b < nm; ++b)
-        sum += std::abs(ip.master_values[p * nm + b]);
-      for (unsigned int a = 0; a < ns; ++a)
-        row[ip.slave_nodes[p * ns + a]] +=
-            kmax * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
-      for (unsigned int b = 0; b < nm; ++b)
-        row[ip.master_nodes[p * nm + b]] +=
-            kmax * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
-    }
+    add_spring_rows(interfaces[k], row);
     for (unsigned int n = 0; n < n_nodes; ++n)
       if (row[n] / mass[n] > omega2_i)
       {
@@ -790,5 +807,86 @@ Model::memory_estimate(const unsigned int threads) const
   bytes +=
       (4 + (threads > 1 ? threads : 0)) * 3 * static_cast<std::size_t>(n_nodes) * sizeof(double);
   return bytes;
+}
+
+std::vector<double>
+Model::spring_rows() const
+{
+  std::vector<double> largest(n_nodes, 0.0), row(n_nodes);
+  for (const auto &mi : interfaces)
+  {
+    std::fill(row.begin(), row.end(), 0.0);
+    add_spring_rows(mi, row);
+    for (unsigned int n = 0; n < n_nodes; ++n)
+      largest[n] = std::max(largest[n], row[n]);
+  }
+  if (impactor)
+    for (std::size_t k = 0; k < impactor->nodes.size(); ++k)
+      largest[impactor->nodes[k]] =
+          std::max(largest[impactor->nodes[k]], 4 * impactor->stiffness[k]);
+  return largest;
+}
+
+void
+Model::apply_mass_scaling()
+{
+  const TimeSpec &t = scene.time;
+  if (!(t.mass_scaling_step > 0))
+    return;
+  MassScaling &ms = mass_scaling;
+  ms.step = t.mass_scaling_step;
+  ms.model_mass = std::accumulate(mass.begin(), mass.end(), 0.0);
+  ms.added_mass.assign(n_nodes, 0.0);
+  ms.added_per_ply.assign(plies.size(), 0.0);
+  // The stable step the run's step needs, and the share of omega^2 each kind of bound
+  // keeps: both are lowered by the same factor, so that omega_e^2 + omega_i^2 meets it.
+  const double w2 = 4 / std::pow(t.mass_scaling_step / t.safety_factor, 2);
+  const double we2 = 4 / std::pow(stable_step.element, 2);
+  const double wi2 = std::isfinite(stable_step.interface) ? 4 / std::pow(stable_step.interface, 2) : 0;
+  if (we2 + wi2 <= w2)
+    return;
+  const double scale = w2 / (we2 + wi2), e_target = we2 * scale, i_target = wi2 * scale;
+  // Cells above the target: their density times lambda / target, which scales their own
+  // eigenvalue to the target exactly (Irons' bound per cell).
+  for (const auto &ply : plies)
+    for (unsigned int c = 0; c < ply->block.n_cells; ++c)
+    {
+      const double lambda = ply->geometry_lambda[ply->block.cell_geometry[c]];
+      if (lambda <= e_target)
+        continue;
+      ++ms.cells;
+      const std::vector<double> &me = ply->cell_masses(c);
+      for (unsigned int a = 0; a < me.size(); ++a)
+        ms.added_mass[ply->block.cell_nodes[c * me.size() + a]] += (lambda / e_target - 1) * me[a];
+    }
+  // Nodes whose springs are still too fast for their (heavier) mass.
+  const std::vector<double> rows = spring_rows();
+  for (unsigned int n = 0; n < n_nodes; ++n)
+  {
+    const double m = mass[n] + ms.added_mass[n];
+    if (i_target > 0 && rows[n] / m > i_target)
+      ms.added_mass[n] += rows[n] / i_target - m;
+  }
+  for (unsigned int n = 0; n < n_nodes; ++n)
+    if (ms.added_mass[n] > 0)
+    {
+      ++ms.nodes;
+      mass[n] += ms.added_mass[n];
+      ms.added += ms.added_mass[n];
+      ms.added_per_ply[ply_of_node(n)] += ms.added_mass[n];
+    }
+  if (ms.added <= t.max_added_mass * ms.model_mass)
+  {
+    scaled_element_step = 2 / std::sqrt(std::min(we2, e_target));
+    compute_stable_step();
+    return;
+  }
+  std::ostringstream need;
+  need << "bad input in " << printable(scene.file) << ": entry 'Time / Mass scaling step' = " << t.mass_scaling_step << " s needs "
+       << ms.added << " kg of added mass, " << 100 * ms.added / ms.model_mass
+       << " % of the model's " << ms.model_mass << " kg, more than 'Time / Maximum added mass' = "
+       << t.max_added_mass << "; allowed: a smaller step (the stable step without scaling is "
+       << stable_step.combined << " s) or a larger fraction";
+  throw InputError(need.str());
 }
 } // namespace plydem

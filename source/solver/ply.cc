@@ -577,11 +577,14 @@ Ply::compute_stable_step()
 {
   // Stable step per geometry, then the smallest over the cells.
   std::vector<double> geometry_dt(geometry_mass.size());
+  geometry_lambda.resize(geometry_mass.size());
   for (unsigned int g = 0; g < geometry_mass.size(); ++g)
-    geometry_dt[g] = 2 / std::sqrt(eigenvalue_cache().largest(
-                             block, g, geometry_mass[g],
-                             block.layer_C.empty() ? block.C.data()
-                                                   : block.layer_C[geometry_layer[g]].data()));
+  {
+    geometry_lambda[g] = eigenvalue_cache().largest(
+        block, g, geometry_mass[g],
+        block.layer_C.empty() ? block.C.data() : block.layer_C[geometry_layer[g]].data());
+    geometry_dt[g] = 2 / std::sqrt(geometry_lambda[g]);
+  }
   dt_element = std::numeric_limits<double>::max();
   for (unsigned int c = 0; c < block.n_cells; ++c)
     if (geometry_dt[block.cell_geometry[c]] < dt_element)

@@ -46,6 +46,9 @@ choose_time_step(const Model &model);
 /// Most steps a run accepts, and the count above which `--check` warns.
 constexpr double max_steps = 1e9;
 constexpr double many_steps = 1e8;
+/// Mass scaling that adds more than this fraction of the mass is warned about
+/// (`--check` and the run's log).
+constexpr double mass_scaling_warning = 0.05;
 
 /// The number of steps of @p dt to the scene's end time, counted as the run counts
 /// them. Throws InputError when @p dt is not a positive finite number, or the count

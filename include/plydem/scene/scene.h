@@ -250,6 +250,9 @@ struct TimeSpec
   double fixed_step = 0;
   double damping = 0;       ///< mass-proportional damping coefficient, 1/s
   unsigned int threads = 0; ///< 0: all cores
+  /// Selective mass scaling (doc/theory.md §3b): the time step the run should take
+  /// (0: off), and the most mass it may add, as a fraction of the model's.
+  double mass_scaling_step = 0, max_added_mass = 0.1;
 
   /// The threads a run asks for: @p option (the command line) if set, else this
   /// scene's setting, where 0 means all cores.

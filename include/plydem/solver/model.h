@@ -125,6 +125,17 @@ struct StableStep
   std::string limited_by;
 };
 
+/// What selective mass scaling added (`Time / Mass scaling step`; doc/theory.md §3b).
+struct MassScaling
+{
+  double step = 0;                   ///< the step asked for (0: off)
+  double model_mass = 0;             ///< the model's mass before scaling, kg
+  double added = 0;                  ///< total added, kg
+  std::vector<double> added_per_ply; ///< kg, model ply order
+  std::vector<double> added_mass;    ///< per node, kg (empty: off)
+  unsigned int cells = 0, nodes = 0; ///< cells made heavier; nodes that got mass
+};
+
 class Model
 {
 public:
@@ -148,6 +159,7 @@ public:
   /// The rigid impactor and the nodes it may touch (null: none in the scene).
   std::unique_ptr<ImpactorContact> impactor;
   StableStep stable_step;
+  MassScaling mass_scaling;
 
   /// The node nearest to @p point (reference configuration).
   unsigned int
@@ -195,6 +207,15 @@ private:
   build_impactor();
   void
   compute_stable_step();
+  /// Per node, the largest Gershgorin row of the interface springs (counted as in the
+  /// stable step) and of the impactor's contact springs: omega^2 = row / m.
+  std::vector<double>
+  spring_rows() const;
+  /// Adds mass where the stable step is below `Time / Mass scaling step` / safety.
+  void
+  apply_mass_scaling();
+  /// The elements' bound after mass scaling (0: the plies' own).
+  double scaled_element_step = 0;
   /// Raises @p omega2 (with what limits it) by the impactor's contact springs.
   void
   impactor_stable_step(double &omega2, std::string &limit) const;

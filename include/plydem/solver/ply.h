@@ -81,6 +81,14 @@ public:
   /// (Irons' bound), and the cell that gives it.
   double dt_element = 0;
   unsigned int dt_cell = 0;
+  /// Per cell geometry: the largest eigenvalue of M_e^-1 K_e (1/s^2).
+  std::vector<double> geometry_lambda;
+  /// The lumped masses of the nodes of cell @p c (its own share, kg).
+  const std::vector<double> &
+  cell_masses(const unsigned int c) const
+  {
+    return geometry_mass[block.cell_geometry[c]];
+  }
   unsigned int
   n_geometries() const
   {
