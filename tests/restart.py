@@ -3,7 +3,8 @@
 restarted from its last checkpoint ends with a history.csv identical byte for byte to the
 uninterrupted run, the same summary.json (wall-clock figures aside) and the same PVD
 series; SIGTERM and SIGINT write a checkpoint and an "interrupted" summary and exit
-143/130; a restart refuses a scene changed in a way that changes the model, and a
+143/130 (also with one-point cells and mass scaling, which the restart rebuilds from the
+scene); a restart refuses a scene changed in a way that changes the model, and a
 truncated, corrupted or missing checkpoint (exit 2, nothing written), and accepts a
 longer end time; an output file that cannot be written stops the run (exit 4).
 usage: restart.py PLYDEM SOURCE_DIR WORK_DIR"""
@@ -139,6 +140,28 @@ for sig, expected in ((signal.SIGTERM, 143), (signal.SIGINT, 130)):
                        capture_output=True, text=True)
     check(p.returncode == 0 and open(os.path.join(work, name, "history.csv"), "rb").read() == ref_history,
           f"{sig.name}: the restarted run ends with the uninterrupted history (exit {p.returncode})")
+
+# One-point cells with selective mass scaling: the hourglass energy and the added mass
+# come back with the model (rebuilt from the scene), the history byte for byte.
+extra = ("subsection Mesh\n  set Integration = reduced\nend\n"
+         "subsection Time\n  set Mass scaling step = 2.3e-8\n  set Maximum added mass = 10\nend\n")
+p = subprocess.run([plydem, "--quiet", scene("one_point_whole", extra)], capture_output=True, text=True)
+whole = open(os.path.join(work, "one_point_whole", "history.csv"), "rb").read()
+cut = subprocess.Popen([plydem, "--quiet", scene("one_point_cut", extra)], stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, text=True)
+while cut.poll() is None and not (rows("one_point_cut") > 0.3 * whole.count(b"\n") and
+                                  os.path.exists(os.path.join(work, "one_point_cut", "checkpoint.h5"))):
+    time.sleep(0.01)
+if cut.poll() is None:
+    cut.send_signal(signal.SIGTERM)
+cut.communicate()
+again = subprocess.run([plydem, "--quiet", "--restart", os.path.join(work, "one_point_cut")],
+                       capture_output=True, text=True)
+check(p.returncode == 0 and cut.returncode in (0, 143) and again.returncode == 0 and
+      b"hourglass" in whole.split(b"\n")[0] and
+      open(os.path.join(work, "one_point_cut", "history.csv"), "rb").read() == whole,
+      f"one-point cells with mass scaling: SIGTERM (exit {cut.returncode}) and restart give the "
+      "uninterrupted history byte for byte")
 
 # A restart with a scene that changes the model is refused and writes nothing.
 changed = scene("killed", "subsection Mesh\n  set Cells in x = 21\nend\n")
