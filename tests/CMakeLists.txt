@@ -114,3 +114,7 @@ set_tests_properties(sweep_tool PROPERTIES PROCESSORS 2)
 # Selective mass scaling on a graded beam: the step, where the mass goes, the frequency.
 add_test(NAME mass_scaling COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mass_scaling.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mass_scaling)
+# The quick start at the edges of the settings: completes within 0.5 % or stops with exit 3.
+add_test(NAME stability_extremes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stability_extremes.py
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stability_extremes)
+set_tests_properties(stability_extremes PROPERTIES PROCESSORS 2)

@@ -1,0 +1,71 @@
+"""The quick-start plate at the edges of what users set (doc/verification.md, "Stability
+at the extremes"): every run either completes with its energy balance within 0.5 % of
+the largest energy, or stops with exit 3 and a message saying what went wrong and where
+(never a "completed" with a bad balance or non-finite fields).
+
+Cases: safety factor 0.1 and 1.0; penalty stiffness 1e12 and 1e16 N/m^3 (strengths
+lowered for 1e12 so that the law is admissible); 10 and 100 times the pulse; wedges;
+one-point hexahedra (and 100 times the pulse on them); cells 100 times wider than the
+plies are thick (0.05 mm plies under 5 mm cells); plies of 0.02 mm (these two to 10 us,
+past the pulse); two threads. Degree 2 and the DCB's extremes are not in it yet.
+"""
+import json
+import os
+import sys
+
+from fracture_tools import Checks, start_included
+
+plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
+os.makedirs(work, exist_ok=True)
+check = Checks()
+scene = os.path.join(source, "prm", "quickstart.prm")
+
+
+def thin(t, cells=20):
+    """Plies of thickness t (the load patch on the new top face) and cells x cells."""
+    return (f"subsection Laminate\n set Ply thickness = {t}\nend\n"
+            # Past the pulse (0-5 us): the thin plies' step is short.
+            "subsection Time\n set End time = 10e-6\nend\n"
+            f"subsection Mesh\n set Cells in x = {cells}\n set Cells in y = {cells}\nend\n"
+            f"subsection Load 1\n set Region = x < 2e-3 + 1e-9 && y < 2e-3 + 1e-9 && z > {4 * t} - 1e-9\nend\n")
+
+
+pulse = "subsection Load 1\n set Force = 0, 0, {}\nend\n"
+one_point = "subsection Mesh\n set Integration = reduced\nend\n"
+cases = {
+    "safety 0.1": "subsection Time\n set Safety factor = 0.1\n set End time = 10e-6\nend\n",
+    "safety 1.0": "subsection Time\n set Safety factor = 1.0\nend\n",
+    "penalty 1e12": ("subsection Interfaces\n set Normal stiffness = 1e12\n set Tangential stiffness = 1e12\n"
+                     " set Normal strength = 20e6\n set Shear strength = 30e6\nend\n"),
+    "penalty 1e16": "subsection Interfaces\n set Normal stiffness = 1e16\n set Tangential stiffness = 1e16\nend\n",
+    "10 x pulse": pulse.format(-12500),
+    "100 x pulse": pulse.format(-125000),
+    "wedges": "subsection Mesh\n set Cell type = wedge\nend\n",
+    "one-point": one_point,
+    "one-point, 100 x pulse": one_point + pulse.format(-125000),
+    "aspect ratio 100": thin(0.05e-3, 5),
+    "plies of 0.02 mm": thin(0.02e-3),
+    "two threads": "subsection Time\n set Threads = 2\nend\n",
+}
+rows = []
+for name, extra in cases.items():
+    d, p = start_included(plydem, scene, work, name.replace(" ", "_").replace(",", ""),
+                          extra + "subsection Output\n set Write VTU = false\nend\n",
+                          threads=2 if name == "two threads" else 1)
+    _, err = p.communicate()
+    s = json.load(open(os.path.join(d, "summary.json"))) if os.path.exists(os.path.join(d, "summary.json")) else {}
+    balance = s.get("max_balance_error", float("nan"))
+    if p.returncode == 0:
+        ok = s.get("status") == "completed" and balance <= 0.005
+        what = f"completed, balance {100 * balance:.3g} %"
+    else:
+        # --quiet: the failure's message is the summary's.
+        msg = " ".join((s.get("message", "") or err).split())
+        ok = p.returncode == 3 and s.get("status") == "numerical_failure" and "step" in msg and " at " in msg
+        what = f"exit {p.returncode}: {msg[:150]}"
+    check(ok, f"{name}: {what}")
+    rows.append((name, p.returncode, s.get("steps"), what))
+print("| case | exit | steps | outcome |\n|---|---|---|---|")
+for r in rows:
+    print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} |")
+sys.exit(check.finish())
