@@ -18,22 +18,29 @@ deal_ii_setup_target(test_vibration)
 add_test(NAME vibration COMMAND test_vibration ${CMAKE_SOURCE_DIR}/prm/verification/ss_beam_vibration.prm)
 plydem_test(tied_plies)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# A Python test run as NAME.py PLYDEM SOURCE_DIR WORK_DIR (WORK_DIR: tests/NAME of the
+# build); PROCESSORS n for one that runs n plydem processes side by side.
+function(plydem_script_test name)
+  cmake_parse_arguments(ARG "" "PROCESSORS" "" ${ARGN})
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.py
+           $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  if(ARG_PROCESSORS)
+    set_tests_properties(${name} PROPERTIES PROCESSORS ${ARG_PROCESSORS})
+  endif()
+endfunction()
 add_test(NAME command_line COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.py $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR})
 # The quick-start scene: runs, completes, and keeps its energy balance within 1 %.
 add_test(NAME quickstart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_scene_check.py
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR}/prm/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/quickstart 0.01)
 # The quick-start plate coming apart under 4 x and 10 x pulses and other variants:
 # the energy balance within 0.5 % (about a minute on one core).
-add_test(NAME energy_under_damage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/energy_under_damage.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/energy_under_damage)
+plydem_script_test(energy_under_damage)
 plydem_test(boundary_conditions)
 plydem_test(hoffman_point)
 plydem_test(hourglass_cell)
 plydem_test(hoffman_cell)
 # The section 6.1 beam, elastic and with Hoffman plasticity (two runs in parallel).
-add_test(NAME beam_plasticity COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/beam_plasticity.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/beam_plasticity)
-set_tests_properties(beam_plasticity PROPERTIES PROCESSORS 2)
+plydem_script_test(beam_plasticity PROCESSORS 2)
 plydem_test(cohesive_law)
 plydem_test(debonding_block)
 plydem_test(interface_frame)
@@ -45,15 +52,12 @@ add_test(NAME dcb_a COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dc
 add_test(NAME dcb_b COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dcb.py B
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dcb_b)
 set_tests_properties(dcb_b PROPERTIES PROCESSORS 2)
-add_test(NAME enf COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/enf.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/enf)
-add_test(NAME mmb COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mmb.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mmb)
+plydem_script_test(enf)
+plydem_script_test(mmb)
 plydem_test(sliding_interface)
 # Checkpoint and restart through the command line: SIGKILL, SIGTERM, SIGINT, changed
 # scenes, damaged checkpoints, unwritable output.
-add_test(NAME restart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/restart.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/restart)
+plydem_script_test(restart)
 add_executable(test_rebuild rebuild.cc)
 target_link_libraries(test_rebuild plydem_lib)
 deal_ii_setup_target(test_rebuild)
@@ -69,16 +73,14 @@ add_test(NAME fuzz_scene COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(fuzz_scene PROPERTIES PROCESSORS 2)
 # Intra-ply fracture: transverse tension on two meshes, in-plane shear, fragmentation,
 # fragments pushed back together (seconds).
-add_test(NAME intra_ply_fracture COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/intra_ply_fracture.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/intra_ply_fracture)
+plydem_script_test(intra_ply_fracture)
 plydem_test(crack_insertion)
 plydem_test(crack_imminence)
 # The rigid impactor: contact geometry, momentum exchanged to round-off, crack faces as
 # contact surfaces (seconds).
 plydem_test(impactor_contact)
 # Hertz impact of a rigid sphere on an elastic block; restart mid-contact (about a minute).
-add_test(NAME impactor COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/impactor.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/impactor)
+plydem_script_test(impactor)
 # Unstructured ply meshes from Gmsh: patch test on non-matching imported plies, bad
 # meshes refused (seconds).
 add_executable(test_plane_mesh plane_mesh.cc)
@@ -86,35 +88,22 @@ target_link_libraries(test_plane_mesh plydem_lib)
 deal_ii_setup_target(test_plane_mesh)
 add_test(NAME plane_mesh COMMAND test_plane_mesh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plane_mesh)
 # The quick-start plate on unstructured meshes against structured grids (about 30 s).
-add_test(NAME unstructured_plate COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unstructured_plate.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/unstructured_plate)
+plydem_script_test(unstructured_plate)
 # The projected delamination area (seconds).
 plydem_test(impact_measures)
 # FE/DE regions: a discrete centre and a continuum rim against the all-discrete plate
 # (two runs side by side, then one with damage; about a minute).
-add_test(NAME fe_de_regions COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fe_de_regions.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fe_de_regions)
-set_tests_properties(fe_de_regions PROPERTIES PROCESSORS 2)
+plydem_script_test(fe_de_regions PROCESSORS 2)
 # The paper's section 6.2 plate, coarse and fine mesh side by side, to 12 us (about 20 s).
-add_test(NAME paper_plate_6_2 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_plate_6_2.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_plate_6_2)
-set_tests_properties(paper_plate_6_2 PROPERTIES PROCESSORS 2)
+plydem_script_test(paper_plate_6_2 PROCESSORS 2)
 # The paper's section 6.1 beam with fracture on a coarser mesh, to just past its first
 # crack (about 30 s).
-add_test(NAME paper_beam_6_1 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_beam_6_1.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_beam_6_1)
+plydem_script_test(paper_beam_6_1)
 # The paper's section 6.3 plate (32 000 wedges, delamination and fracture) to 5 us (about 40 s).
-add_test(NAME paper_plate_6_3 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/paper_plate_6_3.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_plate_6_3)
-set_tests_properties(paper_plate_6_3 PROPERTIES PROCESSORS 2)
+plydem_script_test(paper_plate_6_3 PROCESSORS 2)
 # The sweep tool (scripts/sweep.py) on the beam: table, errors, Pareto front, failures.
-add_test(NAME sweep_tool COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_tool.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_tool)
-set_tests_properties(sweep_tool PROPERTIES PROCESSORS 2)
+plydem_script_test(sweep_tool PROCESSORS 2)
 # Selective mass scaling on a graded beam: the step, where the mass goes, the frequency.
-add_test(NAME mass_scaling COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mass_scaling.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mass_scaling)
+plydem_script_test(mass_scaling)
 # The quick start at the edges of the settings: completes within 0.5 % or stops with exit 3.
-add_test(NAME stability_extremes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stability_extremes.py
-         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stability_extremes)
-set_tests_properties(stability_extremes PROPERTIES PROCESSORS 2)
+plydem_script_test(stability_extremes PROCESSORS 2)

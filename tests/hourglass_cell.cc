@@ -78,7 +78,7 @@ void
 linear_fields()
 {
   const auto X = box(2e-3, 1e-3, 0.5e-3, 1.0);
-  const HourglassCell h = hourglass_cell(X.data(), isotropic(70e9, 0.3).data());
+  const HourglassCell h = hourglass_cell(X.data(), isotropic(70e9, 0.3).data()).hourglass;
   // A rigid rotation (finite: 0.3 rad about an oblique axis) plus a translation, and a
   // general affine field.
   const Eigen::Matrix3d R =
@@ -108,7 +108,7 @@ void
 patterns()
 {
   const auto X = box(2e-3, 1e-3, 0.5e-3);
-  const HourglassCell h = hourglass_cell(X.data(), isotropic(70e9, 0.3).data());
+  const HourglassCell h = hourglass_cell(X.data(), isotropic(70e9, 0.3).data()).hourglass;
   double worst = 0;
   for (unsigned int alpha = 0; alpha < n_hourglass_modes; ++alpha)
     for (unsigned int beta = 0; beta < n_hourglass_modes; ++beta)
@@ -186,7 +186,7 @@ pure_bending()
   const double a = 2e-3, b = 1e-3, c = 0.5e-3, E = 70e9, kappa = 1;
   const auto X = box(a, b, c);
   const auto C = isotropic(E, 0);
-  const HourglassCell h = hourglass_cell(X.data(), C.data());
+  const HourglassCell h = hourglass_cell(X.data(), C.data()).hourglass;
   // u_x = kappa (x - a/2) (z - c/2): pure bending about y; with nu = 0 the exact field
   // adds u_z = -kappa (x - a/2)^2 / 2, which the incompatible modes hold.
   std::array<double, 24> u{};

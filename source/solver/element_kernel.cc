@@ -337,7 +337,6 @@ forces_one_point(const ElementBlock &b,
     const std::size_t geo = b.cell_geometry[c];
     const double *__restrict G = &b.gradients[geo * 24];
     const HourglassCell &hg = b.hourglass[geo];
-
     double ue[8][3];
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i)

@@ -91,7 +91,7 @@ add_strain_rows(Matrix &B, const unsigned int col, const unsigned int i, const E
 }
 } // namespace
 
-HourglassCell
+OnePointCell
 hourglass_cell(const double *X, const double *C_voigt)
 {
   Voigt C;
@@ -123,7 +123,12 @@ hourglass_cell(const double *X, const double *C_voigt)
     volume += det;
   }
   b /= volume;
-  HourglassCell h;
+  OnePointCell cell;
+  cell.volume = volume;
+  for (unsigned int a = 0; a < 8; ++a)
+    for (unsigned int j = 0; j < 3; ++j)
+      cell.gradient[3 * a + j] = b(a, j);
+  HourglassCell &h = cell.hourglass;
   for (unsigned int alpha = 0; alpha < n_hourglass_modes; ++alpha)
   {
     Eigen::Vector3d hx = Eigen::Vector3d::Zero(); // h . X_j
@@ -178,7 +183,7 @@ hourglass_cell(const double *X, const double *C_voigt)
   for (unsigned int r = 0; r < 12; ++r)
     for (unsigned int c = 0; c < 12; ++c)
       h.K[12 * r + c] = 0.5 * (Khg(r, c) + Khg(c, r));
-  return h;
+  return cell;
 }
 
 std::array<double, 576>

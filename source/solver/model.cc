@@ -628,6 +628,11 @@ Model::build_impactor()
 
 namespace
 {
+/// The impactor's contact springs switch on and off like a debonding interface's and
+/// count with omega dt <= 1: four times their stiffness in the bound
+/// (Model::impactor_stable_step).
+constexpr double contact_on_off = 4;
+
 /// Adds to @p row, per node, the Gershgorin row of interface @p mi's springs: a
 /// debonding interface switches its contact penalty on and off, and central differences
 /// keep the energy only if that oscillation is resolved, so its springs count with
@@ -724,12 +729,11 @@ Model::impactor_stable_step(double &omega2, std::string &limit) const
   // a debonding interface the contact switches on and off and counts with omega dt <= 1:
   // with omega dt <= 2 the nodes at the rim of the contact chatter and pump energy (the
   // Hertz test at alpha = 10 blew up at step 745; doc/verification.md).
-  constexpr double on_off = 4;
   double all = 0;
   for (std::size_t k = 0; k < impactor->nodes.size(); ++k)
   {
     const unsigned int n = impactor->nodes[k];
-    const double w2 = on_off * impactor->stiffness[k] / mass[n];
+    const double w2 = contact_on_off * impactor->stiffness[k] / mass[n];
     if (w2 > omega2)
     {
       omega2 = w2;
@@ -738,7 +742,7 @@ Model::impactor_stable_step(double &omega2, std::string &limit) const
     if (in_footprint(impactor->spec, &X[3 * n], 0))
       all += impactor->stiffness[k];
   }
-  const double w2 = on_off * all / impactor->spec.mass;
+  const double w2 = contact_on_off * all / impactor->spec.mass;
   if (w2 > omega2)
   {
     omega2 = w2;
@@ -823,7 +827,7 @@ Model::spring_rows() const
   if (impactor)
     for (std::size_t k = 0; k < impactor->nodes.size(); ++k)
       largest[impactor->nodes[k]] =
-          std::max(largest[impactor->nodes[k]], 4 * impactor->stiffness[k]);
+          std::max(largest[impactor->nodes[k]], contact_on_off * impactor->stiffness[k]);
   return largest;
 }
 
@@ -856,8 +860,9 @@ Model::apply_mass_scaling()
         continue;
       ++ms.cells;
       const std::vector<double> &me = ply->cell_masses(c);
-      for (unsigned int a = 0; a < me.size(); ++a)
-        ms.added_mass[ply->block.cell_nodes[c * me.size() + a]] += (lambda / e_target - 1) * me[a];
+      const unsigned int npc = ply->block.nodes_per_cell;
+      for (unsigned int a = 0; a < npc; ++a)
+        ms.added_mass[ply->block.cell_nodes[c * npc + a]] += (lambda / e_target - 1) * me[a];
     }
   // Nodes whose springs are still too fast for their (heavier) mass.
   const std::vector<double> rows = spring_rows();
@@ -877,7 +882,7 @@ Model::apply_mass_scaling()
     }
   if (ms.added <= t.max_added_mass * ms.model_mass)
   {
-    scaled_element_step = 2 / std::sqrt(std::min(we2, e_target));
+    scaled_element_step = 2 / std::sqrt(e_target);
     compute_stable_step();
     return;
   }

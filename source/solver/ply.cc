@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <mutex>
 #include <unordered_map>
 
@@ -215,15 +216,14 @@ private:
 
 namespace
 {
-/// The hourglass control of the cells of one ply, computed once per cell shape (the
-/// vertices relative to the first, equal to 1e-12 of the cell's size) and material layer:
-/// a uniform or graded grid has a few shapes.
-class HourglassMemo
+/// The one-point cells of one ply, computed once per cell shape (the vertices relative
+/// to the first, equal to 1e-12 of the cell's size) and material layer: a uniform or
+/// graded grid has a few shapes.
+class OnePointMemo
 {
 public:
-  template <class PlyType>
-  HourglassCell
-  hourglass(const PlyType &ply, const unsigned int c, const unsigned int layer)
+  const OnePointCell &
+  cell(const Ply &ply, const unsigned int c, const unsigned int layer)
   {
     std::array<double, 24> shape;
     double size = 0;
@@ -241,11 +241,11 @@ public:
       for (unsigned int i = 0; i < 24 && same; ++i)
         same = std::abs(k.shape[i] - shape[i]) <= 1e-12 * size;
       if (same)
-        return k.hg;
+        return k.cell;
     }
     known.emplace(h, entries.size());
-    entries.push_back({shape, layer, ply.hourglass_of(c, layer)});
-    return entries.back().hg;
+    entries.push_back({shape, layer, ply.one_point_cell(c, layer)});
+    return entries.back().cell;
   }
 
 private:
@@ -253,9 +253,9 @@ private:
   {
     std::array<double, 24> shape;
     unsigned int layer;
-    HourglassCell hg;
+    OnePointCell cell;
   };
-  std::vector<Entry> entries;
+  std::deque<Entry> entries; // references to entries stay valid as it grows
   std::unordered_multimap<std::size_t, std::size_t> known;
 };
 } // namespace
@@ -384,7 +384,7 @@ Ply::build_cell_tables()
   std::vector<types::global_dof_index> dofs(impl->fe->n_dofs_per_cell());
   std::vector<double> table(npc * 3 * nq), me(npc), weights(nq);
   GeometryIndex geometries(block, geometry_mass, geometry_layer);
-  HourglassMemo shapes;
+  OnePointMemo shapes;
   for (const auto &cell : impl->dof_handler.active_cell_iterators())
   {
     const unsigned int c = cell->active_cell_index();
@@ -409,22 +409,16 @@ Ply::build_cell_tables()
       Assert(me[a] > 0, ExcInternalError());
       mass[local_node(c, a)] += me[a];
     }
-    fv.reinit(cell);
-    HourglassCell hg;
-    if (reduced)
+    const OnePointCell *one = reduced ? &shapes.cell(*this, c, layer) : nullptr;
+    if (one)
     {
       // The one point: the cell's volume and its uniform gradient (1/V) int grad N dV.
-      weights.assign(1, 0);
-      std::fill(table.begin(), table.end(), 0.0);
-      for (unsigned int q = 0; q < fv.n_quadrature_points; ++q)
-        weights[0] += fv.JxW(q);
-      for (unsigned int q = 0; q < fv.n_quadrature_points; ++q)
-        for (unsigned int a = 0; a < npc; ++a)
-          for (unsigned int j = 0; j < 3; ++j)
-            table[a * 3 + j] += fv.shape_grad(a, q)[j] * fv.JxW(q) / weights[0];
-      hg = shapes.hourglass(*this, c, layer);
+      weights.assign(1, one->volume);
+      table.assign(one->gradient.begin(), one->gradient.end());
     }
     else
+    {
+      fv.reinit(cell);
       for (unsigned int q = 0; q < nq; ++q)
       {
         weights[q] = fv.JxW(q);
@@ -432,15 +426,16 @@ Ply::build_cell_tables()
           for (unsigned int j = 0; j < 3; ++j)
             table[(a * 3 + j) * nq + q] = fv.shape_grad(a, q)[j];
       }
+    }
     block.cell_geometry[c] =
-        geometries.find_or_add(table, weights, me, layer, reduced ? &hg : nullptr);
+        geometries.find_or_add(table, weights, me, layer, one ? &one->hourglass : nullptr);
   }
   if (reduced)
     block.set_hourglass_pattern();
 }
 
-HourglassCell
-Ply::hourglass_of(const unsigned int c, const unsigned int layer) const
+OnePointCell
+Ply::one_point_cell(const unsigned int c, const unsigned int layer) const
 {
   double Xv[24];
   for (unsigned int a = 0; a < 8; ++a)

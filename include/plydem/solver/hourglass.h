@@ -35,14 +35,24 @@ struct HourglassCell
   std::array<double, 144> K;
 };
 
+/// What the kernel needs of one one-point cell: its uniform gradient, its volume and
+/// its hourglass control.
+struct OnePointCell
+{
+  /// gradient[3 a + j] = (1/V) int dN_a/dX_j dV.
+  std::array<double, 24> gradient;
+  double volume;
+  HourglassCell hourglass;
+};
+
 /**
- * The hourglass vectors and stiffness of the trilinear hexahedron with vertices @p X
- * (3 per vertex, deal.II's lexicographic order: x fastest, then y, then z) and the
- * laminate-frame stiffness @p C (Voigt 11 22 33 23 13 12, engineering shear, 36
- * entries). Throws std::runtime_error for a cell whose Jacobian is not positive at a
- * Gauss point (inverted or degenerate).
+ * The uniform gradient, volume, hourglass vectors and hourglass stiffness of the
+ * trilinear hexahedron with vertices @p X (3 per vertex, deal.II's lexicographic order:
+ * x fastest, then y, then z) and the laminate-frame stiffness @p C (Voigt 11 22 33 23 13
+ * 12, engineering shear, 36 entries). Throws std::runtime_error for a cell whose
+ * Jacobian is not positive at a Gauss point (inverted or degenerate).
  */
-HourglassCell
+OnePointCell
 hourglass_cell(const double *X, const double *C);
 
 /// The 24 x 24 stiffness Gamma K_hg Gamma^T of the hourglass control on the nodal dofs

@@ -111,10 +111,11 @@ public:
   PlasticState
   initial_plastic_state() const;
 
-  /// The hourglass control of one-point cell @p cell of material layer @p layer (its
-  /// nodes' X set); an inverted or degenerate cell is an input error.
-  HourglassCell
-  hourglass_of(unsigned int cell, unsigned int layer) const;
+  /// One-point cell @p cell of material layer @p layer (its nodes' X set): uniform
+  /// gradient, volume, hourglass control; an inverted or degenerate cell is an input
+  /// error.
+  OnePointCell
+  one_point_cell(unsigned int cell, unsigned int layer) const;
 
 private:
   struct Impl;
