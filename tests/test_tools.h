@@ -56,11 +56,12 @@ finish()
   return failures ? 1 : 0;
 }
 
+template <typename... Args>
 inline std::string
-fmt(const char *format, double a)
+fmt(const char *format, const Args... args)
 {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a);
+  char buf[512];
+  std::snprintf(buf, sizeof buf, format, args...);
   return buf;
 }
 

@@ -3,6 +3,8 @@
 // undamped run of 10^4 steps.
 #include "test_tools.h"
 
+#include <plydem/solver/lowest_mode.h>
+
 #include <vector>
 
 using namespace plydem;
@@ -29,6 +31,7 @@ struct Result
 {
   double omega, max_balance, max_hourglass_ratio;
   unsigned int steps;
+  LowestMode lanczos; ///< the same model's lowest frequency, before the run
 };
 
 /// Runs @p steps steps (0: 2.2 periods of @p omega_guess) and measures the period
@@ -62,6 +65,7 @@ run(const std::string &overrides, double omega_guess, unsigned int steps)
                 : 0;
   r.max_balance = max_abs_balance / state.energies.largest;
   r.max_hourglass_ratio = state.energies.max_hourglass_ratio;
+  r.lanczos = lowest_mode(model, 6000, 1);
   return r;
 }
 } // namespace
@@ -90,6 +94,12 @@ main(int argc, char **argv)
                          omega, 0);
     check_relative("degree 2, " + cx + " x " + cz + " cells: first frequency (Hz)",
                    r.omega / (2 * M_PI), omega / (2 * M_PI), 0.02);
+    // The advisor's estimate before the run (solver/lowest_mode.h) is the discrete
+    // model's own lowest frequency: the run's period, to the 1 % it claims.
+    check(r.lanczos.converged, "degree 2, " + cx + " cells: Lanczos converged in " +
+                                   std::to_string(r.lanczos.iterations) + " iterations");
+    check_relative("degree 2, " + cx + " cells: Lanczos lowest frequency / the run's (Hz)",
+                   r.lanczos.frequency, r.omega / (2 * M_PI), 0.01);
   }
   // Degree 1 with full integration locks in bending: its frequency lies above the
   // analytic one and falls towards it as the mesh is refined.
@@ -105,6 +115,8 @@ main(int argc, char **argv)
                 r.omega / (2 * M_PI), 100 * error);
     check(error > 0 && r.omega < previous,
           std::string("degree 1, ") + cx + " cells: stiffer than the beam, converging from above");
+    check_relative(std::string("degree 1, ") + cx + " cells: Lanczos lowest frequency / the run's (Hz)",
+                   r.lanczos.frequency, r.omega / (2 * M_PI), 0.01);
     previous = r.omega;
   }
 
@@ -129,6 +141,8 @@ main(int argc, char **argv)
     if (std::string(cz) == "4")
       check_relative(what + "first frequency / the converged degree-2 beam's", r.omega / fine.omega,
                      1.0, 0.01);
+    check_relative(what + "Lanczos lowest frequency / the run's (Hz)", r.lanczos.frequency,
+                   r.omega / (2 * M_PI), 0.01);
     const double n = std::stod(cz);
     check(r.max_hourglass_ratio > 0.9 / (n * n) && r.max_hourglass_ratio < 1.2 / (n * n),
           what + fmt("largest hourglass / strain energy %.4f, about 1/n^2 of the bending", r.max_hourglass_ratio));

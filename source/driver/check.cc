@@ -1,3 +1,4 @@
+#include <plydem/driver/advisor.h>
 #include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
 #include <plydem/scene/parameters.h>
@@ -282,6 +283,7 @@ check_scene(const Scene &scene, std::ostream &out)
       << (scene.time.automatic_step ? "automatic" : "fixed") << ")\n"
       << "  steps            " << n_steps << " to " << scene.time.end_time << " s\n";
   report_mass_scaling(model, out);
+  report_loading_rate(scene, model, out);
   // A frame a step (or more often) is asked for where a frame every few hundred steps
   // shows the motion: say what it costs.
   if (scene.output.write_vtu && scene.output.vtu_interval > 0 && scene.output.vtu_interval < dt)

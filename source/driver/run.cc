@@ -8,6 +8,7 @@
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -433,6 +434,16 @@ Run::finish(const int code, const std::string &status, const std::string &messag
         << format_number(100 * state.energies.balance_fraction()) << " % (max "
         << format_number(100 * facts.max_balance_fraction) << " %); output in " << out.directory
         << "/" << std::endl;
+  // A driven test (displacement or velocity constraints) meant as quasi-static whose
+  // fracture was not: its loads carry inertia (doc/theory.md §9).
+  const bool driven = std::any_of(model->constraints.begin(), model->constraints.end(),
+                                  [](const Constraint &c) { return c.kind != Constraint::Kind::zero && c.value != 0; });
+  if (driven && state.energies.max_kinetic_ratio_damage > quasi_static_kinetic_ratio)
+    log << "plydem: WARNING: not quasi-static while damage grew: kinetic energy reached "
+        << format_number(100 * state.energies.max_kinetic_ratio_damage) << " % of the stored energy (limit "
+        << format_number(100 * quasi_static_kinetic_ratio)
+        << " %); a slower loading, or a finer cohesive zone (cracks that jump ahead ring), lowers it"
+        << std::endl;
   if (facts.balance_warning)
     log << "plydem: WARNING: energy balance error "
         << format_number(100 * facts.max_balance_fraction) << " % exceeds "

@@ -173,12 +173,13 @@ energies_of(const Energies &e)
   return {e.kinetic, e.strain,          e.interface, e.external_work, e.reaction_work, e.damping,
           e.initial_kinetic, e.plastic, e.fracture,  e.friction,      e.largest,
           e.crack_fracture, e.crack_insertion, e.impactor_kinetic, e.contact,
-          e.hourglass, e.max_hourglass_ratio};
+          e.hourglass, e.max_hourglass_ratio, e.max_kinetic_ratio_damage};
 }
 
 /// Energies of a checkpoint; one written before one-point cells existed has 15 (no
-/// hourglass energy, which is then zero).
-constexpr std::size_t n_energies = 17, n_energies_before_hourglass = 15;
+/// hourglass energy, which is then zero), one before the kinetic ratio of damage 17.
+constexpr std::size_t n_energies = 18, n_energies_before_kinetic_ratio = 17,
+                      n_energies_before_hourglass = 15;
 
 Energies
 energies_from(const std::vector<double> &v)
@@ -187,7 +188,7 @@ energies_from(const std::vector<double> &v)
   double *f[] = {&e.kinetic, &e.strain,          &e.interface, &e.external_work, &e.reaction_work,
                  &e.damping, &e.initial_kinetic, &e.plastic,   &e.fracture,      &e.friction,
                  &e.largest, &e.crack_fracture, &e.crack_insertion, &e.impactor_kinetic,
-                 &e.contact, &e.hourglass, &e.max_hourglass_ratio};
+                 &e.contact, &e.hourglass, &e.max_hourglass_ratio, &e.max_kinetic_ratio_damage};
   for (std::size_t i = 0; i < n_energies && i < v.size(); ++i)
     *f[i] = v[i];
   return e;
@@ -553,7 +554,8 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   s.u = file.get<double>("/state/u");
   s.v = file.get<double>("/state/v");
   const auto e = file.get<double>("/state/energies");
-  if (e.size() != n_energies && e.size() != n_energies_before_hourglass)
+  if (e.size() != n_energies && e.size() != n_energies_before_kinetic_ratio &&
+      e.size() != n_energies_before_hourglass)
     file.fail("bad energies in");
   s.energies = energies_from(e);
   const auto im = file.get<double>("/state/impactor");

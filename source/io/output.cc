@@ -811,6 +811,11 @@ write_summary(const std::string &path,
     out << "  \"hourglass\": {\"energy\": " << num(e.hourglass)
         << ", \"fraction_of_strain\": " << num(e.strain > 0 ? e.hourglass / e.strain : 0.0)
         << ", \"max_fraction_of_strain\": " << num(e.max_hourglass_ratio) << "},\n";
+  if (has_delamination(model) || model.scene.fracture.any())
+    out << "  \"damage_dynamics\": {\"max_kinetic_ratio_while_damage_grew\": "
+        << num(e.max_kinetic_ratio_damage) << ", \"limit\": " << num(quasi_static_kinetic_ratio)
+        << ", \"quasi_static\": "
+        << (e.max_kinetic_ratio_damage <= quasi_static_kinetic_ratio ? "true" : "false") << "},\n";
   if (has_delamination(model))
     out << "  \"projected_delamination_area\": " << num(projected_delamination_area(model, s))
         << ",\n";

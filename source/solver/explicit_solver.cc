@@ -461,6 +461,9 @@ ExplicitSolver::record_energies(State &state,
     e.max_hourglass_ratio = std::max(e.max_hourglass_ratio, f.hourglass / f.strain);
   e.interface = f.interface;
   e.contact = f.contact.energy;
+  const double stored = f.strain + f.interface;
+  if (f.fracture + f.crack_fracture > 0 && stored > 0 && stored >= 0.01 * e.largest)
+    e.max_kinetic_ratio_damage = std::max(e.max_kinetic_ratio_damage, ke / stored);
   const double input = e.input();
   e.largest = std::max({e.largest, std::abs(ke) + std::abs(e.impactor_kinetic),
                         f.strain + f.interface + e.contact, input});

@@ -24,6 +24,11 @@
 namespace plydem
 {
 /// The energy records of a run (J).
+/// Energies::max_kinetic_ratio_damage above this: the summary and the log call the
+/// fracture not quasi-static (the convergence study's DCB and ENF: beyond it the growth
+/// branch leaves LEFM by more than a few per cent; doc/performance.md).
+constexpr double quasi_static_kinetic_ratio = 0.03;
+
 struct Energies
 {
   double kinetic = 0, strain = 0, interface = 0;
@@ -45,6 +50,10 @@ struct Energies
   /// and the largest ratio hourglass / strain so far (counted while the strain energy
   /// is at least 1 % of the largest energy).
   double hourglass = 0, max_hourglass_ratio = 0;
+  /// Largest kinetic / (strain + interface) energy over the steps in which damage grew
+  /// (an interface or crack released energy), counted while the stored energy is at
+  /// least 1 % of the largest: how quasi-static the fracture was (doc/theory.md §9).
+  double max_kinetic_ratio_damage = 0;
   /// Stored + dissipated - input energy.
   double
   balance() const

@@ -1,0 +1,320 @@
+#!/usr/bin/env python3
+"""Convergence study of the delamination benchmarks: how the cohesive zone's resolution,
+the element degree, the interface quadrature, the penalty stiffness and the loading rate
+move the double cantilever beam's peak load and growth branch away from corrected beam
+theory and LEFM, for three carbon/epoxy and carbon/PEEK materials, and the ENF.
+
+Cases (doc/benchmarks.md, doc/performance.md "Convergence of the delamination benchmarks"):
+- DCB-A: T300/977-2, Alfano & Crisfield (2001), G_Ic 280 J/m^2, published strength 57 MPa;
+- DCB-B: AS4/PEEK, Camanho et al. (2003), G_Ic 969 J/m^2, published strength 80 MPa;
+- DCB-C: a carbon/epoxy with E11 139.4 GPa, E22 = E33 10.16 GPa, G12 = G13 4.6 GPa,
+  G23 3.54 GPa, nu12 0.30, nu23 0.436, arms of 1.5 mm, b 25 mm, length 150 mm, a0 30 mm,
+  G_Ic 170 J/m^2 (no published strength: Turon's rule sets it);
+- ENF: prm/verification/enf.prm (AS4/PEEK, mode II).
+Each run's strength is set from the zone-to-cell ratio R = l_cz / h with
+l_cz = E22 G_c / tau0^2 (Turon et al. 2007, M = 1) and h the cell length along the crack.
+
+Output per run: the peak (tests/fracture_tools.py onset_peak: running median before the
+crack first grows) against corrected
+beam theory, the growth branch's least-squares amplitude against LEFM, the ringing
+(half the range of P / P_LEFM on the branch), the largest kinetic/strain ratio while the
+crack grows, the energy released per new crack area against G_c, steps and wall time.
+usage: bench/convergence_study.py [--plydem build/plydem] [--jobs 2] [--only SUBSTRING]
+                                  [--out DIR]   (about an hour on two cores)
+Writes DIR/convergence.csv and DIR/convergence.md (default bench/results/)."""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(top, "tests"))
+from fracture_tools import onset_peak, williams_chi  # noqa: E402
+
+# Beam data: SI. mat: the scene's material lines; E33 for the penalty's alpha.
+MATERIALS = {
+    "A": dict(E11=135.3e9, E22=9.0e9, E33=9.0e9, G13=5.2e9, b=0.020, h=1.5e-3, a0=0.030, L=0.100,
+              G=280.0, G2=560.0, tau_pub=57e6, law="mi-crisfield", mat=" set Material = T300/977-2\n"),
+    "B": dict(E11=122.7e9, E22=10.1e9, E33=10.1e9, G13=5.5e9, b=0.0254, h=1.56e-3, a0=0.0329, L=0.102,
+              G=969.0, G2=1719.0, tau_pub=80e6, law="mi-crisfield", mat=" set Material = AS4/PEEK\n"),
+    "C": dict(E11=139.4e9, E22=10.16e9, E33=10.16e9, G13=4.6e9, b=0.025, h=1.5e-3, a0=0.030, L=0.150,
+              G=170.0, G2=340.0, tau_pub=None, law="mi-crisfield", mat=" set Material = C\n"),
+}
+USER_C = """subsection User material
+ set Name = C
+ set E1 = 139.4e9
+ set E2 = 10.16e9
+ set E3 = 10.16e9
+ set G12 = 4.6e9
+ set G13 = 4.6e9
+ set G23 = 3.54e9
+ set nu12 = 0.30
+ set nu13 = 0.30
+ set nu23 = 0.436
+ set Density = 1600
+end
+"""
+
+
+def beam(m):
+    """Corrected beam theory of the DCB (doc/benchmarks.md): per-arm EI, a + chi h, the
+    peak and its opening, LEFM's amplitude c of P = c / sqrt(delta)."""
+    EI = m["E11"] * m["b"] * m["h"] ** 3 / 12
+    a = m["a0"] + williams_chi(m["E11"], m["E22"], m["G13"]) * m["h"]
+    P = math.sqrt(m["b"] * m["G"] * EI) / a
+    return dict(EI=EI, a=a, P=P, delta=2 * P * a**3 / (3 * EI),
+                c=math.sqrt((2 / 3) * (m["b"] * m["G"]) ** 1.5 * math.sqrt(EI)))
+
+
+def dcb_scene(case, h_cell, R, degree=2, quadrature="nodal", integration="full", alpha=None,
+              K=1e14, v=0.65):
+    """A DCB of material @p case: cells of length @p h_cell, strength from R; opened at
+    @p v per arm after a smooth start of 0.5 ms, to 2.2 x the beam-theory peak opening."""
+    m = MATERIALS[case]
+    tau = math.sqrt(m["E22"] * m["G"] / (R * h_cell))
+    if alpha is not None:
+        K = alpha * m["E33"] / m["h"]
+    bt = beam(m)
+    t0 = 5e-4
+    end = (1.1 * bt["delta"] + 1.5e-3) / v + t0 / 2
+    h = m["h"]
+    cells = round(m["L"] / h_cell)
+    fn = f"expr(t < {t0:g} ? t * t / {2 * t0:g} : t - {t0 / 2:g})"
+    text = (USER_C if case == "C" else "") + f"""subsection Laminate
+ set Length x = {m['L']:g}
+ set Length y = {m['b']:g}
+ set Layup = 0/0
+ set Ply thickness = {h:g}
+{m['mat']}end
+subsection Mesh
+ set Polynomial degree = {degree}
+ set Integration = {integration}
+ set Cells in x = {cells}
+ set Cells in y = 1
+end
+subsection Interfaces
+ set Law = {m['law']}
+ set Normal strength = {tau:g}
+ set Shear strength = {tau:g}
+ set Mode I fracture energy = {m['G']:g}
+ set Mode II fracture energy = {m['G2']:g}
+ set Normal stiffness = {K:g}
+ set Tangential stiffness = {K:g}
+ set Quadrature = {quadrature}
+ set Initial crack = x < {m['a0']:g}
+end
+subsection Boundary condition 1
+ set Type = fixed
+ set Region = x > {m['L']:g} - 1e-9
+end
+subsection Boundary condition 2
+ set Type = fixed
+ set Region = 1
+ set Components = y
+end
+subsection Boundary condition 3
+ set Type = displacement
+ set Region = x < 1e-9 && abs(z - {1.5 * h:g}) < 1e-9
+ set Components = z
+ set Value = 0, 0, {v:g}
+ set Time function = {fn}
+end
+subsection Boundary condition 4
+ set Type = displacement
+ set Region = x < 1e-9 && abs(z - {0.5 * h:g}) < 1e-9
+ set Components = z
+ set Value = 0, 0, {-v:g}
+ set Time function = {fn}
+end
+subsection Time
+ set End time = {end:g}
+ set Threads = 1
+end
+subsection Output
+ set Write VTU = false
+ set History interval = 2e-6
+ set Probes = top: 0, 0, {1.5 * h:g}; bottom: 0, 0, {0.5 * h:g}
+end
+"""
+    label = f"DCB-{case} h={1e3 * h_cell:g}mm R={R:g} p{degree}{'r' if integration == 'reduced' else ''} " \
+            f"{quadrature} K={K:.2g} v={v:g}"
+    info = dict(case=f"DCB-{case}", cell_mm=1e3 * h_cell, R=R, degree=degree, integration=integration,
+                quadrature=quadrature, tau_MPa=tau / 1e6, K=K, alpha=K * h / m["E33"], v=v,
+                zone_mm=1e3 * R * h_cell)
+    return label, text, info
+
+
+def growth_measures(rows, grow, load, target, m, G):
+    """On the growth rows @p grow: the least-squares amplitude of @p load against
+    @p target (the LEFM load of each row), the ringing (RMS of load / target - 1), the
+    largest kinetic/strain ratio, the energy per new crack area against @p G."""
+    if len(grow) < 10:
+        return {}
+    fit = sum(load[i] * target[i] for i in grow) / sum(target[i] ** 2 for i in grow)
+    rms = math.sqrt(sum((load[i] / target[i] - 1) ** 2 for i in grow) / len(grow))
+    i0, i1 = grow[0], grow[-1]
+    dA = rows[i1]["interface1_debonded_area"] - rows[i0]["interface1_debonded_area"]
+    dG = rows[i1]["interface1_fracture_energy"] - rows[i0]["interface1_fracture_energy"]
+    return dict(growth_err=fit - 1, ringing=rms,
+                kinetic=max(rows[i]["kinetic"] / max(rows[i]["strain"], 1e-30) for i in grow),
+                G_err=(dG / dA) / G - 1 if dA > 0 else float("nan"))
+
+
+def dcb_measures(rows, case):
+    """Peak (fracture_tools.onset_peak) against corrected beam theory; on the growth
+    branch (1 mm of opening beyond the peak to the end) the load against LEFM."""
+    m = MATERIALS[case[-1]]
+    bt = beam(m)
+    time_ = [r["time"] for r in rows]
+    delta = [r["top_uz"] - r["bottom_uz"] for r in rows]
+    load = [r["bc3_reaction_z"] for r in rows]
+    crack = [r["interface1_debonded_area"] / m["b"] for r in rows]
+    peak, at = onset_peak(time_, load, crack)
+    grow = [i for i, d in enumerate(delta) if d > delta[at] + 1e-3 and i < len(rows) - 10]
+    target = [bt["c"] / math.sqrt(max(d, 1e-12)) for d in delta]
+    return dict(peak_N=peak, peak_err=peak / bt["P"] - 1, **growth_measures(rows, grow, load, target, m, m["G"]))
+
+
+ENF = dict(E11=122.7e9, E22=10.1e9, G13=5.5e9, b=0.0254, h=1.56e-3, L=0.05, a0=0.04, G=1719.0)
+
+
+def enf_load(a):
+    """ENF growth load at crack length @p a, with Wang & Williams' tip correction
+    (tests/enf.py)."""
+    m = ENF
+    ae = a + 0.42 * williams_chi(m["E11"], m["E22"], m["G13"]) * m["h"]
+    return math.sqrt(16 * m["b"] ** 2 * m["h"] ** 3 * m["E11"] * m["G"]) / (3 * ae)
+
+
+def enf_scene(h_cell, R, degree=2, quadrature="nodal"):
+    """prm/verification/enf.prm with cells of @p h_cell and the mode II zone
+    E22 G_IIc / S^2 = R h_cell (the normal strength kept at 0.8 S, as the scene's)."""
+    tau = math.sqrt(ENF["E22"] * ENF["G"] / (R * h_cell))
+    text = open(os.path.join(top, "prm", "verification", "enf.prm")).read() + f"""subsection Mesh
+ set Polynomial degree = {degree}
+ set Cells in x = {round(0.1 / h_cell)}
+end
+subsection Interfaces
+ set Normal strength = {0.8 * tau:g}
+ set Shear strength = {tau:g}
+ set Quadrature = {quadrature}
+end
+subsection Time
+ set Threads = 1
+end
+subsection Output
+ set Write VTU = false
+end
+"""
+    label = f"ENF h={1e3 * h_cell:g}mm R={R:g} p{degree} {quadrature}"
+    info = dict(case="ENF", cell_mm=1e3 * h_cell, R=R, degree=degree, integration="full", quadrature=quadrature,
+                tau_MPa=tau / 1e6, K=1e14, alpha=1e14 * ENF["h"] / ENF["E22"], v=None, zone_mm=1e3 * R * h_cell)
+    return label, text, info
+
+
+def enf_measures(rows):
+    """Peak against the growth load at a0; growth (crack from a0 + 1 mm to two arm
+    thicknesses short of midspan) against the growth load at the current crack."""
+    m = ENF
+    time_ = [r["time"] for r in rows]
+    load = [-r["bc3_reaction_z"] for r in rows]
+    crack = [r["interface1_debonded_area"] / m["b"] for r in rows]
+    peak, _ = onset_peak(time_, load, crack)
+    grow = [i for i, c in enumerate(crack) if m["a0"] + 1e-3 < c < m["L"] - 2 * m["h"]]
+    target = [enf_load(c) for c in crack]
+    return dict(peak_N=peak, peak_err=peak / enf_load(m["a0"]) - 1,
+                **growth_measures(rows, grow, load, target, m, m["G"]))
+
+
+def grid():
+    """The runs: (label, scene text, info)."""
+    runs = []
+    for case in "ABC":
+        for R in (1, 1.7, 3, 5, 8):
+            runs.append(dcb_scene(case, 1e-3, R))
+        for R in (1, 1.7, 3):
+            runs.append(dcb_scene(case, 1e-3, R, quadrature="gauss"))
+        runs.append(dcb_scene(case, 0.5e-3, 1.7, degree=1))
+        runs.append(dcb_scene(case, 0.5e-3, 1.7, degree=1, integration="reduced"))
+        runs.append(dcb_scene(case, 0.5e-3, 3.4))
+        runs.append(dcb_scene(case, 2e-3, 1.7))
+    for R in (1, 1.7, 3):
+        runs.append(enf_scene(1e-3, R))
+    runs.append(enf_scene(1e-3, 1.7, quadrature="gauss"))
+    # Penalty and loading rate, on the issue's material at Turon's strength.
+    for alpha in (10, 50, 200):
+        runs.append(dcb_scene("C", 1e-3, 1.7, alpha=alpha))
+    for v in (0.32, 1.3, 2.6):
+        runs.append(dcb_scene("C", 1e-3, 1.7, v=v))
+    return runs
+
+
+def run_all(plydem, runs, jobs, work):
+    """Runs @p runs, @p jobs at a time; yields (index, rc, wall, rows, summary)."""
+    pending = list(enumerate(runs))
+    active = []
+    while pending or active:
+        while pending and len(active) < jobs:
+            i, (label, text, info) = pending.pop(0)
+            d = os.path.join(work, f"run{i}")
+            os.makedirs(d, exist_ok=True)
+            with open(os.path.join(d, "scene.prm"), "w") as f:
+                f.write(text + f"subsection Output\n set Directory = {d}\nend\n")
+            p = subprocess.Popen([plydem, "--quiet", os.path.join(d, "scene.prm")],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            active.append((i, p, time.time(), d))
+        time.sleep(0.5)
+        for a in list(active):
+            i, p, t0, d = a
+            if p.poll() is None:
+                continue
+            active.remove(a)
+            wall = time.time() - t0
+            rows, summary = [], {}
+            if p.returncode == 0:
+                rows = [{k: float(v) for k, v in r.items()}
+                        for r in csv.DictReader(open(os.path.join(d, "history.csv")))]
+                summary = json.load(open(os.path.join(d, "summary.json")))
+            yield i, p.returncode, wall, rows, summary
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--plydem", default=os.path.join(top, "build", "plydem"))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--only", default="")
+    ap.add_argument("--out", default=os.path.join(top, "bench", "results"))
+    ap.add_argument("--work", default=None, help="keep the runs' output here (default: a temporary directory)")
+    args = ap.parse_args()
+    runs = [r for r in grid() if args.only in r[0]]
+    os.makedirs(args.out, exist_ok=True)
+    fields = ["label", "case", "cell_mm", "R", "zone_mm", "degree", "integration", "quadrature", "tau_MPa",
+              "K", "alpha", "v", "rc", "steps", "wall_s", "peak_N", "peak_err", "growth_err", "ringing",
+              "kinetic", "G_err", "balance"]
+    table = []
+    with tempfile.TemporaryDirectory() as tmp:
+        work = os.path.abspath(args.work) if args.work else tmp
+        for i, rc, wall, rows, summary in run_all(os.path.abspath(args.plydem), runs, args.jobs, work):
+            label, _, info = runs[i]
+            row = dict(label=label, rc=rc, wall_s=round(wall, 1), **info)
+            if rc == 0:
+                measures = enf_measures(rows) if info["case"] == "ENF" else dcb_measures(rows, info["case"])
+                row.update(measures, steps=summary.get("steps"),
+                           balance=summary.get("max_balance_error"))
+            table.append(row)
+            print(label, {k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in row.items()
+                          if k in ("rc", "wall_s", "peak_err", "growth_err", "ringing", "kinetic", "G_err")},
+                  flush=True)
+            with open(os.path.join(args.out, "convergence.csv"), "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+                w.writeheader()
+                w.writerows(table)
+
+
+if __name__ == "__main__":
+    main()

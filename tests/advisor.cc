@@ -1,0 +1,46 @@
+// The advisor of `plydem --check` (driver/advisor.h): the lag of the lowest mode behind
+// a prescribed motion against its closed form, and the quasi-static verdict on known
+// histories.
+#include "test_tools.h"
+
+#include <plydem/driver/advisor.h>
+#include <plydem/scene/time_function.h>
+
+using namespace plydem;
+using namespace plydem::test;
+
+int
+main()
+{
+  // A constant velocity from rest, x = t over [0, T]: the oscillator lags by
+  // y = -sin(omega t) / omega, so |y| / t is largest at the first t counted, 0.1 T; at
+  // omega 0.1 T = pi / 2 that is 2 / pi. The same as a prescribed displacement ramp and
+  // as a prescribed constant velocity.
+  const double T = 8e-3, f = 2.5 / T;
+  const TimeFunction ramp("ramp(8e-3)", "test"), velocity("constant", "test");
+  check_relative("ramp from rest at omega 0.1 T = pi/2: lag", quasi_static_lag(ramp, false, T, f),
+                 2 / M_PI, 1e-4);
+  // 1e-3: the summed velocity may reach a tenth of the range one sample (of 10^5) later.
+  check_relative("constant velocity, the same motion: lag", quasi_static_lag(velocity, true, T, f),
+                 2 / M_PI, 1e-3);
+  // Ten times the frequency: 1 / (omega 0.1 T) at the largest |sin| near 0.1 T, within
+  // a part in a thousand of 1 / (omega t) at its first peak past 0.1 T.
+  const double lag10 = quasi_static_lag(ramp, false, T, 10 * f);
+  const double t1 = (2 * M_PI * 10 * f * 0.1 * T + M_PI) / (2 * M_PI * 10 * f); // within a period
+  check(lag10 < 1 / (2 * M_PI * 10 * f * 0.1 * T) && lag10 > 1 / (2 * M_PI * 10 * f * t1),
+        fmt("ramp at 10 x the frequency: lag %.5f between 1/(omega t) at 0.1 T and half a period later", lag10));
+  // A smooth start (zero velocity at t = 0, constant acceleration over t0 = 5 periods):
+  // the residual vibration is that of a ramp of acceleration, far below the abrupt one,
+  // and below the warning.
+  const double t0 = 5 / f;
+  const TimeFunction smooth("expr(t < " + std::to_string(t0) + " ? t * t / " + std::to_string(2 * t0) +
+                                " : t - " + std::to_string(t0 / 2) + ")",
+                            "test");
+  const double lag_smooth = quasi_static_lag(smooth, false, T, 10 * f);
+  check(lag_smooth < 0.1 * lag10 && lag_smooth < quasi_static_lag_warning,
+        fmt("smooth start over 5 periods: lag %.2g, below a tenth of the abrupt one %.2g and the warning",
+            lag_smooth, lag10));
+  // A motion that never moves has no lag.
+  check(quasi_static_lag(TimeFunction("constant", "test"), false, T, f) == 0, "no motion: no lag");
+  return finish();
+}
