@@ -106,3 +106,23 @@ def williams_chi(E11, E22, G13):
     (doc/benchmarks.md)."""
     gamma = 1.18 * math.sqrt(E11 * E22) / G13
     return math.sqrt(E11 / (11 * G13) * (3 - 2 * (gamma / (1 + gamma)) ** 2))
+
+
+def advisor_band(plydem, scene, mode="I"):
+    """The peak-error band `plydem --check` predicts for @p scene's first debonding
+    interface in @p mode ("I" or "II"), as fractions (low, high); None where it claims
+    nothing (no evidence) and (low, inf) beyond the study's range."""
+    import re
+    out = subprocess.run([plydem, "--check", scene], capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        m = re.match(rf"\s*mode {mode}\s+peak load .*?: (.*)", line)
+        if not m:
+            continue
+        band = re.match(r"\[([-+0-9.]+), ([-+0-9.inf]+)\] %", m.group(1))
+        if band:
+            return float(band.group(1)) / 100, float(band.group(2)) / 100
+        above = re.search(r"above ([-+0-9.]+) %", m.group(1))
+        if above:
+            return float(above.group(1)) / 100, math.inf
+        return None
+    return None

@@ -1,4 +1,7 @@
 #include <plydem/driver/advisor.h>
+#include <plydem/driver/run.h>
+#include <plydem/fracture/crack_law.h>
+#include <plydem/solver/explicit_solver.h>
 #include <plydem/scene/scene.h>
 #include <plydem/scene/time_function.h>
 #include <plydem/solver/lowest_mode.h>
@@ -6,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -112,6 +117,267 @@ report_loading_rate(const Scene &scene, const Model &model, std::ostream &out)
     else
       out << " (quasi-static)";
     out << "\n";
+  }
+}
+} // namespace plydem
+
+namespace plydem
+{
+namespace
+{
+/// One row of the study's evidence: at zone/cell ratio R, the lowest and highest peak
+/// error over its materials.
+struct BandRow
+{
+  double R, low, high;
+};
+
+/// The evidence of one scheme and mode (bench/convergence_study.py, doc/performance.md).
+struct Evidence
+{
+  unsigned int degree;
+  bool nodal, reduced, mode_two;
+  std::vector<BandRow> rows;
+  const char *source;
+};
+
+const std::vector<Evidence> &
+evidence()
+{
+  // Filled from bench/results/convergence.csv (doc/performance.md, "Convergence of
+  // the delamination benchmarks"): per R, the smallest and largest peak error of the
+  // DCB materials A, B and C (mode I) or the ENF (mode II), each widened by a margin
+  // of 1 % for what lies between the runs.
+  static const std::vector<Evidence> table = {
+#include "advisor_evidence.inc"
+  };
+  return table;
+}
+} // namespace
+
+PeakErrorBand
+peak_error_band(const double R, const ZoneScheme &scheme, const bool mode_two)
+{
+  PeakErrorBand band;
+  if (scheme.wedge || !(R > 0))
+    return band;
+  const Evidence *e = nullptr;
+  for (const Evidence &x : evidence())
+    if (x.degree == scheme.degree && x.nodal == scheme.nodal && x.reduced == scheme.reduced &&
+        x.mode_two == mode_two)
+      e = &x;
+  if (!e || e->rows.empty())
+    return band;
+  band.evidence = true;
+  band.source = e->source;
+  const auto &r = e->rows;
+  if (R < r.front().R)
+  {
+    // Fewer points in the zone than the study ran: worse than its coarsest row.
+    band.below_range = true;
+    band.low = r.front().low;
+    band.high = std::numeric_limits<double>::infinity();
+    return band;
+  }
+  if (R >= r.back().R)
+  {
+    band.low = r.back().low;
+    band.high = r.back().high;
+    return band;
+  }
+  std::size_t i = 0;
+  while (R >= r[i + 1].R)
+    ++i;
+  // Linear in log R between the two rows about R.
+  const double w = std::log(R / r[i].R) / std::log(r[i + 1].R / r[i].R);
+  band.low = (1 - w) * r[i].low + w * r[i + 1].low;
+  band.high = (1 - w) * r[i].high + w * r[i + 1].high;
+  return band;
+}
+
+namespace
+{
+std::string
+percent(const double x)
+{
+  if (std::isinf(x))
+    return x > 0 ? "+inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.1f", 100 * x);
+  return buf;
+}
+
+std::string
+band_text(const PeakErrorBand &b)
+{
+  if (!b.evidence)
+    return "no evidence for this discretisation in the convergence study";
+  if (b.below_range)
+    return "beyond the convergence study (fewer points in the zone than it ran): above " +
+           percent(b.low) + " %";
+  return "[" + percent(b.low) + ", " + percent(b.high) + "] %";
+}
+
+bool
+acceptable(const PeakErrorBand &b)
+{
+  return b.evidence && !b.below_range && std::max(std::abs(b.low), std::abs(b.high)) <= peak_error_warning;
+}
+
+/// The cohesive zone lengths (Turon et al. 2007, M = 1) of both modes and the cell
+/// length along the crack of interface @p mi, with its scheme.
+struct ZoneGeometry
+{
+  double length[2] = {0, 0};
+  double cell = 0;
+  ZoneScheme scheme;
+};
+
+ZoneGeometry
+zone_geometry(const Scene &scene, const Model &model, const ModelInterface &mi)
+{
+  ZoneGeometry z;
+  const Ply &a = *model.plies[mi.paired.below], &b = *model.plies[mi.paired.above];
+  const double E2 = std::min(a.material.E2, b.material.E2);
+  const auto &c = mi.cohesive;
+  z.length[0] = E2 * c.G_Ic / (c.strength_normal * c.strength_normal);
+  z.length[1] = E2 * c.G_IIc / (c.strength_shear * c.strength_shear);
+  const auto &sp = scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
+  const RegionSpec &r = scene.regions;
+  double h = std::numeric_limits<double>::infinity();
+  if (sp.mesh_file.empty())
+  {
+    // Mean cells along x and y; a direction of one cell is a strip (no front runs
+    // along it).
+    if (sp.cells_x > 1)
+      h = std::min(h, (r.on ? r.x1 - r.x0 : scene.length_x) / sp.cells_x);
+    if (sp.cells_y > 1)
+      h = std::min(h, (r.on ? r.y1 - r.y0 : scene.length_y) / sp.cells_y);
+  }
+  else
+    h = smallest_cell_size(mi.paired.slave_is_below ? a : b);
+  z.cell = h;
+  z.scheme.degree = scene.mesh.degree;
+  z.scheme.nodal = scene.interfaces[mi.paired.below].nodal_quadrature;
+  z.scheme.reduced = scene.mesh.reduced_integration;
+  z.scheme.wedge = scene.mesh.cell_type == CellType::wedge;
+  return z;
+}
+
+/// The current run's cost, for the fixes' ratios.
+struct Cost
+{
+  double steps = 0, cells = 0;
+};
+
+/// Steps and cells of @p scene as a run would take them; zero where the model would
+/// have more than 10^6 cells (not built for an estimate).
+Cost
+cost_of(const Scene &scene, const double cells)
+{
+  if (cells > 1e6)
+    return {};
+  const Model m(scene);
+  return {std::ceil(scene.time.end_time / choose_time_step(m)), static_cast<double>(m.n_cells())};
+}
+
+void
+print_fix(const std::string &what, const PeakErrorBand &band, const Cost &cost, const Cost &now,
+          std::ostream &out)
+{
+  out << "        " << what << ": " << band_text(band);
+  if (cost.steps > 0)
+    out << ", " << cost.steps << " steps (" << cost.steps / now.steps << " x) on " << cost.cells
+        << " cells (" << cost.cells / now.cells << " x)";
+  out << (acceptable(band) ? "" : "  (still beyond)") << "\n";
+}
+
+/// The alternatives to a warned-about band of interface @p k in @p mode: Gauss points,
+/// the strength that gives the first acceptable R of the study, two and four times
+/// the cells along the crack.
+void
+report_fixes(const Scene &scene, const unsigned int k, const ZoneGeometry &z, const int mode,
+             const Cost &now, std::ostream &out)
+{
+  const unsigned int slot = k;
+  const double R = z.length[mode] / z.cell;
+  if (z.scheme.nodal)
+  {
+    Scene gauss = scene;
+    gauss.interfaces[slot].nodal_quadrature = false;
+    ZoneScheme s = z.scheme;
+    s.nodal = false;
+    print_fix("Gauss interface points ('Interfaces / Quadrature = gauss')", peak_error_band(R, s, mode == 1),
+              cost_of(gauss, now.cells), now, out);
+  }
+  // The smallest R of the study from which every larger one is acceptable.
+  for (const Evidence &e : evidence())
+    if (e.degree == z.scheme.degree && e.nodal == z.scheme.nodal && e.reduced == z.scheme.reduced &&
+        e.mode_two == (mode == 1))
+    {
+      double target = 0;
+      for (std::size_t i = e.rows.size(); i-- > 0;)
+      {
+        const PeakErrorBand b{e.rows[i].low, e.rows[i].high, true, false, e.source};
+        if (!acceptable(b))
+          break;
+        target = e.rows[i].R;
+      }
+      if (target > R)
+      {
+        const InterfaceSpec &is = scene.interfaces[slot];
+        const double tau = mode == 0 ? is.normal_strength : is.shear_strength;
+        const double lowered = tau * std::sqrt(R / target);
+        print_fix("strength " + format_number(lowered) + " Pa ('" +
+                      std::string(mode == 0 ? "Normal" : "Shear") +
+                      " strength', Turon et al. 2007: a zone of " + format_number(target) + " cells)",
+                  peak_error_band(target, z.scheme, mode == 1), now, now, out);
+      }
+    }
+  for (const unsigned int f : {2u, 4u})
+  {
+    Scene fine = scene;
+    bool any = false;
+    for (PlySpec &p : fine.plies)
+      if (p.mesh_file.empty())
+      {
+        p.cells_x *= p.cells_x > 1 ? f : 1;
+        p.cells_y *= p.cells_y > 1 ? f : 1;
+        any = true;
+      }
+    if (!any)
+      break;
+    print_fix(std::to_string(f) + " x the cells along the crack", peak_error_band(f * R, z.scheme, mode == 1),
+              cost_of(fine, now.cells * f * f), now, out);
+  }
+}
+} // namespace
+
+void
+report_zone_advice(const Scene &scene, const Model &model, const unsigned int k, const double steps,
+                   std::ostream &out)
+{
+  const ModelInterface &mi = model.interfaces[k];
+  const ZoneGeometry z = zone_geometry(scene, model, mi);
+  if (!std::isfinite(z.cell))
+    return;
+  const Cost now{steps, static_cast<double>(model.n_cells())};
+  for (int mode = 0; mode < 2; ++mode)
+  {
+    const double R = z.length[mode] / z.cell;
+    const PeakErrorBand band = peak_error_band(R, z.scheme, mode == 1);
+    out << "      mode " << (mode == 0 ? "I " : "II") << " peak load of a "
+        << (mode == 0 ? "DCB" : "ENF") << "-like test against corrected beam theory, for a zone of "
+        << R << " cells: " << band_text(band);
+    if (band.evidence)
+      out << " (" << band.source << ")";
+    if (acceptable(band) || !band.evidence)
+    {
+      out << "\n";
+      continue;
+    }
+    out << "  WARNING: beyond " << 100 * peak_error_warning << " %; what would bring it within:\n";
+    report_fixes(scene, mi.paired.below, z, mode, now, out);
   }
 }
 } // namespace plydem

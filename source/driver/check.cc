@@ -129,9 +129,10 @@ report_mass_scaling(const Model &model, std::ostream &out)
 /// One interface: its plies, law, points and stiffnesses; the cohesive zone of a
 /// debonding one.
 void
-report_interface(const Scene &scene, const Model &model, const ModelInterface &mi,
+report_interface(const Scene &scene, const Model &model, const unsigned int k, const double steps,
                  std::ostream &out)
 {
+  const ModelInterface &mi = model.interfaces[k];
   if (mi.transition)
     out << "    transition tie of ply " << mi.paired.below + 1 << " to the continuum: ";
   else
@@ -147,7 +148,10 @@ report_interface(const Scene &scene, const Model &model, const ModelInterface &m
     out << ", " << mi.paired.n_unpaired << " points without a partner face";
   out << "\n";
   if (mi.debonding)
+  {
     report_cohesive_zone(scene, model, mi, out);
+    report_zone_advice(scene, model, k, steps, out);
+  }
 }
 /// The crack-face laws of a ply where fracture is on: strengths, energies, penalty,
 /// the opening at zero traction and the crack stable step (what a first crack costs).
@@ -256,8 +260,8 @@ check_scene(const Scene &scene, std::ostream &out)
                 : ", in-plane mesh " + scene.plies[ply->index].mesh_file)
         << "\n";
   }
-  for (const auto &mi : model.interfaces)
-    report_interface(scene, model, mi, out);
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    report_interface(scene, model, k, n_steps, out);
   if (scene.fracture.any())
   {
     out << "  fracture         plies";

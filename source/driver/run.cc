@@ -435,7 +435,7 @@ Run::finish(const int code, const std::string &status, const std::string &messag
         << format_number(100 * facts.max_balance_fraction) << " %); output in " << out.directory
         << "/" << std::endl;
   // A driven test (displacement or velocity constraints) meant as quasi-static whose
-  // fracture was not: its loads carry inertia (doc/theory.md §9).
+  // fracture was not: its loads carry inertia (doc/theory.md §13).
   const bool driven = std::any_of(model->constraints.begin(), model->constraints.end(),
                                   [](const Constraint &c) { return c.kind != Constraint::Kind::zero && c.value != 0; });
   if (driven && state.energies.max_kinetic_ratio_damage > quasi_static_kinetic_ratio)

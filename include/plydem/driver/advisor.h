@@ -1,7 +1,7 @@
 #pragma once
 /**
  * @file
- * What `--check` predicts of the accuracy a scene's settings buy (doc/theory.md §9,
+ * What `--check` predicts of the accuracy a scene's settings buy (doc/theory.md §13,
  * the evidence in doc/performance.md "Convergence of the delamination benchmarks"):
  * the error of a delamination test's peak load that the cohesive zone's resolution and
  * the interface quadrature bring, and whether a driven loading is slow enough against
@@ -30,6 +30,49 @@ quasi_static_lag(const TimeFunction &g, bool velocity, double end_time, double f
 /// fast to be quasi-static. Nothing for a scene without such loadings.
 void
 report_loading_rate(const Scene &scene, const Model &model, std::ostream &out);
+
+/// How a debonding interface is discretised along the crack, for the evidence of the
+/// convergence study (bench/convergence_study.py).
+struct ZoneScheme
+{
+  unsigned int degree = 2;
+  bool nodal = true;   ///< nodal (Newton-Cotes) interface points, else Gauss points
+  bool reduced = false; ///< one-point cells
+  bool wedge = false;
+};
+
+/// A predicted range of a delamination test's peak load against corrected beam
+/// theory, as fractions (+0.1: 10 % above).
+struct PeakErrorBand
+{
+  double low = 0, high = 0;
+  /// The study has runs of this scheme (else: nothing is claimed).
+  bool evidence = false;
+  /// R below the study's smallest for the scheme: at least @p low, no upper bound.
+  bool below_range = false;
+  /// The study's runs it comes from, e.g. "DCB-A/B/C, ENF at R 1-1.7".
+  const char *source = "";
+};
+
+/// The band for cohesive zone length / cell length @p zone_per_cell along the crack,
+/// for @p scheme, in mode I (DCB) or mode II (ENF): the envelope of the convergence
+/// study's errors at the two nearest R it ran (interpolated in log R), widened by the
+/// scatter between its materials. doc/performance.md "Convergence of the delamination
+/// benchmarks" has the table it is read from.
+PeakErrorBand
+peak_error_band(double zone_per_cell, const ZoneScheme &scheme, bool mode_two);
+
+/// A band whose larger magnitude exceeds this is warned about in `--check`, with what
+/// would bring it within.
+constexpr double peak_error_warning = 0.05;
+
+/// `--check`'s advice for debonding interface @p k (a Model interface between plies) of
+/// a run of @p steps steps:
+/// the band of each mode's zone, and, where it is warned about, the bands and costs
+/// (steps, cells) of Gauss points, a lower strength (Turon et al. 2007) and refined
+/// cells.
+void
+report_zone_advice(const Scene &scene, const Model &model, unsigned int k, double steps, std::ostream &out);
 
 /// A lag of the lowest mode above this is warned about: the peak and growth of the
 /// convergence study's DCB move by more than about 1 % beyond it (doc/performance.md).

@@ -2,7 +2,7 @@
 /**
  * @file
  * The model's lowest natural frequency before a run, for the loading-rate advice of
- * `--check` (doc/theory.md §9): Lanczos iteration on M^-1/2 K M^-1/2 with the lumped
+ * `--check` (doc/theory.md §13): Lanczos iteration on M^-1/2 K M^-1/2 with the lumped
  * mass M and the stiffness K applied matrix-free by the explicit step's own force
  * evaluation about the initial state, every constrained degree of freedom held at zero.
  */

@@ -52,7 +52,7 @@ struct Energies
   double hourglass = 0, max_hourglass_ratio = 0;
   /// Largest kinetic / (strain + interface) energy over the steps in which damage grew
   /// (an interface or crack released energy), counted while the stored energy is at
-  /// least 1 % of the largest: how quasi-static the fracture was (doc/theory.md §9).
+  /// least 1 % of the largest: how quasi-static the fracture was (doc/theory.md §13).
   double max_kinetic_ratio_damage = 0;
   /// Stored + dissipated - input energy.
   double
