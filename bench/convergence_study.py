@@ -19,7 +19,7 @@ crack first grows) against corrected
 beam theory, the growth branch's least-squares amplitude against LEFM, the ringing
 (RMS of P / P_LEFM - 1 over the branch's samples), the largest kinetic/strain ratio while the
 crack grows, the energy released per new crack area against G_c, steps and wall time.
-usage: bench/convergence_study.py [--plydem build/plydem] [--jobs 2] [--only SUBSTRING]
+usage: bench/convergence_study.py [--plydem build/plydem] [--jobs 2] [--only REGEX]
                                   [--out DIR]   (about an hour on two cores)
 Writes DIR/convergence.csv (default bench/results/); --report then writes convergence.md and
 convergence.png from it, --evidence FILE the advisor's table (source/driver/advisor_evidence.inc)."""
@@ -28,6 +28,7 @@ import csv
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -176,7 +177,7 @@ def dcb_measures(rows, case):
     delta = [r["top_uz"] - r["bottom_uz"] for r in rows]
     load = [r["bc3_reaction_z"] for r in rows]
     crack = [r["interface1_debonded_area"] / m["b"] for r in rows]
-    peak, at = onset_peak(time_, load, crack)
+    peak, at = onset_peak(time_, load, crack, 0.5e-3)
     grow = [i for i, d in enumerate(delta) if d > delta[at] + 1e-3 and i < len(rows) - 10]
     target = [bt["c"] / math.sqrt(max(d, 1e-12)) for d in delta]
     return dict(peak_N=peak, peak_err=peak / bt["P"] - 1, **growth_measures(rows, grow, load, target, m, m["G"]))
@@ -226,7 +227,7 @@ def enf_measures(rows):
     time_ = [r["time"] for r in rows]
     load = [-r["bc3_reaction_z"] for r in rows]
     crack = [r["interface1_debonded_area"] / m["b"] for r in rows]
-    peak, _ = onset_peak(time_, load, crack)
+    peak, _ = onset_peak(time_, load, crack, 0.5e-3)
     grow = [i for i, c in enumerate(crack) if m["a0"] + 1e-3 < c < m["L"] - 2 * m["h"]]
     target = [enf_load(c) for c in crack]
     return dict(peak_N=peak, peak_err=peak / enf_load(m["a0"]) - 1,
@@ -250,7 +251,7 @@ def grid():
         runs.append(dcb_scene(case, 2e-3, 1.7))
     for R in (1, 1.7, 3):
         runs.append(enf_scene(1e-3, R))
-    runs.append(enf_scene(1e-3, 1.7, quadrature="gauss"))
+        runs.append(enf_scene(1e-3, R, quadrature="gauss"))
     # Penalty and loading rate, on the issue's material at Turon's strength.
     for alpha in (10, 50, 200):
         runs.append(dcb_scene("C", 1e-3, 1.7, alpha=alpha))
@@ -288,6 +289,48 @@ def run_all(plydem, runs, jobs, work):
             yield i, p.returncode, wall, rows, summary
 
 
+def info_of(text):
+    """(label, info) of a run from its scene text: what the grid's generators put in."""
+    get = lambda key: re.search(rf" set {key} = (\S+)", text).group(1)  # noqa: E731
+    cells, degree = int(get("Cells in x")), int(get("Polynomial degree"))
+    quadrature, tau = get("Quadrature"), float(get("Shear strength"))
+    if "set Probes = load" in text:
+        h = 0.1 / cells
+        R = ENF["E22"] * ENF["G"] / (tau**2 * h)
+        return enf_scene(h, round(R, 2), degree, quadrature)[::2]
+    case = "C" if "Material = C" in text else "A" if "T300/977-2" in text else "B"
+    m = MATERIALS[case]
+    h = m["L"] / cells
+    R = round(m["E22"] * m["G"] / (tau**2 * h), 2)
+    integration = get("Integration") if " set Integration" in text else "full"
+    v = float(re.search(r"set Value = 0, 0, (\S+)", text).group(1))
+    label, _, info = dcb_scene(case, h, R, degree, quadrature, integration, K=float(get("Normal stiffness")), v=v)
+    return label, info
+
+
+def remeasure(dirs):
+    """Table rows measured again from the kept output of earlier runs (their scene.prm,
+    history.csv, summary.json), e.g. after a change of a measure."""
+    table = []
+    for d in dirs:
+        for run in sorted(os.listdir(d)):
+            path = os.path.join(d, run)
+            if not os.path.exists(os.path.join(path, "summary.json")):
+                continue
+            label, info = info_of(open(os.path.join(path, "scene.prm")).read())
+            summary = json.load(open(os.path.join(path, "summary.json")))
+            rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(os.path.join(path, "history.csv")))]
+            row = dict(label=label, rc=0 if summary["status"] == "completed" else 3,
+                       wall_s=round(summary["wall_seconds"], 1), steps=summary["steps"],
+                       balance=summary["max_balance_error"], **info)
+            row.update(enf_measures(rows) if info["case"] == "ENF" else dcb_measures(rows, info["case"]))
+            table.append(row)
+    return table
+
+
+FIELDS = ["label", "case", "cell_mm", "R", "zone_mm", "degree", "integration", "quadrature", "tau_MPa",
+          "K", "alpha", "v", "rc", "steps", "wall_s", "peak_N", "peak_err", "growth_err", "ringing",
+          "kinetic", "G_err", "balance"]
 MARGIN = 0.01  # added to each side of a row's envelope: see doc/performance.md
 
 
@@ -375,14 +418,24 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--plydem", default=os.path.join(top, "build", "plydem"))
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--only", default="")
+    ap.add_argument("--only", default="", help="a regular expression: only the runs whose label it matches")
     ap.add_argument("--out", default=os.path.join(top, "bench", "results"))
     ap.add_argument("--work", default=None, help="keep the runs' output here (default: a temporary directory)")
     ap.add_argument("--report", action="store_true", help="only write convergence.md/.png from convergence.csv")
     ap.add_argument("--evidence", default=None, help="only write the advisor's table from convergence.csv")
     ap.add_argument("--append", action="store_true", help="add the runs to convergence.csv (replacing equal labels)")
+    ap.add_argument("--remeasure", nargs="+", default=None, metavar="WORK",
+                    help="only measure again the kept runs in these --work directories into convergence.csv")
     args = ap.parse_args()
     csv_path = os.path.join(args.out, "convergence.csv")
+    if args.remeasure:
+        table = sorted(remeasure(args.remeasure), key=lambda r: (r["case"], r["label"]))
+        os.makedirs(args.out, exist_ok=True)
+        with open(csv_path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
+            w.writeheader()
+            w.writerows(table)
+        return
     if args.report or args.evidence:
         rows = list(csv.DictReader(open(csv_path)))
         if args.evidence:
@@ -391,11 +444,9 @@ def main():
         if args.report:
             report(rows, args.out)
         return
-    runs = [r for r in grid() if args.only in r[0]]
+    runs = [r for r in grid() if re.search(args.only, r[0])]
     os.makedirs(args.out, exist_ok=True)
-    fields = ["label", "case", "cell_mm", "R", "zone_mm", "degree", "integration", "quadrature", "tau_MPa",
-              "K", "alpha", "v", "rc", "steps", "wall_s", "peak_N", "peak_err", "growth_err", "ringing",
-              "kinetic", "G_err", "balance"]
+    fields = FIELDS
     table = []
     if args.append and os.path.exists(csv_path):
         labels = {r[0] for r in runs}

@@ -108,3 +108,4 @@ plydem_script_test(mass_scaling)
 # The quick start at the edges of the settings: completes within 0.5 % or stops with exit 3.
 plydem_script_test(stability_extremes PROCESSORS 2)
 plydem_test(advisor)
+plydem_script_test(advisor_dcb)

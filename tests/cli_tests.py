@@ -298,8 +298,11 @@ with tempfile.TemporaryDirectory() as tmp:
                 "  set Shear strength = 100e6\n  set Mode I fracture energy = 969\n  set Mode II fracture energy = 1719\n"
                 "end\n")
     code, out, err = run(["--check", "debond.prm"], d)
-    check(code == 0 and "mode I  cohesive zone length" in out and "WARNING: fewer than 3 interface point spacings" in out,
-          f"--check of a debonding interface reports the cohesive zone and warns when it is unresolved: exit {code}")
+    zone = [l for l in out.splitlines() if "mode I  peak load" in l]
+    check(code == 0 and "mode I  cohesive zone length" in out and zone and "WARNING: beyond 5 %" in zone[0]
+          and "x the cells along the crack" in out,
+          f"--check of a debonding interface reports the cohesive zone, warns when it is unresolved and says "
+          f"what would resolve it: exit {code}")
     with open(os.path.join(d, "debond.prm"), "a") as f:
         f.write("subsection Output\n  set Directory = debond_out\nend\n")
     code, out, err = run(["--quiet", "debond.prm"], d)

@@ -3,11 +3,14 @@
 on the reference mesh of 1 mm cells and on one of 0.75 mm), against beam theory
 (doc/benchmarks.md):
 - before growth the load follows corrected beam theory (Williams: a -> a + chi h);
-- the peak (load averaged over 0.5 mm bins of opening, about one period of the arms'
-  first mode at the peak) lies within 10 % of the published FE peak for DCB-A (61.5 N);
-  for DCB-B within 5 % of corrected beam theory and 10 % of the test (147.1 N) (its
-  published FE peak, 155.3 N, lies 5.6 % above the test: 1 mm linear interface elements
-  for a 1.5 mm cohesive zone; it is reported);
+- the peak (fracture_tools.onset_peak: the running median of the load before the crack
+  first grows) lies within 5 % of corrected beam theory, as the advisor promises a user
+  who follows `--check`, and inside the band `--check` predicts for the scene (its
+  evidence: bench/convergence_study.py; DCB-B's runs, B-K law at R = 1.53 and 2.04,
+  are not among the study's); DCB-A within 10 % of the published FE peak (61.5 N);
+  DCB-B within 10 % of the test (147.1 N) (its published FE peak, 155.3 N, lies 5.6 %
+  above the test: 1 mm linear interface elements for a 1.5 mm cohesive zone; it is
+  reported);
 - on the propagation branch the load follows LEFM, P = c / sqrt(delta) with
   c = sqrt((2/3) (b G_Ic)^(3/2) EI^(1/2)) (the same for simple and corrected beam
   theory): the least-squares c within 5 %, and every 2 mm bin within 5 %; the crack
@@ -22,7 +25,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fracture_tools import Checks, bins, results, start, williams_chi  # noqa: E402
+from fracture_tools import Checks, advisor_band, bins, onset_peak, results, start, williams_chi  # noqa: E402
 
 case = sys.argv[1]
 plydem, source, work = os.path.abspath(sys.argv[2]), sys.argv[3], sys.argv[4]
@@ -60,19 +63,28 @@ for name, p in runs.items():
     crack = [1e3 * r["interface1_debonded_area"] / (b * 1e-3) for r in rows]
     binned = bins(delta, [load, crack], 0.5)
     curves[name] = binned
-    peak = max(c[1] for c in binned)
+    peak_bin = max(c[1] for c in binned)
     i_peak = max(range(len(binned)), key=lambda i: binned[i][1])
+    peak, at_peak = onset_peak([r["time"] for r in rows], load, crack, 0.5)
+    band = advisor_band(plydem, os.path.join(work, name, "scene.prm"))
     check(summary["max_balance_error"] < 0.01,
           f"{name}: energy balance within 1 % ({summary['max_balance_error']:.2g})")
     # Elastic branch, from 30 % to 80 % of the peak (below, the start of the ramp; above,
     # the process zone softens the tip): corrected beam theory, 3 % (the plane-strain
     # modulus and the root rotation beyond Williams' chi are each about 1 %).
     worst = max(abs(c[1] / (3 * EI * c[0] / (2 * a_cbt**3)) - 1) for c in binned[:i_peak]
-                if 0.3 * peak < c[1] < 0.8 * peak)
+                if 0.3 * peak_bin < c[1] < 0.8 * peak_bin)
     check(worst < 0.03, f"{name}: before growth, load against corrected beam theory within 3 % "
           f"(largest deviation {100 * worst:.2f} %)")
-    print(f"{name}: peak {peak:.1f} N at {binned[i_peak][0]:.2f} mm (published FE {P_published} N, "
-          f"corrected beam theory {P_peak_cbt:.1f} N)")
+    err_cbt = peak / P_peak_cbt - 1
+    print(f"{name}: peak {peak:.1f} N at {delta[at_peak]:.2f} mm (published FE {P_published} N, "
+          f"corrected beam theory {P_peak_cbt:.1f} N; the largest 0.5 mm bin {peak_bin:.1f} N)")
+    # 5 %: the advisor's promise (doc/theory.md §13); the scenes follow its advice.
+    check(abs(err_cbt) < 0.05, f"{name}: peak {peak:.1f} N within 5 % of corrected beam theory "
+          f"{P_peak_cbt:.1f} N ({100 * err_cbt:+.1f} %)")
+    check(band is not None and band[0] <= err_cbt <= band[1],
+          f"{name}: the peak's error {100 * err_cbt:+.1f} % lies in the band --check predicts "
+          f"{'none' if band is None else f'[{100 * band[0]:+.1f}, {100 * band[1]:+.1f}] %'}")
     # Growth: from 1 mm beyond the peak to 0.5 mm before the end. The branch as a whole:
     # the least-squares amplitude c of P = c / sqrt(delta) against LEFM's. And in 2 mm
     # bins (about one period of the arms' first mode, 0.5-1 kHz as the crack grows, at
@@ -106,10 +118,6 @@ for name, p in runs.items():
         check(abs(peak / P_published - 1) < 0.10, f"{name}: peak {peak:.1f} N within 10 % of the published "
               f"FE peak {P_published} N ({100 * (peak / P_published - 1):+.1f} %)")
     else:
-        # 5 %: the filtered peak of a resolved cohesive zone against LEFM with Williams'
-        # correction, itself an approximation of a few per cent at the tip.
-        check(abs(peak / P_peak_cbt - 1) < 0.05, f"{name}: peak {peak:.1f} N within 5 % of corrected beam "
-              f"theory {P_peak_cbt:.1f} N ({100 * (peak / P_peak_cbt - 1):+.1f} %)")
         check(abs(peak / P_test - 1) < 0.10, f"{name}: peak {peak:.1f} N within 10 % of the test {P_test} N "
               f"({100 * (peak / P_test - 1):+.1f} %; published FE {P_published} N: {100 * (peak / P_published - 1):+.1f} %)")
     # 5 %: LEFM with corrected beam theory is itself good to a few per cent; over a bin

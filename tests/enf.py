@@ -14,7 +14,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fracture_tools import Checks, bins, results, start, williams_chi  # noqa: E402
+from fracture_tools import Checks, advisor_band, bins, onset_peak, results, start, williams_chi  # noqa: E402
 
 plydem, source, work = os.path.abspath(sys.argv[1]), sys.argv[2], sys.argv[3]
 p = start(plydem, os.path.join(source, "prm", "verification", "enf.prm"), work, "enf",
@@ -39,12 +39,16 @@ delta = [-1e3 * r["load_uz"] for r in rows]
 load = [-r["bc3_reaction_z"] for r in rows]
 crack = [1e3 * r["interface1_debonded_area"] / (b * 1e-3) for r in rows]
 binned = bins(delta, [load, crack], 0.25)
-# The peak before the crack reaches the loading line (beyond it the load rises again).
-peak = max(c[1] for c in binned if c[2] < L)
+# The peak (fracture_tools.onset_peak): the running median of the load before the crack
+# first grows; the largest 0.25 mm bin before the crack reaches the loading line is
+# printed beside it.
+peak, _ = onset_peak([r["time"] for r in rows], load, crack, 0.5)
+peak_bin = max(c[1] for c in binned if c[2] < L)
+print(f"peak {peak:.1f} N (the largest 0.25 mm bin {peak_bin:.1f} N)")
 check(summary["max_balance_error"] < 0.01, f"energy balance within 1 % ({summary['max_balance_error']:.2g})")
 # The stiffness: a least-squares line through the bins between 30 % and 60 % of the peak
 # (earlier, the start of the ramp still carries the beam's inertia).
-fit = [c for c in binned if 0.3 * peak < c[1] < 0.6 * peak]
+fit = [c for c in binned if 0.3 * peak_bin < c[1] < 0.6 * peak_bin]
 mx, my = sum(c[0] for c in fit) / len(fit), sum(c[1] for c in fit) / len(fit)
 slope = sum((c[0] - mx) * (c[1] - my) for c in fit) / sum((c[0] - mx) ** 2 for c in fit)
 err = slope * compliance(a0) - 1
@@ -57,6 +61,10 @@ Pc = growth_load(a0)
 # (Turon's 1.7 mm), so the response softens before the LEFM peak.
 check(abs(peak / Pc - 1) < 0.10, f"peak {peak:.1f} N within 10 % of corrected beam theory "
       f"{Pc:.1f} N ({100 * (peak / Pc - 1):+.1f} %)")
+band = advisor_band(plydem, os.path.join(work, "enf", "scene.prm"), "II")
+check(band is not None and band[0] <= peak / Pc - 1 <= band[1],
+      f"the peak's error {100 * (peak / Pc - 1):+.1f} % lies in the mode II band --check predicts "
+      f"{'none' if band is None else f'[{100 * band[0]:+.1f}, {100 * band[1]:+.1f}] %'}")
 # Growth, with the tip more than two arm thicknesses short of the loading line: beam
 # theory ignores the contact stresses under the load, which spread over about the
 # beam's depth (2h). The load against the formula at the current crack length, in the

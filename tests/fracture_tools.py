@@ -79,17 +79,20 @@ def bins(x, columns, width):
     return [((k + 0.5) * width, *[s / n for s in sums]) for k, (n, sums) in sorted(acc.items())]
 
 
-def onset_peak(time, load, crack, window=5e-5):
+def onset_peak(time, load, crack, advance, window=5e-5):
     """The peak of a delamination test's load: the largest running median of @p load
-    over @p window seconds before the crack first grows beyond its initial length. The
-    median takes out the loaded line's local ringing (tens of kHz) and the spikes that a
-    failing interface point sends through it, not the arms' bending. A coarse cohesive
-    zone holds the load above beam theory and then lets the crack jump ahead (the load
-    drops while the arms ring); a resolved one peaks as its first point fails. Averages
-    over bins of opening take in that drop and the ringing after it and hide the
-    overshoot. Returns (peak, index of its sample)."""
+    over @p window seconds until the crack has grown @p advance (in the units of
+    @p crack; 0.5 mm in the tests: one interface point spacing of their meshes, a third
+    of an arm) beyond its initial length. The median takes out the loaded line's local
+    ringing (tens of kHz) and the spikes that a failing interface point sends through it,
+    not the arms' bending. A coarse cohesive zone holds the load above beam theory and
+    then lets the crack jump ahead (the load drops while the arms ring); a resolved one
+    peaks as its first points fail, or a little after where the crack starts stably.
+    Averages over bins of opening take in the drop and the ringing after it and hide the
+    overshoot; a median over the whole run takes in the ringing of a crack that runs in
+    jumps. Returns (peak, index of its sample)."""
     start = crack[0]
-    end = next((i for i, c in enumerate(crack) if c > start + 1e-9), len(crack))
+    end = next((i for i, c in enumerate(crack) if c > start + advance), len(crack))
     best, at, j = -math.inf, 0, 0
     for i in range(end):
         while time[i] - time[j] > window:

@@ -7,7 +7,11 @@ Cases: safety factor 0.1 and 1.0; penalty stiffness 1e12 and 1e16 N/m^3 (strengt
 lowered for 1e12 so that the law is admissible); 10 and 100 times the pulse; wedges;
 one-point hexahedra (and 100 times the pulse on them); cells 100 times wider than the
 plies are thick (0.05 mm plies under 5 mm cells); plies of 0.02 mm (these two to 10 us,
-past the pulse); two threads. Degree 2 and the DCB's extremes are not in it yet.
+past the pulse); two threads; degree 2 (and 100 times the pulse on it), to 10 us.
+DCB-A (prm/verification/dcb_a.prm on 2 mm cells, so that each run takes seconds): 100
+times the opening rate (10 mm in 80 us), penalty 1e16 N/m^3 (to 0.25 ms), safety factor
+1.0, degree 1 (two cells through each arm), one-point cells; to 2.5 ms (past the peak)
+where the step allows, to 0.25 ms under the stiffest penalty.
 """
 import json
 import os
@@ -46,10 +50,30 @@ cases = {
     "aspect ratio 100": thin(0.05e-3, 5),
     "plies of 0.02 mm": thin(0.02e-3),
     "two threads": "subsection Time\n set Threads = 2\nend\n",
+    "degree 2": "subsection Mesh\n set Polynomial degree = 2\nend\nsubsection Time\n set End time = 10e-6\nend\n",
+    "degree 2, 100 x pulse": ("subsection Mesh\n set Polynomial degree = 2\nend\nsubsection Time\n"
+                              " set End time = 10e-6\nend\n" + pulse.format(-125000)),
 }
+dcb = os.path.join(source, "prm", "verification", "dcb_a.prm")
+coarse = "subsection Mesh\n set Cells in x = 50\nend\n"
+fast = "expr(t / 8e-5)"
+degree_one = ("subsection Mesh\n set Polynomial degree = 1\n set Cells in x = 100\n set Cells per ply thickness = 2\nend\n"
+              "subsection Time\n set End time = 2.5e-3\nend\n")
+dcb_cases = {
+    "DCB, 100 x the opening rate": (coarse + "subsection Time\n set End time = 8e-5\nend\n" +
+                                    "".join(f"subsection Boundary condition {k}\n set Time function = {fast}\nend\n"
+                                            for k in (3, 4))),
+    "DCB, penalty 1e16": (coarse + "subsection Interfaces\n set Normal stiffness = 1e16\n set Tangential stiffness = 1e16\n"
+                          "end\nsubsection Time\n set End time = 2.5e-4\nend\n"),
+    "DCB, safety 1.0": coarse + "subsection Time\n set Safety factor = 1.0\n set End time = 2.5e-3\nend\n",
+    "DCB, degree 1": degree_one,
+    "DCB, one-point": degree_one + "subsection Mesh\n set Integration = reduced\nend\n",
+}
+cases = {name: (scene, extra) for name, extra in cases.items()}
+cases.update({name: (dcb, extra) for name, extra in dcb_cases.items()})
 rows = []
-for name, extra in cases.items():
-    d, p = start_included(plydem, scene, work, name.replace(" ", "_").replace(",", ""),
+for name, (base, extra) in cases.items():
+    d, p = start_included(plydem, base, work, name.replace(" ", "_").replace(",", ""),
                           extra + "subsection Output\n set Write VTU = false\nend\n",
                           threads=2 if name == "two threads" else 1)
     _, err = p.communicate()

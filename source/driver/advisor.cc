@@ -366,8 +366,8 @@ report_zone_advice(const Scene &scene, const Model &model, const unsigned int k,
   {
     const double R = z.length[mode] / z.cell;
     const PeakErrorBand band = peak_error_band(R, z.scheme, mode == 1);
-    out << "      mode " << (mode == 0 ? "I " : "II") << " peak load of a "
-        << (mode == 0 ? "DCB" : "ENF") << "-like test against corrected beam theory, for a zone of "
+    out << "      mode " << (mode == 0 ? "I " : "II") << " peak load of "
+        << (mode == 0 ? "a DCB" : "an ENF") << "-like test against corrected beam theory, for a zone of "
         << R << " cells: " << band_text(band);
     if (band.evidence)
       out << " (" << band.source << ")";

@@ -13,10 +13,21 @@ namespace plydem
 {
 namespace
 {
+/// Interface points per cell along a line of faces: the degree with nodal points, one
+/// more with Gauss points (and on degree-2 wedges, which always take Gauss points).
+double
+points_per_cell(const Scene &scene, const ModelInterface &mi)
+{
+  const bool gauss = !scene.interfaces[mi.paired.below].nodal_quadrature ||
+                     (scene.mesh.cell_type == CellType::wedge && scene.mesh.degree == 2);
+  return scene.mesh.degree + (gauss ? 1 : 0);
+}
+
 /// The same for a ply on an imported (unstructured) mesh: the zone against the smallest
 /// and the largest in-plane cell of the interface's faces (a triangle of area A counts
-/// as sqrt(2 A) wide, half a square; a quadrilateral sqrt(A)); the warning uses the
-/// smallest, since an imported mesh is refined where damage is expected.
+/// as sqrt(2 A) wide, half a square; a quadrilateral sqrt(A)); the count uses the
+/// smallest (so does the advice of driver/advisor.h), since an imported mesh is refined
+/// where damage is expected.
 void
 report_imported_zone(const Scene &scene, const Model &model, const ModelInterface &mi,
                      const double E2, std::ostream &out)
@@ -39,19 +50,16 @@ report_imported_zone(const Scene &scene, const Model &model, const ModelInterfac
     h_max = std::max(h_max, h);
   }
   const auto &c = mi.cohesive;
+  const double points = points_per_cell(scene, mi);
   for (int mode = 0; mode < 2; ++mode)
   {
     const double G = mode == 0 ? c.G_Ic : c.G_IIc,
                  tau = mode == 0 ? c.strength_normal : c.strength_shear;
     const double l = E2 * G / (tau * tau);
     out << "      mode " << (mode == 0 ? "I " : "II") << " cohesive zone length " << l << " m: "
-        << l / h_min << " cells (" << l / h_min * scene.mesh.degree
-        << " interface point spacings) of the smallest in-plane size " << h_min << " m, "
-        << l / h_max << " of the largest " << h_max << " m (imported mesh)";
-    if (l / h_min * scene.mesh.degree < 3)
-      out << "  WARNING: fewer than 3 interface point spacings even in the finest cells; "
-             "refine or lower the strength (Turon et al.: tau0 = sqrt(9 pi E2 G_c / (32 N_e l_e)))";
-    out << "\n";
+        << l / h_min << " cells (" << l / h_min * points << " interface point spacings) of the smallest "
+        << "in-plane size " << h_min << " m, " << l / h_max << " of the largest " << h_max
+        << " m (imported mesh)\n";
   }
 }
 
@@ -89,19 +97,14 @@ report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterfac
       if (std::isinf(n))
         out << "one cell along " << axis << " (a strip, not checked)";
       else
-        out << n << " cells (" << n * scene.mesh.degree << " interface point spacings) along "
+        out << n << " cells (" << n * points_per_cell(scene, mi) << " interface point spacings) along "
             << axis;
     };
     along(nx, "x");
     out << ", ";
     along(ny, "y");
-    // Turon's count is of integration points along the zone: cells x degree with
-    // nodal interface points.
-    if (std::min(nx, ny) * scene.mesh.degree < 3)
-      out << "  WARNING: fewer than 3 interface point spacings along " << (nx < ny ? "x" : "y")
-          << " (mean cell size); where a crack runs that way, refine or lower the strength "
-             "(Turon et al.: "
-             "tau0 = sqrt(9 pi E2 G_c / (32 N_e l_e)))";
+    // Whether that is enough: report_zone_advice (driver/advisor.h), from the
+    // convergence study's evidence.
     out << "\n";
   }
 }

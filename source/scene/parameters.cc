@@ -72,7 +72,8 @@ struct SceneInput
   unsigned int cells_x = 0, cells_y = 0, cells_z = 0;
   InterfaceLists lists;
   Entry<std::string> crack;
-  bool nodal = true;
+  /// 'Interfaces / Quadrature': auto, nodal or gauss.
+  std::string quadrature = "auto";
   std::array<SlotInput, n_bc_slots> bcs;
   std::array<SlotInput, n_load_slots> loads;
   std::array<SlotInput, n_velocity_slots> velocities;
@@ -455,12 +456,15 @@ declare_interfaces(Declarations &d, SceneInput &in)
         "start debonded (a pre-crack, e.g. 'x < 0.0329' for a DCB); empty: none. Debonding laws "
         "only.",
         in.crack);
-  d.add("Quadrature", "nodal", Patterns::Selection("nodal|gauss"), "",
+  d.add("Quadrature", "auto", Patterns::Selection("auto|nodal|gauss"), "",
         "Integration of the interface over the faces of the finer ply: 'nodal' (Newton-Cotes / "
         "Gauss-Lobatto points at the face nodes, one point per node; free of the traction "
-        "oscillations of Gauss integration, Schellekens & de Borst 1993) or 'gauss'. Degree-2 "
-        "wedge faces always use Gauss points.",
-        [&in](const std::string &v) { in.nodal = v == "nodal"; });
+        "oscillations of Gauss integration, Schellekens & de Borst 1993), 'gauss', or 'auto': "
+        "Gauss points for debonding interfaces of degree-2 plies (the convergence study of "
+        "doc/performance.md: their peak loads lie within 2 % of corrected beam theory where "
+        "nodal points overshoot by up to 20 %), nodal points elsewhere. Degree-2 wedge faces "
+        "always use Gauss points.",
+        [&in](const std::string &v) { in.quadrature = v; });
   d.leave();
 }
 
@@ -1034,7 +1038,7 @@ interface_spec(const SceneInput &in, const std::size_t k, const std::size_t n_in
   is.tangential_stiffness = number(l.tangential_stiffness);
   is.penalty_factor = number(l.penalty_factor);
   is.initial_crack = in.crack.value;
-  is.nodal_quadrature = in.nodal;
+  is.nodal_quadrature = in.quadrature != "gauss";
   if (is.debonding())
     AssertThrow(is.normal_strength > 0 && is.shear_strength > 0 && is.G_Ic > 0 && is.G_IIc > 0,
                 ExcMessage("entry '" + l.law.name + "' = '" + law + "' (interface " +
@@ -1052,7 +1056,13 @@ build_interfaces(SceneInput &in, const Corners &box)
     check_expression(in.crack.value, in.crack.name, box);
   const std::size_t n_interfaces = s.plies.empty() ? 0 : s.plies.size() - 1;
   for (std::size_t k = 0; k < n_interfaces; ++k)
+  {
     s.interfaces.push_back(interface_spec(in, k, n_interfaces));
+    // 'auto' (doc/theory.md §13): Gauss points where the study shows nodal ones cost
+    // accuracy at the peak, debonding interfaces of degree-2 plies.
+    if (in.quadrature == "auto" && s.interfaces.back().debonding() && s.mesh.degree == 2)
+      s.interfaces.back().nodal_quadrature = false;
+  }
   const bool debonds = std::any_of(s.interfaces.begin(), s.interfaces.end(),
                                    [](const InterfaceSpec &i) { return i.debonding(); });
   AssertThrow(in.crack.value.empty() || debonds,

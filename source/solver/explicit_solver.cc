@@ -398,8 +398,12 @@ ExplicitSolver::apply_constraints(State &state,
     {
       // A velocity imposed as a jump at t = 0 is an impulse m (v_c - v_0): its work is
       // exactly the kinetic energy it gives, 1/2 m (v_c^2 - v_0^2). The trapezoid of the
-      // impulsive reaction over the first step would count it twice.
-      state.energies.reaction_work += 0.5 * mi * (v_c * v_c - v_old_c[k] * v_old_c[k]);
+      // impulsive reaction over the first step would count it twice. The energies of
+      // this step are those of t = 0+, after the impulse: its kinetic energy too (else
+      // the first record is off by it; 1 % of a DCB opened at 100 x the rate).
+      const double impulse = 0.5 * mi * (v_c * v_c - v_old_c[k] * v_old_c[k]);
+      state.energies.reaction_work += impulse;
+      ke += impulse;
       state.reaction_previous[k] = force[i];
     }
     state.reaction_force[i % 3] += r;
