@@ -291,7 +291,8 @@ def run_all(plydem, runs, jobs, work):
 
 def info_of(text):
     """(label, info) of a run from its scene text: what the grid's generators put in."""
-    get = lambda key: re.search(rf" set {key} = (\S+)", text).group(1)  # noqa: E731
+    # The last setting of an entry wins (the ENF's overrides follow its scene file).
+    get = lambda key: re.findall(rf" set {key} = (\S+)", text)[-1]  # noqa: E731
     cells, degree = int(get("Cells in x")), int(get("Polynomial degree"))
     quadrature, tau = get("Quadrature"), float(get("Shear strength"))
     if "set Probes = load" in text:
@@ -354,7 +355,8 @@ def evidence(rows):
         cases = sorted({c for v in per_R.values() for _, c in v})
         cells = ", ".join(f"{{{R:g}, {min(e for e, _ in v) - MARGIN:.4f}, {max(e for e, _ in v) + MARGIN:.4f}}}"
                           for R, v in sorted(per_R.items()))
-        src = (f"convergence study: {'/'.join(cases)}, R {min(per_R):g} to {max(per_R):g}, degree {key[0]}"
+        span = f"{min(per_R):g}" if len(per_R) == 1 else f"{min(per_R):g} to {max(per_R):g}"
+        src = (f"convergence study: {'/'.join(cases)}, R {span}, degree {key[0]}"
                f"{' one-point' if key[2] else ''}, {'nodal' if key[1] else 'Gauss'} points")
         lines.append(f"{{{key[0]}, {'true' if key[1] else 'false'}, {'true' if key[2] else 'false'}, "
                      f"{'true' if key[3] else 'false'}, {{{cells}}}, \"{src}\"}},")

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <ostream>
 #include <string>
@@ -277,8 +278,18 @@ cost_of(const Scene &scene, const double cells)
 {
   if (cells > 1e6)
     return {};
-  const Model m(scene);
-  return {std::ceil(scene.time.end_time / choose_time_step(m)), static_cast<double>(m.n_cells())};
+  // A variant the scene's own entries do not fit (a region that selects a line of
+  // nodes the refined grid lacks, a fixed step the finer cells make unstable) has no
+  // cost to quote; the advice still stands.
+  try
+  {
+    const Model m(scene);
+    return {std::ceil(scene.time.end_time / choose_time_step(m)), static_cast<double>(m.n_cells())};
+  }
+  catch (const std::exception &)
+  {
+    return {};
+  }
 }
 
 void
@@ -289,6 +300,8 @@ print_fix(const std::string &what, const PeakErrorBand &band, const Cost &cost, 
   if (cost.steps > 0)
     out << ", " << cost.steps << " steps (" << cost.steps / now.steps << " x) on " << cost.cells
         << " cells (" << cost.cells / now.cells << " x)";
+  else
+    out << ", cost not estimated (the variant's model was not built)";
   out << (acceptable(band) ? "" : "  (still beyond)") << "\n";
 }
 
@@ -334,6 +347,7 @@ report_fixes(const Scene &scene, const unsigned int k, const ZoneGeometry &z, co
                   peak_error_band(target, z.scheme, mode == 1), now, now, out);
       }
     }
+  bool any_within = false;
   for (const unsigned int f : {2u, 4u})
   {
     Scene fine = scene;
@@ -347,9 +361,13 @@ report_fixes(const Scene &scene, const unsigned int k, const ZoneGeometry &z, co
       }
     if (!any)
       break;
-    print_fix(std::to_string(f) + " x the cells along the crack", peak_error_band(f * R, z.scheme, mode == 1),
-              cost_of(fine, now.cells * f * f), now, out);
+    const PeakErrorBand b = peak_error_band(f * R, z.scheme, mode == 1);
+    print_fix(std::to_string(f) + " x the cells along the crack", b, cost_of(fine, now.cells * f * f), now, out);
+    any_within = any_within || acceptable(b);
   }
+  if (!any_within)
+    out << "        (where refinement does not bring it within, the study's converged runs lie there "
+           "too: beam theory is the limit, e.g. the long mode II process zone of a slender beam)\n";
 }
 } // namespace
 
