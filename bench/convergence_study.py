@@ -74,7 +74,7 @@ def beam(m):
 
 
 def dcb_scene(case, h_cell, R, degree=2, quadrature="nodal", integration="full", alpha=None,
-              K=1e14, v=0.65):
+              K=1e14, v=0.65, mass_step=0):
     """A DCB of material @p case: cells of length @p h_cell, strength from R; opened at
     @p v per arm after a smooth start of 0.5 ms, to 2.2 x the beam-theory peak opening."""
     m = MATERIALS[case]
@@ -137,6 +137,8 @@ end
 subsection Time
  set End time = {end:g}
  set Threads = 1
+ set Mass scaling step = {mass_step:g}
+ set Maximum added mass = 1000
 end
 subsection Output
  set Write VTU = false
@@ -145,10 +147,10 @@ subsection Output
 end
 """
     label = f"DCB-{case} h={1e3 * h_cell:g}mm R={R:g} p{degree}{'r' if integration == 'reduced' else ''} " \
-            f"{quadrature} K={K:.2g} v={v:g}"
+            f"{quadrature} K={K:.2g} v={v:g}" + (f" mass step={mass_step:g}" if mass_step else "")
     info = dict(case=f"DCB-{case}", cell_mm=1e3 * h_cell, R=R, degree=degree, integration=integration,
                 quadrature=quadrature, tau_MPa=tau / 1e6, K=K, alpha=K * h / m["E33"], v=v,
-                zone_mm=1e3 * R * h_cell)
+                zone_mm=1e3 * R * h_cell, mass_step=mass_step)
     return label, text, info
 
 
@@ -257,6 +259,10 @@ def grid():
         runs.append(dcb_scene("C", 1e-3, 1.7, alpha=alpha))
     for v in (0.32, 1.3, 2.6):
         runs.append(dcb_scene("C", 1e-3, 1.7, v=v))
+    # Mass scaling (doc/theory.md §3b) to 2 and 4 x the step of Gauss points on 1 mm cells
+    # (2.33e-8 s unscaled, the interface springs' limit).
+    for step in (4.7e-8, 9.3e-8):
+        runs.append(dcb_scene("C", 1e-3, 1.7, quadrature="gauss", mass_step=step))
     return runs
 
 
@@ -305,7 +311,9 @@ def info_of(text):
     R = round(m["E22"] * m["G"] / (tau**2 * h), 2)
     integration = get("Integration") if " set Integration" in text else "full"
     v = float(re.search(r"set Value = 0, 0, (\S+)", text).group(1))
-    label, _, info = dcb_scene(case, h, R, degree, quadrature, integration, K=float(get("Normal stiffness")), v=v)
+    mass = float(get("Mass scaling step")) if " set Mass scaling step" in text else 0
+    label, _, info = dcb_scene(case, h, R, degree, quadrature, integration, K=float(get("Normal stiffness")), v=v,
+                               mass_step=mass)
     return label, info
 
 
@@ -331,14 +339,15 @@ def remeasure(dirs):
 
 FIELDS = ["label", "case", "cell_mm", "R", "zone_mm", "degree", "integration", "quadrature", "tau_MPa",
           "K", "alpha", "v", "rc", "steps", "wall_s", "peak_N", "peak_err", "growth_err", "ringing",
-          "kinetic", "G_err", "balance"]
+          "kinetic", "G_err", "balance", "mass_step"]
 MARGIN = 0.01  # added to each side of a row's envelope: see doc/performance.md
 
 
 def main_series(r):
-    """Rows of the resolution series (the default penalty and opening rate): the ones the
-    advisor's evidence is read from."""
-    return r["rc"] == "0" and float(r["K"]) == 1e14 and r["v"] in ("0.65", "", "None")
+    """Rows of the resolution series (the default penalty and opening rate, no mass
+    scaling): the ones the advisor's evidence is read from."""
+    return (r["rc"] == "0" and float(r["K"]) == 1e14 and r["v"] in ("0.65", "", "None")
+            and float(r.get("mass_step") or 0) == 0)
 
 
 def evidence(rows):
@@ -365,7 +374,7 @@ def evidence(rows):
 
 def report(rows, out):
     """convergence.md (the table of doc/performance.md) and convergence.png."""
-    cols = ["case", "cell_mm", "R", "degree", "integration", "quadrature", "tau_MPa", "alpha", "v", "steps",
+    cols = ["case", "cell_mm", "R", "degree", "integration", "quadrature", "tau_MPa", "alpha", "v", "mass_step", "steps",
             "wall_s", "peak_err", "growth_err", "ringing", "kinetic", "G_err"]
     pct = {"peak_err", "growth_err", "ringing", "kinetic", "G_err"}
 
@@ -375,10 +384,14 @@ def report(rows, out):
             return "-"
         if c in pct:
             return f"{100 * float(v):+.1f} %" if c != "ringing" and c != "kinetic" else f"{100 * float(v):.1f} %"
-        if c in ("tau_MPa", "alpha", "R", "cell_mm"):
-            return f"{float(v):.3g}"
+        if c in ("tau_MPa", "alpha", "R", "cell_mm", "mass_step"):
+            return f"{float(v):.3g}" if float(v) != 0 or c != "mass_step" else "-"
         return v if c != "wall_s" else f"{float(v):.0f}"
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    names = {"cell_mm": "cell (mm)", "integration": "cells", "quadrature": "points", "tau_MPa": "τ0 (MPa)",
+             "alpha": "α", "v": "v (m/s)", "mass_step": "mass scaling step (s)", "wall_s": "wall (s)", "peak_err": "peak vs beam theory",
+             "growth_err": "branch vs LEFM", "ringing": "ringing", "kinetic": "kinetic/strain",
+             "G_err": "G per area vs G_c"}
+    lines = ["| " + " | ".join(names.get(c, c) for c in cols) + " |", "|" + "---|" * len(cols)]
     for r in rows:
         if r["rc"] != "0":
             lines.append(f"| {r['label']} | exit {r['rc']} |" + " |" * (len(cols) - 2))

@@ -28,7 +28,9 @@ def scene(strength, quadrature="auto"):
     EI = E11 * b * h**3 / 12
     a = a0 + williams_chi(E11, E22, G13) * h
     P = math.sqrt(b * G * EI) / a
-    end = (1.1 * 2 * P * a**3 / (3 * EI) + 1.5e-3) / v + t0 / 2
+    # To 1.3 x the opening of the beam-theory peak: the peak and the first millimetres of
+    # growth, all the test reads.
+    end = 1.3 * 2 * P * a**3 / (3 * EI) / (2 * v) + t0 / 2
     fn = f"expr(t < {t0:g} ? t * t / {2 * t0:g} : t - {t0 / 2:g})"
     return f"""subsection User material
  set Name = IM7/8552

@@ -35,12 +35,18 @@ if case == "A":
     E11, E22, G13, b, h, a0, G, P_published = 135.3e3, 9.0e3, 5.2e3, 20.0, 1.5, 30.0, 0.28, 61.5
     P_test = None
     meshes = {"1mm": 100}
+    # To 5 ms (6.2 mm of opening): the peak at 2.1 mm and a branch of 3 mm.
+    end = {"1mm": 5e-3}
 else:
     E11, E22, G13, b, h, a0, G, P_published = 122.7e3, 10.1e3, 5.5e3, 25.4, 1.56, 32.9, 0.969, 155.3
     P_test = 147.1
     meshes = {"1mm": 102, "0.75mm": 136}
+    # The peak at 4.5 mm of opening; both to 5.5 ms (6.9 mm, a branch of 1.4 mm: enough
+    # for its least squares, a 2 mm bin and the energy per area, at 70 % of the cost).
+    end = {"1mm": 5.5e-3, "0.75mm": 5.5e-3}
 runs = {name: start(plydem, prm, work, name, f"subsection Mesh\n set Cells in x = {n}\nend\n"
-                    "subsection Time\n set Threads = 1\nend\n") for name, n in meshes.items()}
+                    f"subsection Time\n set Threads = 1\n set End time = {end[name]:g}\nend\n")
+        for name, n in meshes.items()}
 check = Checks()
 
 # E11 b h^3 / 12 per arm; Williams' chi.
