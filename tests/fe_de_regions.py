@@ -33,6 +33,11 @@ scene = os.path.join(source, "prm", "verification", "fe_de_plate.prm")
 
 
 def start(name, extra, regions=True):
+    # Nodal interface points, the scene's choice before 'auto' made Gauss points the
+    # default for debonding degree-2 interfaces: what is tested here is the coupling of
+    # the regions and its balance, not a peak load (doc/theory.md §13), and Gauss points
+    # would double the cost of this test.
+    extra = "subsection Interfaces\n set Quadrature = nodal\nend\n" + extra
     if not regions:
         extra += ("subsection Regions\n set Discrete region =\nend\n"
                   "subsection Mesh\n set Cells in x = 25\n set Cells in y = 25\nend\n")

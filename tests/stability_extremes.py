@@ -72,10 +72,15 @@ dcb_cases = {
 cases = {name: (scene, extra) for name, extra in cases.items()}
 cases.update({name: (dcb, extra) for name, extra in dcb_cases.items()})
 rows = []
-for name, (base, extra) in cases.items():
-    d, p = start_included(plydem, base, work, name.replace(" ", "_").replace(",", ""),
+
+
+def launch(name, base, extra):
+    return start_included(plydem, base, work, name.replace(" ", "_").replace(",", ""),
                           extra + "subsection Output\n set Write VTU = false\nend\n",
                           threads=2 if name == "two threads" else 1)
+
+
+def judge(name, d, p):
     _, err = p.communicate()
     s = json.load(open(os.path.join(d, "summary.json"))) if os.path.exists(os.path.join(d, "summary.json")) else {}
     balance = s.get("max_balance_error", float("nan"))
@@ -89,6 +94,25 @@ for name, (base, extra) in cases.items():
         what = f"exit {p.returncode}: {msg[:150]}"
     check(ok, f"{name}: {what}")
     rows.append((name, p.returncode, s.get("steps"), what))
+
+
+# Two runs at a time on the two cores (the two-thread case alone).
+names = list(cases)
+pending = []
+for name in names:
+    if name == "two threads":
+        for n, dp in pending:
+            judge(n, *dp)
+        pending = []
+        judge(name, *launch(name, *cases[name]))
+        continue
+    pending.append((name, launch(name, *cases[name])))
+    if len(pending) == 2:
+        for n, dp in pending:
+            judge(n, *dp)
+        pending = []
+for n, dp in pending:
+    judge(n, *dp)
 print("| case | exit | steps | outcome |\n|---|---|---|---|")
 for r in rows:
     print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} |")
