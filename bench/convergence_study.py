@@ -240,9 +240,9 @@ def grid():
     """The runs: (label, scene text, info)."""
     runs = []
     for case in "ABC":
-        for R in (1, 1.7, 3, 5, 8):
+        for R in (0.5, 1, 1.7, 3, 5, 8):
             runs.append(dcb_scene(case, 1e-3, R))
-        for R in (1, 1.7, 3):
+        for R in (0.5, 1, 1.7, 3):
             runs.append(dcb_scene(case, 1e-3, R, quadrature="gauss"))
         # Degree 1: two cells through each arm (a node line on its mid-plane to load).
         for R in (1.7, 3.4):
