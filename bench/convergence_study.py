@@ -36,16 +36,16 @@ import time
 
 top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(top, "tests"))
-from fracture_tools import onset_peak, williams_chi  # noqa: E402
+from fracture_tools import dcb_text, onset_peak, williams_chi  # noqa: E402
 
-# Beam data: SI. mat: the scene's material lines; E33 for the penalty's alpha.
+# Beam data: SI. mat: the scene's material; E33 for the penalty's alpha.
 MATERIALS = {
     "A": dict(E11=135.3e9, E22=9.0e9, E33=9.0e9, G13=5.2e9, b=0.020, h=1.5e-3, a0=0.030, L=0.100,
-              G=280.0, G2=560.0, tau_pub=57e6, law="mi-crisfield", mat=" set Material = T300/977-2\n"),
+              G=280.0, G2=560.0, tau_pub=57e6, law="mi-crisfield", mat="T300/977-2"),
     "B": dict(E11=122.7e9, E22=10.1e9, E33=10.1e9, G13=5.5e9, b=0.0254, h=1.56e-3, a0=0.0329, L=0.102,
-              G=969.0, G2=1719.0, tau_pub=80e6, law="mi-crisfield", mat=" set Material = AS4/PEEK\n"),
+              G=969.0, G2=1719.0, tau_pub=80e6, law="mi-crisfield", mat="AS4/PEEK"),
     "C": dict(E11=139.4e9, E22=10.16e9, E33=10.16e9, G13=4.6e9, b=0.025, h=1.5e-3, a0=0.030, L=0.150,
-              G=170.0, G2=340.0, tau_pub=None, law="mi-crisfield", mat=" set Material = C\n"),
+              G=170.0, G2=340.0, tau_pub=None, law="mi-crisfield", mat="C"),
 }
 USER_C = """subsection User material
  set Name = C
@@ -86,66 +86,9 @@ def dcb_scene(case, h_cell, R, degree=2, quadrature="nodal", integration="full",
     end = (1.1 * bt["delta"] + 1.5e-3) / v + t0 / 2
     h = m["h"]
     cells = round(m["L"] / h_cell)
-    fn = f"expr(t < {t0:g} ? t * t / {2 * t0:g} : t - {t0 / 2:g})"
-    text = (USER_C if case == "C" else "") + f"""subsection Laminate
- set Length x = {m['L']:g}
- set Length y = {m['b']:g}
- set Layup = 0/0
- set Ply thickness = {h:g}
-{m['mat']}end
-subsection Mesh
- set Polynomial degree = {degree}
- set Integration = {integration}
- set Cells in x = {cells}
- set Cells in y = 1
- set Cells per ply thickness = {1 if degree == 2 else 2}
-end
-subsection Interfaces
- set Law = {m['law']}
- set Normal strength = {tau:g}
- set Shear strength = {tau:g}
- set Mode I fracture energy = {m['G']:g}
- set Mode II fracture energy = {m['G2']:g}
- set Normal stiffness = {K:g}
- set Tangential stiffness = {K:g}
- set Quadrature = {quadrature}
- set Initial crack = x < {m['a0']:g}
-end
-subsection Boundary condition 1
- set Type = fixed
- set Region = x > {m['L']:g} - 1e-9
-end
-subsection Boundary condition 2
- set Type = fixed
- set Region = 1
- set Components = y
-end
-subsection Boundary condition 3
- set Type = displacement
- set Region = x < 1e-9 && abs(z - {1.5 * h:g}) < 1e-9
- set Components = z
- set Value = 0, 0, {v:g}
- set Time function = {fn}
-end
-subsection Boundary condition 4
- set Type = displacement
- set Region = x < 1e-9 && abs(z - {0.5 * h:g}) < 1e-9
- set Components = z
- set Value = 0, 0, {-v:g}
- set Time function = {fn}
-end
-subsection Time
- set End time = {end:g}
- set Threads = 1
- set Mass scaling step = {mass_step:g}
- set Maximum added mass = 1000
-end
-subsection Output
- set Write VTU = false
- set History interval = 2e-6
- set Probes = top: 0, 0, {1.5 * h:g}; bottom: 0, 0, {0.5 * h:g}
-end
-"""
+    text = (USER_C if case == "C" else "") + dcb_text(
+        m["L"], m["b"], h, m["a0"], cells, m["mat"], m["law"], tau, m["G"], m["G2"], K, quadrature, v, end,
+        degree, integration, t0, f" set Mass scaling step = {mass_step:g}\n set Maximum added mass = 1000\n")
     label = f"DCB-{case} h={1e3 * h_cell:g}mm R={R:g} p{degree}{'r' if integration == 'reduced' else ''} " \
             f"{quadrature} K={K:.2g} v={v:g}" + (f" mass step={mass_step:g}" if mass_step else "")
     info = dict(case=f"DCB-{case}", cell_mm=1e3 * h_cell, R=R, degree=degree, integration=integration,

@@ -17,7 +17,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fracture_tools import Checks, advisor_band, onset_peak, results, williams_chi  # noqa: E402
+from fracture_tools import Checks, advisor_band, dcb_text, onset_peak, results, williams_chi  # noqa: E402
 
 plydem, source, work = os.path.abspath(sys.argv[1]), sys.argv[2], os.path.abspath(sys.argv[3])
 E11, E22, G13, b, h, a0, L, G, tau = 161e9, 9.08e9, 5.17e9, 0.020, 2e-3, 0.025, 0.080, 277.0, 62.3e6
@@ -31,8 +31,7 @@ def scene(strength, quadrature="auto"):
     # To 1.3 x the opening of the beam-theory peak: the peak and the first millimetres of
     # growth, all the test reads.
     end = 1.3 * 2 * P * a**3 / (3 * EI) / (2 * v) + t0 / 2
-    fn = f"expr(t < {t0:g} ? t * t / {2 * t0:g} : t - {t0 / 2:g})"
-    return f"""subsection User material
+    return """subsection User material
  set Name = IM7/8552
  set E1 = 161e9
  set E2 = 9.08e9
@@ -45,62 +44,8 @@ def scene(strength, quadrature="auto"):
  set nu23 = 0.45
  set Density = 1590
 end
-subsection Laminate
- set Length x = {L:g}
- set Length y = {b:g}
- set Layup = 0/0
- set Ply thickness = {h:g}
- set Material = IM7/8552
-end
-subsection Mesh
- set Polynomial degree = 2
- set Cells in x = 80
- set Cells in y = 1
-end
-subsection Interfaces
- set Law = mi-crisfield
- set Normal strength = {strength:g}
- set Shear strength = {strength:g}
- set Mode I fracture energy = {G:g}
- set Mode II fracture energy = {2 * G:g}
- set Normal stiffness = 1e14
- set Tangential stiffness = 1e14
- set Quadrature = {quadrature}
- set Initial crack = x < {a0:g}
-end
-subsection Boundary condition 1
- set Type = fixed
- set Region = x > {L:g} - 1e-9
-end
-subsection Boundary condition 2
- set Type = fixed
- set Region = 1
- set Components = y
-end
-subsection Boundary condition 3
- set Type = displacement
- set Region = x < 1e-9 && abs(z - {1.5 * h:g}) < 1e-9
- set Components = z
- set Value = 0, 0, {v:g}
- set Time function = {fn}
-end
-subsection Boundary condition 4
- set Type = displacement
- set Region = x < 1e-9 && abs(z - {0.5 * h:g}) < 1e-9
- set Components = z
- set Value = 0, 0, {-v:g}
- set Time function = {fn}
-end
-subsection Time
- set End time = {end:g}
- set Threads = 1
-end
-subsection Output
- set Write VTU = false
- set History interval = 2e-6
- set Probes = top: 0, 0, {1.5 * h:g}; bottom: 0, 0, {0.5 * h:g}
-end
-""", P
+""" + dcb_text(L, b, h, a0, 80, "IM7/8552", "mi-crisfield", strength, G, 2 * G, 1e14, quadrature, v, end,
+               t0=t0), P
 
 
 check = Checks()

@@ -104,6 +104,68 @@ def onset_peak(time, load, crack, advance, window=5e-5):
     return best, at
 
 
+def dcb_text(L, b, h, a0, cells, material, law, strength, G_I, G_II, K, quadrature, v, end,
+             degree=2, integration="full", t0=5e-4, time_extra=""):
+    """A double cantilever beam of two plies of @p h on @p cells cells along L (one
+    across b; two through each arm for degree 1, so that its mid-plane has a node line
+    to load), far end clamped, plane strain, pre-cracked to a0, each arm's mid-plane line
+    at x = 0 opened at @p v after a smooth start over @p t0, to @p end; probes top and
+    bottom on those lines, no VTU. SI units; @p material the Laminate's 'Material'."""
+    fn = f"expr(t < {t0:g} ? t * t / {2 * t0:g} : t - {t0 / 2:g})"
+    bcs = "".join(f"""subsection Boundary condition {k}
+ set Type = displacement
+ set Region = x < 1e-9 && abs(z - {z * h:g}) < 1e-9
+ set Components = z
+ set Value = 0, 0, {sign * v:g}
+ set Time function = {fn}
+end
+""" for k, z, sign in ((3, 1.5, 1), (4, 0.5, -1)))
+    return f"""subsection Laminate
+ set Length x = {L:g}
+ set Length y = {b:g}
+ set Layup = 0/0
+ set Ply thickness = {h:g}
+ set Material = {material}
+end
+subsection Mesh
+ set Polynomial degree = {degree}
+ set Integration = {integration}
+ set Cells in x = {cells}
+ set Cells in y = 1
+ set Cells per ply thickness = {1 if degree == 2 else 2}
+end
+subsection Interfaces
+ set Law = {law}
+ set Normal strength = {strength:g}
+ set Shear strength = {strength:g}
+ set Mode I fracture energy = {G_I:g}
+ set Mode II fracture energy = {G_II:g}
+ set Normal stiffness = {K:g}
+ set Tangential stiffness = {K:g}
+ set Quadrature = {quadrature}
+ set Initial crack = x < {a0:g}
+end
+subsection Boundary condition 1
+ set Type = fixed
+ set Region = x > {L:g} - 1e-9
+end
+subsection Boundary condition 2
+ set Type = fixed
+ set Region = 1
+ set Components = y
+end
+{bcs}subsection Time
+ set End time = {end:g}
+ set Threads = 1
+{time_extra}end
+subsection Output
+ set Write VTU = false
+ set History interval = 2e-6
+ set Probes = top: 0, 0, {1.5 * h:g}; bottom: 0, 0, {0.5 * h:g}
+end
+"""
+
+
 def williams_chi(E11, E22, G13):
     """Williams' crack-tip correction of beam theory, a -> a + chi h
     (doc/benchmarks.md)."""

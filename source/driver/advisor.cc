@@ -73,7 +73,7 @@ driven_loadings(const Scene &scene, const Model &model)
   std::vector<Driven> out;
   std::vector<bool> seen(scene.boundary_conditions.size(), false);
   for (const Constraint &c : model.constraints)
-    if (c.kind != Constraint::Kind::zero && c.value != 0 && !seen[c.condition])
+    if (is_driven(c) && !seen[c.condition])
     {
       seen[c.condition] = true;
       out.push_back({scene.boundary_conditions[c.condition].section + " (" +

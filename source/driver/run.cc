@@ -436,8 +436,7 @@ Run::finish(const int code, const std::string &status, const std::string &messag
         << "/" << std::endl;
   // A driven test (displacement or velocity constraints) meant as quasi-static whose
   // fracture was not: its loads carry inertia (doc/theory.md §13).
-  const bool driven = std::any_of(model->constraints.begin(), model->constraints.end(),
-                                  [](const Constraint &c) { return c.kind != Constraint::Kind::zero && c.value != 0; });
+  const bool driven = std::any_of(model->constraints.begin(), model->constraints.end(), is_driven);
   if (driven && state.energies.max_kinetic_ratio_damage > quasi_static_kinetic_ratio)
     log << "plydem: WARNING: not quasi-static while damage grew: kinetic energy reached "
         << format_number(100 * state.energies.max_kinetic_ratio_damage) << " % of the stored energy (limit "

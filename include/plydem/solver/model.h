@@ -99,6 +99,14 @@ struct Constraint
   unsigned int condition;     ///< index into Scene::boundary_conditions
 };
 
+/// A constraint that moves its degree of freedom (a nonzero displacement or velocity):
+/// a driven loading, as the advisor and the quasi-static verdict count them.
+inline bool
+is_driven(const Constraint &c)
+{
+  return c.kind != Constraint::Kind::zero && c.value != 0;
+}
+
 /// A load as a sparse nodal vector times an amplitude.
 struct NodalLoad
 {
