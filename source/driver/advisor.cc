@@ -184,6 +184,8 @@ peak_error_band(const double R, const ZoneScheme &scheme, const bool mode_two)
   {
     band.low = r.back().low;
     band.high = r.back().high;
+    if (R > r.back().R)
+      band.extrapolated_from = r.back().R;
     return band;
   }
   std::size_t i = 0;
@@ -216,7 +218,10 @@ band_text(const PeakErrorBand &b)
   if (b.below_range)
     return "beyond the convergence study (fewer points in the zone than it ran): above " +
            percent(b.low) + " %";
-  return "[" + percent(b.low) + ", " + percent(b.high) + "] %";
+  return "[" + percent(b.low) + ", " + percent(b.high) + "] %" +
+         (b.extrapolated_from > 0 ? " (more cells in the zone than the study ran: its band at R = " +
+                                        format_number(b.extrapolated_from) + ", extrapolated)"
+                                  : std::string());
 }
 
 bool
@@ -331,7 +336,7 @@ report_fixes(const Scene &scene, const unsigned int k, const ZoneGeometry &z, co
       double target = 0;
       for (std::size_t i = e.rows.size(); i-- > 0;)
       {
-        const PeakErrorBand b{e.rows[i].low, e.rows[i].high, true, false, e.source};
+        const PeakErrorBand b{e.rows[i].low, e.rows[i].high, true, false, 0, e.source};
         if (!acceptable(b))
           break;
         target = e.rows[i].R;

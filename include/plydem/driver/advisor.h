@@ -50,6 +50,8 @@ struct PeakErrorBand
   bool evidence = false;
   /// R below the study's smallest for the scheme: at least @p low, no upper bound.
   bool below_range = false;
+  /// R above the study's largest: the largest row's band, extrapolated (to it).
+  double extrapolated_from = 0;
   /// The study's runs it comes from, e.g. "DCB-A/B/C, ENF at R 1-1.7".
   const char *source = "";
 };
