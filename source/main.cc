@@ -1,9 +1,14 @@
 // plydem command line: run a scene, check it, or print the parameters.
 #include <plydem/driver/run.h>
 #include <plydem/scene/parameters.h>
+#include <plydem/solver/distribution.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <cstring>
 #include <iostream>
+#include <memory>
+#include <sstream>
 #include <string>
 
 namespace
@@ -27,6 +32,7 @@ usage(std::ostream &out)
          "                                                  values, unit and documentation "
          "(Markdown)\n"
          "       plydem --help\n"
+         "       mpirun -np N plydem [OPTIONS] SCENE.prm    run on N MPI ranks (threads per rank)\n"
          "exit codes: 0 success, 2 bad input, 3 numerical failure (the last good state is "
          "written),\n"
          "            4 an output file could not be written, 130/143 interrupted by "
@@ -39,6 +45,31 @@ int
 main(int argc, char **argv)
 {
   using namespace plydem;
+  // Under mpirun every rank runs the scene, each its part; rank 0 alone prints (the
+  // others' messages are the same). A process started without a launcher never
+  // initialises MPI.
+  std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
+  std::ostringstream silenced;
+  // Gives the streams their buffers back before `silenced` goes (libraries flush
+  // std::cout when they unload).
+  struct Restore
+  {
+    std::streambuf *out = std::cout.rdbuf(), *err = std::cerr.rdbuf();
+    ~Restore()
+    {
+      std::cout.rdbuf(out);
+      std::cerr.rdbuf(err);
+    }
+  } restore;
+  if (launched_by_mpi())
+  {
+    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv);
+    if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+    {
+      std::cout.rdbuf(silenced.rdbuf());
+      std::cerr.rdbuf(silenced.rdbuf());
+    }
+  }
   bool check = false;
   RunOptions options;
   std::string scene_file;

@@ -1,6 +1,9 @@
 #include <plydem/driver/advisor.h>
 #include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
+#include <plydem/solver/partition.h>
+#include <plydem/solver/state.h>
+#include <plydem/solver/explicit_solver.h>
 #include <plydem/scene/parameters.h>
 #include <plydem/solver/model.h>
 
@@ -221,10 +224,33 @@ report_impactor(const Model &model, std::ostream &out)
 }
 } // namespace
 
+namespace
+{
+/// The split of the work among @p n_ranks MPI ranks (solver/partition.h).
 void
-check_scene(const Scene &scene, std::ostream &out)
+report_partition(const Model &model, const unsigned int n_ranks, const double bytes_per_rank,
+                 std::ostream &out)
+{
+  const Ownership own = partition_model(model, n_ranks);
+  const State state = initial_state(model, 1.0);
+  out << "  partition        " << n_ranks << " MPI ranks, one in-plane bisection for every ply; "
+      << "each rank holds the whole model (" << std::fixed << std::setprecision(1)
+      << bytes_per_rank / 1048576.0 << std::defaultfloat << " MiB per rank)\n";
+  for (unsigned int r = 0; r < n_ranks; ++r)
+  {
+    const RankWork w = rank_work(model, state, own, r);
+    out << "    rank " << r << ": cells " << w.owned_cells << " + " << w.halo_cells << " halo, nodes "
+        << w.owned_nodes << " + " << w.ghost_nodes.size() << " ghosts, interface points "
+        << w.owned_points << " + " << w.halo_points << " halo\n";
+  }
+}
+} // namespace
+
+void
+check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
 {
   check_output_directory(scene);
+  check_distributable(scene, n_ranks);
   const unsigned int threads = scene.time.requested_threads();
   // Before the model is built: one that cannot fit is refused, not allocated.
   const ModelSize size = check_model_size(scene, threads);
@@ -308,5 +334,7 @@ check_scene(const Scene &scene, std::ostream &out)
     out << available / 1048576.0 << " MiB available; ";
   out << "the model alone " << model.memory_estimate(threads) / 1048576.0 << " MiB)\n"
       << std::defaultfloat;
+  if (n_ranks > 1)
+    report_partition(model, n_ranks, size.bytes, out);
 }
 } // namespace plydem

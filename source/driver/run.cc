@@ -5,10 +5,14 @@
 #include <plydem/io/checkpoint.h>
 #include <plydem/io/output.h>
 #include <plydem/scene/parameters.h>
+#include <plydem/solver/distribution.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -116,7 +120,8 @@ class Run
 {
 public:
   Run(const Scene &scene, const RunOptions &options, std::ostream &log)
-      : scene(scene), options(options), log(log), out(scene.output), start(Clock::now())
+      : scene(scene), options(options), log(log), out(scene.output), start(Clock::now()),
+        distribution(options.distribution), root(!distribution || distribution->root())
   {
   }
   int
@@ -128,6 +133,10 @@ private:
   std::ostream &log;
   const OutputSpec &out;
   const Clock::time_point start;
+  /// The ranks of a distributed run (null: one process); rank 0 writes every file
+  /// and the log, from the state gathered on it.
+  Distribution *distribution;
+  const bool root;
   Clock::time_point last_progress, last_checkpoint;
   std::unique_ptr<Model> model;
   State state;
@@ -150,6 +159,15 @@ private:
 
   void
   set_up();
+  /// Rank 0 writes (@p write) from the state gathered on it; an output failure there
+  /// stops every rank with it (collective on several ranks).
+  template <typename F>
+  void
+  root_writes(const F &write, bool gather = true);
+  /// The signal received on any rank (0: none), checked every few steps on several
+  /// ranks so that all stop at the same step.
+  int
+  signal_received() const;
   void
   insert_cracks();
   bool
@@ -224,7 +242,12 @@ Run::set_up()
     state.output.next_vtu = out.vtu_interval;
     state.output.next_checkpoint = out.checkpoint_interval;
   }
-  solver = std::make_unique<ExplicitSolver>(*model, options.threads);
+  if (distribution)
+  {
+    check_distributable(scene, distribution->n_ranks);
+    distribution->prepare(*model, state);
+  }
+  solver = std::make_unique<ExplicitSolver>(*model, options.threads, distribution);
   if (scene.fracture.any())
   {
     cracks = std::make_unique<CrackInsertion>(*model);
@@ -234,16 +257,28 @@ Run::set_up()
       state.crack_check.debonded = count_debonded(*model, state);
     }
   }
+  std::string cannot;
   try
   {
-    writer = std::make_unique<OutputWriter>(out.directory);
+    if (root)
+      writer = std::make_unique<OutputWriter>(out.directory);
   }
   catch (OutputError &e)
   {
-    throw InputError("bad input in " + scene.file + ": entry 'Output / Directory' = '" +
-                     out.directory + "': " + e.what());
+    cannot = e.what();
   }
-  history = std::make_unique<HistoryWriter>(*model, out.directory + "/history.csv", state, resumed);
+  if (distribution)
+    cannot = distribution->first_message(!cannot.empty(), cannot);
+  if (!cannot.empty())
+    throw InputError("bad input in " + scene.file + ": entry 'Output / Directory' = '" +
+                     out.directory + "': " + cannot);
+  root_writes(
+      [&]
+      {
+        history = std::make_unique<HistoryWriter>(*model, out.directory + "/history.csv", state,
+                                                  resumed);
+      },
+      false);
   const double steps = state.n_steps + std::ceil((scene.time.end_time - state.time) / state.dt - 1e-9);
   if (!options.quiet)
   {
@@ -252,7 +287,9 @@ Run::set_up()
         << model->n_cells() << " cells, " << model->n_nodes << " nodes, "
         << model->n_interface_points() << " interface points; dt = " << format_number(state.dt)
         << " s (limited by " << model->stable_step.limited_by << "), " << steps << " steps, "
-        << solver->n_threads() << " thread(s)" << std::endl;
+        << solver->n_threads() << " thread(s)"
+        << (distribution ? " on each of " + std::to_string(distribution->n_ranks) + " MPI ranks" : "")
+        << std::endl;
     const MassScaling &ms = model->mass_scaling;
     if (ms.added > 0)
       log << "plydem: mass scaling adds " << format_number(ms.added) << " kg, "
@@ -269,10 +306,48 @@ Run::set_up()
           << std::endl;
   }
   if (!resumed && out.write_vtu)
-    writer->write_frame(*model, state);
+    root_writes([&] { writer->write_frame(*model, state); });
   remember_good();
   first_step = state.n_steps;
   last_progress = last_checkpoint = Clock::now();
+}
+
+template <typename F>
+void
+Run::root_writes(const F &write, const bool gather)
+{
+  if (distribution && gather)
+    distribution->gather_state(*model, state);
+  std::string failure;
+  try
+  {
+    if (root)
+      write();
+  }
+  catch (OutputError &e)
+  {
+    if (!distribution)
+      throw;
+    failure = e.what();
+  }
+  if (distribution)
+  {
+    failure = distribution->first_message(!failure.empty(), failure);
+    if (!failure.empty())
+      throw OutputError(failure);
+  }
+}
+
+int
+Run::signal_received() const
+{
+  if (!distribution)
+    return received_signal;
+  // Every rank asks at the same steps: all stop at the first such step after a signal.
+  constexpr unsigned long interval = 16;
+  if (state.n_steps % interval != 0)
+    return 0;
+  return static_cast<int>(distribution->max(received_signal));
 }
 
 /// Checks for cracks and inserts them: the model is rebuilt and the solver prepared
@@ -331,14 +406,14 @@ Run::write_due_output()
   const double dt = state.dt_previous;
   if (state.energy_time >= o.next_history - 1e-12 * dt || done())
   {
-    history->write_row(*model, state);
+    root_writes([&] { history->write_row(*model, state); });
     o.next_history = out.history_interval > 0 ? o.next_history + out.history_interval : 0;
     while (out.history_interval > 0 && o.next_history <= state.energy_time)
       o.next_history += out.history_interval;
   }
   if (out.write_vtu && out.vtu_interval > 0 && state.time >= o.next_vtu - 1e-9 * dt && !done())
   {
-    writer->write_frame(*model, state);
+    root_writes([&] { writer->write_frame(*model, state); });
     o.next_vtu += out.vtu_interval;
   }
 }
@@ -349,14 +424,17 @@ Run::maybe_checkpoint()
   OutputSchedule &o = state.output;
   const bool by_time =
       out.checkpoint_interval > 0 && state.time >= o.next_checkpoint - 1e-9 * state.dt_previous;
-  const bool by_wall =
+  bool by_wall =
       out.checkpoint_wall_seconds > 0 && seconds_since(last_checkpoint) >= out.checkpoint_wall_seconds;
+  // On several ranks, rank 0's clock decides, at steps every rank asks alike.
+  if (distribution && out.checkpoint_wall_seconds > 0)
+    by_wall = state.n_steps % 16 == 0 && distribution->max(root && by_wall ? 1.0 : 0.0) > 0;
   if (done() || !(by_time || by_wall))
     return;
   if (by_time)
     while (o.next_checkpoint <= state.time + 1e-9 * state.dt_previous)
       o.next_checkpoint += out.checkpoint_interval;
-  write_checkpoint(checkpoint_path(out.directory), *model, state);
+  root_writes([&] { write_checkpoint(checkpoint_path(out.directory), *model, state); });
   last_checkpoint = Clock::now();
 }
 
@@ -403,13 +481,18 @@ Run::numerical_failure(const NumericalFailure &f)
   log << "plydem: numerical failure: " << f.what() << "; writing the last good state (step "
       << good.n_steps << ", t = " << format_number(good.time) << " s) as frame 'last_good'"
       << std::endl;
+  if (distribution)
+  {
+    distribution->gather_state(*model, state);
+    distribution->gather_nodal(good.u, good.v);
+  }
   state.u = good.u;
   state.v = good.v;
   state.time = good.time;
   state.n_steps = good.n_steps;
   state.energies = good.energies;
   if (out.write_vtu)
-    writer->write_frame(*model, state, "last_good");
+    root_writes([&] { writer->write_frame(*model, state, "last_good"); }, false);
   return finish(exit_numerical_failure, "numerical_failure", f.what());
 }
 
@@ -417,17 +500,18 @@ int
 Run::finish(const int code, const std::string &status, const std::string &message)
 {
   if (code == exit_success && out.write_vtu)
-    writer->write_frame(*model, state);
+    root_writes([&] { writer->write_frame(*model, state); });
   RunFacts facts;
   facts.status = status;
   facts.message = message;
   facts.wall_seconds = seconds_since(start);
+  facts.ranks = distribution ? distribution->n_ranks : 1;
   // The largest imbalance of the run against the largest energy of the run.
   facts.max_balance_fraction =
       state.energies.largest > 0 ? state.max_balance_abs / state.energies.largest : 0.0;
   // More than 1 % of the largest energy unaccounted for: not to be trusted unseen.
   facts.balance_warning = facts.max_balance_fraction > balance_warning_limit;
-  write_summary(out.directory + "/summary.json", *model, state, solver->n_threads(), facts);
+  root_writes([&] { write_summary(out.directory + "/summary.json", *model, state, solver->n_threads(), facts); });
   if (!options.quiet)
     log << "plydem: " << status << ": " << state.n_steps << " steps in "
         << format_number(facts.wall_seconds) << " s; energy balance error "
@@ -466,10 +550,9 @@ Run::execute()
       keep_good();
       maybe_checkpoint();
       progress();
-      if (received_signal != 0)
+      if (const int signal = signal_received(); signal != 0)
       {
-        const int signal = received_signal;
-        write_checkpoint(checkpoint_path(out.directory), *model, state);
+        root_writes([&] { write_checkpoint(checkpoint_path(out.directory), *model, state); });
         log << "plydem: interrupted by signal " << signal << " at step " << state.n_steps
             << ", t = " << format_number(state.time) << " s; checkpoint written to "
             << checkpoint_path(out.directory) << " (continue with plydem --restart "
@@ -487,12 +570,34 @@ Run::execute()
 }
 } // namespace
 
+void
+check_distributable(const Scene &scene, const unsigned int n_ranks)
+{
+  if (n_ranks > 1 && scene.fracture.any())
+    throw InputError("bad input in " + scene.file +
+                     ": entry 'Fracture / Plies' lets plies crack, and crack insertion runs on one "
+                     "process only so far (this run has " + std::to_string(n_ranks) +
+                     " MPI ranks); allowed: 'false' for every ply on several ranks, or one process "
+                     "(without mpirun, or mpirun -np 1)");
+}
+
 int
 execute_scene(std::string scene_file, const bool check, const RunOptions &options_in)
 {
   try
   {
     RunOptions options = options_in;
+    // Started by mpirun on several ranks: every rank runs the scene, each its part.
+    int mpi_on = 0;
+    MPI_Initialized(&mpi_on);
+    std::unique_ptr<Distribution> distribution;
+    if (mpi_on != 0)
+    {
+      distribution = std::make_unique<Distribution>(MPI_COMM_WORLD);
+      if (distribution->n_ranks == 1)
+        distribution.reset();
+    }
+    options.distribution = distribution.get();
     // A restart reads its checkpoint once: for the scene file it was run from, and the
     // state.
     if (!options.restart_directory.empty())
@@ -505,7 +610,7 @@ execute_scene(std::string scene_file, const bool check, const RunOptions &option
     const Scene scene = read_scene(scene_file);
     if (check)
     {
-      check_scene(scene, std::cout);
+      check_scene(scene, std::cout, distribution ? distribution->n_ranks : 1);
       return exit_success;
     }
     return run_scene(scene, options, std::cout);
@@ -517,7 +622,13 @@ execute_scene(std::string scene_file, const bool check, const RunOptions &option
   }
   catch (std::exception &e)
   {
-    std::cerr << "plydem: internal error: " << e.what() << std::endl;
+    // On one rank only, perhaps: said here (other ranks' output is silenced) and every
+    // rank stopped, rather than left waiting.
+    std::fprintf(stderr, "plydem: internal error: %s\n", e.what());
+    int mpi_on = 0;
+    MPI_Initialized(&mpi_on);
+    if (mpi_on != 0 && dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+      MPI_Abort(MPI_COMM_WORLD, 1);
     return 1;
   }
 }

@@ -771,6 +771,7 @@ write_summary(const std::string &path,
       << "  \"nodes\": " << model.n_nodes << ",\n"
       << "  \"interface_points\": " << model.n_interface_points() << ",\n"
       << "  \"threads\": " << threads << ",\n"
+      << "  \"ranks\": " << facts.ranks << ",\n"
       << "  \"wall_seconds\": " << num(facts.wall_seconds) << ",\n"
       << "  \"element_steps_per_second\": "
       << num(facts.wall_seconds > 0 ? cells * s.n_steps / facts.wall_seconds : 0.0) << ",\n"

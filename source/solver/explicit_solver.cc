@@ -1,4 +1,6 @@
+#include <plydem/solver/distribution.h>
 #include <plydem/solver/explicit_solver.h>
+#include <plydem/solver/partition.h>
 
 #include <deal.II/base/exceptions.h>
 
@@ -75,9 +77,13 @@ interface_points(const Model &model, const State &state, const unsigned int k)
 namespace
 {
 unsigned int
-thread_count(const Model &m, const unsigned int threads)
+thread_count(const Model &m, const unsigned int threads, const Distribution *d)
 {
   unsigned int n = m.scene.time.requested_threads(threads);
+  // All cores, on several ranks: the ranks share them (a rank per core, one thread each,
+  // when as many ranks as cores run on one machine).
+  if (d != nullptr && threads == 0 && m.scene.time.threads == 0)
+    n = std::max(1u, n / d->n_ranks);
   // Below a few thousand degree-1 hexahedra (or the same work in nodes x points of
   // other cells) a thread's wake-up costs more than its share.
   double work = 0;
@@ -89,8 +95,8 @@ thread_count(const Model &m, const unsigned int threads)
 }
 } // namespace
 
-ExplicitSolver::ExplicitSolver(const Model &m, const unsigned int threads)
-    : model(&m), pool(thread_count(m, threads))
+ExplicitSolver::ExplicitSolver(const Model &m, const unsigned int threads, Distribution *d)
+    : model(&m), distribution(d), pool(thread_count(m, threads, d))
 {
   prepare(m);
 }
@@ -112,52 +118,50 @@ ExplicitSolver::prepare(const Model &m)
 void
 ExplicitSolver::partition()
 {
-  // Contiguous ranges of equal estimated cost, in the order ply 1, ply 2, interface
-  // 1/2, ply 3, interface 2/3, ...: an interface follows the two plies it joins while
-  // their displacements are still in cache (a crack tie follows its ply).
+  // Contiguous ranges of equal estimated cost, in the order of serial_work() (on several
+  // ranks, this rank's part of it).
   struct Range
   {
-    bool interface;
-    unsigned int index, n;
+    WorkRange range;
     double cost_each;
   };
   std::vector<Range> ranges;
   double total = 0;
-  for (const auto &p : model->plies)
+  for (const WorkRange &r : distribution ? distribution->work.ranges : serial_work(*model))
   {
-    ranges.push_back(
-        {false, p->index, p->block.n_cells, double(p->block.nodes_per_cell) * p->block.n_qp});
-    total += ranges.back().n * ranges.back().cost_each;
-    for (unsigned int k = 0; k < model->interfaces.size(); ++k)
-      if (model->interfaces[k].paired.above == p->index)
-      {
-        const auto &ip = model->interfaces[k].paired.points;
-        // Measured: a nodal point with a 4-node master face costs about a fifth of a
-        // degree-1 hexahedron (nodes x points = 64).
-        ranges.push_back({true, k, ip.n_points, 2.5 * (ip.slave_per_point + ip.master_per_point)});
-        total += ranges.back().n * ranges.back().cost_each;
-      }
+    double cost = 0;
+    if (r.interface)
+    {
+      const auto &ip = model->interfaces[r.index].paired.points;
+      // Measured: a nodal point with a 4-node master face costs about a fifth of a
+      // degree-1 hexahedron (nodes x points = 64).
+      cost = 2.5 * (ip.slave_per_point + ip.master_per_point);
+    }
+    else
+      cost = double(model->plies[r.index]->block.nodes_per_cell) * model->plies[r.index]->block.n_qp;
+    ranges.push_back({r, cost});
+    total += (r.end - r.begin) * cost;
   }
   const unsigned int nt = pool.size();
   work.assign(nt, {});
   const double share = total / nt;
   unsigned int t = 0;
   double used = 0;
-  for (const auto &r : ranges)
+  for (const auto &[r, cost_each] : ranges)
   {
+    const unsigned int n = r.end - r.begin;
     unsigned int b = 0;
-    while (b < r.n)
+    while (b < n)
     {
       const double left = (t + 1) * share - used;
       unsigned int take =
-          t + 1 == nt ? r.n - b
-                      : static_cast<unsigned int>(std::max(0.0, std::ceil(left / r.cost_each)));
-      take = std::min(take, r.n - b);
+          t + 1 == nt ? n - b : static_cast<unsigned int>(std::max(0.0, std::ceil(left / cost_each)));
+      take = std::min(take, n - b);
       if (take > 0)
-        work[t].push_back({r.interface, r.index, b, b + take});
+        work[t].push_back({r.interface, r.index, r.begin + b, r.begin + b + take, r.owned});
       b += take;
-      used += take * r.cost_each;
-      if (b < r.n || used >= (t + 1) * share)
+      used += take * cost_each;
+      if (b < n || used >= (t + 1) * share)
         if (t + 1 < nt)
           ++t;
     }
@@ -181,23 +185,32 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
         auto &is = state.interfaces[w.index];
         const InterfaceTotals it = add_debonding_interface_forces(
             is.pairing, mi.cohesive, is.points.data(), w.begin, w.end, state.u.data(), out);
+        if (!w.owned)
+          continue;
         tt.forces.interface += it.stored;
         (mi.is_crack() ? tt.forces.crack_fracture : tt.forces.fracture) += it.fracture;
         tt.forces.friction += it.friction;
         tt.forces.leaving += it.leaving;
       }
       else
-        tt.forces.interface +=
+      {
+        const double stored =
             add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, state.u.data(), out);
+        if (w.owned)
+          tt.forces.interface += stored;
+      }
     }
     else
     {
       const KernelTotals kt = add_internal_forces(model->plies[w.index]->block,
                                                   state.plastic_of(w.index), w.begin, w.end,
                                                   state.u.data(), out);
-      tt.forces.strain += kt.strain_energy;
-      tt.forces.hourglass += kt.hourglass_energy;
-      tt.forces.plastic += kt.plastic_dissipation;
+      if (w.owned)
+      {
+        tt.forces.strain += kt.strain_energy;
+        tt.forces.hourglass += kt.hourglass_energy;
+        tt.forces.plastic += kt.plastic_dissipation;
+      }
       if (kt.failed_cell != static_cast<unsigned int>(-1) && !tt.failed)
       {
         tt.failed = true;
@@ -263,32 +276,84 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
             for (std::size_t i = b; i < e; ++i)
               f[i] += buf[i];
         });
-  ForceTotals sum = sum_thread_totals(state);
+  ForceTotals sum;
+  std::string failure;
+  try
+  {
+    sum = sum_thread_totals(state);
+  }
+  catch (NumericalFailure &e)
+  {
+    if (!distribution)
+      throw;
+    failure = e.what();
+  }
+  if (distribution)
+    sum_over_ranks(sum, failure);
   if (model->impactor)
-    sum.contact = add_impactor_forces(*model->impactor,
-                                      model->impactor->tip_z0 + state.impactor.displacement,
-                                      model->X.data(), state.u.data(), f.data());
+    sum.contact = impactor_forces(state, f);
   add_external_forces(state, f);
   return sum;
+}
+
+void
+ExplicitSolver::sum_over_ranks(ForceTotals &f, const std::string &failure) const
+{
+  std::vector<double> t = {f.strain,   f.hourglass,      f.interface,       f.plastic,
+                           f.fracture, f.crack_fracture, f.friction,        double(f.leaving),
+                           failure.empty() ? 0.0 : 1.0};
+  distribution->sum(t);
+  if (t[8] > 0)
+    throw NumericalFailure(distribution->first_message(!failure.empty(), failure));
+  f.strain = t[0], f.hourglass = t[1], f.interface = t[2], f.plastic = t[3];
+  f.fracture = t[4], f.crack_fracture = t[5], f.friction = t[6];
+  f.leaving = static_cast<unsigned int>(t[7]);
+}
+
+ContactTotals
+ExplicitSolver::impactor_forces(const State &state, std::vector<double> &f) const
+{
+  const ImpactorContact &contact = *model->impactor;
+  const double tip_z = contact.tip_z0 + state.impactor.displacement;
+  if (!distribution)
+    return add_impactor_forces(contact, tip_z, model->X.data(), state.u.data(), f.data());
+  std::vector<unsigned char> skip(contact.nodes.size());
+  for (std::size_t k = 0; k < skip.size(); ++k)
+    skip[k] = distribution->ownership.node_rank[contact.nodes[k]] != distribution->rank;
+  std::vector<double> each(2 * contact.nodes.size(), 0.0);
+  add_impactor_forces(contact, tip_z, model->X.data(), state.u.data(), f.data(), skip.data(),
+                      each.data());
+  distribution->sum(each); // one rank's value per node: exact
+  return sum_impactor_contact(each);
 }
 
 void
 ExplicitSolver::record_external_work(State &state) const
 {
   // External work over [t - dt, t]: trapezoid of the load amplitudes times the
-  // displacement increment dt v^{n-1/2}.
-  for (unsigned int l = 0; l < model->loads.size(); ++l)
+  // displacement increment dt v^{n-1/2} (on several ranks, each sums its own dofs).
+  const unsigned int n_loads = model->loads.size();
+  std::vector<double> power(n_loads, 0.0);
+  for (unsigned int l = 0; l < n_loads && state.n_steps > 0; ++l)
+  {
+    const auto &load = model->loads[l];
+    const auto add = [&](const unsigned int k) { power[l] += load.values[k] * state.v[load.dofs[k]]; };
+    if (distribution)
+      for (const unsigned int k : distribution->work.owned_load_entries[l])
+        add(k);
+    else
+      for (unsigned int k = 0; k < load.dofs.size(); ++k)
+        add(k);
+  }
+  if (distribution && state.n_steps > 0)
+    distribution->sum(power);
+  for (unsigned int l = 0; l < n_loads; ++l)
   {
     const auto &load = model->loads[l];
     const double a = model->time_functions[load.time_function](state.time);
     if (state.n_steps > 0)
-    {
-      double p = 0;
-      for (unsigned int k = 0; k < load.dofs.size(); ++k)
-        p += load.values[k] * state.v[load.dofs[k]];
       state.energies.external_work +=
-          0.5 * (a + state.load_amplitude_previous[l]) * state.dt_previous * p;
-    }
+          0.5 * (a + state.load_amplitude_previous[l]) * state.dt_previous * power[l];
     state.load_amplitude_previous[l] = a;
   }
 }
@@ -315,24 +380,37 @@ ExplicitSolver::integrate(State &state, const double h, const bool first)
 {
   const double c = model->scene.time.damping, dt = state.dt;
   const double damp_a = 1 - 0.5 * c * h, damp_b = 1 / (1 + 0.5 * c * h);
-  const std::size_t nd = state.u.size();
   double *u = state.u.data(), *v = state.v.data();
   const double w = kinetic_weight(state, h, first);
+  // The dofs this rank integrates: all, or its owned ranges; each thread takes an equal
+  // share of them.
+  const std::vector<std::pair<std::size_t, std::size_t>> all = {{0, state.u.size()}};
+  const auto &dofs = distribution ? distribution->work.owned_dofs : all;
+  std::size_t nd = 0;
+  for (const auto &[b, e] : dofs)
+    nd += e - b;
   pool.run(
       [&](const unsigned int t)
       {
-        const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
+        const std::size_t share_b = nd * t / pool.size(), share_e = nd * (t + 1) / pool.size();
         double ke = 0, dd = 0;
         const double *m = model->mass.data();
-        for (std::size_t i = b; i < e; ++i)
+        std::size_t seen = 0;
+        for (const auto &[rb, re] : dofs)
         {
-          const double mi = m[i / 3];
-          const double v_old = v[i];
-          const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
-          ke += mi * v_old * (v_old + w * (v_new - v_old));
-          dd += mi * v_old * v_old;
-          v[i] = v_new;
-          u[i] += dt * v_new;
+          const std::size_t b = rb + std::min(re - rb, share_b - std::min(share_b, seen));
+          const std::size_t e = rb + std::min(re - rb, share_e - std::min(share_e, seen));
+          seen += re - rb;
+          for (std::size_t i = b; i < e; ++i)
+          {
+            const double mi = m[i / 3];
+            const double v_old = v[i];
+            const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
+            ke += mi * v_old * (v_old + w * (v_new - v_old));
+            dd += mi * v_old * v_old;
+            v[i] = v_new;
+            u[i] += dt * v_new;
+          }
         }
         totals[t].kinetic = 0.5 * ke;
         totals[t].damping_power = dd;
@@ -361,8 +439,11 @@ ExplicitSolver::apply_constraints(State &state,
   std::fill(state.condition_reaction.begin(), state.condition_reaction.end(),
             std::array<double, 3>{{0, 0, 0}});
   const double t_next = state.time + dt, t_mid = state.time + 0.5 * dt;
-  for (std::size_t k = 0; k < model->constraints.size(); ++k)
+  const std::size_t n = distribution ? distribution->work.owned_constraints.size()
+                                     : model->constraints.size();
+  for (std::size_t j = 0; j < n; ++j)
   {
+    const std::size_t k = distribution ? distribution->work.owned_constraints[j] : j;
     const Constraint &con = model->constraints[k];
     const unsigned int i = con.dof;
     const double mi = model->mass[i / 3];
@@ -409,6 +490,29 @@ ExplicitSolver::apply_constraints(State &state,
     state.reaction_force[i % 3] += r;
     state.condition_reaction[con.condition][i % 3] += r;
   }
+}
+
+void
+ExplicitSolver::finish_distributed_step(State &state, double &ke, double &dd,
+                                        const double reaction_work_before)
+{
+  // One reduction: kinetic energy, damping power, reaction work of the step and the
+  // reactions (each rank's owned dofs and constraints).
+  std::vector<double> t = {ke, dd, state.energies.reaction_work - reaction_work_before};
+  for (const double r : state.reaction_force)
+    t.push_back(r);
+  for (const auto &c : state.condition_reaction)
+    t.insert(t.end(), c.begin(), c.end());
+  distribution->sum(t);
+  ke = t[0], dd = t[1];
+  state.energies.reaction_work = reaction_work_before + t[2];
+  std::size_t i = 3;
+  for (double &r : state.reaction_force)
+    r = t[i++];
+  for (auto &c : state.condition_reaction)
+    for (double &r : c)
+      r = t[i++];
+  distribution->exchange_ghosts(state);
 }
 
 double
@@ -521,8 +625,11 @@ ExplicitSolver::step(State &state)
     release_open_offsets(state);
   for (std::size_t k = 0; k < model->constraints.size(); ++k)
     v_old_constrained[k] = state.v[model->constraints[k].dof];
+  const double reaction_work_before = state.energies.reaction_work;
   auto [ke, dd] = integrate(state, h, first);
   apply_constraints(state, h, first, ke, dd);
+  if (distribution)
+    finish_distributed_step(state, ke, dd, reaction_work_before);
   if (model->impactor)
     state.energies.impactor_kinetic = integrate_impactor(state, f, h, first);
   state.dt_previous = dt;
@@ -554,6 +661,8 @@ ExplicitSolver::locate_fastest(const State &state) const
   double v2 = -1;
   for (unsigned int n = 0; n < model->n_nodes; ++n)
   {
+    if (distribution && distribution->ownership.node_rank[n] != distribution->rank)
+      continue;
     const double *v = &state.v[3 * std::size_t(n)];
     const double s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     if (s > v2)
@@ -562,77 +671,106 @@ ExplicitSolver::locate_fastest(const State &state) const
       fastest = n;
     }
   }
-  return "the fastest node is in " + node_place(*model, fastest) + ", " +
-         format_number(std::sqrt(v2)) + " m/s";
+  const std::string place = "the fastest node is in " + node_place(*model, fastest) + ", " +
+                            format_number(std::sqrt(std::max(0.0, v2))) + " m/s";
+  if (!distribution)
+    return place;
+  return distribution->first_message(v2 == distribution->max(v2), place);
 }
 
 std::string
 ExplicitSolver::locate_non_finite(const State &state) const
 {
-  for (std::size_t i = 0; i < state.u.size(); ++i)
+  std::string place;
+  for (std::size_t i = 0; i < state.u.size() && place.empty(); ++i)
+  {
+    if (distribution && distribution->ownership.node_rank[i / 3] != distribution->rank)
+      continue;
     if (!std::isfinite(state.u[i]) || !std::isfinite(state.v[i]))
-    {
-      return node_place(*model, static_cast<unsigned int>(i / 3));
-    }
-  return "the loads (no displacement is non-finite yet)";
+      place = node_place(*model, static_cast<unsigned int>(i / 3));
+  }
+  if (distribution)
+    place = distribution->first_message(!place.empty(), place);
+  return place.empty() ? "the loads (no displacement is non-finite yet)" : place;
+}
+
+template <typename F>
+void
+ExplicitSolver::for_evaluated_points(const F &f) const
+{
+  if (!distribution)
+  {
+    for (unsigned int k = 0; k < model->interfaces.size(); ++k)
+      if (model->interfaces[k].debonding)
+        for (unsigned int p = 0; p < model->interfaces[k].paired.points.n_points; ++p)
+          f(k, p);
+    return;
+  }
+  for (const WorkRange &r : distribution->work.ranges)
+    if (r.interface && model->interfaces[r.index].debonding)
+      for (unsigned int p = r.begin; p < r.end; ++p)
+        f(r.index, p);
 }
 
 void
-ExplicitSolver::repair_interfaces(State &state) const
+ExplicitSolver::repair_interfaces(State &state)
 {
-  for (unsigned int k = 0; k < model->interfaces.size(); ++k)
-  {
-    const auto &mi = model->interfaces[k];
-    if (!mi.debonding)
-      continue;
-    auto &is = state.interfaces[k];
-    for (unsigned int p = 0; p < is.points.size(); ++p)
-    {
-      CohesiveState &cs = is.points[p];
-      if (!cs.repair)
-        continue;
-      cs.repair = false;
-      if (repair_point(mi.paired, is.pairing, p, model->X.data(), state.u.data(), cs.past_edge))
+  // On several ranks every rank that evaluates a point re-pairs it alike (it reads
+  // the displacements of the faces around its partner face, which the rank holds);
+  // the owners then send the points that found a new face to every rank.
+  std::vector<std::pair<unsigned int, unsigned int>> repaired;
+  for_evaluated_points(
+      [&](const unsigned int k, const unsigned int p)
       {
-        ++state.n_repaired;
-        if (cs.past_edge)
+        CohesiveState &cs = state.interfaces[k].points[p];
+        if (!cs.repair)
+          return;
+        cs.repair = false;
+        if (repair_point(model->interfaces[k].paired, state.interfaces[k].pairing, p,
+                         model->X.data(), state.u.data(), cs.past_edge))
         {
-          // Back over the other ply: no stick force from the slip it made off it.
-          cs.past_edge = false;
-          cs.slip[0] = cs.slip[1] = 0;
+          if (cs.past_edge)
+          {
+            // Back over the other ply: no stick force from the slip it made off it.
+            cs.past_edge = false;
+            cs.slip[0] = cs.slip[1] = 0;
+          }
+          if (!distribution)
+            ++state.n_repaired;
+          else if (distribution->ownership.point_rank[k][p] == distribution->rank)
+            repaired.emplace_back(k, p);
         }
-      }
-      else
-        cs.past_edge = true;
-    }
+        else
+          cs.past_edge = true;
+      });
+  if (distribution)
+  {
+    state.n_repaired += distribution->share_repaired(*model, state, repaired);
+    partition();
   }
 }
 
 void
 ExplicitSolver::release_open_offsets(State &state) const
 {
-  for (unsigned int k = 0; k < model->interfaces.size(); ++k)
-  {
-    const auto &mi = model->interfaces[k];
-    InterfaceState &is = state.interfaces[k];
-    if (!mi.debonding || !is.pairing.separated)
-      continue;
-    for (unsigned int p = 0; p < is.points.size(); ++p)
-    {
-      double &o = is.pairing.offset[3 * p];
-      if (!is.points[p].debonded || o == 0)
-        continue;
-      const InterfacePointState st =
-          interface_point_state(is.pairing, mi.cohesive, is.points[p], p, state.u.data());
-      // Open by the law's gap and by the faces' own separation st.gap + o: no traction
-      // either way (a crack point started in compression, o > 0, or one that came back
-      // penetrated, o < 0, may be open by the one and still touching by the other).
-      if (st.gap[0] > 0 && st.gap[0] + o > 0)
+  for_evaluated_points(
+      [&](const unsigned int k, const unsigned int p)
       {
-        is.points[p].last_gap[0] = st.gap[0] + o;
-        o = 0;
-      }
-    }
-  }
+        const auto &mi = model->interfaces[k];
+        InterfaceState &is = state.interfaces[k];
+        double &o = is.pairing.offset[3 * p];
+        if (!is.pairing.separated || !is.points[p].debonded || o == 0)
+          return;
+        const InterfacePointState st =
+            interface_point_state(is.pairing, mi.cohesive, is.points[p], p, state.u.data());
+        // Open by the law's gap and by the faces' own separation st.gap + o: no traction
+        // either way (a crack point started in compression, o > 0, or one that came back
+        // penetrated, o < 0, may be open by the one and still touching by the other).
+        if (st.gap[0] > 0 && st.gap[0] + o > 0)
+        {
+          is.points[p].last_gap[0] = st.gap[0] + o;
+          o = 0;
+        }
+      });
 }
 } // namespace plydem

@@ -125,16 +125,22 @@ add_impactor_forces(const ImpactorContact &contact,
                     const double tip_z,
                     const double *X,
                     const double *u,
-                    double *force)
+                    double *force,
+                    const unsigned char *skip,
+                    double *each)
 {
   ContactTotals t;
   const std::size_t n_nodes = contact.nodes.size();
   for (std::size_t k = 0; k < n_nodes; ++k)
   {
+    if (skip != nullptr && skip[k] != 0)
+      continue;
     const std::size_t i = 3 * static_cast<std::size_t>(contact.nodes[k]);
     const double x[3] = {X[i] + u[i], X[i + 1] + u[i + 1], X[i + 2] + u[i + 2]};
     double n[3];
     const double p = impactor_penetration(contact.spec, tip_z, x, n);
+    if (each != nullptr)
+      each[2 * k] = each[2 * k + 1] = 0;
     if (p <= 0)
       continue;
     const double kp = contact.stiffness[k] * p;
@@ -143,7 +149,27 @@ add_impactor_forces(const ImpactorContact &contact,
     t.force_z -= kp * n[2];
     t.energy += 0.5 * kp * p;
     ++t.nodes;
+    if (each != nullptr)
+    {
+      each[2 * k] = kp * n[2];
+      each[2 * k + 1] = 0.5 * kp * p;
+    }
   }
+  return t;
+}
+
+ContactTotals
+sum_impactor_contact(const std::vector<double> &each)
+{
+  // The order and operations of add_impactor_forces(): the same sums on any rank count.
+  ContactTotals t;
+  for (std::size_t k = 0; 2 * k < each.size(); ++k)
+    if (each[2 * k + 1] > 0)
+    {
+      t.force_z -= each[2 * k];
+      t.energy += each[2 * k + 1];
+      ++t.nodes;
+    }
   return t;
 }
 } // namespace plydem

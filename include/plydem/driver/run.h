@@ -15,6 +15,7 @@ namespace plydem
 {
 class Model;
 struct Checkpoint;
+class Distribution;
 
 struct RunOptions
 {
@@ -24,6 +25,8 @@ struct RunOptions
   std::string restart_directory;
   /// That checkpoint, if it has been read already (else the run reads it).
   std::shared_ptr<Checkpoint> checkpoint;
+  /// The MPI ranks of a distributed run (null: one process; solver/distribution.h).
+  Distribution *distribution = nullptr;
 };
 
 /// Exit codes of the command line.
@@ -80,7 +83,13 @@ checkpoint_path(const std::string &directory);
 void
 check_output_directory(const Scene &scene);
 
-/// Prints the model size, stable step, what limits it and the memory estimate.
+/// Prints the model size, stable step, what limits it and the memory estimate; on
+/// @p n_ranks > 1 MPI ranks, the partition of the work among them.
 void
-check_scene(const Scene &scene, std::ostream &out);
+check_scene(const Scene &scene, std::ostream &out, unsigned int n_ranks = 1);
+
+/// Throws InputError naming the entry when @p scene asks for what a run on
+/// @p n_ranks > 1 MPI ranks cannot do yet (crack insertion).
+void
+check_distributable(const Scene &scene, unsigned int n_ranks);
 } // namespace plydem

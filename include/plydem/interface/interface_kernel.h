@@ -26,6 +26,7 @@
 #include <plydem/interface/cohesive_law.h>
 
 #include <array>
+#include <cstddef>
 #include <vector>
 
 namespace plydem
@@ -86,6 +87,40 @@ struct InterfacePoints
   std::vector<double> master_unit;
   bool triangle_faces = false; ///< master faces are triangles (else quadrilaterals)
 };
+
+/**
+ * Calls @p f(pointer, bytes) on the row of point @p p in every per-point array of
+ * @p ip (its pairing: what a re-pairing changes), in a fixed order: a point's pairing
+ * can be copied between ranks (solver/distribution.h) or stored.
+ */
+template <typename Points, typename F>
+void
+for_each_point_row(Points &ip, const unsigned int p, const F &f)
+{
+  const auto row = [&](auto &array, const unsigned int width)
+  {
+    if (width > 0 && !array.empty())
+      f(array.data() + std::size_t(p) * width, width * sizeof(array[0]));
+  };
+  row(ip.slave_nodes, ip.slave_per_point);
+  row(ip.slave_values, ip.slave_per_point);
+  row(ip.master_nodes, ip.master_per_point);
+  row(ip.master_values, ip.master_per_point);
+  row(ip.master_dr, ip.master_per_point);
+  row(ip.master_ds, ip.master_per_point);
+  row(ip.tangent_r, 3);
+  row(ip.tangent_s, 3);
+  row(ip.g0, 3);
+  row(ip.offset, 3);
+  row(ip.weight, 1);
+  row(ip.slave_face_nodes, ip.slave_face_per_point);
+  row(ip.slave_face_dr, ip.slave_face_per_point);
+  row(ip.slave_face_ds, ip.slave_face_per_point);
+  row(ip.slave_tangent_r, 3);
+  row(ip.slave_tangent_s, 3);
+  row(ip.master_face, 1);
+  row(ip.master_unit, 2);
+}
 
 /// Gap and traction of one interface point in the local frame, with the frame.
 struct InterfacePointState

@@ -105,6 +105,8 @@ struct RunFacts
   double max_balance_fraction = 0;
   /// The largest energy balance error of the run exceeded balance_warning_limit.
   bool balance_warning = false;
+  /// MPI ranks of the run (threads are per rank).
+  unsigned int ranks = 1;
 };
 
 void

@@ -21,6 +21,8 @@
 
 namespace plydem
 {
+class Distribution;
+
 /// The state of @p model at t = 0 (initial velocities, pre-cracks) with time step @p dt.
 State
 initial_state(const Model &model, double dt);
@@ -51,8 +53,11 @@ struct ForceTotals
 class ExplicitSolver
 {
 public:
-  /// @p threads 0: the scene's setting (0 there: all cores, one for small models).
-  ExplicitSolver(const Model &model, unsigned int threads);
+  /// @p threads 0: the scene's setting (0 there: all cores, one for small models; on
+  /// several MPI ranks, the cores shared among them). With @p distribution (prepared
+  /// for the model), the step evaluates and integrates this rank's part and exchanges
+  /// with the other ranks (solver/distribution.h); every rank calls step() alike.
+  ExplicitSolver(const Model &model, unsigned int threads, Distribution *distribution = nullptr);
   ~ExplicitSolver();
 
   /// Re-derives what the solver keeps of @p model (its thread work and buffers): call
@@ -94,6 +99,7 @@ private:
   {
     bool interface;
     unsigned int index, begin, end;
+    bool owned; ///< its energies count (a halo item only loads owned nodes)
   };
   /// One thread's partial sums (a cache line of its own).
   struct alignas(64) ThreadTotals
@@ -105,6 +111,7 @@ private:
     unsigned int failed_ply = 0, failed_cell = 0, failed_point = 0;
   };
   const Model *model;
+  Distribution *distribution;
   ThreadPool pool;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
   std::vector<std::vector<double>> buffers; ///< force buffers of threads 1..n-1
@@ -112,8 +119,21 @@ private:
   std::vector<ThreadTotals> totals;
   std::vector<double> v_old_constrained; ///< per constraint, reused every step
 
+  /// Splits this rank's work (the whole model on one rank) among the threads.
   void
   partition();
+  /// Sums the totals of a force evaluation over ranks; a failure on any rank (its
+  /// message in @p failure) throws NumericalFailure on all.
+  void
+  sum_over_ranks(ForceTotals &f, const std::string &failure) const;
+  /// The impactor's contact: on several ranks, each rank's owned nodes, summed in the
+  /// nodes' order whatever the rank count.
+  ContactTotals
+  impactor_forces(const State &state, std::vector<double> &f) const;
+  /// Sums the step's kinetic energy, damping power and reactions over ranks, and brings
+  /// the ghosts up to date.
+  void
+  finish_distributed_step(State &state, double &kinetic, double &damping, double reaction_work_before);
   /// The forces of thread @p t's cells and points (thread 0 into @p out0).
   void
   work_of_thread(State &state, unsigned int t, double *out0);
@@ -137,9 +157,14 @@ private:
   record_energies(State &state, const ForceTotals &f, double kinetic, double damping, bool first);
   void
   check_finite(const State &state) const;
-  /// Re-pairs the flagged points of every debonding interface.
+  /// Re-pairs the flagged points of every debonding interface (this rank's).
   void
-  repair_interfaces(State &state) const;
+  repair_interfaces(State &state);
+  /// Calls @p f(interface, point) for the debonding interface points this rank
+  /// evaluates (every point on one rank).
+  template <typename F>
+  void
+  for_evaluated_points(const F &f) const;
   /// "ply P at (x, y, z)" of the first non-finite displacement or velocity.
   std::string
   locate_non_finite(const State &state) const;

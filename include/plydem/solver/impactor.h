@@ -45,14 +45,22 @@ struct ContactTotals
 /**
  * Adds the contact forces at displacement @p u (reference positions @p X, 3 per node)
  * to @p force (internal minus external, so a push on a node subtracts), the tip at
- * @p tip_z.
+ * @p tip_z. With @p skip, only the nodes k with skip[k] == 0 (a rank's own); with
+ * @p each, node k's z-force on the impactor and energy go to each[2k], each[2k + 1]
+ * (zero out of contact), so that totals over ranks can be summed in the nodes' order.
  */
 ContactTotals
 add_impactor_forces(const ImpactorContact &contact,
                     double tip_z,
                     const double *X,
                     const double *u,
-                    double *force);
+                    double *force,
+                    const unsigned char *skip = nullptr,
+                    double *each = nullptr);
+
+/// The totals of per-node contact values as add_impactor_forces() sums them.
+ContactTotals
+sum_impactor_contact(const std::vector<double> &each);
 
 /// Nodes within the impactor's footprint in the plan (those it can reach without
 /// the plies moving sideways by more than @p margin).

@@ -1,0 +1,97 @@
+#pragma once
+/**
+ * @file
+ * A run on several MPI ranks (doc/theory.md §14): the partition of the work
+ * (solver/partition.h), the ghost exchange of displacements and velocities every step
+ * (deal.II's Utilities::MPI::NoncontiguousPartitioner on the degree-of-freedom
+ * numbers of the model), the sums of a step's totals over ranks, the interface points
+ * re-paired on one rank made known to all, and the state gathered on rank 0 for
+ * output, history and checkpoints. Every rank holds the whole model and a State of
+ * full size, whose owned entries (and ghosts) are current.
+ */
+#include <plydem/solver/partition.h>
+
+#include <mpi.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dealii::Utilities::MPI
+{
+class NoncontiguousPartitioner;
+}
+
+namespace plydem
+{
+/// True when this process was started by an MPI launcher (mpirun, mpiexec, srun).
+bool
+launched_by_mpi();
+
+class Distribution
+{
+public:
+  /// The ranks of @p communicator (MPI must be initialised).
+  explicit Distribution(MPI_Comm communicator);
+  ~Distribution();
+
+  MPI_Comm communicator;
+  unsigned int rank = 0, n_ranks = 1;
+  bool
+  root() const
+  {
+    return rank == 0;
+  }
+
+  Ownership ownership;
+  RankWork work;
+
+  /// Partitions @p model (collective): the ownership, this rank's work for the
+  /// pairings of @p state, and the ghost exchange.
+  void
+  prepare(const Model &model, const State &state);
+
+  /// Sends the owned displacements and velocities that other ranks read and receives
+  /// this rank's ghosts (collective).
+  void
+  exchange_ghosts(State &state);
+
+  /// Sums @p values over ranks, in place (collective).
+  void
+  sum(std::vector<double> &values) const;
+  /// Largest of @p value over ranks (collective).
+  double
+  max(double value) const;
+
+  /// The points of debonding interfaces this rank owns that it re-paired in this step
+  /// (interface, point), sent with their history and pairing to every rank; then the
+  /// work and the ghosts follow the new pairings (collective). Returns how many points
+  /// were re-paired over all ranks.
+  unsigned long
+  share_repaired(const Model &model, State &state,
+                 const std::vector<std::pair<unsigned int, unsigned int>> &repaired);
+
+  /// Makes the state on rank 0 whole: the owned displacements, velocities, plastic
+  /// and interface histories, pairings and constraint reactions of every rank
+  /// (collective; the other ranks' states are unchanged).
+  void
+  gather_state(const Model &model, State &state) const;
+
+  /// @p u and @p v (full size) whole on rank 0 from their owners (collective).
+  void
+  gather_nodal(std::vector<double> &u, std::vector<double> &v) const;
+
+  /// The message of the lowest rank whose @p has is true, on every rank (collective);
+  /// empty if none.
+  std::string
+  first_message(bool has, const std::string &message) const;
+
+private:
+  std::unique_ptr<dealii::Utilities::MPI::NoncontiguousPartitioner> exchange;
+  std::vector<double> exchange_buffer;
+  std::vector<MPI_Request> requests;
+
+  void
+  set_up_exchange(const Model &model);
+};
+} // namespace plydem

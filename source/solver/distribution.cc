@@ -1,0 +1,282 @@
+#include <plydem/solver/distribution.h>
+#include <plydem/solver/model.h>
+#include <plydem/solver/state.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/mpi_noncontiguous_partitioner.h>
+
+#include <cstdlib>
+#include <cstring>
+
+namespace plydem
+{
+bool
+launched_by_mpi()
+{
+  // Open MPI, MPICH/Hydra and Slurm's PMI/PMIx set these in every process they start.
+  for (const char *name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
+    if (std::getenv(name) != nullptr)
+      return true;
+  return false;
+}
+
+namespace
+{
+/**
+ * Calls @p f(pointer, bytes) on every entry of @p s that rank @p r owns, in a fixed
+ * order: displacement and velocity of its nodes, the plastic state of its cells, the
+ * history and pairing of its interface points, the last reaction of its constraints.
+ */
+template <typename F>
+void
+visit_owned(const Model &model, State &s, const Ownership &own, const unsigned int r, const F &f)
+{
+  for (unsigned int n = 0; n < model.n_nodes; ++n)
+    if (own.node_rank[n] == r)
+    {
+      f(&s.u[3 * std::size_t(n)], 3 * sizeof(double));
+      f(&s.v[3 * std::size_t(n)], 3 * sizeof(double));
+    }
+  for (unsigned int p = 0; p < model.plies.size(); ++p)
+  {
+    PlasticState *ps = s.plastic_of(p);
+    if (ps == nullptr)
+      continue;
+    const std::size_t nq = model.plies[p]->block.n_qp;
+    for (unsigned int c = 0; c < own.cell_rank[p].size(); ++c)
+      if (own.cell_rank[p][c] == r)
+      {
+        f(&ps->plastic_strain[6 * nq * c], 6 * nq * sizeof(double));
+        f(&ps->kappa[nq * c], nq * sizeof(double));
+        f(&ps->yielded[c], 1);
+      }
+  }
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].debonding)
+    {
+      InterfaceState &is = s.interfaces[k];
+      for (unsigned int p = 0; p < is.points.size(); ++p)
+        if (own.point_rank[k][p] == r)
+        {
+          f(&is.points[p], sizeof(CohesiveState));
+          for_each_point_row(is.pairing, p, f);
+        }
+    }
+  for (unsigned int k = 0; k < model.constraints.size(); ++k)
+    if (own.node_rank[model.constraints[k].dof / 3] == r)
+      f(&s.reaction_previous[k], sizeof(double));
+}
+
+/// Appends what @p f is given to a byte buffer.
+struct Packer
+{
+  std::vector<char> &buffer;
+  void
+  operator()(const void *data, const std::size_t bytes) const
+  {
+    const char *c = static_cast<const char *>(data);
+    buffer.insert(buffer.end(), c, c + bytes);
+  }
+};
+
+/// Copies from a byte buffer into what @p f is given.
+struct Unpacker
+{
+  const char *&cursor;
+  void
+  operator()(void *data, const std::size_t bytes) const
+  {
+    std::memcpy(data, cursor, bytes);
+    cursor += bytes;
+  }
+};
+
+/// Every rank's buffer on rank 0 (@p all_ranks false) or on all ranks, with the
+/// displacements of each rank's part.
+std::vector<char>
+gather_bytes(const std::vector<char> &mine, MPI_Comm comm, const bool all_ranks,
+             std::vector<int> &displacements)
+{
+  const int n = dealii::Utilities::MPI::n_mpi_processes(comm);
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(n);
+  if (all_ranks)
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  else
+    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  displacements.assign(n + 1, 0);
+  for (int r = 0; r < n; ++r)
+    displacements[r + 1] = displacements[r] + counts[r];
+  std::vector<char> all(displacements[n]);
+  if (all_ranks)
+    MPI_Allgatherv(mine.data(), count, MPI_CHAR, all.data(), counts.data(), displacements.data(),
+                   MPI_CHAR, comm);
+  else
+    MPI_Gatherv(mine.data(), count, MPI_CHAR, all.data(), counts.data(), displacements.data(),
+                MPI_CHAR, 0, comm);
+  return all;
+}
+} // namespace
+
+Distribution::Distribution(const MPI_Comm c)
+    : communicator(c),
+      rank(dealii::Utilities::MPI::this_mpi_process(c)),
+      n_ranks(dealii::Utilities::MPI::n_mpi_processes(c))
+{
+}
+
+Distribution::~Distribution() = default;
+
+void
+Distribution::prepare(const Model &model, const State &state)
+{
+  ownership = partition_model(model, n_ranks);
+  work = rank_work(model, state, ownership, rank);
+  set_up_exchange(model);
+}
+
+void
+Distribution::set_up_exchange(const Model &model)
+{
+  using Index = dealii::types::global_dof_index;
+  const Index invalid = dealii::numbers::invalid_dof_index;
+  const std::size_t nd = 3 * std::size_t(model.n_nodes);
+  // Indexed by degree of freedom, padded where this rank neither owns nor reads: the
+  // partitioner then reads and writes the state's own vectors.
+  std::vector<Index> owned(nd, invalid), ghosts(nd, invalid);
+  for (const auto &[b, e] : work.owned_dofs)
+    for (std::size_t i = b; i < e; ++i)
+      owned[i] = i;
+  for (const unsigned int n : work.ghost_nodes)
+    for (unsigned int d = 0; d < 3; ++d)
+      ghosts[3 * std::size_t(n) + d] = 3 * std::size_t(n) + d;
+  exchange = std::make_unique<dealii::Utilities::MPI::NoncontiguousPartitioner>(owned, ghosts,
+                                                                                communicator);
+  exchange_buffer.resize(exchange->temporary_storage_size());
+  const auto [sends, receives] = exchange->n_targets();
+  requests.resize(sends + receives); // the partitioner's start() does not size them
+
+}
+
+void
+Distribution::exchange_ghosts(State &state)
+{
+  for (std::vector<double> *x : {&state.u, &state.v})
+  {
+    const dealii::ArrayView<const double> from(x->data(), x->size());
+    const dealii::ArrayView<double> to(x->data(), x->size());
+    const dealii::ArrayView<double> buffer(exchange_buffer.data(), exchange_buffer.size());
+    exchange->export_to_ghosted_array_start<double>(0, from, buffer, requests);
+    exchange->export_to_ghosted_array_finish<double>(buffer, to, requests);
+  }
+}
+
+void
+Distribution::sum(std::vector<double> &values) const
+{
+  if (!values.empty())
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_SUM,
+                  communicator);
+}
+
+double
+Distribution::max(const double value) const
+{
+  return dealii::Utilities::MPI::max(value, communicator);
+}
+
+unsigned long
+Distribution::share_repaired(const Model &model, State &state,
+                             const std::vector<std::pair<unsigned int, unsigned int>> &repaired)
+{
+  std::vector<char> mine;
+  const Packer pack{mine};
+  for (const auto &[k, p] : repaired)
+  {
+    pack(&k, sizeof k);
+    pack(&p, sizeof p);
+    pack(&state.interfaces[k].points[p], sizeof(CohesiveState));
+    for_each_point_row(state.interfaces[k].pairing, p, pack);
+  }
+  std::vector<int> displacements;
+  const std::vector<char> all = gather_bytes(mine, communicator, true, displacements);
+  unsigned long count = 0;
+  const char *cursor = all.data();
+  const Unpacker unpack{cursor};
+  while (cursor < all.data() + all.size())
+  {
+    unsigned int k = 0, p = 0;
+    unpack(&k, sizeof k);
+    unpack(&p, sizeof p);
+    InterfaceState &is = state.interfaces[k];
+    unpack(&is.points[p], sizeof(CohesiveState));
+    for_each_point_row(is.pairing, p, unpack);
+    is.pairing.separated = true;
+    ++count;
+  }
+  if (count > 0)
+  {
+    work = rank_work(model, state, ownership, rank);
+    set_up_exchange(model);
+  }
+  return count;
+}
+
+void
+Distribution::gather_state(const Model &model, State &state) const
+{
+  std::vector<char> mine;
+  if (!root())
+    visit_owned(model, state, ownership, rank, Packer{mine});
+  std::vector<int> displacements;
+  const std::vector<char> all = gather_bytes(mine, communicator, false, displacements);
+  if (!root())
+    return;
+  for (unsigned int r = 1; r < n_ranks; ++r)
+  {
+    const char *cursor = all.data() + displacements[r];
+    visit_owned(model, state, ownership, r, Unpacker{cursor});
+  }
+}
+
+void
+Distribution::gather_nodal(std::vector<double> &u, std::vector<double> &v) const
+{
+  std::vector<char> mine;
+  const Packer pack{mine};
+  const auto nodes = [&](const unsigned int r, const auto &f)
+  {
+    for (std::size_t n = 0; n < ownership.node_rank.size(); ++n)
+      if (ownership.node_rank[n] == r)
+      {
+        f(&u[3 * n], 3 * sizeof(double));
+        f(&v[3 * n], 3 * sizeof(double));
+      }
+  };
+  if (!root())
+    nodes(rank, pack);
+  std::vector<int> displacements;
+  const std::vector<char> all = gather_bytes(mine, communicator, false, displacements);
+  if (root())
+    for (unsigned int r = 1; r < n_ranks; ++r)
+    {
+      const char *cursor = all.data() + displacements[r];
+      nodes(r, Unpacker{cursor});
+    }
+}
+
+std::string
+Distribution::first_message(const bool has, const std::string &message) const
+{
+  const unsigned int first =
+      dealii::Utilities::MPI::min(has ? rank : n_ranks, communicator);
+  if (first == n_ranks)
+    return "";
+  std::vector<char> text(message.begin(), message.end());
+  int length = static_cast<int>(text.size());
+  MPI_Bcast(&length, 1, MPI_INT, static_cast<int>(first), communicator);
+  text.resize(length);
+  MPI_Bcast(text.data(), length, MPI_CHAR, static_cast<int>(first), communicator);
+  return std::string(text.begin(), text.end());
+}
+} // namespace plydem
