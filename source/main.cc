@@ -10,6 +10,8 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <algorithm>
 
 namespace
 {
@@ -63,7 +65,12 @@ main(int argc, char **argv)
   } restore;
   if (launched_by_mpi())
   {
-    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv);
+    // deal.II's own task threads as in a process without MPI (not shared out among the
+    // ranks): some of its setup computations (the cells' lumped masses, through
+    // FEValues) round with the number of tasks, and a run must not change with the
+    // rank count. plydem's step does not use them (`--threads` sets its own).
+    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(
+        argc, argv, std::max(1u, std::thread::hardware_concurrency()));
     if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
     {
       std::cout.rdbuf(silenced.rdbuf());
