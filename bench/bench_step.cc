@@ -18,23 +18,39 @@
 //   reduced: elastic, one-point hexahedra with hourglass control.
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
+// Under mpirun -np N: the step on N ranks (THREADS each), timed on rank 0 between
+// barriers, with the ghosts and the bytes each rank sends per step.
 #include <plydem/fracture/crack_insertion.h>
 #include <plydem/interface/interface_kernel.h>
 #include <plydem/io/checkpoint.h>
 #include <plydem/scene/parameters.h>
+#include <plydem/solver/distribution.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <random>
+#include <memory>
 #include <string>
+#include <thread>
 
 int
 main(int argc, char **argv)
 {
   using namespace plydem;
+  std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
+  std::unique_ptr<Distribution> distribution;
+  if (launched_by_mpi())
+  {
+    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(
+        argc, argv, std::max(1u, std::thread::hardware_concurrency()));
+    distribution = std::make_unique<Distribution>(MPI_COMM_WORLD);
+  }
+  const bool root = !distribution || distribution->root();
   if (argc != 6 && argc != 7)
   {
     std::fprintf(
@@ -93,8 +109,10 @@ main(int argc, char **argv)
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
   // The reference's time step (1e-8 s), or the stable one where the interface springs
   // need less; the cost of a step does not depend on it.
-  ExplicitSolver solver(model, threads);
   State state = initial_state(model, std::min(1e-8, 0.9 * model.stable_step.combined));
+  if (distribution)
+    distribution->prepare(model, state);
+  ExplicitSolver solver(model, threads, distribution.get());
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> random_velocity(-1e-3, 1e-3);
   std::vector<double> v0(state.v.size());
@@ -107,6 +125,8 @@ main(int argc, char **argv)
     cracks = std::make_unique<CrackInsertion>(model);
   unsigned long found = 0, debonded = 0;
 
+  if (distribution)
+    MPI_Barrier(distribution->communicator);
   const auto start = std::chrono::steady_clock::now();
   for (unsigned int s = 0; s < steps; ++s)
   {
@@ -119,9 +139,23 @@ main(int argc, char **argv)
       debonded += count_debonded(model, state);
     }
   }
+  if (distribution)
+    MPI_Barrier(distribution->communicator);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cells = model.n_cells();
+  if (distribution)
+  {
+    // Ghosts a rank reads and, as many, values its neighbours send it: 6 doubles a node.
+    const double ghosts = distribution->work.ghost_nodes.size();
+    const double most = distribution->max(ghosts), halo = distribution->max(distribution->work.halo_cells);
+    if (root)
+      std::printf("plydem_bench: %u ranks x %u thread(s), %u cells: %.4f us per element-step; most "
+                  "ghosts on a rank %.0f nodes (%.1f kB received per step), most halo cells %.0f\n",
+                  distribution->n_ranks, solver.n_threads(), model.n_cells(), seconds / cells / steps * 1e6,
+                  most, most * 6 * 8 / 1e3, halo);
+    return 0;
+  }
   std::printf("plydem_bench: %u cells, %u interface points, %u steps, %u thread(s), interfaces %s, "
               "setup %.2f s, "
               "kinetic energy %.6e J\n",

@@ -5,6 +5,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <memory>
@@ -71,6 +72,17 @@ main(int argc, char **argv)
     // rank count. plydem's step does not use them (`--threads` sets its own).
     mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(
         argc, argv, std::max(1u, std::thread::hardware_concurrency()));
+    // srun without MPI support starts its tasks as separate one-rank runs, which would
+    // all write the same files.
+    const char *tasks = std::getenv("SLURM_NTASKS");
+    if (tasks != nullptr && std::atoi(tasks) > 1 &&
+        dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1)
+    {
+      std::cerr << "plydem: Slurm started " << tasks
+                << " tasks that MPI sees as separate one-rank runs; allowed: srun with its MPI "
+                   "plugin (srun --mpi=pmix) or mpirun\n";
+      return exit_bad_input;
+    }
     if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
     {
       std::cout.rdbuf(silenced.rdbuf());

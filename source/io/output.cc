@@ -786,6 +786,7 @@ write_summary(const std::string &path,
       << ", \"crack_insertion\": " << num(e.crack_insertion)
       << ", \"impactor_kinetic\": " << num(e.impactor_kinetic)
       << ", \"contact\": " << num(e.contact) << "},\n"
+      << "  \"interface_points_repaired\": " << s.n_repaired << ",\n"
       << "  \"interfaces\": [";
   bool first = true;
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)

@@ -14,7 +14,8 @@ bool
 launched_by_mpi()
 {
   // Open MPI, MPICH/Hydra and Slurm's PMI/PMIx set these in every process they start.
-  for (const char *name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
+  for (const char *name :
+       {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS", "SLURM_PROCID"})
     if (std::getenv(name) != nullptr)
       return true;
   return false;
