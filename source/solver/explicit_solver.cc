@@ -76,6 +76,28 @@ interface_points(const Model &model, const State &state, const unsigned int k)
 
 namespace
 {
+/// Calls @p f(i) for thread @p t's equal share (of @p n_threads) of the indices in
+/// @p ranges, in order.
+template <typename F>
+inline void
+for_share_of(const std::vector<std::pair<std::size_t, std::size_t>> &ranges, const unsigned int t,
+             const unsigned int n_threads, const F &f)
+{
+  std::size_t n = 0;
+  for (const auto &[b, e] : ranges)
+    n += e - b;
+  const std::size_t share_b = n * t / n_threads, share_e = n * (t + 1) / n_threads;
+  std::size_t seen = 0;
+  for (const auto &[rb, re] : ranges)
+  {
+    const std::size_t b = rb + std::min(re - rb, share_b - std::min(share_b, seen));
+    const std::size_t e = rb + std::min(re - rb, share_e - std::min(share_e, seen));
+    seen += re - rb;
+    for (std::size_t i = b; i < e; ++i)
+      f(i);
+  }
+}
+
 unsigned int
 thread_count(const Model &m, const unsigned int threads, const Distribution *d)
 {
@@ -173,7 +195,17 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
 {
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   double *out = t == 0 ? out0 : buffers[t - 1].data();
-  std::fill(out, out + nd, 0.0);
+  if (!distribution)
+    std::fill(out, out + nd, 0.0);
+  else
+  {
+    // Only the entries this rank's cells and points load (its owned nodes and ghosts):
+    // the rest of a full-size vector is not its part of the model.
+    for (const auto &[b, e] : distribution->work.owned_dofs)
+      std::fill(out + b, out + e, 0.0);
+    for (const unsigned int n : distribution->work.ghost_nodes)
+      std::fill(out + 3 * std::size_t(n), out + 3 * std::size_t(n) + 3, 0.0);
+  }
   ThreadTotals &tt = totals[t];
   tt = ThreadTotals();
   for (const auto &w : work[t])
@@ -271,10 +303,15 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
     pool.run(
         [&](const unsigned int t)
         {
-          const std::size_t b = nd * t / pool.size(), e = nd * (t + 1) / pool.size();
-          for (const auto &buf : buffers)
-            for (std::size_t i = b; i < e; ++i)
-              f[i] += buf[i];
+          // Each thread a share of the owned dofs (of all, on one rank).
+          const std::vector<std::pair<std::size_t, std::size_t>> all = {{0, nd}};
+          const auto &dofs = distribution ? distribution->work.owned_dofs : all;
+          for_share_of(dofs, t, pool.size(),
+                       [&](const std::size_t i)
+                       {
+                         for (const auto &buf : buffers)
+                           f[i] += buf[i];
+                       });
         });
   ForceTotals sum;
   std::string failure;
@@ -386,32 +423,22 @@ ExplicitSolver::integrate(State &state, const double h, const bool first)
   // share of them.
   const std::vector<std::pair<std::size_t, std::size_t>> all = {{0, state.u.size()}};
   const auto &dofs = distribution ? distribution->work.owned_dofs : all;
-  std::size_t nd = 0;
-  for (const auto &[b, e] : dofs)
-    nd += e - b;
   pool.run(
       [&](const unsigned int t)
       {
-        const std::size_t share_b = nd * t / pool.size(), share_e = nd * (t + 1) / pool.size();
         double ke = 0, dd = 0;
         const double *m = model->mass.data();
-        std::size_t seen = 0;
-        for (const auto &[rb, re] : dofs)
-        {
-          const std::size_t b = rb + std::min(re - rb, share_b - std::min(share_b, seen));
-          const std::size_t e = rb + std::min(re - rb, share_e - std::min(share_e, seen));
-          seen += re - rb;
-          for (std::size_t i = b; i < e; ++i)
-          {
-            const double mi = m[i / 3];
-            const double v_old = v[i];
-            const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
-            ke += mi * v_old * (v_old + w * (v_new - v_old));
-            dd += mi * v_old * v_old;
-            v[i] = v_new;
-            u[i] += dt * v_new;
-          }
-        }
+        for_share_of(dofs, t, pool.size(),
+                     [&](const std::size_t i)
+                     {
+                       const double mi = m[i / 3];
+                       const double v_old = v[i];
+                       const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
+                       ke += mi * v_old * (v_old + w * (v_new - v_old));
+                       dd += mi * v_old * v_old;
+                       v[i] = v_new;
+                       u[i] += dt * v_new;
+                     });
         totals[t].kinetic = 0.5 * ke;
         totals[t].damping_power = dd;
       });
