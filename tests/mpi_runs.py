@@ -4,7 +4,8 @@ ranks (4 oversubscribed on two cores):
 - the quick start (debonding B-K interfaces under a patch load), the DCB-A to 0.3 ms
   (opening, Gauss interface points on degree-2 plies), plies sliding past each other by
   three cells (points re-pair, across rank boundaries, on matching degree-2 and
-  non-matching degree-1 meshes) and the Hertz impact (a rigid impactor's contact);
+  non-matching degree-1 meshes), the Hertz impact (a rigid impactor's contact) and a
+  transverse crack (facets inserted, the model rebuilt on every rank);
 - every history column that follows the motion (displacements, energies of the
   parts, the impactor) is the same as printed (10 digits), and the sums over ranks whose
   terms cancel (the energy balance, reactions) agree to 1e-12 of the largest term of
@@ -54,7 +55,11 @@ def run(path, ranks, *options, timeout=600):
     """plydem on @p ranks MPI ranks (0: one process, no mpirun), one thread each."""
     command = ([] if ranks == 0 else ["mpirun", "-np", str(ranks)]) + [plydem, "--threads", "1", "--quiet",
                                                                        *options, path]
-    return subprocess.run(command, capture_output=True, text=True, env=env, timeout=timeout)
+    t0 = time.monotonic()
+    r = subprocess.run(command, capture_output=True, text=True, env=env, timeout=timeout)
+    print(f"  ({os.path.basename(path)} on {ranks or 'one'} rank(s){' ' + ' '.join(options) if options else ''}: "
+          f"{time.monotonic() - t0:.1f} s)", flush=True)
+    return r
 
 
 def read_history(directory):
@@ -202,8 +207,14 @@ subsection Output
 end
 """
 
+crack = open(os.path.join(source, "prm", "verification", "transverse_crack.prm")).read()
+def serial_summary(name):
+    with open(os.path.join(work, name + "_serial", "summary.json")) as f:
+        return json.load(f)
+
+
 cases = [("quickstart", quickstart), ("dcb", dcb), ("sliding_2", sliding(2, True)),
-         ("sliding_1_nonmatching", sliding(1, False)), ("hertz", hertz)]
+         ("sliding_1_nonmatching", sliding(1, False)), ("hertz", hertz), ("transverse_crack", crack)]
 for name, text in cases:
     reference = write_scene(name + "_serial", text)
     r = run(reference, 0)
@@ -220,6 +231,11 @@ for name, text in cases:
         with open(os.path.join(out, "summary.json")) as f:
             summary = json.load(f)
         check(summary["ranks"] == ranks, f"{name} on {ranks} ranks: summary says {summary['ranks']} ranks")
+        if name == "transverse_crack":
+            check(summary.get("rebuilds", 0) == serial_summary(name).get("rebuilds", 0) > 0
+                  and summary["cells"] == serial_summary(name)["cells"],
+                  f"{name} on {ranks} ranks: the cracks inserted as on one process "
+                  f"({summary.get('rebuilds')} rebuilds, {summary['cells']} cells)")
         if name.startswith("sliding"):
             with open(os.path.join(work, name + "_serial", "summary.json")) as f:
                 serial = json.load(f)
@@ -257,12 +273,6 @@ r = run(bad, 2)
 messages = [l for l in r.stderr.splitlines() if l.startswith("plydem:")]
 check(r.returncode == 2 and len(messages) == 1,
       f"bad input on 2 ranks: exit {r.returncode}, {len(messages)} message(s): {messages[:2]}")
-cracks = write_scene("cracks", quickstart + "subsection Fracture\n  set Plies = true\nend\n")
-r = run(cracks, 2)
-messages = [l for l in r.stderr.splitlines() if l.startswith("plydem:")]
-check(r.returncode == 2 and len(messages) == 1 and "Fracture / Plies" in r.stderr
-      and not os.path.exists(os.path.join(work, "cracks")),
-      f"crack insertion on 2 ranks refused: exit {r.returncode}, {messages[:1]}, nothing written")
 # A blow-up (100 times the quick start's pulse on degree-2 plies, as in
 # stability_extremes) caught on every rank alike: exit 3, one message, the last good frame.
 blow = write_scene("blowup", quickstart + "subsection Mesh\n set Polynomial degree = 2\nend\n"

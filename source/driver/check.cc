@@ -250,7 +250,6 @@ void
 check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
 {
   check_output_directory(scene);
-  check_distributable(scene, n_ranks);
   const unsigned int threads = scene.time.requested_threads();
   // Before the model is built: one that cannot fit is refused, not allocated.
   const ModelSize size = check_model_size(scene, threads);

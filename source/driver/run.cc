@@ -244,7 +244,6 @@ Run::set_up()
   }
   if (distribution)
   {
-    check_distributable(scene, distribution->n_ranks);
     distribution->prepare(*model, state);
   }
   solver = std::make_unique<ExplicitSolver>(*model, options.threads, distribution);
@@ -359,7 +358,18 @@ Run::insert_cracks()
   if (!cracks || !cracks->due(state))
     return;
   solver->release_open_offsets(state);
-  const std::vector<CrackedFacet> found = cracks->check(*model, state);
+  // On several ranks: the state whole on every rank, each rank checks the facets of its
+  // cells, and every rank inserts all that were found (the same model on every rank).
+  CrackInsertion::Scope scope;
+  if (distribution)
+  {
+    distribution->replicate_state(*model, state);
+    scope.mine = [this](const unsigned int ply, const unsigned int cell)
+    { return distribution->ownership.cell_rank[ply][cell] == distribution->rank; };
+    scope.join = [this](std::vector<CrackedFacet> &f, double &largest)
+    { distribution->join_facets(f, largest); };
+  }
+  const std::vector<CrackedFacet> found = cracks->check(*model, state, distribution ? &scope : nullptr);
   if (!found.empty())
   {
     // The step rule of the run's start (choose_time_step); a fixed step the crack faces
@@ -383,6 +393,8 @@ Run::insert_cracks()
     std::unique_ptr<Model> rebuilt = cracks->insert(*model, state, found, time_step);
     if (!rebuilt)
       return; // nothing new (every facet found was cracked already)
+    if (distribution)
+      distribution->prepare(*rebuilt, state);
     solver->prepare(*rebuilt);
     model = std::move(rebuilt);
     remember_good();
@@ -569,17 +581,6 @@ Run::execute()
   return finish(exit_success, "completed", "");
 }
 } // namespace
-
-void
-check_distributable(const Scene &scene, const unsigned int n_ranks)
-{
-  if (n_ranks > 1 && scene.fracture.any())
-    throw InputError("bad input in " + scene.file +
-                     ": entry 'Fracture / Plies' lets plies crack, and crack insertion runs on one "
-                     "process only so far (this run has " + std::to_string(n_ranks) +
-                     " MPI ranks); allowed: 'false' for every ply on several ranks, or one process "
-                     "(without mpirun, or mpirun -np 1)");
-}
 
 int
 execute_scene(std::string scene_file, const bool check, const RunOptions &options_in)

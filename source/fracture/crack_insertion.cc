@@ -313,7 +313,7 @@ schedule_next_check(State &state, const double root, const unsigned int interval
 } // namespace
 
 std::vector<CrackedFacet>
-CrackInsertion::check(const Model &model, State &state)
+CrackInsertion::check(const Model &model, State &state, const Scope *scope)
 {
   if (facets_of != &model)
     build_facets(model);
@@ -329,9 +329,14 @@ CrackInsertion::check(const Model &model, State &state)
     const PlasticState *plastic = state.plastic_of(ply->index);
     // The cells whose facets are checked: all, or (Imminence > 0) those where the
     // largest Hoffman index at a point reaches it (paper section 5).
-    std::vector<char> candidate(b.n_cells, spec.imminence > 0 ? 0 : 1);
-    if (spec.imminence > 0)
-      for (unsigned int c = 0; c < b.n_cells; ++c)
+    // (Worked out when first asked: on several ranks a rank asks of its own cells and
+    // their neighbours only.)
+    std::vector<signed char> candidate(b.n_cells, spec.imminence > 0 ? -1 : 1);
+    const auto is_candidate = [&](const unsigned int c)
+    {
+      if (candidate[c] < 0)
+      {
+        candidate[c] = 0;
         for (unsigned int q = 0; q < b.n_qp && !candidate[c] && pf.has_facet[c]; ++q)
         {
           std::array<double, 6> strain, stress;
@@ -339,6 +344,9 @@ CrackInsertion::check(const Model &model, State &state)
           const std::array<double, 6> s = to_ply_frame(stress, ply->angle);
           candidate[c] = hoffman_index(*hoffman[ply->index], s.data()) >= spec.imminence;
         }
+      }
+      return candidate[c] != 0;
+    };
     // The mean stress of the cells next to a candidate.
     std::vector<std::array<double, 6>> mean(b.n_cells);
     std::vector<char> have(b.n_cells, 0);
@@ -355,7 +363,9 @@ CrackInsertion::check(const Model &model, State &state)
                                        facet_strength(spec, ply->material, CrackKind::fibre)};
     for (const Facet &f : pf.facets)
     {
-      if (!candidate[f.cell_a] && !candidate[f.cell_b])
+      if (scope && !scope->mine(ply->index, f.cell_a))
+        continue;
+      if (!is_candidate(f.cell_a) && !is_candidate(f.cell_b))
         continue;
       const auto &sa = mean_stress(f.cell_a), &sb = mean_stress(f.cell_b);
       std::array<double, 6> s;
@@ -372,6 +382,8 @@ CrackInsertion::check(const Model &model, State &state)
         largest = std::max(largest, crit);
     }
   }
+  if (scope)
+    scope->join(result, largest);
   schedule_next_check(state, std::sqrt(largest), spec.check_interval);
   std::sort(result.begin(), result.end(), [](const CrackedFacet &x, const CrackedFacet &y)
             { return std::tie(x.ply, x.cell, x.face) < std::tie(y.ply, y.cell, y.face); });

@@ -1,3 +1,4 @@
+#include <plydem/fracture/crack_insertion.h>
 #include <plydem/solver/distribution.h>
 #include <plydem/solver/model.h>
 #include <plydem/solver/state.h>
@@ -238,6 +239,33 @@ Distribution::gather_state(const Model &model, State &state) const
     const char *cursor = all.data() + displacements[r];
     visit_owned(model, state, ownership, r, Unpacker{cursor});
   }
+}
+
+void
+Distribution::replicate_state(const Model &model, State &state) const
+{
+  std::vector<char> mine;
+  visit_owned(model, state, ownership, rank, Packer{mine});
+  std::vector<int> displacements;
+  const std::vector<char> all = gather_bytes(mine, communicator, true, displacements);
+  for (unsigned int r = 0; r < n_ranks; ++r)
+    if (r != rank)
+    {
+      const char *cursor = all.data() + displacements[r];
+      visit_owned(model, state, ownership, r, Unpacker{cursor});
+    }
+}
+
+void
+Distribution::join_facets(std::vector<CrackedFacet> &found, double &largest) const
+{
+  std::vector<char> mine;
+  Packer{mine}(found.data(), found.size() * sizeof(CrackedFacet));
+  std::vector<int> displacements;
+  const std::vector<char> all = gather_bytes(mine, communicator, true, displacements);
+  found.resize(all.size() / sizeof(CrackedFacet));
+  std::memcpy(found.data(), all.data(), all.size());
+  largest = max(largest);
 }
 
 void

@@ -88,8 +88,4 @@ check_output_directory(const Scene &scene);
 void
 check_scene(const Scene &scene, std::ostream &out, unsigned int n_ranks = 1);
 
-/// Throws InputError naming the entry when @p scene asks for what a run on
-/// @p n_ranks > 1 MPI ranks cannot do yet (crack insertion).
-void
-check_distributable(const Scene &scene, unsigned int n_ranks);
 } // namespace plydem

@@ -47,10 +47,20 @@ public:
   bool
   due(const State &state) const;
 
+  /// On several MPI ranks: the facets this rank checks (those of the cells it owns) and
+  /// how the findings of all ranks are joined (every rank gets every facet found and
+  /// the largest index of a facet left closed).
+  struct Scope
+  {
+    std::function<bool(unsigned int ply, unsigned int cell)> mine;
+    std::function<void(std::vector<CrackedFacet> &found, double &largest)> join;
+  };
+
   /// The facets that have reached their strength at @p state, in insertion order; sets
-  /// when the next check is due (state.crack_check).
+  /// when the next check is due (state.crack_check). With @p scope, the facets of this
+  /// rank's cells, joined with the other ranks' (the state must be whole on every rank).
   std::vector<CrackedFacet>
-  check(const Model &model, State &state);
+  check(const Model &model, State &state, const Scope *scope = nullptr);
 
   /**
    * Inserts @p facets: rebuilds @p model with their vertices duplicated and moves

@@ -24,6 +24,8 @@ class NoncontiguousPartitioner;
 
 namespace plydem
 {
+struct CrackedFacet;
+
 /// True when this process was started by an MPI launcher (mpirun, mpiexec, srun).
 bool
 launched_by_mpi();
@@ -76,6 +78,16 @@ public:
   /// (collective; the other ranks' states are unchanged).
   void
   gather_state(const Model &model, State &state) const;
+
+  /// Makes the state whole on every rank (collective): what a crack check, a crack
+  /// insertion and the count of fragments read.
+  void
+  replicate_state(const Model &model, State &state) const;
+
+  /// Every rank's @p found facets on every rank (in rank order; the caller sorts) and
+  /// the largest @p largest (collective).
+  void
+  join_facets(std::vector<CrackedFacet> &found, double &largest) const;
 
   /// @p u and @p v (full size) whole on rank 0 from their owners (collective).
   void
