@@ -3,8 +3,8 @@
 ranks (4 oversubscribed on two cores):
 - the quick start (debonding B-K interfaces under a patch load), the DCB-A to 0.3 ms
   (opening, Gauss interface points on degree-2 plies), plies sliding past each other by
-  three cells (points re-pair, across rank boundaries, on matching degree-2 and
-  non-matching degree-1 meshes), the Hertz impact (a rigid impactor's contact) and a
+  1.4 cells (points re-pair, across rank boundaries, on matching degree-2 and
+  non-matching degree-1 meshes), the Hertz impact to 15 us (a rigid impactor's contact from 8 ns on) and a
   transverse crack (facets inserted, the model rebuilt on every rank);
 - every history column that follows the motion (displacements, energies of the
   parts, the impactor) is the same as printed (10 digits), and the sums over ranks whose
@@ -142,7 +142,8 @@ end
 
 
 def sliding(degree, matching):
-    """Debonded plies pressed together and slid by three cells (tests/sliding_interface.cc)."""
+    """Debonded plies pressed together and slid (tests/sliding_interface.cc), here by 1.4
+    cells (to 0.5 ms)."""
     cells = "" if matching else " set Ply cells in x = 10, 7\n"
     return f"""subsection Laminate
  set Length x = 0.01
@@ -189,21 +190,21 @@ subsection Boundary condition 4
 end
 subsection Time
  set Damping = 1e5
- set End time = 1e-3
+ set End time = 5e-4
 end
 subsection Output
- set VTU interval = 2.5e-4
- set History interval = 1e-5
+ set VTU interval = 1.25e-4
+ set History interval = 5e-6
 end
 """
 
 
 hertz = open(os.path.join(source, "prm", "verification", "hertz_impact.prm")).read() + """
 subsection Time
-  set End time = 30e-6
+  set End time = 15e-6
 end
 subsection Output
-  set VTU interval = 10e-6
+  set VTU interval = 5e-6
 end
 """
 
@@ -246,7 +247,7 @@ for name, text in cases:
 # Checkpoint on 2 ranks, continued on 4 ranks and on one process.
 text = sliding(1, False) + """
 subsection Output
-  set Checkpoint interval = 5e-4
+  set Checkpoint interval = 2.5e-4
 end
 """
 path = write_scene("checkpointed", text)

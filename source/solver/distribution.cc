@@ -218,8 +218,13 @@ Distribution::share_repaired(const Model &model, State &state,
   }
   if (count > 0)
   {
+    // The new pairings' work; the ghost exchange again only where some rank's ghosts
+    // changed (its set-up is collective, and most re-pairings stay among the nodes a
+    // rank reads already).
+    const std::vector<unsigned int> ghosts_before = std::move(work.ghost_nodes);
     work = rank_work(model, state, ownership, rank);
-    set_up_exchange(model);
+    if (max(work.ghost_nodes != ghosts_before ? 1.0 : 0.0) > 0)
+      set_up_exchange(model);
   }
   return count;
 }
