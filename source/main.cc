@@ -52,7 +52,15 @@ main(int argc, char **argv)
   // others' messages are the same). A process started without a launcher never
   // initialises MPI.
   std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
-  std::ostringstream silenced;
+  // Takes the output of ranks other than 0 and keeps none of it.
+  struct Discard : std::streambuf
+  {
+    int
+    overflow(const int c) override
+    {
+      return c;
+    }
+  } silenced;
   // Gives the streams their buffers back before `silenced` goes (libraries flush
   // std::cout when they unload).
   struct Restore
@@ -64,6 +72,16 @@ main(int argc, char **argv)
       std::cerr.rdbuf(err);
     }
   } restore;
+  // Tasks of one srun step (not the batch script itself, which Slurm also describes).
+  const char *step_tasks = std::getenv("SLURM_STEP_NUM_TASKS");
+  const int slurm_tasks = step_tasks != nullptr ? std::atoi(step_tasks) : 0;
+  if (!launched_by_mpi() && slurm_tasks > 1)
+  {
+    std::cerr << "plydem: srun started " << slurm_tasks
+              << " tasks without MPI (each would run the whole scene into the same files); "
+                 "allowed: srun with its MPI plugin (srun --mpi=pmix) or mpirun\n";
+    return exit_bad_input;
+  }
   if (launched_by_mpi())
   {
     // deal.II's own task threads as in a process without MPI (not shared out among the
@@ -74,19 +92,17 @@ main(int argc, char **argv)
         argc, argv, std::max(1u, std::thread::hardware_concurrency()));
     // srun without MPI support starts its tasks as separate one-rank runs, which would
     // all write the same files.
-    const char *tasks = std::getenv("SLURM_NTASKS");
-    if (tasks != nullptr && std::atoi(tasks) > 1 &&
-        dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1)
+    if (slurm_tasks > 1 && dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1)
     {
-      std::cerr << "plydem: Slurm started " << tasks
+      std::cerr << "plydem: Slurm started " << slurm_tasks
                 << " tasks that MPI sees as separate one-rank runs; allowed: srun with its MPI "
                    "plugin (srun --mpi=pmix) or mpirun\n";
       return exit_bad_input;
     }
     if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
     {
-      std::cout.rdbuf(silenced.rdbuf());
-      std::cerr.rdbuf(silenced.rdbuf());
+      std::cout.rdbuf(&silenced);
+      std::cerr.rdbuf(&silenced);
     }
   }
   bool check = false;

@@ -110,3 +110,13 @@ plydem_script_test(stability_extremes PROCESSORS 2)
 plydem_test(advisor)
 plydem_script_test(advisor_dcb)
 plydem_script_test(mpi_runs PROCESSORS 2)
+# The longest tests first, as measured (seconds, `ctest -j2` on two cores): on a fresh
+# build ctest has no timings of its own, and a long test started last runs alone.
+foreach(entry dcb_b:183 mpi_runs:110 enf:110 mmb:105 dcb_a:103 stability_extremes:92 impactor:82
+              command_line:76 fe_de_regions:39 paper_plate_6_3:37 advisor_dcb:36 paper_beam_6_1:35
+              fuzz_scene:31 energy_under_damage:28 restart:28 sliding_interface:25 beam_plasticity:20)
+  string(REPLACE ":" ";" pair ${entry})
+  list(GET pair 0 name)
+  list(GET pair 1 seconds)
+  set_tests_properties(${name} PROPERTIES COST ${seconds})
+endforeach()

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Distributed runs (mpirun, doc/theory.md §14) give the one-process answer at 2 and 4
-ranks (4 oversubscribed on two cores):
+ranks (4 oversubscribed on two cores; the degree-2 sliding and the impact at 2):
 - the quick start (debonding B-K interfaces under a patch load), the DCB-A to 0.3 ms
   (opening, Gauss interface points on degree-2 plies), plies sliding past each other by
   1.4 cells (points re-pair, across rank boundaries, on matching degree-2 and
@@ -220,7 +220,10 @@ for name, text in cases:
     reference = write_scene(name + "_serial", text)
     r = run(reference, 0)
     check(r.returncode == 0, f"{name}: one process (exit {r.returncode}) {r.stderr[-300:]}")
-    for ranks in (2, 4):
+    # 1, 2 and 4 ranks for the quick start, the DCB, the non-matching sliding and the
+    # crack; 1 and 2 for the degree-2 sliding and the impact (their 4-rank runs, 27 s,
+    # repeat what the others show).
+    for ranks in (2,) if name in ("sliding_2", "hertz") else (2, 4):
         path = write_scene(f"{name}_{ranks}", text)
         r = run(path, ranks)
         check(r.returncode == 0, f"{name}: {ranks} ranks (exit {r.returncode}) {r.stderr[-300:]}")

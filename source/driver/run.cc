@@ -159,6 +159,12 @@ private:
 
   void
   set_up();
+  /// The model and the state, new or from the checkpoint (no exchange between ranks).
+  void
+  build();
+  /// The solver, writers and first frame for the model and state.
+  void
+  prepare_run();
   /// Rank 0 writes (@p write) from the state gathered on it; an output failure there
   /// stops every rank with it (collective on several ranks).
   template <typename F>
@@ -194,6 +200,36 @@ private:
 
 void
 Run::set_up()
+{
+  // Every rank finds the same bad input from the same files, but a check of the
+  // machine (the memory left) may differ between ranks: they agree before the first
+  // exchange, so that none waits for a rank that has stopped.
+  std::string refused;
+  try
+  {
+    build();
+  }
+  catch (InputError &e)
+  {
+    if (!distribution)
+      throw;
+    refused = e.what();
+  }
+  if (distribution)
+  {
+    refused = distribution->first_message(!refused.empty(), refused);
+    if (!refused.empty())
+      throw InputError(refused);
+    // One step on every rank: rank 0's (the same, computed alike; an exchange costs
+    // nothing against a run).
+    MPI_Bcast(&state.dt, 1, MPI_DOUBLE, 0, distribution->communicator);
+    distribution->prepare(*model, state);
+  }
+  prepare_run();
+}
+
+void
+Run::build()
 {
   check_output_directory(scene);
   // Before the model is built: one that cannot fit is refused, not allocated.
@@ -242,10 +278,11 @@ Run::set_up()
     state.output.next_vtu = out.vtu_interval;
     state.output.next_checkpoint = out.checkpoint_interval;
   }
-  if (distribution)
-  {
-    distribution->prepare(*model, state);
-  }
+}
+
+void
+Run::prepare_run()
+{
   solver = std::make_unique<ExplicitSolver>(*model, options.threads, distribution);
   if (scene.fracture.any())
   {
@@ -394,7 +431,10 @@ Run::insert_cracks()
     if (!rebuilt)
       return; // nothing new (every facet found was cracked already)
     if (distribution)
+    {
+      MPI_Bcast(&state.dt, 1, MPI_DOUBLE, 0, distribution->communicator);
       distribution->prepare(*rebuilt, state);
+    }
     solver->prepare(*rebuilt);
     model = std::move(rebuilt);
     remember_good();

@@ -3,11 +3,13 @@
 #include <plydem/solver/model.h>
 #include <plydem/solver/state.h>
 
+#include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/mpi_noncontiguous_partitioner.h>
 
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 namespace plydem
 {
@@ -15,8 +17,7 @@ bool
 launched_by_mpi()
 {
   // Open MPI, MPICH/Hydra and Slurm's PMI/PMIx set these in every process they start.
-  for (const char *name :
-       {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS", "SLURM_PROCID"})
+  for (const char *name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
     if (std::getenv(name) != nullptr)
       return true;
   return false;
@@ -93,30 +94,56 @@ struct Unpacker
   }
 };
 
-/// Every rank's buffer on rank 0 (@p all_ranks false) or on all ranks, with the
-/// displacements of each rank's part.
-std::vector<char>
-gather_bytes(const std::vector<char> &mine, MPI_Comm comm, const bool all_ranks,
-             std::vector<int> &displacements)
+/// Where each rank's bytes lie in a gathered buffer.
+struct Parts
 {
-  const int n = dealii::Utilities::MPI::n_mpi_processes(comm);
-  const int count = static_cast<int>(mine.size());
-  std::vector<int> counts(n);
+  std::vector<char> bytes;
+  std::vector<std::size_t> begin, size; ///< per rank
+};
+
+/// Every rank's buffer on rank 0 (@p all_ranks false) or on all ranks. Sent in units of
+/// 64 bytes (the buffers padded), so that the counts MPI takes as int reach 128 GB.
+Parts
+gather_bytes(std::vector<char> mine, MPI_Comm comm, const bool all_ranks)
+{
+  constexpr std::size_t unit = 64;
+  const unsigned int n = dealii::Utilities::MPI::n_mpi_processes(comm);
+  const unsigned long long size = mine.size();
+  mine.resize((mine.size() + unit - 1) / unit * unit);
+  AssertThrow(mine.size() / unit < static_cast<std::size_t>(std::numeric_limits<int>::max()),
+              dealii::ExcMessage("a rank's part of the state exceeds 128 GB"));
+  const int units = static_cast<int>(mine.size() / unit);
+  std::vector<unsigned long long> sizes(n);
   if (all_ranks)
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+    MPI_Allgather(&size, 1, MPI_UNSIGNED_LONG_LONG, sizes.data(), 1, MPI_UNSIGNED_LONG_LONG, comm);
   else
-    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  displacements.assign(n + 1, 0);
-  for (int r = 0; r < n; ++r)
-    displacements[r + 1] = displacements[r] + counts[r];
-  std::vector<char> all(displacements[n]);
+    MPI_Gather(&size, 1, MPI_UNSIGNED_LONG_LONG, sizes.data(), 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+  Parts parts;
+  std::vector<int> counts(n), displacements(n);
+  std::size_t total = 0;
+  for (unsigned int r = 0; r < n; ++r)
+  {
+    const std::size_t u = (sizes[r] + unit - 1) / unit;
+    AssertThrow(total + u < static_cast<std::size_t>(std::numeric_limits<int>::max()),
+                dealii::ExcMessage("the gathered state exceeds 128 GB"));
+    counts[r] = static_cast<int>(u);
+    displacements[r] = static_cast<int>(total);
+    parts.begin.push_back(total * unit);
+    parts.size.push_back(sizes[r]);
+    total += u;
+  }
+  MPI_Datatype block;
+  MPI_Type_contiguous(static_cast<int>(unit), MPI_BYTE, &block);
+  MPI_Type_commit(&block);
+  parts.bytes.resize(total * unit);
   if (all_ranks)
-    MPI_Allgatherv(mine.data(), count, MPI_CHAR, all.data(), counts.data(), displacements.data(),
-                   MPI_CHAR, comm);
+    MPI_Allgatherv(mine.data(), units, block, parts.bytes.data(), counts.data(), displacements.data(),
+                   block, comm);
   else
-    MPI_Gatherv(mine.data(), count, MPI_CHAR, all.data(), counts.data(), displacements.data(),
-                MPI_CHAR, 0, comm);
-  return all;
+    MPI_Gatherv(mine.data(), units, block, parts.bytes.data(), counts.data(), displacements.data(),
+                block, 0, comm);
+  MPI_Type_free(&block);
+  return parts;
 }
 } // namespace
 
@@ -200,31 +227,38 @@ Distribution::share_repaired(const Model &model, State &state,
     pack(&state.interfaces[k].points[p], sizeof(CohesiveState));
     for_each_point_row(state.interfaces[k].pairing, p, pack);
   }
-  std::vector<int> displacements;
-  const std::vector<char> all = gather_bytes(mine, communicator, true, displacements);
+  const Parts all = gather_bytes(std::move(mine), communicator, true);
   unsigned long count = 0;
-  const char *cursor = all.data();
-  const Unpacker unpack{cursor};
-  while (cursor < all.data() + all.size())
+  for (unsigned int r = 0; r < n_ranks; ++r)
   {
-    unsigned int k = 0, p = 0;
-    unpack(&k, sizeof k);
-    unpack(&p, sizeof p);
-    InterfaceState &is = state.interfaces[k];
-    unpack(&is.points[p], sizeof(CohesiveState));
-    for_each_point_row(is.pairing, p, unpack);
-    is.pairing.separated = true;
-    ++count;
+    const char *cursor = all.bytes.data() + all.begin[r];
+    const char *const end = cursor + all.size[r];
+    const Unpacker unpack{cursor};
+    while (cursor < end)
+    {
+      unsigned int k = 0, p = 0;
+      unpack(&k, sizeof k);
+      unpack(&p, sizeof p);
+      InterfaceState &is = state.interfaces[k];
+      unpack(&is.points[p], sizeof(CohesiveState));
+      for_each_point_row(is.pairing, p, unpack);
+      is.pairing.separated = true;
+      ++count;
+    }
   }
   if (count > 0)
   {
     // The new pairings' work; the ghost exchange again only where some rank's ghosts
     // changed (its set-up is collective, and most re-pairings stay among the nodes a
-    // rank reads already).
+    // rank reads already). New ghosts get their values at once: what is evaluated
+    // before the step's exchange (release_open_offsets) reads them.
     const std::vector<unsigned int> ghosts_before = std::move(work.ghost_nodes);
     work = rank_work(model, state, ownership, rank);
     if (max(work.ghost_nodes != ghosts_before ? 1.0 : 0.0) > 0)
+    {
       set_up_exchange(model);
+      exchange_ghosts(state);
+    }
   }
   return count;
 }
@@ -235,13 +269,12 @@ Distribution::gather_state(const Model &model, State &state) const
   std::vector<char> mine;
   if (!root())
     visit_owned(model, state, ownership, rank, Packer{mine});
-  std::vector<int> displacements;
-  const std::vector<char> all = gather_bytes(mine, communicator, false, displacements);
+  const Parts all = gather_bytes(std::move(mine), communicator, false);
   if (!root())
     return;
   for (unsigned int r = 1; r < n_ranks; ++r)
   {
-    const char *cursor = all.data() + displacements[r];
+    const char *cursor = all.bytes.data() + all.begin[r];
     visit_owned(model, state, ownership, r, Unpacker{cursor});
   }
 }
@@ -251,12 +284,11 @@ Distribution::replicate_state(const Model &model, State &state) const
 {
   std::vector<char> mine;
   visit_owned(model, state, ownership, rank, Packer{mine});
-  std::vector<int> displacements;
-  const std::vector<char> all = gather_bytes(mine, communicator, true, displacements);
+  const Parts all = gather_bytes(std::move(mine), communicator, true);
   for (unsigned int r = 0; r < n_ranks; ++r)
     if (r != rank)
     {
-      const char *cursor = all.data() + displacements[r];
+      const char *cursor = all.bytes.data() + all.begin[r];
       visit_owned(model, state, ownership, r, Unpacker{cursor});
     }
 }
@@ -266,10 +298,15 @@ Distribution::join_facets(std::vector<CrackedFacet> &found, double &largest) con
 {
   std::vector<char> mine;
   Packer{mine}(found.data(), found.size() * sizeof(CrackedFacet));
-  std::vector<int> displacements;
-  const std::vector<char> all = gather_bytes(mine, communicator, true, displacements);
-  found.resize(all.size() / sizeof(CrackedFacet));
-  std::memcpy(found.data(), all.data(), all.size());
+  const Parts all = gather_bytes(std::move(mine), communicator, true);
+  found.clear();
+  for (unsigned int r = 0; r < n_ranks; ++r)
+  {
+    const std::size_t n = all.size[r] / sizeof(CrackedFacet);
+    const std::size_t first = found.size();
+    found.resize(first + n);
+    std::memcpy(found.data() + first, all.bytes.data() + all.begin[r], n * sizeof(CrackedFacet));
+  }
   largest = max(largest);
 }
 
@@ -289,12 +326,11 @@ Distribution::gather_nodal(std::vector<double> &u, std::vector<double> &v) const
   };
   if (!root())
     nodes(rank, pack);
-  std::vector<int> displacements;
-  const std::vector<char> all = gather_bytes(mine, communicator, false, displacements);
+  const Parts all = gather_bytes(std::move(mine), communicator, false);
   if (root())
     for (unsigned int r = 1; r < n_ranks; ++r)
     {
-      const char *cursor = all.data() + displacements[r];
+      const char *cursor = all.bytes.data() + all.begin[r];
       nodes(r, Unpacker{cursor});
     }
 }

@@ -76,8 +76,8 @@ interface_points(const Model &model, const State &state, const unsigned int k)
 
 namespace
 {
-/// Calls @p f(i) for thread @p t's equal share (of @p n_threads) of the indices in
-/// @p ranges, in order.
+/// Calls @p f(b, e) for the parts [b, e) of @p ranges that make thread @p t's equal
+/// share (of @p n_threads) of their indices, in order.
 template <typename F>
 inline void
 for_share_of(const std::vector<std::pair<std::size_t, std::size_t>> &ranges, const unsigned int t,
@@ -93,8 +93,8 @@ for_share_of(const std::vector<std::pair<std::size_t, std::size_t>> &ranges, con
     const std::size_t b = rb + std::min(re - rb, share_b - std::min(share_b, seen));
     const std::size_t e = rb + std::min(re - rb, share_e - std::min(share_e, seen));
     seen += re - rb;
-    for (std::size_t i = b; i < e; ++i)
-      f(i);
+    if (b < e)
+      f(b, e);
   }
 }
 
@@ -307,10 +307,11 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
           const std::vector<std::pair<std::size_t, std::size_t>> all = {{0, nd}};
           const auto &dofs = distribution ? distribution->work.owned_dofs : all;
           for_share_of(dofs, t, pool.size(),
-                       [&](const std::size_t i)
+                       [&](const std::size_t b, const std::size_t e)
                        {
                          for (const auto &buf : buffers)
-                           f[i] += buf[i];
+                           for (std::size_t i = b; i < e; ++i)
+                             f[i] += buf[i];
                        });
         });
   ForceTotals sum;
@@ -357,7 +358,7 @@ ExplicitSolver::impactor_forces(const State &state, std::vector<double> &f) cons
   std::vector<unsigned char> skip(contact.nodes.size());
   for (std::size_t k = 0; k < skip.size(); ++k)
     skip[k] = distribution->ownership.node_rank[contact.nodes[k]] != distribution->rank;
-  std::vector<double> each(2 * contact.nodes.size(), 0.0);
+  std::vector<double> each(3 * contact.nodes.size(), 0.0);
   add_impactor_forces(contact, tip_z, model->X.data(), state.u.data(), f.data(), skip.data(),
                       each.data());
   distribution->sum(each); // one rank's value per node: exact
@@ -429,15 +430,18 @@ ExplicitSolver::integrate(State &state, const double h, const bool first)
         double ke = 0, dd = 0;
         const double *m = model->mass.data();
         for_share_of(dofs, t, pool.size(),
-                     [&](const std::size_t i)
+                     [&](const std::size_t b, const std::size_t e)
                      {
-                       const double mi = m[i / 3];
-                       const double v_old = v[i];
-                       const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
-                       ke += mi * v_old * (v_old + w * (v_new - v_old));
-                       dd += mi * v_old * v_old;
-                       v[i] = v_new;
-                       u[i] += dt * v_new;
+                       for (std::size_t i = b; i < e; ++i)
+                       {
+                         const double mi = m[i / 3];
+                         const double v_old = v[i];
+                         const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
+                         ke += mi * v_old * (v_old + w * (v_new - v_old));
+                         dd += mi * v_old * v_old;
+                         v[i] = v_new;
+                         u[i] += dt * v_new;
+                       }
                      });
         totals[t].kinetic = 0.5 * ke;
         totals[t].damping_power = dd;
@@ -772,8 +776,10 @@ ExplicitSolver::repair_interfaces(State &state)
       });
   if (distribution)
   {
-    state.n_repaired += distribution->share_repaired(*model, state, repaired);
-    partition();
+    const unsigned long shared = distribution->share_repaired(*model, state, repaired);
+    state.n_repaired += shared;
+    if (shared > 0)
+      partition();
   }
 }
 

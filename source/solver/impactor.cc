@@ -140,7 +140,7 @@ add_impactor_forces(const ImpactorContact &contact,
     double n[3];
     const double p = impactor_penetration(contact.spec, tip_z, x, n);
     if (each != nullptr)
-      each[2 * k] = each[2 * k + 1] = 0;
+      each[3 * k] = each[3 * k + 1] = each[3 * k + 2] = 0;
     if (p <= 0)
       continue;
     const double kp = contact.stiffness[k] * p;
@@ -151,8 +151,9 @@ add_impactor_forces(const ImpactorContact &contact,
     ++t.nodes;
     if (each != nullptr)
     {
-      each[2 * k] = kp * n[2];
-      each[2 * k + 1] = 0.5 * kp * p;
+      each[3 * k] = kp * n[2];
+      each[3 * k + 1] = 0.5 * kp * p;
+      each[3 * k + 2] = 1; // in contact
     }
   }
   return t;
@@ -163,11 +164,11 @@ sum_impactor_contact(const std::vector<double> &each)
 {
   // The order and operations of add_impactor_forces(): the same sums on any rank count.
   ContactTotals t;
-  for (std::size_t k = 0; 2 * k < each.size(); ++k)
-    if (each[2 * k + 1] > 0)
+  for (std::size_t k = 0; 3 * k < each.size(); ++k)
+    if (each[3 * k + 2] > 0)
     {
-      t.force_z -= each[2 * k];
-      t.energy += each[2 * k + 1];
+      t.force_z -= each[3 * k];
+      t.energy += each[3 * k + 1];
       ++t.nodes;
     }
   return t;

@@ -46,8 +46,8 @@ struct ContactTotals
  * Adds the contact forces at displacement @p u (reference positions @p X, 3 per node)
  * to @p force (internal minus external, so a push on a node subtracts), the tip at
  * @p tip_z. With @p skip, only the nodes k with skip[k] == 0 (a rank's own); with
- * @p each, node k's z-force on the impactor and energy go to each[2k], each[2k + 1]
- * (zero out of contact), so that totals over ranks can be summed in the nodes' order.
+ * @p each, node k's z-force on the impactor, energy and contact (1) go to each[3k], each[3k + 1],
+ * each[3k + 2] (zero out of contact), so that totals over ranks can be summed in the nodes' order.
  */
 ContactTotals
 add_impactor_forces(const ImpactorContact &contact,
