@@ -137,8 +137,8 @@ gather_bytes(std::vector<char> mine, MPI_Comm comm, const bool all_ranks)
   MPI_Type_commit(&block);
   parts.bytes.resize(total * unit);
   if (all_ranks)
-    MPI_Allgatherv(mine.data(), units, block, parts.bytes.data(), counts.data(), displacements.data(),
-                   block, comm);
+    MPI_Allgatherv(mine.data(), units, block, parts.bytes.data(), counts.data(),
+                   displacements.data(), block, comm);
   else
     MPI_Gatherv(mine.data(), units, block, parts.bytes.data(), counts.data(), displacements.data(),
                 block, 0, comm);
@@ -148,8 +148,7 @@ gather_bytes(std::vector<char> mine, MPI_Comm comm, const bool all_ranks)
 } // namespace
 
 Distribution::Distribution(const MPI_Comm c)
-    : communicator(c),
-      rank(dealii::Utilities::MPI::this_mpi_process(c)),
+    : communicator(c), rank(dealii::Utilities::MPI::this_mpi_process(c)),
       n_ranks(dealii::Utilities::MPI::n_mpi_processes(c))
 {
 }
@@ -184,7 +183,6 @@ Distribution::set_up_exchange(const Model &model)
   exchange_buffer.resize(exchange->temporary_storage_size());
   const auto [sends, receives] = exchange->n_targets();
   requests.resize(sends + receives); // the partitioner's start() does not size them
-
 }
 
 void
@@ -215,7 +213,8 @@ Distribution::max(const double value) const
 }
 
 unsigned long
-Distribution::share_repaired(const Model &model, State &state,
+Distribution::share_repaired(const Model &model,
+                             State &state,
                              const std::vector<std::pair<unsigned int, unsigned int>> &repaired)
 {
   std::vector<char> mine;
@@ -338,8 +337,7 @@ Distribution::gather_nodal(std::vector<double> &u, std::vector<double> &v) const
 std::string
 Distribution::first_message(const bool has, const std::string &message) const
 {
-  const unsigned int first =
-      dealii::Utilities::MPI::min(has ? rank : n_ranks, communicator);
+  const unsigned int first = dealii::Utilities::MPI::min(has ? rank : n_ranks, communicator);
   if (first == n_ranks)
     return "";
   std::vector<char> text(message.begin(), message.end());

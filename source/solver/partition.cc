@@ -36,8 +36,12 @@ struct PlaneCell
 /// along the longer side; cells with the same coordinate along the cut go to one side
 /// (a column through the plies stays whole).
 void
-bisect(std::vector<PlaneCell> &cells, const std::size_t b, const std::size_t e,
-       const unsigned int first, const unsigned int n, Ownership &own)
+bisect(std::vector<PlaneCell> &cells,
+       const std::size_t b,
+       const std::size_t e,
+       const unsigned int first,
+       const unsigned int n,
+       Ownership &own)
 {
   if (n == 1 || e - b <= 1)
   {
@@ -54,7 +58,10 @@ bisect(std::vector<PlaneCell> &cells, const std::size_t b, const std::size_t e,
   }
   const bool along_x = hi[0] - lo[0] >= hi[1] - lo[1];
   const auto key = [along_x](const PlaneCell &c)
-  { return along_x ? std::make_tuple(c.x, c.y, c.ply, c.cell) : std::make_tuple(c.y, c.x, c.ply, c.cell); };
+  {
+    return along_x ? std::make_tuple(c.x, c.y, c.ply, c.cell)
+                   : std::make_tuple(c.y, c.x, c.ply, c.cell);
+  };
   std::sort(cells.begin() + b, cells.begin() + e,
             [&](const PlaneCell &p, const PlaneCell &q) { return key(p) < key(q); });
   const auto coordinate = [along_x](const PlaneCell &c) { return along_x ? c.x : c.y; };
@@ -65,7 +72,8 @@ bisect(std::vector<PlaneCell> &cells, const std::size_t b, const std::size_t e,
   double used = 0, best_miss = total + 1;
   for (std::size_t i = b; i < e; ++i)
   {
-    if (i > b && coordinate(cells[i]) != coordinate(cells[i - 1]) && std::abs(used - target) < best_miss)
+    if (i > b && coordinate(cells[i]) != coordinate(cells[i - 1]) &&
+        std::abs(used - target) < best_miss)
     {
       best_miss = std::abs(used - target);
       best = i;
@@ -75,7 +83,8 @@ bisect(std::vector<PlaneCell> &cells, const std::size_t b, const std::size_t e,
   if (best == b) // one coordinate only: split the other way
   {
     for (std::size_t i = b; i < e; ++i)
-      own.cell_rank[cells[i].ply][cells[i].cell] = first + static_cast<unsigned int>((i - b) * n / (e - b));
+      own.cell_rank[cells[i].ply][cells[i].cell] =
+          first + static_cast<unsigned int>((i - b) * n / (e - b));
     return;
   }
   bisect(cells, b, best, first, n_left, own);
@@ -106,14 +115,17 @@ for_point_nodes(const InterfacePoints &ip, const unsigned int p, const F &f)
 /// and those that share a node with it: interface_builder.cc, find_foot), so that every
 /// rank evaluating the point can re-pair it from the displacements it holds.
 void
-mark_search_faces(const PairedInterface &pairing, const InterfacePoints &ip, const unsigned int p,
+mark_search_faces(const PairedInterface &pairing,
+                  const InterfacePoints &ip,
+                  const unsigned int p,
                   std::vector<char> &needed)
 {
   const unsigned int nm = ip.master_per_point;
   const unsigned int face = ip.master_face[p];
   for (unsigned int b = 0; b < nm; ++b)
   {
-    const auto it = pairing.master_faces_of_node.find(pairing.master_face_nodes[std::size_t(face) * nm + b]);
+    const auto it =
+        pairing.master_faces_of_node.find(pairing.master_face_nodes[std::size_t(face) * nm + b]);
     if (it == pairing.master_faces_of_node.end())
       continue;
     for (const unsigned int f : it->second)
@@ -124,8 +136,11 @@ mark_search_faces(const PairedInterface &pairing, const InterfacePoints &ip, con
 
 /// Appends [i, i + 1) of kind (interface, index, owned) to @p ranges, merging runs.
 void
-append(std::vector<WorkRange> &ranges, const bool interface, const unsigned int index,
-       const unsigned int i, const bool owned)
+append(std::vector<WorkRange> &ranges,
+       const bool interface,
+       const unsigned int index,
+       const unsigned int i,
+       const bool owned)
 {
   if (!ranges.empty())
   {

@@ -70,7 +70,8 @@ public:
   /// work and the ghosts follow the new pairings (collective). Returns how many points
   /// were re-paired over all ranks.
   unsigned long
-  share_repaired(const Model &model, State &state,
+  share_repaired(const Model &model,
+                 State &state,
                  const std::vector<std::pair<unsigned int, unsigned int>> &repaired);
 
   /// Makes the state on rank 0 whole: the owned displacements, velocities, plastic
