@@ -7,6 +7,7 @@
 #include <plydem/scene/parameters.h>
 #include <plydem/solver/model.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -250,7 +251,10 @@ void
 check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
 {
   check_output_directory(scene);
-  const unsigned int threads = scene.time.requested_threads();
+  // On several ranks, all cores are shared among them (as the run does).
+  const unsigned int threads = n_ranks > 1 && scene.time.threads == 0
+                                   ? std::max(1u, scene.time.requested_threads() / n_ranks)
+                                   : scene.time.requested_threads();
   // Before the model is built: one that cannot fit is refused, not allocated.
   const ModelSize size = check_model_size(scene, threads);
   const Model model(scene);
