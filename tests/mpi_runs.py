@@ -13,6 +13,7 @@ ranks (4 oversubscribed on two cores; the degree-2 sliding and the impact at 2):
 - the frames (VTU) are identical; the summary says the ranks;
 - a checkpoint written on 2 ranks restarts on 4 ranks and on one process with the
   history of the uninterrupted run;
+- `--check` on 2 ranks reports the partition (every cell owned once);
 - bad input stops every rank with exit 2 and one message; a blow-up with exit 3 and one
   message; SIGTERM to mpirun writes a checkpoint (exit 143) that continues.
 usage: mpi_runs.py PLYDEM SOURCE_DIR WORK_DIR"""
@@ -270,6 +271,15 @@ for ranks in (4, 0):
     if r.returncode == 0:
         compare_histories(os.path.join(work, "sliding_1_nonmatching_serial"), target,
                           f"continued on {ranks or 'one'} rank(s)")
+
+# --check on 2 ranks: the partition, every cell owned once.
+r = subprocess.run(["mpirun", "-np", "2", plydem, "--check", os.path.join(work, "quickstart_serial.prm")],
+                   capture_output=True, text=True, env=env, timeout=120)
+owned = [int(m) for m in re.findall(r"rank \d+: cells (\d+) \+", r.stdout)]
+total = re.search(r"\n  cells +(\d+)", r.stdout)
+check(r.returncode == 0 and len(owned) == 2 and total and sum(owned) == int(total.group(1))
+      and "MiB per rank" in r.stdout,
+      f"--check on 2 ranks reports the partition: cells {owned} of {total.group(1) if total else '?'}")
 
 # Bad input on every rank: one message, exit 2.
 bad = write_scene("bad", quickstart.replace("set End time = 20e-6", "set End time = -1"))
