@@ -107,7 +107,7 @@ available_memory()
 }
 
 ModelSize
-check_model_size(const Scene &scene, const unsigned int threads)
+check_model_size(const Scene &scene, const unsigned int threads, const unsigned int processes)
 {
   const ModelSize m = estimate_model_size(scene, threads);
   std::ostringstream s;
@@ -125,9 +125,13 @@ check_model_size(const Scene &scene, const unsigned int threads)
                      " billion cells or degrees of freedom (3 per node) an index can number" +
                      what);
   const double available = available_memory();
-  if (available > 0 && m.bytes > available)
+  if (available > 0 && processes * m.bytes > available)
     throw InputError(s.str() + "; a run needs about " + mib(m.bytes) +
-                     " (about 2.25 kB per cell), more than the " + mib(available) +
+                     " (about 2.25 kB per cell)" +
+                     (processes > 1 ? " on each of the " + std::to_string(processes) +
+                                          " MPI ranks on this machine (each holds the whole model)"
+                                    : std::string()) +
+                     ", more than the " + mib(available) +
                      " of memory this machine has available (MemAvailable in /proc/meminfo)" +
                      what);
   return m;

@@ -233,7 +233,8 @@ Run::build()
 {
   check_output_directory(scene);
   // Before the model is built: one that cannot fit is refused, not allocated.
-  check_model_size(scene, scene.time.requested_threads(options.threads));
+  check_model_size(scene, scene.time.requested_threads(options.threads),
+                   distribution ? distribution->ranks_on_this_machine() : 1);
   resumed = !options.restart_directory.empty();
   if (resumed)
   {

@@ -151,6 +151,10 @@ Distribution::Distribution(const MPI_Comm c)
     : communicator(c), rank(dealii::Utilities::MPI::this_mpi_process(c)),
       n_ranks(dealii::Utilities::MPI::n_mpi_processes(c))
 {
+  MPI_Comm node;
+  MPI_Comm_split_type(c, MPI_COMM_TYPE_SHARED, static_cast<int>(rank), MPI_INFO_NULL, &node);
+  local_ranks = dealii::Utilities::MPI::n_mpi_processes(node);
+  MPI_Comm_free(&node);
 }
 
 Distribution::~Distribution() = default;

@@ -39,7 +39,8 @@ double
 available_memory();
 
 /// Refuses (InputError) a model that cannot fit: more nodes or cells than an index
-/// holds, or a run that needs more than the available memory. Returns the estimate.
+/// holds, or a run that needs more than the available memory (@p processes on this
+/// machine each holding the whole model: MPI ranks). Returns the estimate of one.
 ModelSize
-check_model_size(const Scene &scene, unsigned int threads);
+check_model_size(const Scene &scene, unsigned int threads, unsigned int processes = 1);
 } // namespace plydem

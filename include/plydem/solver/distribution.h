@@ -48,6 +48,13 @@ public:
   Ownership ownership;
   RankWork work;
 
+  /// How many ranks share this rank's machine (shared memory).
+  unsigned int
+  ranks_on_this_machine() const
+  {
+    return local_ranks;
+  }
+
   /// Partitions @p model (collective): the ownership, this rank's work for the
   /// pairings of @p state, and the ghost exchange.
   void
@@ -100,6 +107,7 @@ public:
   first_message(bool has, const std::string &message) const;
 
 private:
+  unsigned int local_ranks = 1;
   std::unique_ptr<dealii::Utilities::MPI::NoncontiguousPartitioner> exchange;
   std::vector<double> exchange_buffer;
   std::vector<MPI_Request> requests;
