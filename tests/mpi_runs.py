@@ -14,7 +14,8 @@ ranks (4 oversubscribed on two cores; the degree-2 sliding and the impact at 2):
 - a checkpoint written on 2 ranks restarts on 4 ranks and on one process with the
   history of the uninterrupted run;
 - `--check` on 2 ranks reports the partition (every cell owned once);
-- bad input stops every rank with exit 2 and one message; a blow-up with exit 3 and one
+- bad input stops every rank with exit 2 and one message, an output failure on rank 0
+  with exit 4; a blow-up with exit 3 and one
   message; SIGTERM to mpirun writes a checkpoint (exit 143) that continues.
 usage: mpi_runs.py PLYDEM SOURCE_DIR WORK_DIR"""
 import csv
@@ -287,6 +288,16 @@ r = run(bad, 2)
 messages = [l for l in r.stderr.splitlines() if l.startswith("plydem:")]
 check(r.returncode == 2 and len(messages) == 1,
       f"bad input on 2 ranks: exit {r.returncode}, {len(messages)} message(s): {messages[:2]}")
+# An output failure on rank 0 (a directory in the way of summary.json) stops every rank
+# with exit 4 and one message, no temporary file left.
+blocked = write_scene("blocked", quickstart)
+os.makedirs(os.path.join(work, "blocked", "summary.json"))
+r = run(blocked, 2)
+messages = [l for l in r.stderr.splitlines() if l.startswith("plydem:")]
+leftovers = [n for n in os.listdir(os.path.join(work, "blocked")) if ".tmp" in n]
+check(r.returncode == 4 and len(messages) == 1 and "summary.json" in messages[0] and not leftovers,
+      f"an output failure on 2 ranks: exit {r.returncode}, {messages[:1]}, {len(leftovers)} temporary files")
+
 # A blow-up (100 times the quick start's pulse on degree-2 plies, as in
 # stability_extremes) caught on every rank alike: exit 3, one message, the last good frame.
 blow = write_scene("blowup", quickstart + "subsection Mesh\n set Polynomial degree = 2\nend\n"
