@@ -36,20 +36,15 @@
 #include <random>
 #include <memory>
 #include <string>
-#include <thread>
 
 int
 main(int argc, char **argv)
 {
   using namespace plydem;
-  std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
+  const auto mpi = initialise_mpi(argc, argv);
   std::unique_ptr<Distribution> distribution;
-  if (launched_by_mpi())
-  {
-    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(
-        argc, argv, std::max(1u, std::thread::hardware_concurrency()));
+  if (mpi)
     distribution = std::make_unique<Distribution>(MPI_COMM_WORLD);
-  }
   const bool root = !distribution || distribution->root();
   if (argc != 6 && argc != 7)
   {

@@ -11,8 +11,6 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
-#include <algorithm>
 
 namespace
 {
@@ -82,14 +80,9 @@ main(int argc, char **argv)
                  "allowed: srun with its MPI plugin (srun --mpi=pmix) or mpirun\n";
     return exit_bad_input;
   }
-  if (launched_by_mpi())
+  mpi = initialise_mpi(argc, argv);
+  if (mpi)
   {
-    // deal.II's own task threads as in a process without MPI (not shared out among the
-    // ranks): some of its setup computations (the cells' lumped masses, through
-    // FEValues) round with the number of tasks, and a run must not change with the
-    // rank count. plydem's step does not use them (`--threads` sets its own).
-    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(
-        argc, argv, std::max(1u, std::thread::hardware_concurrency()));
     // srun without MPI support starts its tasks as separate one-rank runs, which would
     // all write the same files.
     if (slurm_tasks > 1 && dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1)

@@ -109,6 +109,10 @@ private:
 
 using Clock = std::chrono::steady_clock;
 
+/// Steps between the questions all ranks ask together of what one rank alone may know
+/// (a signal received, rank 0's wall clock for checkpoints): a few microseconds each.
+constexpr unsigned long rank_poll_interval = 16;
+
 double
 seconds_since(const Clock::time_point t)
 {
@@ -165,6 +169,12 @@ private:
   /// The solver, writers and first frame for the model and state.
   void
   prepare_run();
+  /// Runs @p f on this rank; on several ranks an exception E on any rank is thrown on
+  /// every rank with the lowest failing rank's message (collective), so that no rank
+  /// waits for one that has stopped.
+  template <typename E, typename F>
+  void
+  agreed(const F &f);
   /// Rank 0 writes (@p write) from the state gathered on it; an output failure there
   /// stops every rank with it (collective on several ranks).
   template <typename F>
@@ -203,28 +213,10 @@ Run::set_up()
 {
   // Every rank finds the same bad input from the same files, but a check of the
   // machine (the memory left) may differ between ranks: they agree before the first
-  // exchange, so that none waits for a rank that has stopped.
-  std::string refused;
-  try
-  {
-    build();
-  }
-  catch (InputError &e)
-  {
-    if (!distribution)
-      throw;
-    refused = e.what();
-  }
+  // exchange.
+  agreed<InputError>([this] { build(); });
   if (distribution)
-  {
-    refused = distribution->first_message(!refused.empty(), refused);
-    if (!refused.empty())
-      throw InputError(refused);
-    // One step on every rank: rank 0's (the same, computed alike; an exchange costs
-    // nothing against a run).
-    MPI_Bcast(&state.dt, 1, MPI_DOUBLE, 0, distribution->communicator);
     distribution->prepare(*model, state);
-  }
   prepare_run();
 }
 
@@ -294,21 +286,20 @@ Run::prepare_run()
       state.crack_check.debonded = count_debonded(*model, state);
     }
   }
-  std::string cannot;
   try
   {
-    if (root)
-      writer = std::make_unique<OutputWriter>(out.directory);
+    agreed<OutputError>(
+        [this]
+        {
+          if (root)
+            writer = std::make_unique<OutputWriter>(out.directory);
+        });
   }
   catch (OutputError &e)
   {
-    cannot = e.what();
-  }
-  if (distribution)
-    cannot = distribution->first_message(!cannot.empty(), cannot);
-  if (!cannot.empty())
     throw InputError("bad input in " + scene.file + ": entry 'Output / Directory' = '" +
-                     out.directory + "': " + cannot);
+                     out.directory + "': " + e.what());
+  }
   root_writes(
       [&]
       {
@@ -349,19 +340,16 @@ Run::prepare_run()
   last_progress = last_checkpoint = Clock::now();
 }
 
-template <typename F>
+template <typename E, typename F>
 void
-Run::root_writes(const F &write, const bool gather)
+Run::agreed(const F &f)
 {
-  if (distribution && gather)
-    distribution->gather_state(*model, state);
   std::string failure;
   try
   {
-    if (root)
-      write();
+    f();
   }
-  catch (OutputError &e)
+  catch (E &e)
   {
     if (!distribution)
       throw;
@@ -371,8 +359,22 @@ Run::root_writes(const F &write, const bool gather)
   {
     failure = distribution->first_message(!failure.empty(), failure);
     if (!failure.empty())
-      throw OutputError(failure);
+      throw E(failure);
   }
+}
+
+template <typename F>
+void
+Run::root_writes(const F &write, const bool gather)
+{
+  if (distribution && gather)
+    distribution->gather_state(*model, state);
+  agreed<OutputError>(
+      [&]
+      {
+        if (root)
+          write();
+      });
 }
 
 int
@@ -381,8 +383,7 @@ Run::signal_received() const
   if (!distribution)
     return received_signal;
   // Every rank asks at the same steps: all stop at the first such step after a signal.
-  constexpr unsigned long interval = 16;
-  if (state.n_steps % interval != 0)
+  if (state.n_steps % rank_poll_interval != 0)
     return 0;
   return static_cast<int>(distribution->max(received_signal));
 }
@@ -432,10 +433,7 @@ Run::insert_cracks()
     if (!rebuilt)
       return; // nothing new (every facet found was cracked already)
     if (distribution)
-    {
-      MPI_Bcast(&state.dt, 1, MPI_DOUBLE, 0, distribution->communicator);
       distribution->prepare(*rebuilt, state);
-    }
     solver->prepare(*rebuilt);
     model = std::move(rebuilt);
     remember_good();
@@ -481,7 +479,8 @@ Run::maybe_checkpoint()
       out.checkpoint_wall_seconds > 0 && seconds_since(last_checkpoint) >= out.checkpoint_wall_seconds;
   // On several ranks, rank 0's clock decides, at steps every rank asks alike.
   if (distribution && out.checkpoint_wall_seconds > 0)
-    by_wall = state.n_steps % 16 == 0 && distribution->max(root && by_wall ? 1.0 : 0.0) > 0;
+    by_wall = state.n_steps % rank_poll_interval == 0 &&
+              distribution->max(root && by_wall ? 1.0 : 0.0) > 0;
   if (done() || !(by_time || by_wall))
     return;
   if (by_time)

@@ -7,9 +7,11 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/mpi_noncontiguous_partitioner.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 namespace plydem
 {
@@ -23,8 +25,36 @@ launched_by_mpi()
   return false;
 }
 
+std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize>
+initialise_mpi(int &argc, char **&argv)
+{
+  if (!launched_by_mpi())
+    return nullptr;
+  // deal.II's own task threads as in a process without MPI (not shared out among the
+  // ranks): some of its setup computations (the cells' lumped masses, through
+  // FEValues) round with the number of tasks, and a run must not change with the rank
+  // count. plydem's step does not use them (`--threads` sets its own).
+  return std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(
+      argc, argv, std::max(1u, std::thread::hardware_concurrency()));
+}
+
 namespace
 {
+/// Calls @p f(pointer, bytes) on the displacement and velocity of every node that rank
+/// @p r owns.
+template <typename F>
+void
+visit_owned_nodes(const Ownership &own, const unsigned int r, std::vector<double> &u,
+                  std::vector<double> &v, const F &f)
+{
+  for (std::size_t n = 0; n < own.node_rank.size(); ++n)
+    if (own.node_rank[n] == r)
+    {
+      f(&u[3 * n], 3 * sizeof(double));
+      f(&v[3 * n], 3 * sizeof(double));
+    }
+}
+
 /**
  * Calls @p f(pointer, bytes) on every entry of @p s that rank @p r owns, in a fixed
  * order: displacement and velocity of its nodes, the plastic state of its cells, the
@@ -34,12 +64,7 @@ template <typename F>
 void
 visit_owned(const Model &model, State &s, const Ownership &own, const unsigned int r, const F &f)
 {
-  for (unsigned int n = 0; n < model.n_nodes; ++n)
-    if (own.node_rank[n] == r)
-    {
-      f(&s.u[3 * std::size_t(n)], 3 * sizeof(double));
-      f(&s.v[3 * std::size_t(n)], 3 * sizeof(double));
-    }
+  visit_owned_nodes(own, r, s.u, s.v, f);
   for (unsigned int p = 0; p < model.plies.size(); ++p)
   {
     PlasticState *ps = s.plastic_of(p);
@@ -160,8 +185,9 @@ Distribution::Distribution(const MPI_Comm c)
 Distribution::~Distribution() = default;
 
 void
-Distribution::prepare(const Model &model, const State &state)
+Distribution::prepare(const Model &model, State &state)
 {
+  MPI_Bcast(&state.dt, 1, MPI_DOUBLE, 0, communicator);
   ownership = partition_model(model, n_ranks);
   work = rank_work(model, state, ownership, rank);
   set_up_exchange(model);
@@ -317,24 +343,14 @@ void
 Distribution::gather_nodal(std::vector<double> &u, std::vector<double> &v) const
 {
   std::vector<char> mine;
-  const Packer pack{mine};
-  const auto nodes = [&](const unsigned int r, const auto &f)
-  {
-    for (std::size_t n = 0; n < ownership.node_rank.size(); ++n)
-      if (ownership.node_rank[n] == r)
-      {
-        f(&u[3 * n], 3 * sizeof(double));
-        f(&v[3 * n], 3 * sizeof(double));
-      }
-  };
   if (!root())
-    nodes(rank, pack);
+    visit_owned_nodes(ownership, rank, u, v, Packer{mine});
   const Parts all = gather_bytes(std::move(mine), communicator, false);
   if (root())
     for (unsigned int r = 1; r < n_ranks; ++r)
     {
       const char *cursor = all.bytes.data() + all.begin[r];
-      nodes(r, Unpacker{cursor});
+      visit_owned_nodes(ownership, r, u, v, Unpacker{cursor});
     }
 }
 

@@ -349,29 +349,27 @@ ExplicitSolver::sum_over_ranks(ForceTotals &f, const std::string &failure) const
 }
 
 ContactTotals
-ExplicitSolver::impactor_forces(const State &state, std::vector<double> &f) const
+ExplicitSolver::impactor_forces(const State &state, std::vector<double> &f)
 {
   const ImpactorContact &contact = *model->impactor;
   const double tip_z = contact.tip_z0 + state.impactor.displacement;
   if (!distribution)
     return add_impactor_forces(contact, tip_z, model->X.data(), state.u.data(), f.data());
-  std::vector<unsigned char> skip(contact.nodes.size());
-  for (std::size_t k = 0; k < skip.size(); ++k)
-    skip[k] = distribution->ownership.node_rank[contact.nodes[k]] != distribution->rank;
-  std::vector<double> each(3 * contact.nodes.size(), 0.0);
-  add_impactor_forces(contact, tip_z, model->X.data(), state.u.data(), f.data(), skip.data(),
-                      each.data());
-  distribution->sum(each); // one rank's value per node: exact
-  return sum_impactor_contact(each);
+  contact_each.assign(3 * contact.nodes.size(), 0.0);
+  add_impactor_forces(contact, tip_z, model->X.data(), state.u.data(), f.data(),
+                      distribution->work.impactor_skip.data(), contact_each.data());
+  distribution->sum(contact_each); // one rank's value per node: exact
+  return sum_impactor_contact(contact_each);
 }
 
 void
-ExplicitSolver::record_external_work(State &state) const
+ExplicitSolver::record_external_work(State &state)
 {
   // External work over [t - dt, t]: trapezoid of the load amplitudes times the
   // displacement increment dt v^{n-1/2} (on several ranks, each sums its own dofs).
   const unsigned int n_loads = model->loads.size();
-  std::vector<double> power(n_loads, 0.0);
+  std::vector<double> &power = load_power;
+  power.assign(n_loads, 0.0);
   for (unsigned int l = 0; l < n_loads && state.n_steps > 0; ++l)
   {
     const auto &load = model->loads[l];

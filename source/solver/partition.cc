@@ -1,3 +1,4 @@
+#include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
 #include <plydem/solver/partition.h>
 #include <plydem/solver/state.h>
@@ -89,13 +90,6 @@ bisect(std::vector<PlaneCell> &cells,
   }
   bisect(cells, b, best, first, n_left, own);
   bisect(cells, best, e, first + n_left, n - n_left, own);
-}
-
-const InterfacePoints &
-current_points(const Model &model, const State &state, const unsigned int k)
-{
-  return model.interfaces[k].debonding ? state.interfaces[k].pairing
-                                       : model.interfaces[k].paired.points;
 }
 
 /// Calls @p f for every node interface point @p p reads or loads.
@@ -231,7 +225,7 @@ rank_work(const Model &model, const State &state, const Ownership &own, const un
     }
     else
     {
-      const InterfacePoints &ip = current_points(model, state, r.index);
+      const InterfacePoints &ip = interface_points(model, state, r.index);
       for (unsigned int p = 0; p < ip.n_points; ++p)
       {
         const bool owned = own.point_rank[r.index][p] == rank;
@@ -247,7 +241,11 @@ rank_work(const Model &model, const State &state, const Ownership &own, const un
       }
     }
   if (model.impactor)
+  {
     needed[model.impactor->top_node] = needed[model.impactor->bottom_node] = 1;
+    for (const unsigned int n : model.impactor->nodes)
+      w.impactor_skip.push_back(!mine(n));
+  }
   for (unsigned int n = 0; n < model.n_nodes; ++n)
   {
     if (!mine(n))

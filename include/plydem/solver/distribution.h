@@ -20,7 +20,8 @@
 namespace dealii::Utilities::MPI
 {
 class NoncontiguousPartitioner;
-}
+class MPI_InitFinalize;
+} // namespace dealii::Utilities::MPI
 
 namespace plydem
 {
@@ -29,6 +30,11 @@ struct CrackedFacet;
 /// True when this process was started by an MPI launcher (mpirun, mpiexec, srun).
 bool
 launched_by_mpi();
+
+/// MPI for the life of the returned object when launched_by_mpi(), else null (a
+/// process started without a launcher never initialises MPI).
+std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize>
+initialise_mpi(int &argc, char **&argv);
 
 class Distribution
 {
@@ -56,9 +62,11 @@ public:
   }
 
   /// Partitions @p model (collective): the ownership, this rank's work for the
-  /// pairings of @p state, and the ghost exchange.
+  /// pairings of @p state, and the ghost exchange. Every rank takes rank 0's
+  /// state.dt (computed alike; sent so that no difference in the last digit could make
+  /// the ranks count their steps apart).
   void
-  prepare(const Model &model, const State &state);
+  prepare(const Model &model, State &state);
 
   /// Sends the owned displacements and velocities that other ranks read and receives
   /// this rank's ghosts (collective).

@@ -118,6 +118,9 @@ private:
   std::vector<double> force;
   std::vector<ThreadTotals> totals;
   std::vector<double> v_old_constrained; ///< per constraint, reused every step
+  /// Per load, its power of the step; per impactor node on several ranks, its contact
+  /// values (add_impactor_forces): reused every step.
+  std::vector<double> load_power, contact_each;
 
   /// Splits this rank's work (the whole model on one rank) among the threads.
   void
@@ -129,7 +132,7 @@ private:
   /// The impactor's contact: on several ranks, each rank's owned nodes, summed in the
   /// nodes' order whatever the rank count.
   ContactTotals
-  impactor_forces(const State &state, std::vector<double> &f) const;
+  impactor_forces(const State &state, std::vector<double> &f);
   /// Sums the step's kinetic energy, damping power and reactions over ranks, and brings
   /// the ghosts up to date.
   void
@@ -142,7 +145,7 @@ private:
   void
   add_external_forces(State &state, std::vector<double> &f) const;
   void
-  record_external_work(State &state) const;
+  record_external_work(State &state);
   /// v and u of the free dofs; returns (kinetic energy, damping power / c).
   std::pair<double, double>
   integrate(State &state, double h, bool first);

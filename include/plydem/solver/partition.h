@@ -66,6 +66,9 @@ struct RankWork
   std::vector<std::vector<unsigned int>> owned_load_entries;
   /// Nodes the rank reads but does not own (sorted): their owners send them every step.
   std::vector<unsigned int> ghost_nodes;
+  /// Per candidate node of the impactor (ImpactorContact::nodes): 1 where another rank
+  /// owns it (empty without an impactor).
+  std::vector<unsigned char> impactor_skip;
   unsigned long owned_nodes = 0, owned_cells = 0, halo_cells = 0;
   unsigned long owned_points = 0, halo_points = 0;
 };
