@@ -7,10 +7,14 @@ ranks (4 oversubscribed on two cores; the degree-2 sliding and the impact at 2):
   non-matching degree-1 meshes), the Hertz impact to 15 us (a rigid impactor's contact from 8 ns on) and a
   transverse crack (facets inserted, the model rebuilt on every rank);
 - every history column that follows the motion (displacements, energies of the
-  parts, the impactor) is the same as printed (10 digits), and the sums over ranks whose
-  terms cancel (the energy balance, reactions) agree to 1e-12 of the largest term of
-  their kind (the largest energy, the largest force): round-off of another order;
-- the frames (VTU) are identical; the summary says the ranks;
+  parts, the impactor, the projected delamination area) is the same as printed (10
+  digits), and the sums over ranks whose terms cancel (the energy balance, reactions)
+  or that each rank adds for its own points (debonded area, fracture energy, crack
+  release and opening) agree to 1e-12 of the largest term of their kind (the largest
+  energy, the largest force, the column's largest value): round-off of another order;
+- every rank writes its share of each frame (its cells and interface faces, pieces of one
+  PVTU record): together they hold the one-process frame's cells with the same values;
+  the summary says the ranks;
 - a checkpoint written on 2 ranks restarts on 4 ranks and on one process with the
   history of the uninterrupted run;
 - `--check` on 2 ranks reports the partition (every cell owned once);
@@ -18,15 +22,18 @@ ranks (4 oversubscribed on two cores; the degree-2 sliding and the impact at 2):
   with exit 4; a blow-up with exit 3 and one
   message; SIGTERM to mpirun writes a checkpoint (exit 143) that continues.
 usage: mpi_runs.py PLYDEM SOURCE_DIR WORK_DIR"""
+import base64
 import csv
 import json
 import os
 import re
 import shutil
 import signal
+import struct
 import subprocess
 import sys
 import time
+import zlib
 
 plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
 shutil.rmtree(work, ignore_errors=True)
@@ -79,6 +86,11 @@ def kind(column):
         return "fraction"
     if re.search(r"reaction", column):
         return "force"
+    # Sums over interface points or nodes of positive terms that each rank adds for its
+    # own (a history row gathers no state): another order of the same terms.
+    if re.search(r"_debonded_area|_fracture_energy|_friction_work|crack_release|crack_opening|added_mass_kinetic",
+                 column):
+        return "sum:" + column
     return None
 
 
@@ -93,6 +105,9 @@ def compare_histories(a_dir, b_dir, what):
         return
     scale = {"fraction": 1.0, "energy": max(abs(r[ha.index(c)]) for r in ra for c in ENERGY if c in ha) or 1.0,
              "force": max([abs(r[i]) for r in ra for i, c in enumerate(ha) if kind(c) == "force"] + [1e-300])}
+    for i, c in enumerate(ha):
+        if (kind(c) or "").startswith("sum:"):
+            scale[kind(c)] = max([abs(r[i]) for r in ra] + [1e-300])
     motion_same, worst = True, 0.0
     first_difference = None
     for j, (x, y) in enumerate(zip(ra, rb)):
@@ -105,23 +120,96 @@ def compare_histories(a_dir, b_dir, what):
                 worst = max(worst, abs(x[i] - y[i]) / scale[k])
     check(motion_same, f"{what}: every column of the motion as the one-process run ({len(ra)} rows)"
           + ("" if motion_same else f"; first difference {first_difference}"))
-    check(worst <= 1e-12, f"{what}: balance and reactions within 1e-12 of their largest terms ({worst:.1e})")
+    check(worst <= 1e-12, f"{what}: balance, reactions and sums over interface points within 1e-12 of their "
+          f"largest terms ({worst:.1e})")
+
+
+def read_vtu(path):
+    """The cells of a VTU file deal.II wrote (binary, zlib-compressed arrays: a base64
+    header of four uint32, then the base64 of the compressed block): a list of cells,
+    each the sorted tuple of its vertices as (coordinates, values of every point field),
+    and the names of the fields."""
+    text = open(path).read()
+    kinds = {"Float32": "f", "Float64": "d", "Int32": "i", "Int64": "q", "UInt8": "B", "UInt32": "I"}
+
+    def arrays(section):
+        m = re.search(rf"<{section}[^>]*>(.*?)</{section}>", text, re.S)
+        out = []
+        for attributes, data in re.findall(r"<DataArray([^>]*)>\s*([^<]*?)\s*</DataArray>", m.group(1) if m else ""):
+            a = dict(re.findall(r'(\w+)="([^"]*)"', attributes))
+            values = []
+            if data:
+                header = struct.unpack("<4I", base64.b64decode(data[:24]))
+                raw = zlib.decompress(base64.b64decode(data[24:]))
+                assert len(raw) == header[1], path
+                values = list(struct.unpack(f"<{len(raw) // struct.calcsize(kinds[a['type']])}{kinds[a['type']]}", raw))
+            out.append((a.get("Name", ""), int(a.get("NumberOfComponents", "1")), values))
+        return out
+
+    points = ([values for _, _, values in arrays("Points")] or [[]])[0]  # none in an empty piece
+    cells = {name: values for name, _, values in arrays("Cells")}
+    fields = arrays("PointData")
+    n_points = len(points) // 3
+    vertex = [(tuple(points[3 * i:3 * i + 3]),
+               tuple(v for _, c, values in fields for v in values[c * i:c * i + c])) for i in range(n_points)]
+    result, begin = [], 0
+    for end in cells.get("offsets", []):
+        result.append(tuple(sorted(vertex[i] for i in cells["connectivity"][begin:end])))
+        begin = end
+    return result, [name for name, _, _ in fields]
+
+
+def frame_cells(directory, name):
+    """The cells of a frame file: a VTU, or the pieces a PVTU record lists."""
+    path = os.path.join(directory, name)
+    if not name.endswith(".pvtu"):
+        cells, names = read_vtu(path)
+        return sorted(cells), names, 1
+    pieces = re.findall(r'<Piece Source="([^"]*)"', open(path).read())
+    record_names = re.findall(r'<PDataArray[^>]*Name="([^"]*)"', open(path).read())
+    cells = []
+    for piece in pieces:
+        c, names = read_vtu(os.path.join(directory, piece))
+        # Each piece carries the fields its record lists.
+        if names != record_names:
+            return [], ["piece " + piece + " fields " + ",".join(names)], len(pieces)
+        cells += c
+    return sorted(cells), record_names, len(pieces)
 
 
 def same_frames(a_dir, b_dir, what):
-    names = sorted(n for n in os.listdir(a_dir) if n.endswith(".vtu"))
-    differ = []
-    for n in names:
-        with open(os.path.join(a_dir, n), "rb") as f:
-            a = re.sub(rb"generated by the deal.II library on [^\n]*", b"", f.read())
+    """The frames of every PVD series in @p b_dir (rank pieces under PVTU records) hold
+    the cells of the one-process frames in @p a_dir, with the same values, at the same
+    times; the impactor's files are the same files."""
+    differ, frames, pieces = [], 0, 0
+    for series in ("plies.pvd", "interfaces.pvd", "cracks.pvd"):
+        if not os.path.exists(os.path.join(a_dir, series)):
+            continue
+        entry = r'<DataSet timestep="([^"]*)"[^>]*file="([^"]*)"'
+        a = re.findall(entry, open(os.path.join(a_dir, series)).read())
         try:
-            with open(os.path.join(b_dir, n), "rb") as f:
-                b = re.sub(rb"generated by the deal.II library on [^\n]*", b"", f.read())
+            b = re.findall(entry, open(os.path.join(b_dir, series)).read())
         except OSError:
-            b = None
-        if a != b:
+            b = []
+        if [t for t, _ in a] != [t for t, _ in b]:
+            differ.append(series + " times")
+            continue
+        for (_, fa), (_, fb) in zip(a, b):
+            ca, na, _ = frame_cells(a_dir, fa)
+            cb, nb, n = frame_cells(b_dir, fb)
+            frames, pieces = frames + 1, pieces + n
+            if ca != cb or na != nb:
+                differ.append(f"{fb} ({len(cb)} cells against {len(ca)})")
+    for n in sorted(n for n in os.listdir(a_dir) if n.startswith("impactor_") and n.endswith(".vtu")):
+        frames += 1
+        with open(os.path.join(a_dir, n), "rb") as f:
+            x = re.sub(rb"generated by the deal.II library on [^\n]*", b"", f.read())
+        with open(os.path.join(b_dir, n), "rb") as f:
+            y = re.sub(rb"generated by the deal.II library on [^\n]*", b"", f.read())
+        if x != y:
             differ.append(n)
-    check(names and not differ, f"{what}: {len(names)} frames identical" + (f" (not {differ[:3]})" if differ else ""))
+    check(frames and not differ, f"{what}: {frames} frames ({pieces} pieces) hold the one-process cells and values"
+          + (f" (not {differ[:3]})" if differ else ""))
 
 
 quickstart = open(os.path.join(source, "prm", "quickstart.prm")).read() + """

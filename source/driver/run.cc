@@ -180,6 +180,20 @@ private:
   template <typename F>
   void
   root_writes(const F &write, bool gather = true);
+  /// Writes frame @p tag ("": the next number): one process the whole frame; on several
+  /// ranks each rank its pieces, then rank 0 the records (collective).
+  void
+  write_frame(const std::string &tag = "");
+  /// Writes a row of history.csv: on several ranks from the sums of every rank's part
+  /// (the state is not gathered; collective).
+  void
+  write_history_row();
+  /// What this process writes and sums of the model.
+  OutputShare
+  share() const
+  {
+    return distribution ? OutputShare{&distribution->ownership, distribution->rank} : OutputShare();
+  }
   /// The signal received on any rank (0: none), checked every few steps on several
   /// ranks so that all stop at the same step.
   int
@@ -288,11 +302,19 @@ Run::prepare_run()
   }
   try
   {
+    // Rank 0 makes the directory (and clears a killed run's temporary files), then
+    // the others open it: on several ranks every rank writes its share of a frame.
     agreed<OutputError>(
         [this]
         {
           if (root)
             writer = std::make_unique<OutputWriter>(out.directory);
+        });
+    agreed<OutputError>(
+        [this]
+        {
+          if (!root)
+            writer = std::make_unique<OutputWriter>(out.directory, false);
         });
   }
   catch (OutputError &e)
@@ -334,7 +356,7 @@ Run::prepare_run()
           << std::endl;
   }
   if (!resumed && out.write_vtu)
-    root_writes([&] { writer->write_frame(*model, state); });
+    write_frame();
   remember_good();
   first_step = state.n_steps;
   last_progress = last_checkpoint = Clock::now();
@@ -374,6 +396,45 @@ Run::root_writes(const F &write, const bool gather)
       {
         if (root)
           write();
+      });
+}
+
+void
+Run::write_frame(const std::string &tag)
+{
+  if (!distribution)
+  {
+    writer->write_frame(*model, state, tag);
+    return;
+  }
+  const std::string t = OutputWriter::frame_tag(state, tag);
+  agreed<OutputError>([&] { writer->write_pieces(*model, state, t, share()); });
+  agreed<OutputError>(
+      [&]
+      {
+        if (root)
+          writer->write_records(*model, state, t, share());
+      });
+  if (tag.empty())
+    ++state.output.frames;
+}
+
+void
+Run::write_history_row()
+{
+  RowTotals totals = row_totals(*model, state, share());
+  if (distribution)
+  {
+    distribution->sum(totals.sums);
+    distribution->max(totals.largest);
+    if (has_delamination(*model))
+      distribution->gather_debonded(*model, state);
+  }
+  agreed<OutputError>(
+      [&]
+      {
+        if (root)
+          history->write_row(*model, state, totals);
       });
 }
 
@@ -457,14 +518,14 @@ Run::write_due_output()
   const double dt = state.dt_previous;
   if (state.energy_time >= o.next_history - 1e-12 * dt || done())
   {
-    root_writes([&] { history->write_row(*model, state); });
+    write_history_row();
     o.next_history = out.history_interval > 0 ? o.next_history + out.history_interval : 0;
     while (out.history_interval > 0 && o.next_history <= state.energy_time)
       o.next_history += out.history_interval;
   }
   if (out.write_vtu && out.vtu_interval > 0 && state.time >= o.next_vtu - 1e-9 * dt && !done())
   {
-    root_writes([&] { writer->write_frame(*model, state); });
+    write_frame();
     o.next_vtu += out.vtu_interval;
   }
 }
@@ -533,18 +594,15 @@ Run::numerical_failure(const NumericalFailure &f)
   log << "plydem: numerical failure: " << f.what() << "; writing the last good state (step "
       << good.n_steps << ", t = " << format_number(good.time) << " s) as frame 'last_good'"
       << std::endl;
-  if (distribution)
-  {
-    distribution->gather_state(*model, state);
-    distribution->gather_nodal(good.u, good.v);
-  }
+  // Each rank's copy holds its owned and ghost values of the good step: its share of
+  // the frame.
   state.u = good.u;
   state.v = good.v;
   state.time = good.time;
   state.n_steps = good.n_steps;
   state.energies = good.energies;
   if (out.write_vtu)
-    root_writes([&] { writer->write_frame(*model, state, "last_good"); }, false);
+    write_frame("last_good");
   return finish(exit_numerical_failure, "numerical_failure", f.what());
 }
 
@@ -552,7 +610,7 @@ int
 Run::finish(const int code, const std::string &status, const std::string &message)
 {
   if (code == exit_success && out.write_vtu)
-    root_writes([&] { writer->write_frame(*model, state); });
+    write_frame();
   RunFacts facts;
   facts.status = status;
   facts.message = message;

@@ -3,6 +3,7 @@
 #include <plydem/io/impactor_vtu.h>
 #include <plydem/io/output.h>
 #include <plydem/solver/explicit_solver.h>
+#include <plydem/solver/partition.h>
 
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/mapping.h>
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <tuple>
 
 #include <cerrno>
 #include <cstring>
@@ -29,12 +31,12 @@ namespace
 /// The kinetic energy that mass scaling's added mass carries, 1/2 sum dm |v|^2 (v at
 /// the half step): what the scaling changes in the motion.
 double
-added_mass_kinetic(const Model &model, const State &s)
+added_mass_kinetic(const Model &model, const State &s, const OutputShare &share = OutputShare())
 {
   const std::vector<double> &dm = model.mass_scaling.added_mass;
   double e = 0;
   for (std::size_t n = 0; n < dm.size(); ++n)
-    if (dm[n] > 0)
+    if (dm[n] > 0 && share.owns_node(static_cast<unsigned int>(n)))
     {
       const double *v = &s.v[3 * n];
       e += 0.5 * dm[n] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -44,13 +46,15 @@ added_mass_kinetic(const Model &model, const State &s)
 } // namespace
 
 std::array<double, 3>
-interface_totals(const Model &model, const State &s, const unsigned int k)
+interface_totals(const Model &model, const State &s, const unsigned int k, const OutputShare &share)
 {
   std::array<double, 3> t{{0, 0, 0}};
   const auto &w = model.interfaces[k].paired.points.weight;
   const auto &state = s.interfaces[k].points;
   for (std::size_t p = 0; p < state.size(); ++p)
   {
+    if (!share.owns_point(k, static_cast<unsigned int>(p)))
+      continue;
     t[0] += state[p].debonded ? w[p] : 0.0;
     t[1] += w[p] * state[p].dissipated;
     t[2] += w[p] * state[p].friction_work;
@@ -65,11 +69,16 @@ has_delamination(const Model &model)
                      [](const ModelInterface &mi) { return mi.debonding && !mi.is_crack(); });
 }
 
-std::vector<CrackOpening>
-crack_opening_per_ply(const Model &model, const State &s)
+namespace
 {
-  std::vector<CrackOpening> result(model.plies.size());
-  std::vector<double> area(model.plies.size(), 0.0);
+/// Per ply: the area-weighted sum of its crack faces' normal opening, their largest
+/// interpenetration and their area, over the points @p share owns.
+void
+crack_opening_sums(const Model &model, const State &s, const OutputShare &share,
+                   std::vector<CrackOpening> &result, std::vector<double> &area)
+{
+  result.assign(model.plies.size(), CrackOpening());
+  area.assign(model.plies.size(), 0.0);
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
   {
     const ModelInterface &mi = model.interfaces[k];
@@ -79,6 +88,8 @@ crack_opening_per_ply(const Model &model, const State &s)
     CrackOpening &c = result[mi.paired.below];
     for (unsigned int p = 0; p < ip.n_points; ++p)
     {
+      if (!share.owns_point(k, p))
+        continue;
       const InterfacePointState st =
           interface_point_state(ip, mi.cohesive, s.interfaces[k].points[p], p, s.u.data());
       // The faces' own normal opening: the law's gap plus the offset it started with.
@@ -88,6 +99,15 @@ crack_opening_per_ply(const Model &model, const State &s)
       area[mi.paired.below] += ip.weight[p];
     }
   }
+}
+} // namespace
+
+std::vector<CrackOpening>
+crack_opening_per_ply(const Model &model, const State &s)
+{
+  std::vector<CrackOpening> result;
+  std::vector<double> area;
+  crack_opening_sums(model, s, OutputShare(), result, area);
   for (unsigned int p = 0; p < result.size(); ++p)
     if (area[p] > 0)
       result[p].mean /= area[p];
@@ -95,18 +115,126 @@ crack_opening_per_ply(const Model &model, const State &s)
 }
 
 std::vector<double>
-crack_release_per_ply(const Model &model, const State &s)
+crack_release_per_ply(const Model &model, const State &s, const OutputShare &share)
 {
   std::vector<double> release(model.plies.size(), 0.0);
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     if (model.interfaces[k].is_crack())
-      release[model.interfaces[k].paired.below] += interface_totals(model, s, k)[1];
+      release[model.interfaces[k].paired.below] += interface_totals(model, s, k, share)[1];
   return release;
 }
 
-OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
+RowTotals
+row_totals(const Model &model, const State &s, const OutputShare &share)
+{
+  RowTotals t;
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].debonding && !model.interfaces[k].is_crack())
+    {
+      const auto i = interface_totals(model, s, k, share);
+      t.sums.insert(t.sums.end(), i.begin(), i.end());
+    }
+  if (model.scene.fracture.any())
+  {
+    const std::vector<double> release = crack_release_per_ply(model, s, share);
+    std::vector<CrackOpening> opening;
+    std::vector<double> area;
+    crack_opening_sums(model, s, share, opening, area);
+    for (unsigned int p = 0; p < model.plies.size(); ++p)
+    {
+      t.sums.insert(t.sums.end(), {release[p], opening[p].mean, area[p]});
+      t.largest.push_back(opening[p].closure);
+    }
+  }
+  if (model.mass_scaling.step > 0)
+    t.sums.push_back(added_mass_kinetic(model, s, share));
+  // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
+  const double back = s.n_steps > 0 ? s.dt_previous : 0.0;
+  for (const auto &p : model.probes)
+    for (unsigned int d = 0; d < 3; ++d)
+      t.sums.push_back(share.owns_node(p.node) ? s.u[3 * p.node + d] - back * s.v[3 * p.node + d]
+                                               : 0.0);
+  return t;
+}
+
+bool
+OutputShare::whole() const
+{
+  return !ownership || ownership->n_ranks <= 1;
+}
+
+bool
+OutputShare::owns_cell(const unsigned int ply, const unsigned int cell) const
+{
+  return whole() || ownership->cell_rank[ply][cell] == rank;
+}
+
+bool
+OutputShare::owns_node(const unsigned int node) const
+{
+  return whole() || ownership->node_rank[node] == rank;
+}
+
+bool
+OutputShare::owns_point(const unsigned int k, const unsigned int p) const
+{
+  return whole() || ownership->point_rank[k][p] == rank;
+}
+
+unsigned int
+OutputShare::face_rank(const Model &model, const unsigned int k, const std::size_t face) const
+{
+  return whole() ? 0 : plydem::face_rank(model, *ownership, k, face);
+}
+
+namespace
+{
+/// The file of one piece of a frame: STEM.vtu for the whole model, STEM.RANK.vtu (four
+/// digits, as deal.II's parallel output names them) for one rank's share.
+std::string
+piece_file(const std::string &stem, const OutputShare &share, const unsigned int rank)
+{
+  if (share.whole())
+    return stem + ".vtu";
+  std::ostringstream s;
+  s << stem << '.' << std::setw(4) << std::setfill('0') << rank << ".vtu";
+  return s.str();
+}
+
+/// The stem of a ply's pieces in frame @p tag.
+std::string
+ply_stem(const Ply &ply, const std::string &tag)
+{
+  return (ply.continuum() ? std::string("continuum") : "ply" + std::to_string(ply.index + 1)) +
+         "_" + tag;
+}
+
+/// The interfaces (@p cracks: the crack faces inside plies) a frame's interface file
+/// shows.
+std::vector<unsigned int>
+interfaces_shown(const Model &model, const bool cracks)
+{
+  std::vector<unsigned int> selected;
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+    if (model.interfaces[k].is_crack() == cracks)
+      selected.push_back(k);
+  return selected;
+}
+
+/// Faces of interface @p k.
+std::size_t
+n_faces_of(const Model &model, const unsigned int k)
+{
+  const auto &pi = model.interfaces[k].paired;
+  return pi.corners_per_face > 0 ? pi.face_corners.size() / pi.corners_per_face : 0;
+}
+} // namespace
+
+OutputWriter::OutputWriter(const std::string &dir, const bool clean) : directory(dir)
 {
   ensure_writable_directory(directory);
+  if (!clean)
+    return;
   // Temporary files of a run of plydem that was killed while writing (NAME.tmpPID, NAME
   // one of the files it writes, PID a process that no longer runs).
   std::error_code ec;
@@ -128,53 +256,139 @@ OutputWriter::OutputWriter(const std::string &dir) : directory(dir)
   }
 }
 
+std::string
+OutputWriter::frame_tag(const State &state, const std::string &tag)
+{
+  if (!tag.empty())
+    return tag;
+  std::ostringstream s;
+  s << std::setw(5) << std::setfill('0') << state.output.frames;
+  return s.str();
+}
+
 void
 OutputWriter::write_frame(const Model &model, State &state, const std::string &tag_in)
 {
-  std::string tag = tag_in;
-  if (tag.empty())
-  {
-    std::ostringstream s;
-    s << std::setw(5) << std::setfill('0') << state.output.frames;
-    tag = s.str();
-  }
-  write_plies(model, state, tag);
-  auto &records = state.output;
-  // A frame written again (a restart repeats the frame its checkpoint was taken
-  // before) replaces its record rather than doubling it.
-  const auto record = [&](std::vector<std::pair<double, std::string>> &list, const std::string &f)
-  {
-    list.erase(std::remove_if(list.begin(), list.end(), [&](const auto &r) { return r.second == f; }),
-               list.end());
-    list.emplace_back(state.time, f);
-  };
-  record(records.ply_records, "plies_" + tag + ".pvtu");
-  {
-    AtomicFile pvd(directory + "/plies.pvd");
-    dealii::DataOutBase::write_pvd_record(pvd.stream(), records.ply_records);
-    pvd.commit();
-  }
-  const auto cracks = std::count_if(model.interfaces.begin(), model.interfaces.end(),
-                                    [](const ModelInterface &mi) { return mi.is_crack(); });
-  if (model.interfaces.size() > static_cast<std::size_t>(cracks))
-  {
-    const std::string name = "interfaces_" + tag + ".vtu";
-    write_interfaces(model, state, name, false);
-    record(records.interface_records, name);
-    AtomicFile pvd(directory + "/interfaces.pvd");
-    dealii::DataOutBase::write_pvd_record(pvd.stream(), records.interface_records);
-    pvd.commit();
-  }
+  const std::string tag = frame_tag(state, tag_in);
+  const OutputShare whole;
+  write_pieces(model, state, tag, whole);
+  write_records(model, state, tag, whole);
+  if (tag_in.empty())
+    ++state.output.frames;
+}
+
+void
+OutputWriter::write_pieces(const Model &model, const State &state, const std::string &tag,
+                           const OutputShare &share) const
+{
+  write_plies(model, state, tag, share);
+  if (!interfaces_shown(model, false).empty())
+    write_interfaces(model, state, "interfaces_" + tag, false, share);
   // The crack faces of plies that may crack, from the first frame on (empty until the
   // first crack), so that a ParaView state opens cracks.pvd at any time.
   if (model.scene.fracture.any())
+    write_interfaces(model, state, "cracks_" + tag, true, share);
+}
+
+namespace
+{
+/// The names of a ply piece's fields in the order DataOut writes them (the nodal
+/// vectors, then the cell fields: OutputWriter::write_plies adds them so), and the
+/// vectors among them.
+/// The names of a piece's fields and the vectors among them (first and last
+/// component, name, interpretation), as the PVTU record lists them.
+using FieldNames = std::pair<
+    std::vector<std::string>,
+    std::vector<std::tuple<unsigned int, unsigned int, std::string,
+                           dealii::DataComponentInterpretation::DataComponentInterpretation>>>;
+
+FieldNames
+ply_field_names(bool plastic);
+
+/// The same for the faces of the ply interfaces, or (@p cracks) of the cracks.
+FieldNames
+interface_field_names(bool cracks);
+
+/// Rewrites @p file as the PVD record of @p list.
+void
+write_pvd(const std::string &file, const std::vector<std::pair<double, std::string>> &list)
+{
+  AtomicFile pvd(file);
+  dealii::DataOutBase::write_pvd_record(pvd.stream(), list);
+  pvd.commit();
+}
+
+/// Enters @p f at @p time in @p list. A frame written again (a restart repeats the
+/// frame its checkpoint was taken before, perhaps on another rank count: a .vtu where
+/// there was a .pvtu) replaces its record rather than doubling it.
+void
+record(std::vector<std::pair<double, std::string>> &list, const double time, const std::string &f)
+{
+  const auto stem = [](const std::string &name) { return name.substr(0, name.rfind('.')); };
+  list.erase(std::remove_if(list.begin(), list.end(),
+                            [&](const auto &r) { return stem(r.second) == stem(f); }),
+             list.end());
+  list.emplace_back(time, f);
+}
+} // namespace
+
+void
+OutputWriter::write_records(const Model &model, State &state, const std::string &tag,
+                            const OutputShare &share) const
+{
+  using namespace dealii;
+  auto &records = state.output;
+  std::vector<std::string> pieces;
+  const unsigned int n_ranks = share.whole() ? 1 : share.ownership->n_ranks;
+  for (const auto &ply : model.plies)
   {
-    const std::string name = "cracks_" + tag + ".vtu";
-    write_interfaces(model, state, name, true);
-    record(records.crack_records, name);
-    AtomicFile pvd(directory + "/cracks.pvd");
-    dealii::DataOutBase::write_pvd_record(pvd.stream(), records.crack_records);
-    pvd.commit();
+    // The ranks that own cells of the ply (one that owns none writes no piece).
+    std::vector<char> has(n_ranks, n_ranks == 1);
+    for (unsigned int c = 0; n_ranks > 1 && c < ply->block.n_cells; ++c)
+      has[share.ownership->cell_rank[ply->index][c]] = 1;
+    for (unsigned int r = 0; r < n_ranks; ++r)
+      if (has[r])
+        pieces.push_back(piece_file(ply_stem(*ply, tag), share, r));
+  }
+  bool any_plastic = false;
+  for (const auto &p : model.plies)
+    any_plastic = any_plastic || p->hoffman;
+  const auto [names, vectors] = ply_field_names(any_plastic);
+  DataOutBase::VtkFlags flags;
+  flags.compression_level = DataOutBase::VtkFlags::best_speed;
+  {
+    AtomicFile pvtu(directory + "/plies_" + tag + ".pvtu");
+    DataOutBase::write_pvtu_record(pvtu.stream(), pieces, names, vectors, flags);
+    pvtu.commit();
+  }
+  record(records.ply_records, state.time, "plies_" + tag + ".pvtu");
+  write_pvd(directory + "/plies.pvd", records.ply_records);
+  for (const bool cracks : {false, true})
+  {
+    const std::vector<unsigned int> shown = interfaces_shown(model, cracks);
+    if (cracks ? !model.scene.fracture.any() : shown.empty())
+      continue;
+    const std::string stem = (cracks ? "cracks_" : "interfaces_") + tag;
+    auto &list = cracks ? records.crack_records : records.interface_records;
+    if (n_ranks == 1)
+      record(list, state.time, stem + ".vtu");
+    else
+    {
+      std::vector<char> has(n_ranks, 0);
+      for (const unsigned int k : shown)
+        for (std::size_t f = 0; f < n_faces_of(model, k); ++f)
+          has[share.face_rank(model, k, f)] = 1;
+      std::vector<std::string> face_pieces;
+      for (unsigned int r = 0; r < n_ranks; ++r)
+        if (has[r] || r == 0) // rank 0 writes a piece even when empty: no crack yet
+          face_pieces.push_back(piece_file(stem, share, r));
+      AtomicFile pvtu(directory + "/" + stem + ".pvtu");
+      const auto fields = interface_field_names(cracks);
+      DataOutBase::write_pvtu_record(pvtu.stream(), face_pieces, fields.first, fields.second, flags);
+      pvtu.commit();
+      record(list, state.time, stem + ".pvtu");
+    }
+    write_pvd(directory + (cracks ? "/cracks.pvd" : "/interfaces.pvd"), list);
   }
   // The impactor, frame by frame beside the plies (its records are the plies' times).
   if (model.impactor)
@@ -185,12 +399,8 @@ OutputWriter::write_frame(const Model &model, State &state, const std::string &t
     std::vector<std::pair<double, std::string>> list;
     for (const auto &r : records.ply_records)
       list.emplace_back(r.first, "impactor_" + r.second.substr(6, r.second.size() - 11) + ".vtu");
-    AtomicFile pvd(directory + "/impactor.pvd");
-    dealii::DataOutBase::write_pvd_record(pvd.stream(), list);
-    pvd.commit();
+    write_pvd(directory + "/impactor.pvd", list);
   }
-  if (tag_in.empty())
-    ++records.frames;
 }
 
 namespace
@@ -207,7 +417,7 @@ const char *const voigt_names[6] = {"11", "22", "33", "23", "13", "12"};
 
 /// Cell averages of strain and stress, rotated to the ply frame, and the ply number.
 void
-fill_mechanics(const Ply &ply, const State &state, CellFields &f)
+fill_mechanics(const Ply &ply, const State &state, const OutputShare &share, CellFields &f)
 {
   const auto &b = ply.block;
   f.strain.assign(6, dealii::Vector<double>(b.n_cells));
@@ -215,6 +425,8 @@ fill_mechanics(const Ply &ply, const State &state, CellFields &f)
   f.ply_id.reinit(b.n_cells);
   for (unsigned int c = 0; c < b.n_cells; ++c)
   {
+    if (!share.owns_cell(ply.index, c))
+      continue;
     std::array<double, 6> e, s;
     cell_average_strain_stress(b, state.plastic_of(ply.index), c, state.u.data(), e, s);
     e = to_ply_frame(e, ply.angle);
@@ -232,7 +444,7 @@ fill_mechanics(const Ply &ply, const State &state, CellFields &f)
 /// The largest Hoffman index of the cell's points, the mean equivalent plastic strain
 /// and plastic strain (ply frame); zero for an elastic ply.
 void
-fill_plasticity(const Ply &ply, const State &state, CellFields &f)
+fill_plasticity(const Ply &ply, const State &state, const OutputShare &share, CellFields &f)
 {
   const auto &b = ply.block;
   f.plastic.assign(6, dealii::Vector<double>(b.n_cells));
@@ -243,6 +455,8 @@ fill_plasticity(const Ply &ply, const State &state, CellFields &f)
     return;
   for (unsigned int c = 0; c < b.n_cells; ++c)
   {
+    if (!share.owns_cell(ply.index, c))
+      continue;
     double volume = 0;
     const double *W = &b.jxw[static_cast<std::size_t>(b.cell_geometry[c]) * b.n_qp];
     for (unsigned int q = 0; q < b.n_qp; ++q)
@@ -267,8 +481,34 @@ fill_plasticity(const Ply &ply, const State &state, CellFields &f)
 }
 } // namespace
 
+namespace
+{
+FieldNames
+ply_field_names(const bool plastic)
+{
+  std::vector<std::string> names = {"displacement", "displacement", "displacement",
+                                    "velocity",     "velocity",     "velocity"};
+  for (unsigned int k = 0; k < 6; ++k)
+  {
+    names.push_back(std::string("strain_") + voigt_names[k]);
+    names.push_back(std::string("stress_") + voigt_names[k]);
+  }
+  names.push_back("ply");
+  if (plastic)
+  {
+    names.push_back("hoffman_index");
+    names.push_back("equivalent_plastic_strain");
+    for (unsigned int k = 0; k < 6; ++k)
+      names.push_back(std::string("plastic_strain_") + voigt_names[k]);
+  }
+  const auto vector = dealii::DataComponentInterpretation::component_is_part_of_vector;
+  return {names, {{0, 2, "displacement", vector}, {3, 5, "velocity", vector}}};
+}
+} // namespace
+
 void
-OutputWriter::write_plies(const Model &model, const State &state, const std::string &tag) const
+OutputWriter::write_plies(const Model &model, const State &state, const std::string &tag,
+                          const OutputShare &share) const
 {
   using namespace dealii;
   // Plasticity fields go into every ply as soon as one ply has plasticity: the pieces of
@@ -276,9 +516,14 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
   bool any_plastic = false;
   for (const auto &p : model.plies)
     any_plastic = any_plastic || p->hoffman;
-  std::vector<std::string> pieces;
   for (const auto &ply : model.plies)
   {
+    const auto &cells = ply->block;
+    unsigned int mine = 0;
+    for (unsigned int c = 0; c < cells.n_cells; ++c)
+      mine += share.owns_cell(ply->index, c);
+    if (mine == 0)
+      continue;
     const unsigned int n = 3 * ply->n_nodes;
     const std::size_t o = 3 * static_cast<std::size_t>(ply->node_offset);
     Vector<double> disp(n), vel(n);
@@ -288,9 +533,13 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
       vel[i] = state.v[o + i];
     }
     CellFields f;
-    fill_mechanics(*ply, state, f);
+    fill_mechanics(*ply, state, share, f);
     DataOut<3> out;
     out.attach_dof_handler(ply->dof_handler());
+    if (!share.whole())
+      out.set_cell_selection(
+          [&](const typename Triangulation<3>::cell_iterator &cell)
+          { return cell->is_active() && share.owns_cell(ply->index, cell->active_cell_index()); });
     const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector3(
         3, DataComponentInterpretation::component_is_part_of_vector);
     out.add_data_vector(disp, std::vector<std::string>(3, "displacement"),
@@ -307,7 +556,7 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
     out.add_data_vector(f.ply_id, "ply", DataOut<3>::type_cell_data);
     if (any_plastic)
     {
-      fill_plasticity(*ply, state, f);
+      fill_plasticity(*ply, state, share, f);
       out.add_data_vector(f.hoffman, "hoffman_index", DataOut<3>::type_cell_data);
       out.add_data_vector(f.kappa, "equivalent_plastic_strain", DataOut<3>::type_cell_data);
       for (unsigned int k = 0; k < 6; ++k)
@@ -315,23 +564,15 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
                             DataOut<3>::type_cell_data);
     }
     out.build_patches(ply->mapping(), ply->degree);
+    Assert(out.get_dataset_names() == ply_field_names(any_plastic).first,
+           ExcMessage("the PVTU record's fields differ from the pieces'"));
     // zlib's fastest level: a frame is written while the run waits (doc/performance.md).
     DataOutBase::VtkFlags flags;
     flags.compression_level = DataOutBase::VtkFlags::best_speed;
     out.set_flags(flags);
-    const std::string piece =
-        (ply->continuum() ? std::string("continuum") : "ply" + std::to_string(ply->index + 1)) +
-        "_" + tag + ".vtu";
-    AtomicFile file(directory + "/" + piece);
+    AtomicFile file(directory + "/" + piece_file(ply_stem(*ply, tag), share, share.rank));
     out.write_vtu(file.stream());
     file.commit();
-    pieces.push_back(piece);
-    if (&ply == &model.plies.back())
-    {
-      AtomicFile pvtu(directory + "/plies_" + tag + ".pvtu");
-      out.write_pvtu_record(pvtu.stream(), pieces);
-      pvtu.commit();
-    }
   }
 }
 
@@ -344,10 +585,19 @@ struct FaceFields
   std::vector<double> gap, traction, damage, driver, debonded, mixity, id, count;
 };
 
-/// The same per point of interface @p k (gap and traction in @p states).
+/// A face a piece shows: interface k, its face f.
+struct ShownFace
+{
+  unsigned int k;
+  std::size_t f;
+};
+
+/// The same per point of interface @p k (gap and traction in @p states), for the points
+/// @p needed marks.
 void
 point_fields(const Model &model, const State &state, const unsigned int k,
-             std::vector<InterfacePointState> &states, std::vector<std::array<double, 4>> &values)
+             const std::vector<char> &needed, std::vector<InterfacePointState> &states,
+             std::vector<std::array<double, 4>> &values)
 {
   const auto &mi = model.interfaces[k];
   const unsigned int n = mi.paired.points.n_points;
@@ -356,6 +606,8 @@ point_fields(const Model &model, const State &state, const unsigned int k,
   const InterfacePoints &ip = interface_points(model, state, k);
   for (unsigned int p = 0; p < n; ++p)
   {
+    if (!needed[p])
+      continue;
     if (!mi.debonding)
     {
       states[p] = interface_point_state(ip, mi.law, p, state.u.data());
@@ -371,35 +623,53 @@ point_fields(const Model &model, const State &state, const unsigned int k,
   }
 }
 
-FaceFields
-face_fields(const Model &model, const State &state, const std::size_t n_faces,
-            const std::vector<unsigned int> &selected)
+/// The number a face shows for its interface: the ply interface below + 1 (0: a tie of
+/// FE/DE regions); for crack faces 2 (ply + 1) + kind.
+double
+face_id(const Model &model, const unsigned int k)
 {
+  const ModelInterface &mi = model.interfaces[k];
+  if (mi.is_crack())
+    return 2 * (mi.paired.below + 1) + static_cast<double>(model.topology.cracks[mi.crack_set].kind);
+  return mi.transition ? 0.0 : mi.paired.below + 1;
+}
+
+FaceFields
+face_fields(const Model &model, const State &state, const std::vector<ShownFace> &faces)
+{
+  const std::size_t n_faces = faces.size();
   FaceFields f;
   for (auto *v : {&f.damage, &f.driver, &f.debonded, &f.mixity, &f.id, &f.count})
     v->assign(n_faces, 0.0);
   f.gap.assign(3 * n_faces, 0.0);
   f.traction.assign(3 * n_faces, 0.0);
-  std::size_t base = 0;
   std::vector<InterfacePointState> states;
   std::vector<std::array<double, 4>> values;
-  for (const unsigned int k : selected)
+  for (std::size_t first = 0; first < n_faces;)
   {
+    // The faces of one interface follow one another.
+    const unsigned int k = faces[first].k;
+    std::size_t last = first;
+    while (last < n_faces && faces[last].k == k)
+      ++last;
     const auto &pi = model.interfaces[k].paired;
-    point_fields(model, state, k, states, values);
+    std::vector<char> needed(pi.points.n_points, 0);
+    for (std::size_t face = first; face < last; ++face)
+      for (unsigned int kk = pi.face_offsets[faces[face].f]; kk < pi.face_offsets[faces[face].f + 1]; ++kk)
+        needed[pi.face_points[kk]] = 1;
+    point_fields(model, state, k, needed, states, values);
     // Crack faces: the faces' own opening, without the offset that starts the law at the
     // facet's traction (fracture/crack_insertion.h).
     if (model.interfaces[k].is_crack())
     {
       const InterfacePoints &ip = interface_points(model, state, k);
       for (unsigned int p = 0; p < states.size(); ++p)
-        for (unsigned int d = 0; d < 3; ++d)
+        for (unsigned int d = 0; needed[p] && d < 3; ++d)
           states[p].gap[d] += ip.offset[3 * p + d];
     }
-    const std::size_t nf = pi.face_corners.size() / pi.corners_per_face;
-    for (std::size_t lf = 0; lf < nf; ++lf)
+    for (std::size_t face = first; face < last; ++face)
     {
-      const std::size_t face = base + lf;
+      const std::size_t lf = faces[face].f;
       for (unsigned int kk = pi.face_offsets[lf]; kk < pi.face_offsets[lf + 1]; ++kk)
       {
         const unsigned int p = pi.face_points[kk];
@@ -414,13 +684,9 @@ face_fields(const Model &model, const State &state, const std::size_t n_faces,
         f.mixity[face] += values[p][3];
         f.count[face] += 1;
       }
-      f.id[face] = model.interfaces[k].is_crack()
-                       ? 2 * (pi.below + 1) +
-                             static_cast<double>(model.topology.cracks[model.interfaces[k].crack_set].kind)
-                   : model.interfaces[k].transition ? 0.0 // the ties of FE/DE regions
-                                                    : pi.below + 1;
+      f.id[face] = face_id(model, k);
     }
-    base += nf;
+    first = last;
   }
   for (std::size_t face = 0; face < n_faces; ++face)
     if (f.count[face] > 0)
@@ -439,110 +705,108 @@ face_fields(const Model &model, const State &state, const std::size_t n_faces,
 /// One patch per face at its current corners (deal.II's order: lexicographic for a
 /// quadrilateral, so the third and fourth corners of the face's round trip swap).
 std::vector<dealii::DataOutBase::Patch<2, 3>>
-face_patches(const Model &model, const State &state, const std::vector<unsigned int> &selected,
+face_patches(const Model &model, const State &state, const std::vector<ShownFace> &faces,
              const unsigned int n_components)
 {
   std::vector<dealii::DataOutBase::Patch<2, 3>> patches;
-  for (const unsigned int k : selected)
+  patches.reserve(faces.size());
+  for (const ShownFace &face : faces)
   {
-    const auto &pi = model.interfaces[k].paired;
+    const auto &pi = model.interfaces[face.k].paired;
     const unsigned int nc = pi.corners_per_face;
-    for (std::size_t f = 0; nc > 0 && f < pi.face_corners.size() / nc; ++f)
+    dealii::DataOutBase::Patch<2, 3> patch;
+    patch.reference_cell =
+        nc == 4 ? dealii::ReferenceCells::Quadrilateral : dealii::ReferenceCells::Triangle;
+    const unsigned int order[4] = {0, 1, 3, 2};
+    for (unsigned int c = 0; c < nc; ++c)
     {
-      dealii::DataOutBase::Patch<2, 3> patch;
-      patch.reference_cell = nc == 4 ? dealii::ReferenceCells::Quadrilateral
-                                     : dealii::ReferenceCells::Triangle;
-      const unsigned int order[4] = {0, 1, 3, 2};
-      for (unsigned int c = 0; c < nc; ++c)
-      {
-        const unsigned int node = pi.face_corners[f * nc + (nc == 4 ? order[c] : c)];
-        for (unsigned int d = 0; d < 3; ++d)
-          patch.vertices[c][d] = model.X[3 * node + d] + state.u[3 * node + d];
-      }
-      patch.data.reinit(n_components, nc);
-      patch.patch_index = static_cast<unsigned int>(patches.size());
-      patches.push_back(std::move(patch));
+      const unsigned int node = pi.face_corners[face.f * nc + (nc == 4 ? order[c] : c)];
+      for (unsigned int d = 0; d < 3; ++d)
+        patch.vertices[c][d] = model.X[3 * node + d] + state.u[3 * node + d];
     }
+    patch.data.reinit(n_components, nc);
+    patch.patch_index = static_cast<unsigned int>(patches.size());
+    patches.push_back(std::move(patch));
   }
   return patches;
+}
+
+/// The fields of an interface piece: gap (crack faces: opening) and traction in the
+/// local frame (normal, tangential 1, 2); damage (0 intact, 1 debonded); the law's
+/// damage driver, largest so far (kappa_max of Mi-Crisfield, eq. 12; d_max of
+/// Benzeggagh-Kenane); the fraction of the face's points debonded; the mode mixity
+/// G_II / (G_I + G_II) of the current gap, E_T g_T^2 / (E_N <g_N>^2 + E_T g_T^2); the
+/// interface number, or for crack faces the ply and kind (0 matrix, 1 fibre).
+FieldNames
+interface_field_names(const bool cracks)
+{
+  const std::string gap = cracks ? "opening" : "gap";
+  std::vector<std::string> names = {gap, gap, gap, "traction", "traction", "traction",
+                                    "damage", "kappa", "debonded", "mode_mixity"};
+  if (cracks)
+  {
+    names.push_back("ply");
+    names.push_back("crack_kind");
+  }
+  else
+    names.push_back("interface");
+  const auto vector = dealii::DataComponentInterpretation::component_is_part_of_vector;
+  return {names, {{0, 2, gap, vector}, {3, 5, "traction", vector}}};
 }
 } // namespace
 
 void
-OutputWriter::write_interfaces(const Model &model, const State &state, const std::string &name,
-                               const bool cracks) const
+OutputWriter::write_interfaces(const Model &model, const State &state, const std::string &stem,
+                               const bool cracks, const OutputShare &share) const
 {
-  std::vector<unsigned int> selected;
-  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-    if (model.interfaces[k].is_crack() == cracks)
-      selected.push_back(k);
   // The slave faces through deal.II's VTU writer (binary, zlib-compressed like the
   // plies'): one patch per face at its current corners, each field averaged over the
-  // face's interface points and constant on it.
-  std::size_t n_faces = 0;
-  for (const unsigned int k : selected)
-  {
-    const auto &pi = model.interfaces[k].paired;
-    n_faces += pi.corners_per_face > 0 ? pi.face_corners.size() / pi.corners_per_face : 0;
-  }
-  const FaceFields f = face_fields(model, state, n_faces, selected);
-  // Gap and traction in the local frame (normal, tangential 1, 2); damage (0 intact,
-  // 1 debonded); the law's damage driver, largest so far (kappa_max of Mi-Crisfield,
-  // eq. 12; d_max of Benzeggagh-Kenane); the fraction of the face's points debonded; the
-  // mode mixity G_II / (G_I + G_II) of the current gap, E_T g_T^2 / (E_N <g_N>^2 +
-  // E_T g_T^2); the interface number.
-  // Crack faces: the opening of the faces instead of the law's gap, and the ply and kind
-  // (0 matrix, 1 fibre) for the interface number.
-  std::vector<std::string> names;
-  std::vector<const std::vector<double> *> fields;
-  std::vector<unsigned int> component;
-  const auto add = [&](const std::string &name, const std::vector<double> &data,
-                       const unsigned int comps)
-  {
-    for (unsigned int d = 0; d < comps; ++d)
-    {
-      names.push_back(name);
-      fields.push_back(&data);
-      component.push_back(comps * 100 + d);
-    }
-  };
+  // face's interface points and constant on it. On several ranks, the faces this rank
+  // writes (rank 0 writes its piece even when it holds none).
+  std::vector<ShownFace> faces;
+  for (const unsigned int k : interfaces_shown(model, cracks))
+    for (std::size_t f = 0; f < n_faces_of(model, k); ++f)
+      if (share.face_rank(model, k, f) == share.rank)
+        faces.push_back({k, f});
+  if (faces.empty() && share.rank != 0)
+    return;
+  const FaceFields f = face_fields(model, state, faces);
+  const std::size_t n_faces = faces.size();
   std::vector<double> ply(n_faces), kind(n_faces);
   for (std::size_t face = 0; face < n_faces; ++face)
   {
     ply[face] = std::floor(f.id[face] / 2);
     kind[face] = f.id[face] - 2 * ply[face];
   }
-  add(cracks ? "opening" : "gap", f.gap, 3);
-  add("traction", f.traction, 3);
-  add("damage", f.damage, 1);
-  add("kappa", f.driver, 1);
-  add("debonded", f.debonded, 1);
-  add("mode_mixity", f.mixity, 1);
+  // The fields in interface_field_names()'s order: (data, components).
+  std::vector<std::pair<const std::vector<double> *, unsigned int>> fields = {
+      {&f.gap, 3},     {&f.traction, 3}, {&f.damage, 1}, {&f.driver, 1},
+      {&f.debonded, 1}, {&f.mixity, 1}};
   if (cracks)
   {
-    add("ply", ply, 1);
-    add("crack_kind", kind, 1);
+    fields.emplace_back(&ply, 1);
+    fields.emplace_back(&kind, 1);
   }
   else
-    add("interface", f.id, 1);
+    fields.emplace_back(&f.id, 1);
+  const FieldNames names = interface_field_names(cracks);
   std::vector<dealii::DataOutBase::Patch<2, 3>> patches =
-      face_patches(model, state, selected, static_cast<unsigned int>(names.size()));
+      face_patches(model, state, faces, static_cast<unsigned int>(names.first.size()));
   for (std::size_t face = 0; face < patches.size(); ++face)
-    for (unsigned int c = 0; c < names.size(); ++c)
-    {
-      const unsigned int comps = component[c] / 100, d = component[c] % 100;
-      const float value = static_cast<float>((*fields[c])[comps * face + d]);
-      for (unsigned int v = 0; v < patches[face].data.n_cols(); ++v)
-        patches[face].data(c, v) = value;
-    }
-  using Interpretation = dealii::DataComponentInterpretation::DataComponentInterpretation;
-  const std::vector<std::tuple<unsigned int, unsigned int, std::string, Interpretation>> vectors = {
-      {0, 2, names[0], dealii::DataComponentInterpretation::component_is_part_of_vector},
-      {3, 5, "traction", dealii::DataComponentInterpretation::component_is_part_of_vector}};
+  {
+    unsigned int row = 0;
+    for (const auto &[data, comps] : fields)
+      for (unsigned int d = 0; d < comps; ++d, ++row)
+      {
+        const float value = static_cast<float>((*data)[comps * face + d]);
+        for (unsigned int v = 0; v < patches[face].data.n_cols(); ++v)
+          patches[face].data(row, v) = value;
+      }
+  }
   dealii::DataOutBase::VtkFlags flags;
   flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
-  AtomicFile file(directory + "/" + name);
-  dealii::DataOutBase::write_vtu(patches, names, vectors, flags, file.stream());
+  AtomicFile file(directory + "/" + piece_file(stem, share, share.rank));
+  dealii::DataOutBase::write_vtu(patches, names.first, names.second, flags, file.stream());
   file.commit();
 }
 
@@ -629,7 +893,7 @@ HistoryWriter::write_text(const std::string &text, State &state)
 }
 
 void
-HistoryWriter::write_row(const Model &model, State &s)
+HistoryWriter::write_row(const Model &model, State &s, const RowTotals &totals)
 {
   std::ostringstream out;
   out << std::setprecision(10);
@@ -645,30 +909,30 @@ HistoryWriter::write_row(const Model &model, State &s)
   for (unsigned int k = 0; k < model.scene.boundary_conditions.size(); ++k)
     for (unsigned int d = 0; d < 3; ++d)
       out << ',' << (k < s.condition_reaction.size() ? s.condition_reaction[k][d] : 0.0);
+  // The sums in row_totals()'s order.
+  auto sum = totals.sums.begin();
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     if (model.interfaces[k].debonding && !model.interfaces[k].is_crack())
     {
-      const auto t = interface_totals(model, s, k);
-      out << ',' << t[0] << ',' << t[1] << ',' << t[2];
+      out << ',' << sum[0] << ',' << sum[1] << ',' << sum[2];
+      sum += 3;
     }
   if (model.scene.fracture.any())
   {
     out << ',' << e.crack_fracture << ',' << e.crack_insertion;
-    const std::vector<double> release = crack_release_per_ply(model, s);
-    const std::vector<CrackOpening> opening = crack_opening_per_ply(model, s);
-    for (unsigned int p = 0; p < model.plies.size(); ++p)
+    for (unsigned int p = 0; p < model.plies.size(); ++p, sum += 3)
       if (model.scene.fracture.on(p))
-        out << ',' << s.cracks[p].facets << ',' << s.cracks[p].area << ',' << release[p] << ','
-            << s.cracks[p].insertion << ',' << opening[p].mean << ',' << opening[p].closure;
+        out << ',' << s.cracks[p].facets << ',' << s.cracks[p].area << ',' << sum[0] << ','
+            << s.cracks[p].insertion << ',' << (sum[2] > 0 ? sum[1] / sum[2] : 0.0) << ','
+            << totals.largest[p];
     out << ',' << s.n_rebuilds << ',' << model.n_cells() << ',' << model.n_nodes << ','
         << s.fragments.count << ',' << s.fragments.largest_mass << ',' << s.fragments.total_mass;
   }
-  // The displacement at the energies' time: u^n = u^{n+1} - dt v^{n+1/2}.
   const double back = s.n_steps > 0 ? s.dt_previous : 0.0;
   if (model.scene.mesh.reduced_integration)
     out << ',' << e.hourglass;
   if (model.mass_scaling.step > 0)
-    out << ',' << added_mass_kinetic(model, s);
+    out << ',' << *sum++;
   if (has_delamination(model))
     out << ',' << delamination.area(model, s);
   if (model.impactor)
@@ -680,9 +944,8 @@ HistoryWriter::write_row(const Model &model, State &s)
         << im.displacement - back * im.velocity << ',' << im.velocity - 0.5 * back * a << ','
         << im.contact_nodes << ',' << indentation(model, s);
   }
-  for (const auto &p : model.probes)
-    for (unsigned int d = 0; d < 3; ++d)
-      out << ',' << s.u[3 * p.node + d] - (s.n_steps > 0 ? s.dt_previous * s.v[3 * p.node + d] : 0.0);
+  for (; sum != totals.sums.end(); ++sum)
+    out << ',' << *sum;
   out << '\n';
   write_text(out.str(), s);
 }

@@ -189,6 +189,7 @@ Distribution::prepare(const Model &model, State &state)
 {
   MPI_Bcast(&state.dt, 1, MPI_DOUBLE, 0, communicator);
   ownership = partition_model(model, n_ranks);
+  debonded_sent.clear();
   work = rank_work(model, state, ownership, rank);
   set_up_exchange(model);
 }
@@ -240,6 +241,48 @@ double
 Distribution::max(const double value) const
 {
   return dealii::Utilities::MPI::max(value, communicator);
+}
+
+void
+Distribution::max(std::vector<double> &values) const
+{
+  if (!values.empty())
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX,
+                  communicator);
+}
+
+void
+Distribution::gather_debonded(const Model &model, State &state)
+{
+  debonded_sent.resize(model.interfaces.size());
+  std::vector<char> mine;
+  const Packer pack{mine};
+  for (unsigned int k = 0; k < model.interfaces.size() && !root(); ++k)
+  {
+    const auto &points = state.interfaces[k].points;
+    debonded_sent[k].resize(points.size(), 0);
+    for (unsigned int p = 0; p < points.size(); ++p)
+      if (points[p].debonded && !debonded_sent[k][p] && ownership.point_rank[k][p] == rank)
+      {
+        debonded_sent[k][p] = 1;
+        pack(&k, sizeof k);
+        pack(&p, sizeof p);
+      }
+  }
+  const Parts all = gather_bytes(std::move(mine), communicator, false);
+  for (unsigned int r = 1; r < n_ranks && root(); ++r)
+  {
+    const char *cursor = all.bytes.data() + all.begin[r];
+    const char *const end = cursor + all.size[r];
+    const Unpacker unpack{cursor};
+    while (cursor < end)
+    {
+      unsigned int k = 0, p = 0;
+      unpack(&k, sizeof k);
+      unpack(&p, sizeof p);
+      state.interfaces[k].points[p].debonded = true;
+    }
+  }
 }
 
 unsigned long
@@ -337,21 +380,6 @@ Distribution::join_facets(std::vector<CrackedFacet> &found, double &largest) con
     std::memcpy(found.data() + first, all.bytes.data() + all.begin[r], n * sizeof(CrackedFacet));
   }
   largest = max(largest);
-}
-
-void
-Distribution::gather_nodal(std::vector<double> &u, std::vector<double> &v) const
-{
-  std::vector<char> mine;
-  if (!root())
-    visit_owned_nodes(ownership, rank, u, v, Packer{mine});
-  const Parts all = gather_bytes(std::move(mine), communicator, false);
-  if (root())
-    for (unsigned int r = 1; r < n_ranks; ++r)
-    {
-      const char *cursor = all.bytes.data() + all.begin[r];
-      visit_owned_nodes(ownership, r, u, v, Unpacker{cursor});
-    }
 }
 
 std::string

@@ -200,6 +200,41 @@ partition_model(const Model &model, const unsigned int n_ranks)
   return own;
 }
 
+unsigned int
+face_rank(const Model &model, const Ownership &own, const unsigned int k, const std::size_t face)
+{
+  const PairedInterface &pi = model.interfaces[k].paired;
+  if (pi.face_offsets[face] < pi.face_offsets[face + 1])
+    return own.point_rank[k][pi.face_points[pi.face_offsets[face]]];
+  return own.node_rank[pi.face_corners[face * pi.corners_per_face]];
+}
+
+namespace
+{
+/// The points of interface @p k on the faces @p rank writes in a frame (their other
+/// points may belong to other ranks: a nodal point to its node's); the corners of such
+/// faces without points are marked in @p needed.
+std::vector<char>
+points_of_written_faces(const Model &model, const Ownership &own, const unsigned int k,
+                        const unsigned int rank, std::vector<char> &needed)
+{
+  const PairedInterface &pi = model.interfaces[k].paired;
+  std::vector<char> written(pi.points.n_points, 0);
+  const unsigned int nc = pi.corners_per_face;
+  for (std::size_t f = 0; nc > 0 && f < pi.face_corners.size() / nc; ++f)
+  {
+    if (face_rank(model, own, k, f) != rank)
+      continue;
+    for (unsigned int q = pi.face_offsets[f]; q < pi.face_offsets[f + 1]; ++q)
+      written[pi.face_points[q]] = 1;
+    if (pi.face_offsets[f] == pi.face_offsets[f + 1])
+      for (unsigned int c = 0; c < nc; ++c)
+        needed[pi.face_corners[f * nc + c]] = 1;
+  }
+  return written;
+}
+} // namespace
+
 RankWork
 rank_work(const Model &model, const State &state, const Ownership &own, const unsigned int rank)
 {
@@ -226,10 +261,11 @@ rank_work(const Model &model, const State &state, const Ownership &own, const un
     else
     {
       const InterfacePoints &ip = interface_points(model, state, r.index);
+      const std::vector<char> written = points_of_written_faces(model, own, r.index, rank, needed);
       for (unsigned int p = 0; p < ip.n_points; ++p)
       {
         const bool owned = own.point_rank[r.index][p] == rank;
-        bool touches = owned;
+        bool touches = owned || written[p];
         for_point_nodes(ip, p, [&](const unsigned int n) { touches = touches || mine(n); });
         if (!touches)
           continue;

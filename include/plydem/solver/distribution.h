@@ -80,6 +80,17 @@ public:
   double
   max(double value) const;
 
+  /// The largest of each of @p values over ranks, in place (collective).
+  void
+  max(std::vector<double> &values) const;
+
+  /// Rank 0's copy of the debonded flags of every interface point made current from
+  /// their owners (collective): each rank sends the points it owns that debonded since
+  /// it last sent (a point never heals), so that a history row's projected
+  /// delamination area is the one-process area without gathering the state.
+  void
+  gather_debonded(const Model &model, State &state);
+
   /// The points of debonding interfaces this rank owns that it re-paired in this step
   /// (interface, point), sent with their history and pairing to every rank; then the
   /// work and the ghosts follow the new pairings (collective). Returns how many points
@@ -105,10 +116,6 @@ public:
   void
   join_facets(std::vector<CrackedFacet> &found, double &largest) const;
 
-  /// @p u and @p v (full size) whole on rank 0 from their owners (collective).
-  void
-  gather_nodal(std::vector<double> &u, std::vector<double> &v) const;
-
   /// The message of the lowest rank whose @p has is true, on every rank (collective);
   /// empty if none.
   std::string
@@ -119,6 +126,8 @@ private:
   std::unique_ptr<dealii::Utilities::MPI::NoncontiguousPartitioner> exchange;
   std::vector<double> exchange_buffer;
   std::vector<MPI_Request> requests;
+  /// Per interface, per point: gather_debonded() has sent it (reset by prepare()).
+  std::vector<std::vector<char>> debonded_sent;
 
   void
   set_up_exchange(const Model &model);

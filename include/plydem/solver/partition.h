@@ -52,6 +52,12 @@ struct Ownership
 Ownership
 partition_model(const Model &model, unsigned int n_ranks);
 
+/// The rank that writes face @p face of interface @p k in a frame (io/output.h): the
+/// owner of the face's first point, or of its first corner where it has none. Its
+/// work evaluates every point of the face (solver/partition.cc, rank_work).
+unsigned int
+face_rank(const Model &model, const Ownership &ownership, unsigned int k, std::size_t face);
+
 /// What one rank evaluates, integrates and exchanges.
 struct RankWork
 {
