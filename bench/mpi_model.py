@@ -12,8 +12,11 @@ Assumptions (doc/performance.md, "Many ranks: a model"):
 - ghosts: (4 s + 4) x 9 nodes, 48 bytes each (u and v) per step, in 2 x 8 messages sent
   and received, latency ALPHA, bandwidth BETA, not overlapped with the work;
 - 3 sums over ranks per step (tree: log2 P stages of ALPHA_R);
-- the state gathered on rank 0 for a history row every H steps (48 bytes a node, at
-  BETA into rank 0): what the distributed run does today.
+- a history row every H steps: one sum and one maximum over ranks of a few values and a
+  gather of the newly debonded points' numbers to rank 0 (4 trees of log2 P stages of
+  ALPHA_R; the points are few per row and left out), as plydem does; beside it, for
+  comparison, a row made from the state gathered on rank 0 (48 bytes a node, at BETA
+  into rank 0).
 usage: mpi_model.py [CELL_US] (the one-thread cost of a cell-step, microseconds)"""
 import math
 import sys
@@ -26,7 +29,8 @@ H = 100            # steps between history rows
 NZ = 8
 
 
-def efficiency(cells_per_rank, ranks, gather=True):
+def efficiency(cells_per_rank, ranks, row=None):
+    """row: None (the step only), "sums" (rows from sums over ranks) or "gather"."""
     s = math.sqrt(cells_per_rank / NZ)
     work = cells_per_rank * cell_us * 1e-6
     halo = (4 * s + 4) * NZ * cell_us * 1e-6
@@ -34,12 +38,15 @@ def efficiency(cells_per_rank, ranks, gather=True):
     exchange = 2 * 8 * ALPHA + 48 * ghosts / BETA
     reduce = 3 * math.log2(ranks) * ALPHA_R
     total_nodes = cells_per_rank * ranks * (NZ + 1) / NZ
-    history = 48 * total_nodes / BETA / H if gather else 0.0
+    history = {None: 0.0, "sums": 4 * math.log2(ranks) * ALPHA_R / H,
+               "gather": 48 * total_nodes / BETA / H}[row]
     return work / (work + halo + exchange + reduce + history)
 
 
-print("| cells per rank | ranks | efficiency (step only) | with a history row every 100 steps |")
-print("|---|---|---|---|")
+print("| cells per rank | ranks | efficiency (step only) | with a history row every 100 steps "
+      "| had the row gathered the state |")
+print("|---|---|---|---|---|")
 for n in (1e3, 1e4, 1e5):
     for p in (64, 1024):
-        print(f"| {n:.0e} | {p} | {100 * efficiency(n, p, False):.0f} % | {100 * efficiency(n, p):.0f} % |")
+        print(f"| {n:.0e} | {p} | {100 * efficiency(n, p):.0f} % | {100 * efficiency(n, p, 'sums'):.0f} % "
+              f"| {100 * efficiency(n, p, 'gather'):.0f} % |")
