@@ -19,7 +19,7 @@ ranks (4 oversubscribed on two cores; the degree-2 sliding and the impact at 2):
   history of the uninterrupted run;
 - `--check` on 2 ranks reports the partition (every cell owned once);
 - bad input stops every rank with exit 2 and one message, an output failure on rank 0
-  with exit 4; a blow-up with exit 3 and one
+  or on rank 1 (its piece of a frame) with exit 4; a blow-up with exit 3 and one
   message; SIGTERM to mpirun writes a checkpoint (exit 143) that continues.
 usage: mpi_runs.py PLYDEM SOURCE_DIR WORK_DIR"""
 import base64
@@ -385,6 +385,17 @@ messages = [l for l in r.stderr.splitlines() if l.startswith("plydem:")]
 leftovers = [n for n in os.listdir(os.path.join(work, "blocked")) if ".tmp" in n]
 check(r.returncode == 4 and len(messages) == 1 and "summary.json" in messages[0] and not leftovers,
       f"an output failure on 2 ranks: exit {r.returncode}, {messages[:1]}, {len(leftovers)} temporary files")
+# The same on rank 1, which writes its own pieces of every frame: a directory in the way
+# of its piece of ply 2 in frame 2.
+blocked = write_scene("blocked_piece", quickstart)
+os.makedirs(os.path.join(work, "blocked_piece", "ply2_00002.0001.vtu"))
+r = run(blocked, 2)
+messages = [l for l in r.stderr.splitlines() if l.startswith("plydem:")]
+leftovers = [n for n in os.listdir(os.path.join(work, "blocked_piece")) if ".tmp" in n]
+check(r.returncode == 4 and len(messages) == 1 and "ply2_00002.0001.vtu" in messages[0] and not leftovers
+      and not os.path.exists(os.path.join(work, "blocked_piece", "plies_00002.pvtu")),
+      f"an output failure on rank 1: exit {r.returncode}, {messages[:1]}, {len(leftovers)} temporary files, "
+      "no record of the frame")
 
 # A blow-up (100 times the quick start's pulse on degree-2 plies, as in
 # stability_extremes) caught on every rank alike: exit 3, one message, the last good frame.
