@@ -15,7 +15,9 @@
 //   the state) after the steps;
 //   impactor: a rigid hemisphere (R = 10 mm) pressing on the plate's centre;
 //   wedge: elastic, each hexahedron split into two degree-1 wedges.
-//   reduced: elastic, one-point hexahedra with hourglass control.
+//   reduced: elastic, one-point hexahedra with hourglass control;
+//   phases: elastic, and after the steps where one thread's step goes (gather,
+//   stress, scatter, interfaces, update) and its traffic against the memory bandwidth.
 // prints: microseconds per element-step of the whole step, and with tied interfaces the
 // share of the step spent in the interface forces.
 // Under mpirun -np N: the step on N ranks (THREADS each), timed on rank 0 between
@@ -36,6 +38,52 @@
 #include <random>
 #include <memory>
 #include <string>
+
+namespace
+{
+/// Where one thread's step goes (elastic degree-1 hexahedra): the element kernel's
+/// phases (plydem::time_element_phases), the interfaces, and the rest (the update of v
+/// and u, constraints, energies: the step minus the parts); and the step's traffic to
+/// memory against the bandwidth of a triad a = b + s c over 256 MB arrays.
+void
+print_phases(const plydem::Model &model, const plydem::State &state, const double step,
+             const double interfaces)
+{
+  using namespace plydem;
+  std::vector<double> force(state.u.size(), 0.0);
+  ElementPhaseTimes sum;
+  for (const auto &p : model.plies)
+  {
+    const ElementPhaseTimes t = time_element_phases(p->block, state.u.data(), force.data(), 20);
+    sum.gradient += t.gradient, sum.stress += t.stress, sum.scatter += t.scatter, sum.whole += t.whole;
+  }
+  const double cells = model.n_cells();
+  const auto row = [&](const char *what, const double t)
+  { std::printf("  %-44s %.4f us per element-step, %5.1f %% of the step\n", what, t / cells * 1e6, 100 * t / step); };
+  std::printf("phases of one thread's step:\n");
+  row("gather of u and displacement gradient", sum.gradient);
+  row("strain, stress, P", sum.stress);
+  row("scatter of the forces", sum.scatter);
+  row("interfaces", interfaces);
+  row("update of v and u, constraints, energies", step - sum.whole - interfaces);
+  // Bytes that must cross the memory bus per step at the least: each cell's node
+  // numbers and geometry index (36 B), and per node u read by the kernel, read and
+  // written by the update (72 B), v read and written (48 B), f written by the scatter,
+  // read by the update and zeroed (72 B), the mass (8 B).
+  const double bytes = 36 * cells + 200.0 * model.n_nodes;
+  const std::size_t n = std::size_t(1) << 25;
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int r = 0; r < 5; ++r)
+    for (std::size_t i = 0; i < n; ++i)
+      a[i] = b[i] + 0.5 * c[i];
+  const double triad =
+      5 * 3 * 8.0 * n / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("memory: the step moves at least %.0f B per element-step, %.2f GB/s at this speed; "
+              "triad bandwidth %.1f GB/s (%.0f %% of it used; check %.1f)\n",
+              bytes / cells, bytes / step / 1e9, triad / 1e9, 100 * bytes / step / triad, a[n / 2]);
+}
+} // namespace
 
 int
 main(int argc, char **argv)
@@ -183,6 +231,7 @@ main(int argc, char **argv)
                 model.n_cells(), t_insert, setup, model.n_nodes, after->n_nodes);
   }
 
+  double t_if = 0;
   if (!model.interfaces.empty())
   {
     // The interface forces alone, single-threaded, against the single-threaded step.
@@ -200,12 +249,13 @@ main(int argc, char **argv)
         else
           add_interface_forces(ip, mi.law, 0, ip.n_points, state.u.data(), f.data());
       }
-    const double t_if =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t_if = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("interface forces: %.4f us per element-step, %.1f %% of the step (%u thread(s))\n",
                 t_if / cells / steps * 1e6, 100 * t_if / seconds / solver.n_threads(),
                 solver.n_threads());
   }
+  if (material_mode == "phases")
+    print_phases(model, state, seconds / steps, t_if / steps);
   if (material_mode == "checkpoint")
   {
     const std::string path = "bench_checkpoint.h5";

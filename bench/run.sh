@@ -80,6 +80,15 @@ red2=$("$bench" 100 8 50 2 free reduced | us)
 echo "full integration   $full us per element-step (1 thread)"
 echo "one-point          $red1 us (1 thread)   $red2 us (2 threads); ratio to full $(ratio "$red1" "$full")"
 [ -n "$ref" ] && echo "one-point ratio to reference = $(ratio "$red1" "$ref")"
+echo "== where one thread's step goes, 100 x 100 x 8, every interface tied, then debonding"
+"$bench" 100 8 50 1 tied phases | grep -A7 "phases of"
+"$bench" 100 8 50 1 mi-crisfield phases | grep -A5 "phases of" | grep -E "interfaces|update"
+echo "== two threads against one in every mode, 100 x 100 x 8"
+for mode in "free" "tied" "mi-crisfield" "free plastic" "free reduced"; do
+  one=$("$bench" 100 8 50 1 $mode | us)
+  two=$("$bench" 100 8 50 2 $mode | us)
+  printf "%-14s %s us (1 thread)   %s us (2 threads)   speed-up %s\n" "$mode" "$one" "$two" "$(ratio "$one" "$two")"
+done
 echo "== one crack insertion (rebuild and state transfer) against model size, 8 plies"
 for nx in 11 35 112 354; do
   "$bench" "$nx" 8 2 1 free insertion | grep "one insertion"

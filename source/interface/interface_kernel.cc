@@ -239,8 +239,6 @@ evaluate(const InterfacePoints &ip,
   }
   for (int i = 0; i < 3; ++i)
     n[i] *= ip.normal_sign;
-  if constexpr (Law::tracks_faces)
-    st.off_partner = off_partner(g, ar, as);
   // t1: the master tangent a_r in the plane normal to n (already normal to n_m).
   if (ip.slave_face_per_point > 0)
   {
@@ -327,7 +325,7 @@ forces(const InterfacePoints &ip,
     energy += w * evaluate<NS, NM>(ip, law, p, u, st, frame);
     if constexpr (Law::tracks_faces)
     {
-      law.track(p, st.off_partner);
+      law.track(p, frame);
       add_frame_forces<NM>(ip, p, w, frame, st, force);
     }
     double t[3];
@@ -416,6 +414,9 @@ struct Debonding
       s.last_shear_traction[0] = s.last_shear_traction[1] = 0;
       return 0;
     }
+    double stored;
+    if (below_onset(s, gap, t, stored))
+      return stored;
     const double fracture = s.dissipated, friction = s.friction_work;
     const CohesiveResponse r = cohesive_traction(parameters, gap, s);
     for (int i = 0; i < 3; ++i)
@@ -424,13 +425,58 @@ struct Debonding
     totals.friction += weight[p] * (s.friction_work - friction);
     return r.stored_energy;
   }
-  /// Flags a fully debonded point that slid away from its partner point.
+  /// 1 / g0_N^2, 1 / g0_T^2 (below_onset()).
+  double inverse_onset_normal2, inverse_onset_shear2;
+
   void
-  track(unsigned int p, bool off_partner)
+  set_onset()
+  {
+    inverse_onset_normal2 = 1 / (parameters.g0_normal * parameters.g0_normal);
+    inverse_onset_shear2 = 1 / (parameters.g0_shear * parameters.g0_shear);
+  }
+
+  /**
+   * The fast path of the intact majority: a point that has never damaged and whose gap
+   * lies inside the onset ellipse (<g_N>/g0_N)^2 + (g_T/g0_T)^2 < 1 (eq. 12's kappa < 0
+   * for Mi-Crisfield; for Benzeggagh-Kenane the same ellipse is the mixed-mode onset
+   * dm <= dm0 of Camanho and Davila) carries the linear penalty traction, eqs. 18-19
+   * with no damage, and its history changes only by the gap and shear traction of the
+   * call: cohesive_traction() would give the same traction, bit for bit (the stored
+   * energy to round-off), at a fraction of the cost (no square roots, no damage
+   * functions). A margin of 1e-9 leaves the
+   * points at the ellipse to the full law, whose square roots round otherwise.
+   */
+  [[gnu::always_inline]] bool
+  below_onset(CohesiveState &s, const double gap[3], double t[3], double &stored) const
+  {
+    if (s.debonded || s.damage_driver > 0)
+      return false;
+    const double gp = gap[0] > 0 ? gap[0] : 0.0, gt2 = gap[1] * gap[1] + gap[2] * gap[2];
+    if (gp * gp * inverse_onset_normal2 + gt2 * inverse_onset_shear2 >= 1 - 1e-9)
+      return false;
+    t[0] = gap[0] > 0 ? parameters.stiffness_normal * gap[0] : parameters.contact_normal * gap[0];
+    t[1] = parameters.stiffness_shear * gap[1];
+    t[2] = parameters.stiffness_shear * gap[2];
+    for (int i = 0; i < 3; ++i)
+      s.last_gap[i] = gap[i];
+    s.last_shear_traction[0] = t[1];
+    s.last_shear_traction[1] = t[2];
+    const double gm = gap[0] < 0 ? -gap[0] : 0.0;
+    stored = 0.5 * parameters.contact_normal * gm * gm +
+             0.5 * (parameters.stiffness_normal * gp * gp + parameters.stiffness_shear * gt2);
+    return true;
+  }
+
+  /// Flags a fully debonded point that slid away from its partner point (the slide
+  /// is checked only for debonded points: the others do not re-pair).
+  [[gnu::always_inline]] void
+  track(unsigned int p, const FrameGeometry &frame)
   {
     CohesiveState &s = state[p - first];
+    if (!s.debonded || s.repair)
+      return;
     // A point past the edge is flagged every step: it re-pairs when it slides back.
-    if ((off_partner || s.past_edge) && s.debonded && !s.repair)
+    if (s.past_edge || off_partner(frame.d, frame.ar, frame.as))
     {
       s.repair = true;
       ++totals.leaving;
@@ -461,7 +507,8 @@ add_debonding_interface_forces(const InterfacePoints &ip,
                                double *force)
 {
   InterfaceTotals totals;
-  Debonding law{parameters, state, 0, ip.weight.data(), totals};
+  Debonding law{parameters, state, 0, ip.weight.data(), totals, 0, 0};
+  law.set_onset();
   totals.stored = dispatch(ip, law, begin, end, u, force);
   return totals;
 }
@@ -490,7 +537,8 @@ interface_point_state(const InterfacePoints &ip,
   InterfacePointState st;
   InterfaceTotals totals;
   FrameGeometry frame{};
-  Debonding law{parameters, &state, p, ip.weight.data(), totals};
+  Debonding law{parameters, &state, p, ip.weight.data(), totals, 0, 0};
+  law.set_onset();
   evaluate<0, 0>(ip, law, p, u, st, frame);
   return st;
 }

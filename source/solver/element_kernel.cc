@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 
 namespace plydem
@@ -273,6 +274,37 @@ scatter_forces(const double (&P)[9][NQ], const double *__restrict G, const unsig
   }
 }
 
+/// Eight doubles as one value (GCC's vector extension: one AVX-512 register, two AVX
+/// ones, or what the target has).
+typedef double Double8 __attribute__((vector_size(64)));
+
+/// The same for cells of 8 nodes from the node-major table @p GT ([q][j][a]):
+/// f_ia = sum_q,j P_ij(q) GT_qja, across the 8 nodes at once, broadcasting P, with no
+/// reduction across the points (the point-major scatter sums each of the 24 forces
+/// across the NQ lanes). Written with the vector type: left to itself the compiler
+/// unrolls the node loop into scalars.
+template <int NQ>
+PLYDEM_INLINE void
+scatter_forces_by_node(const double (&P)[9][NQ], const double *__restrict GT,
+                       const unsigned int *nodes, double *__restrict force)
+{
+  Double8 f[3] = {};
+  for (int q = 0; q < NQ; ++q)
+    for (int j = 0; j < 3; ++j)
+    {
+      Double8 g;
+      __builtin_memcpy(&g, GT + (q * 3 + j) * 8, sizeof g);
+      for (int i = 0; i < 3; ++i)
+        f[i] += P[3 * i + j][q] * g;
+    }
+  for (int a = 0; a < 8; ++a)
+  {
+    double *fa = force + 3 * nodes[a];
+    for (int i = 0; i < 3; ++i)
+      fa[i] += f[i][a];
+  }
+}
+
 /**
  * The kernel for NPC nodes and NQ points per cell. Quadrature-point quantities are
  * held as arrays over q so that the compiler vectorises across points.
@@ -287,6 +319,7 @@ forces_fixed(const ElementBlock &b,
              double *__restrict force)
 {
   KernelTotals totals;
+  const bool node_major = !b.gradients_by_node.empty();
   for (unsigned int c = begin; c < end; ++c)
   {
     const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * NPC];
@@ -308,6 +341,12 @@ forces_fixed(const ElementBlock &b,
     if constexpr (PLASTIC)
       plastic_correction<NQ>(b, *ps, c, W, e, sv, totals);
     totals.strain_energy += first_piola<NQ>(H, e, sv, W, P);
+    if constexpr (NPC == 8)
+      if (node_major)
+      {
+        scatter_forces_by_node<NQ>(P, &b.gradients_by_node[geo * NPC * 3 * NQ], nodes, force);
+        continue;
+      }
     scatter_forces<NPC, NQ>(P, G, nodes, force);
   }
   return totals;
@@ -453,6 +492,67 @@ forces_generic(const ElementBlock &b,
 }
 } // namespace
 
+namespace
+{
+/// The elastic degree-1 hexahedron kernel cut after the gradient (PHASE 0) or after the
+/// stress P (PHASE 1), what it computed summed into a value the compiler must keep.
+template <int PHASE>
+double
+kernel_part(const ElementBlock &b, const double *__restrict u)
+{
+  double sink = 0;
+  for (unsigned int c = 0; c < b.n_cells; ++c)
+  {
+    const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * 8];
+    const std::size_t geo = b.cell_geometry[c];
+    const double *__restrict G = &b.gradients[geo * 8 * 3 * 8];
+    alignas(64) double H[9][8], e[6][8], sv[6][8], P[9][8];
+    cell_gradient<8, 8>(u, nodes, G, H);
+    if constexpr (PHASE == 0)
+    {
+      for (int k = 0; k < 9; ++k)
+        for (int q = 0; q < 8; ++q)
+          sink += H[k][q];
+      continue;
+    }
+    green_lagrange<8>(H, e);
+    elastic_stress<8>(b.stiffness(c), e, sv);
+    sink += first_piola<8>(H, e, sv, &b.jxw[geo * 8], P);
+    for (int k = 0; k < 9; ++k)
+      for (int q = 0; q < 8; ++q)
+        sink += P[k][q];
+  }
+  return sink;
+}
+} // namespace
+
+ElementPhaseTimes
+time_element_phases(const ElementBlock &b, const double *u, double *force, const unsigned int repeats)
+{
+  ElementPhaseTimes t;
+  if (b.nodes_per_cell != 8 || b.n_qp != 8 || !b.hourglass.empty())
+    return t;
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point a, Clock::time_point z)
+  { return std::chrono::duration<double>(z - a).count(); };
+  volatile double sink = 0;
+  auto t0 = Clock::now();
+  for (unsigned int r = 0; r < repeats; ++r)
+    sink = sink + kernel_part<0>(b, u);
+  auto t1 = Clock::now();
+  for (unsigned int r = 0; r < repeats; ++r)
+    sink = sink + kernel_part<1>(b, u);
+  auto t2 = Clock::now();
+  for (unsigned int r = 0; r < repeats; ++r)
+    add_internal_forces(b, nullptr, 0, b.n_cells, u, force);
+  auto t3 = Clock::now();
+  t.gradient = seconds(t0, t1) / repeats;
+  t.stress = seconds(t1, t2) / repeats - t.gradient;
+  t.scatter = seconds(t2, t3) / repeats - seconds(t1, t2) / repeats;
+  t.whole = seconds(t2, t3) / repeats;
+  return t;
+}
+
 KernelTotals
 add_internal_forces(const ElementBlock &b,
                     PlasticState *ps,
@@ -547,6 +647,25 @@ cell_average_strain_stress(const ElementBlock &b,
     strain[I] /= volume;
     stress[I] /= volume;
   }
+}
+
+void
+ElementBlock::set_node_major_gradients()
+{
+  gradients_by_node.clear();
+  const std::size_t table = std::size_t(nodes_per_cell) * 3 * n_qp;
+  const std::size_t n_geometries = table > 0 ? gradients.size() / table : 0;
+  // One table per cell (distorted or unstructured meshes): a second copy would double
+  // the gradients streamed per cell.
+  if (nodes_per_cell != 8 || n_qp < 2 || 2 * n_geometries > n_cells)
+    return;
+  gradients_by_node.resize(gradients.size());
+  for (std::size_t g = 0; g < n_geometries; ++g)
+    for (unsigned int a = 0; a < nodes_per_cell; ++a)
+      for (unsigned int j = 0; j < 3; ++j)
+        for (unsigned int q = 0; q < n_qp; ++q)
+          gradients_by_node[g * table + (std::size_t(q) * 3 + j) * nodes_per_cell + a] =
+              gradients[g * table + (std::size_t(a) * 3 + j) * n_qp + q];
 }
 
 void

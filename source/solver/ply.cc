@@ -432,6 +432,7 @@ Ply::build_cell_tables()
   }
   if (reduced)
     block.set_hourglass_pattern();
+  block.set_node_major_gradients();
 }
 
 OnePointCell

@@ -127,9 +127,6 @@ struct InterfacePointState
 {
   double gap[3], traction[3];
   double normal[3], tangent1[3], tangent2[3];
-  /// The slave point has slid more than a tenth of the partner face (in its unit
-  /// coordinates) from the partner point (checked on debonding interfaces only).
-  bool off_partner = false;
 };
 
 /**

@@ -57,6 +57,12 @@ struct ElementBlock
   std::vector<unsigned int> cell_geometry;
   /// Per geometry g: dN_a/dX_j at point q, stored [g][a][j][q] (q fastest).
   std::vector<double> gradients;
+  /// The same gradients stored [g][q][j][a] (a fastest), for the force scatter
+  /// vectorised across the 8 nodes of a hexahedron of degree 1: kept only where the
+  /// geometries are shared (at least two cells per table, set_node_major_gradients()),
+  /// so that the second copy stays in cache; empty otherwise (the scatter then reduces
+  /// across points).
+  std::vector<double> gradients_by_node;
   /// Per geometry g: JxW at point q, stored [g][q].
   std::vector<double> jxw;
   /// Laminate-frame stiffness, Voigt 11 22 33 23 13 12, engineering shear.
@@ -77,6 +83,10 @@ struct ElementBlock
   /// Finds the non-zero pattern of the hourglass stiffnesses and packs their values.
   void
   set_hourglass_pattern();
+  /// Fills gradients_by_node for 8-node cells where the block has at least two cells
+  /// per geometry (call once the gradients are complete).
+  void
+  set_node_major_gradients();
   /// Hoffman plasticity of this ply; null: elastic (and no cost for plasticity).
   const HoffmanModel *hoffman = nullptr;
 
@@ -101,6 +111,19 @@ add_internal_forces(const ElementBlock &block,
                     unsigned int end,
                     const double *u,
                     double *force);
+
+/// Seconds per pass over the cells of an elastic degree-1 hexahedron block, by phase
+/// (for bench/): the gather of u and the displacement gradient; the strain, stress and
+/// P; the scatter of the forces (the whole kernel minus the first two); the whole.
+struct ElementPhaseTimes
+{
+  double gradient = 0, stress = 0, scatter = 0, whole = 0;
+};
+
+/// Times the phases of add_internal_forces() over @p repeats passes (zeros for other
+/// kinds of cells); adds the forces of the last pass, repeats times, to @p force.
+ElementPhaseTimes
+time_element_phases(const ElementBlock &block, const double *u, double *force, unsigned int repeats);
 
 /** * Green-Lagrange strain and 2nd Piola-Kirchhoff stress at point @p q of @p cell
  * (with @p plastic: S = C (E - E_p) of the stored plastic strain),
