@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 namespace plydem
@@ -151,16 +152,24 @@ ExplicitSolver::partition()
   double total = 0;
   for (const WorkRange &r : distribution ? distribution->work.ranges : serial_work(*model))
   {
+    // Costs in units of a degree-1 hexahedron's 64 (nodes x points), measured with
+    // bench/run.sh (doc/performance.md): a tied nodal point with a 4-node master face
+    // costs a third of a hexahedron (0.032 against 0.09 us), a debonding one, which
+    // also reads the slave face and carries a history, 1.7 hexahedra; a one-point
+    // hexahedron about as much as a fully integrated one.
     double cost = 0;
     if (r.interface)
     {
       const auto &ip = model->interfaces[r.index].paired.points;
-      // Measured: a nodal point with a 4-node master face costs about a fifth of a
-      // degree-1 hexahedron (nodes x points = 64).
-      cost = 2.5 * (ip.slave_per_point + ip.master_per_point);
+      cost = model->interfaces[r.index].debonding
+                 ? 12.0 * (ip.slave_per_point + ip.master_per_point + ip.slave_face_per_point)
+                 : 4.6 * (ip.slave_per_point + ip.master_per_point);
     }
     else
-      cost = double(model->plies[r.index]->block.nodes_per_cell) * model->plies[r.index]->block.n_qp;
+    {
+      const ElementBlock &b = model->plies[r.index]->block;
+      cost = b.hourglass.empty() ? double(b.nodes_per_cell) * b.n_qp : 64.0;
+    }
     ranges.push_back({r, cost});
     total += (r.end - r.begin) * cost;
   }
@@ -188,6 +197,47 @@ ExplicitSolver::partition()
           ++t;
     }
   }
+  set_windows();
+}
+
+void
+ExplicitSolver::set_windows()
+{
+  windows.assign(work.size(), {std::numeric_limits<std::size_t>::max(), 0});
+  for (std::size_t t = 0; t < work.size(); ++t)
+  {
+    auto &[lo, hi] = windows[t];
+    const auto add_nodes = [&](const std::size_t first, const std::size_t last)
+    {
+      lo = std::min(lo, 3 * first);
+      hi = std::max(hi, 3 * last + 3);
+    };
+    for (const WorkItem &w : work[t])
+      if (w.interface)
+      {
+        // A re-pairing may give a point any face of the other ply.
+        const PairedInterface &pi = model->interfaces[w.index].paired;
+        for (const unsigned int p : {pi.above, pi.below})
+        {
+          const Ply &ply = *model->plies[p];
+          if (ply.n_nodes > 0)
+            add_nodes(ply.node_offset, ply.node_offset + ply.n_nodes - 1);
+        }
+      }
+      else
+      {
+        const ElementBlock &b = model->plies[w.index]->block;
+        const auto first = b.cell_nodes.begin() + std::size_t(w.begin) * b.nodes_per_cell;
+        const auto last = b.cell_nodes.begin() + std::size_t(w.end) * b.nodes_per_cell;
+        if (first != last)
+        {
+          const auto [mn, mx] = std::minmax_element(first, last);
+          add_nodes(*mn, *mx);
+        }
+      }
+    if (lo > hi)
+      lo = hi = 0;
+  }
 }
 
 void
@@ -196,7 +246,14 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   double *out = t == 0 ? out0 : buffers[t - 1].data();
   if (!distribution)
-    std::fill(out, out + nd, 0.0);
+  {
+    // Where this thread can write (the rest of a buffer stays zero; the rest of f, which
+    // thread 0 writes into, is zeroed by the sum of the buffers).
+    if (pool.size() == 1)
+      std::fill(out, out + nd, 0.0);
+    else
+      std::fill(out + windows[t].first, out + windows[t].second, 0.0);
+  }
   else
   {
     // Only the entries this rank's cells and points load (its owned nodes and ghosts):
@@ -309,9 +366,21 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
           for_share_of(dofs, t, pool.size(),
                        [&](const std::size_t b, const std::size_t e)
                        {
-                         for (const auto &buf : buffers)
-                           for (std::size_t i = b; i < e; ++i)
+                         // f outside thread 0's window, then each buffer within its
+                         // window, in thread order for each entry.
+                         if (!distribution)
+                         {
+                           std::fill(f.begin() + b, f.begin() + std::max(b, std::min(e, windows[0].first)), 0.0);
+                           std::fill(f.begin() + std::min(e, std::max(b, windows[0].second)), f.begin() + e, 0.0);
+                         }
+                         for (std::size_t k = 0; k < buffers.size(); ++k)
+                         {
+                           const double *buf = buffers[k].data();
+                           const std::size_t lo = std::max(b, windows[k + 1].first),
+                                             hi = std::min(e, windows[k + 1].second);
+                           for (std::size_t i = lo; i < hi; ++i)
                              f[i] += buf[i];
+                         }
                        });
         });
   ForceTotals sum;

@@ -115,6 +115,10 @@ private:
   ThreadPool pool;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
   std::vector<std::vector<double>> buffers; ///< force buffers of threads 1..n-1
+  /// Per thread, the degrees of freedom [first, second) its work can load (its cells'
+  /// nodes; both plies of its interfaces, whatever the pairing): a buffer is zeroed and
+  /// summed there only, the rest of it staying zero.
+  std::vector<std::pair<std::size_t, std::size_t>> windows;
   std::vector<double> force;
   std::vector<ThreadTotals> totals;
   std::vector<double> v_old_constrained; ///< per constraint, reused every step
@@ -125,6 +129,9 @@ private:
   /// Splits this rank's work (the whole model on one rank) among the threads.
   void
   partition();
+  /// The windows of the threads' work (after partition()).
+  void
+  set_windows();
   /// Sums the totals of a force evaluation over ranks; a failure on any rank (its
   /// message in @p failure) throws NumericalFailure on all.
   void
