@@ -82,11 +82,13 @@ echo "one-point          $red1 us (1 thread)   $red2 us (2 threads); ratio to fu
 [ -n "$ref" ] && echo "one-point ratio to reference = $(ratio "$red1" "$ref")"
 echo "== where one thread's step goes, 100 x 100 x 8, every interface tied, then debonding"
 "$bench" 100 8 50 1 tied phases | grep -A7 "phases of"
-"$bench" 100 8 50 1 mi-crisfield phases | grep -A5 "phases of" | grep -E "interfaces|update"
-echo "== two threads against one in every mode, 100 x 100 x 8"
+# (debonding: the interfaces alone; the rest is the tied run's, and the interfaces timed
+# on their own run longer than inside the step, so a difference would mislead)
+"$bench" 100 8 50 1 mi-crisfield phases | grep -A5 "phases of" | grep -E "interfaces"
+echo "== two threads against one in every mode, 100 x 100 x 8, 150 steps"
 for mode in "free" "tied" "mi-crisfield" "free plastic" "free reduced"; do
-  one=$("$bench" 100 8 50 1 $mode | us)
-  two=$("$bench" 100 8 50 2 $mode | us)
+  one=$("$bench" 100 8 150 1 $mode | us)
+  two=$("$bench" 100 8 150 2 $mode | us)
   printf "%-14s %s us (1 thread)   %s us (2 threads)   speed-up %s\n" "$mode" "$one" "$two" "$(ratio "$one" "$two")"
 done
 echo "== one crack insertion (rebuild and state transfer) against model size, 8 plies"
