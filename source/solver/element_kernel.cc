@@ -278,6 +278,14 @@ scatter_forces(const double (&P)[9][NQ], const double *__restrict G, const unsig
 /// ones, or what the target has).
 typedef double Double8 __attribute__((vector_size(64)));
 
+/// The sum of the 8 lanes, pairwise (a fixed order: the same bits in every build of
+/// the same target).
+PLYDEM_INLINE double
+sum_lanes(const Double8 v)
+{
+  return ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
+}
+
 /// The same for cells of 8 nodes from the node-major table @p GT ([q][j][a]):
 /// f_ia = sum_q,j P_ij(q) GT_qja, across the 8 nodes at once, broadcasting P, with no
 /// reduction across the points (the point-major scatter sums each of the 24 forces
@@ -374,17 +382,21 @@ forces_one_point(const ElementBlock &b,
   {
     const unsigned int *nodes = &b.cell_nodes[static_cast<std::size_t>(c) * 8];
     const std::size_t geo = b.cell_geometry[c];
-    const double *__restrict G = &b.gradients[geo * 24];
     const HourglassCell &hg = b.hourglass[geo];
-    double ue[8][3];
+    // The nodal values across the 8 nodes (one vector per component), the gradient
+    // table and the hourglass vectors likewise (node-major, gradients_by_node).
+    alignas(64) double ua[3][8];
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i)
-        ue[a][i] = u[3 * nodes[a] + i];
-    alignas(64) double H[9][1] = {}, e[6][1], sv[6][1], P[9][1];
-    for (int a = 0; a < 8; ++a)
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          H[3 * i + j][0] += ue[a][i] * G[a * 3 + j];
+        ua[i][a] = u[3 * nodes[a] + i];
+    Double8 U[3], Gj[3], Gamma[n_hourglass_modes];
+    __builtin_memcpy(U, ua, sizeof U);
+    __builtin_memcpy(Gj, &b.gradients_by_node[geo * 24], sizeof Gj);
+    __builtin_memcpy(Gamma, hg.gamma.data(), sizeof Gamma);
+    alignas(64) double H[9][1], e[6][1], sv[6][1], P[9][1];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        H[3 * i + j][0] = sum_lanes(U[i] * Gj[j]);
     green_lagrange<1>(H, e);
     if constexpr (PLASTIC)
       if (ps->yielded[c])
@@ -395,11 +407,10 @@ forces_one_point(const ElementBlock &b,
       plastic_correction<1>(b, *ps, c, &b.jxw[geo], e, sv, totals);
     totals.strain_energy += first_piola<1>(H, e, sv, &b.jxw[geo], P);
     // Hourglass amplitudes, their forces and energy.
-    double q[n_q] = {};
+    double q[n_q];
     for (int alpha = 0; alpha < static_cast<int>(n_hourglass_modes); ++alpha)
-      for (int a = 0; a < 8; ++a)
-        for (int i = 0; i < 3; ++i)
-          q[3 * alpha + i] += hg.gamma[alpha * 8 + a] * ue[a][i];
+      for (int i = 0; i < 3; ++i)
+        q[3 * alpha + i] = sum_lanes(Gamma[alpha] * U[i]);
     double fq[n_q] = {}, energy = 0;
     const std::size_t nnz = b.hourglass_row.size();
     const double *__restrict Kv = &b.hourglass_values[geo * nnz];
@@ -409,17 +420,19 @@ forces_one_point(const ElementBlock &b,
       energy += q[r] * fq[r];
     totals.hourglass_energy += 0.5 * energy;
     totals.strain_energy += 0.5 * energy;
+    // f_a = P b_a + sum_alpha fq_alpha gamma_alpha,a, across the nodes.
+    Double8 F[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      F[i] = P[3 * i][0] * Gj[0] + P[3 * i + 1][0] * Gj[1] + P[3 * i + 2][0] * Gj[2];
+      for (int alpha = 0; alpha < static_cast<int>(n_hourglass_modes); ++alpha)
+        F[i] += fq[3 * alpha + i] * Gamma[alpha];
+    }
     for (int a = 0; a < 8; ++a)
     {
       double *fa = force + 3 * nodes[a];
       for (int i = 0; i < 3; ++i)
-      {
-        double v = P[3 * i][0] * G[a * 3] + P[3 * i + 1][0] * G[a * 3 + 1] +
-                   P[3 * i + 2][0] * G[a * 3 + 2];
-        for (int alpha = 0; alpha < static_cast<int>(n_hourglass_modes); ++alpha)
-          v += hg.gamma[alpha * 8 + a] * fq[3 * alpha + i];
-        fa[i] += v;
-      }
+        fa[i] += F[i][a];
     }
   }
   return totals;
@@ -565,6 +578,8 @@ add_internal_forces(const ElementBlock &b,
   if (!b.hourglass.empty())
   {
     assert(key == 8 * 1000 + 1 && "hourglass control needs one-point hexahedra");
+    assert(b.gradients_by_node.size() == b.gradients.size() &&
+           "one-point hexahedra read the node-major gradients (set_node_major_gradients)");
     return ps ? forces_one_point<true>(b, ps, begin, end, u, force)
               : forces_one_point<false>(b, ps, begin, end, u, force);
   }
@@ -655,9 +670,10 @@ ElementBlock::set_node_major_gradients()
   gradients_by_node.clear();
   const std::size_t table = std::size_t(nodes_per_cell) * 3 * n_qp;
   const std::size_t n_geometries = table > 0 ? gradients.size() / table : 0;
-  // One table per cell (distorted or unstructured meshes): a second copy would double
-  // the gradients streamed per cell.
-  if (nodes_per_cell != 8 || n_qp < 2 || 2 * n_geometries > n_cells)
+  // One table per cell of a fully integrated block (distorted or unstructured meshes): a
+  // second copy would double the gradients streamed per cell. One-point cells read only
+  // this copy.
+  if (nodes_per_cell != 8 || (n_qp > 1 && 2 * n_geometries > n_cells))
     return;
   gradients_by_node.resize(gradients.size());
   for (std::size_t g = 0; g < n_geometries; ++g)

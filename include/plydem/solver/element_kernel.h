@@ -57,11 +57,12 @@ struct ElementBlock
   std::vector<unsigned int> cell_geometry;
   /// Per geometry g: dN_a/dX_j at point q, stored [g][a][j][q] (q fastest).
   std::vector<double> gradients;
-  /// The same gradients stored [g][q][j][a] (a fastest), for the force scatter
-  /// vectorised across the 8 nodes of a hexahedron of degree 1: kept only where the
-  /// geometries are shared (at least two cells per table, set_node_major_gradients()),
-  /// so that the second copy stays in cache; empty otherwise (the scatter then reduces
-  /// across points).
+  /// The same gradients stored [g][q][j][a] (a fastest), for the kernels vectorised
+  /// across the 8 nodes of a hexahedron of degree 1: the fully integrated one's force
+  /// scatter, where the geometries are shared (at least two cells per table, so that the
+  /// second copy stays in cache; empty otherwise, and the scatter reduces across
+  /// points), and every one-point cell's gradient and forces
+  /// (set_node_major_gradients()).
   std::vector<double> gradients_by_node;
   /// Per geometry g: JxW at point q, stored [g][q].
   std::vector<double> jxw;
@@ -83,8 +84,9 @@ struct ElementBlock
   /// Finds the non-zero pattern of the hourglass stiffnesses and packs their values.
   void
   set_hourglass_pattern();
-  /// Fills gradients_by_node for 8-node cells where the block has at least two cells
-  /// per geometry (call once the gradients are complete).
+  /// Fills gradients_by_node for 8-node cells: one-point cells always, fully integrated
+  /// ones where the block has at least two cells per geometry (call once the gradients
+  /// are complete).
   void
   set_node_major_gradients();
   /// Hoffman plasticity of this ply; null: elastic (and no cost for plasticity).
