@@ -594,10 +594,12 @@ Run::numerical_failure(const NumericalFailure &f)
   log << "plydem: numerical failure: " << f.what() << "; writing the last good state (step "
       << good.n_steps << ", t = " << format_number(good.time) << " s) as frame 'last_good'"
       << std::endl;
-  // Each rank's copy holds its owned and ghost values of the good step: its share of
-  // the frame.
+  // Each rank's copy holds its owned values of the good step; its ghosts are sent
+  // again (a re-pairing since the copy may have made new ones).
   state.u = good.u;
   state.v = good.v;
+  if (distribution)
+    distribution->exchange_ghosts(state);
   state.time = good.time;
   state.n_steps = good.n_steps;
   state.energies = good.energies;

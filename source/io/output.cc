@@ -343,7 +343,7 @@ OutputWriter::write_records(const Model &model, State &state, const std::string 
   for (const auto &ply : model.plies)
   {
     // The ranks that own cells of the ply (one that owns none writes no piece).
-    std::vector<char> has(n_ranks, n_ranks == 1);
+    std::vector<char> has(n_ranks, n_ranks == 1 && ply->block.n_cells > 0);
     for (unsigned int c = 0; n_ranks > 1 && c < ply->block.n_cells; ++c)
       has[share.ownership->cell_rank[ply->index][c]] = 1;
     for (unsigned int r = 0; r < n_ranks; ++r)

@@ -543,7 +543,7 @@ ElementPhaseTimes
 time_element_phases(const ElementBlock &b, const double *u, double *force, const unsigned int repeats)
 {
   ElementPhaseTimes t;
-  if (b.nodes_per_cell != 8 || b.n_qp != 8 || !b.hourglass.empty())
+  if (b.nodes_per_cell != 8 || b.n_qp != 8 || !b.hourglass.empty() || b.hoffman)
     return t;
   using Clock = std::chrono::steady_clock;
   const auto seconds = [](Clock::time_point a, Clock::time_point z)

@@ -123,7 +123,7 @@ struct ElementPhaseTimes
 };
 
 /// Times the phases of add_internal_forces() over @p repeats passes (zeros for other
-/// kinds of cells); adds the forces of the last pass, repeats times, to @p force.
+/// kinds of cells and for plastic blocks); adds the forces, repeats times, to @p force.
 ElementPhaseTimes
 time_element_phases(const ElementBlock &block, const double *u, double *force, unsigned int repeats);
 
