@@ -215,11 +215,28 @@ ExplicitSolver::set_windows()
     for (const WorkItem &w : work[t])
       if (w.interface)
       {
-        // A re-pairing may give a point any face of the other ply.
-        const PairedInterface &pi = model->interfaces[w.index].paired;
-        for (const unsigned int p : {pi.above, pi.below})
+        // The nodes of the points (their slave side does not change); a re-pairing
+        // may give a debonding point any face of the other ply.
+        const ModelInterface &mi = model->interfaces[w.index];
+        const InterfacePoints &ip = mi.paired.points;
+        const auto add_rows = [&](const std::vector<unsigned int> &nodes, const unsigned int per)
         {
-          const Ply &ply = *model->plies[p];
+          const auto first = nodes.begin() + std::size_t(w.begin) * per;
+          const auto last = nodes.begin() + std::size_t(w.end) * per;
+          if (first != last)
+          {
+            const auto [mn, mx] = std::minmax_element(first, last);
+            add_nodes(*mn, *mx);
+          }
+        };
+        add_rows(ip.slave_nodes, ip.slave_per_point);
+        add_rows(ip.slave_face_nodes, ip.slave_face_per_point);
+        if (!mi.debonding)
+          add_rows(ip.master_nodes, ip.master_per_point);
+        else
+        {
+          const PairedInterface &pi = mi.paired;
+          const Ply &ply = *model->plies[pi.slave_is_below ? pi.above : pi.below];
           if (ply.n_nodes > 0)
             add_nodes(ply.node_offset, ply.node_offset + ply.n_nodes - 1);
         }
