@@ -115,9 +115,10 @@ private:
   ThreadPool pool;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
   std::vector<std::vector<double>> buffers; ///< force buffers of threads 1..n-1
-  /// Per thread, the degrees of freedom [first, second) its work can load (its cells'
-  /// nodes; both plies of its interfaces, whatever the pairing): a buffer is zeroed and
-  /// summed there only, the rest of it staying zero.
+  /// Per thread, the degrees of freedom [first, second) its work can load (the nodes of
+  /// its cells and interface points; for a debonding interface the whole partner ply,
+  /// whatever the pairing): a buffer is zeroed and summed there only, the rest of it
+  /// staying zero.
   std::vector<std::pair<std::size_t, std::size_t>> windows;
   std::vector<double> force;
   std::vector<ThreadTotals> totals;
