@@ -425,16 +425,6 @@ struct Debonding
     totals.friction += weight[p] * (s.friction_work - friction);
     return r.stored_energy;
   }
-  /// 1 / g0_N^2, 1 / g0_T^2 (below_onset()).
-  double inverse_onset_normal2, inverse_onset_shear2;
-
-  void
-  set_onset()
-  {
-    inverse_onset_normal2 = 1 / (parameters.g0_normal * parameters.g0_normal);
-    inverse_onset_shear2 = 1 / (parameters.g0_shear * parameters.g0_shear);
-  }
-
   /**
    * The fast path of the intact majority: a point that has never damaged and whose gap
    * lies inside the onset ellipse (<g_N>/g0_N)^2 + (g_T/g0_T)^2 < 1 (eq. 12's kappa < 0
@@ -451,8 +441,11 @@ struct Debonding
   {
     if (s.debonded || s.damage_driver > 0)
       return false;
+    // The ellipse times g0_N^2 g0_T^2: products only.
     const double gp = gap[0] > 0 ? gap[0] : 0.0, gt2 = gap[1] * gap[1] + gap[2] * gap[2];
-    if (gp * gp * inverse_onset_normal2 + gt2 * inverse_onset_shear2 >= 1 - 1e-9)
+    const double n2 = parameters.g0_normal * parameters.g0_normal,
+                 t2 = parameters.g0_shear * parameters.g0_shear;
+    if (gp * gp * t2 + gt2 * n2 >= (1 - 1e-9) * n2 * t2)
       return false;
     t[0] = gap[0] > 0 ? parameters.stiffness_normal * gap[0] : parameters.contact_normal * gap[0];
     t[1] = parameters.stiffness_shear * gap[1];
@@ -507,8 +500,7 @@ add_debonding_interface_forces(const InterfacePoints &ip,
                                double *force)
 {
   InterfaceTotals totals;
-  Debonding law{parameters, state, 0, ip.weight.data(), totals, 0, 0};
-  law.set_onset();
+  Debonding law{parameters, state, 0, ip.weight.data(), totals};
   totals.stored = dispatch(ip, law, begin, end, u, force);
   return totals;
 }
@@ -537,8 +529,7 @@ interface_point_state(const InterfacePoints &ip,
   InterfacePointState st;
   InterfaceTotals totals;
   FrameGeometry frame{};
-  Debonding law{parameters, &state, p, ip.weight.data(), totals, 0, 0};
-  law.set_onset();
+  Debonding law{parameters, &state, p, ip.weight.data(), totals};
   evaluate<0, 0>(ip, law, p, u, st, frame);
   return st;
 }

@@ -305,6 +305,15 @@ using FieldNames = std::pair<
 FieldNames
 ply_field_names(bool plastic);
 
+/// Plasticity fields go into every ply as soon as one ply has plasticity: the pieces of
+/// a PVTU record must carry the same fields.
+bool
+any_plastic(const Model &model)
+{
+  return std::any_of(model.plies.begin(), model.plies.end(),
+                     [](const auto &p) { return p->hoffman != nullptr; });
+}
+
 /// The same for the faces of the ply interfaces, or (@p cracks) of the cracks.
 FieldNames
 interface_field_names(bool cracks);
@@ -350,10 +359,7 @@ OutputWriter::write_records(const Model &model, State &state, const std::string 
       if (has[r])
         pieces.push_back(piece_file(ply_stem(*ply, tag), share, r));
   }
-  bool any_plastic = false;
-  for (const auto &p : model.plies)
-    any_plastic = any_plastic || p->hoffman;
-  const auto [names, vectors] = ply_field_names(any_plastic);
+  const auto [names, vectors] = ply_field_names(any_plastic(model));
   DataOutBase::VtkFlags flags;
   flags.compression_level = DataOutBase::VtkFlags::best_speed;
   {
@@ -511,11 +517,7 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
                           const OutputShare &share) const
 {
   using namespace dealii;
-  // Plasticity fields go into every ply as soon as one ply has plasticity: the pieces of
-  // a PVTU record must carry the same fields.
-  bool any_plastic = false;
-  for (const auto &p : model.plies)
-    any_plastic = any_plastic || p->hoffman;
+  const bool plastic = any_plastic(model);
   for (const auto &ply : model.plies)
   {
     const auto &cells = ply->block;
@@ -554,7 +556,7 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
                           DataOut<3>::type_cell_data);
     }
     out.add_data_vector(f.ply_id, "ply", DataOut<3>::type_cell_data);
-    if (any_plastic)
+    if (plastic)
     {
       fill_plasticity(*ply, state, share, f);
       out.add_data_vector(f.hoffman, "hoffman_index", DataOut<3>::type_cell_data);
@@ -564,7 +566,7 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
                             DataOut<3>::type_cell_data);
     }
     out.build_patches(ply->mapping(), ply->degree);
-    Assert(out.get_dataset_names() == ply_field_names(any_plastic).first,
+    Assert(out.get_dataset_names() == ply_field_names(plastic).first,
            ExcMessage("the PVTU record's fields differ from the pieces'"));
     // zlib's fastest level: a frame is written while the run waits (doc/performance.md).
     DataOutBase::VtkFlags flags;

@@ -229,12 +229,21 @@ Distribution::exchange_ghosts(State &state)
   }
 }
 
+namespace
+{
+/// @p values reduced with @p op over the ranks of @p comm, in place.
+void
+reduce_in_place(std::vector<double> &values, const MPI_Op op, const MPI_Comm comm)
+{
+  if (!values.empty())
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, op, comm);
+}
+} // namespace
+
 void
 Distribution::sum(std::vector<double> &values) const
 {
-  if (!values.empty())
-    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_SUM,
-                  communicator);
+  reduce_in_place(values, MPI_SUM, communicator);
 }
 
 double
@@ -246,9 +255,7 @@ Distribution::max(const double value) const
 void
 Distribution::max(std::vector<double> &values) const
 {
-  if (!values.empty())
-    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX,
-                  communicator);
+  reduce_in_place(values, MPI_MAX, communicator);
 }
 
 void

@@ -212,46 +212,42 @@ ExplicitSolver::set_windows()
       lo = std::min(lo, 3 * first);
       hi = std::max(hi, 3 * last + 3);
     };
-    for (const WorkItem &w : work[t])
-      if (w.interface)
+    // Rows [begin, end) of @p per node numbers each.
+    const auto add_rows = [&](const std::vector<unsigned int> &nodes, const unsigned int per,
+                              const unsigned int begin, const unsigned int end)
+    {
+      const auto first = nodes.begin() + std::size_t(begin) * per;
+      const auto last = nodes.begin() + std::size_t(end) * per;
+      if (first != last)
       {
-        // The nodes of the points (their slave side does not change); a re-pairing
-        // may give a debonding point any face of the other ply.
-        const ModelInterface &mi = model->interfaces[w.index];
-        const InterfacePoints &ip = mi.paired.points;
-        const auto add_rows = [&](const std::vector<unsigned int> &nodes, const unsigned int per)
-        {
-          const auto first = nodes.begin() + std::size_t(w.begin) * per;
-          const auto last = nodes.begin() + std::size_t(w.end) * per;
-          if (first != last)
-          {
-            const auto [mn, mx] = std::minmax_element(first, last);
-            add_nodes(*mn, *mx);
-          }
-        };
-        add_rows(ip.slave_nodes, ip.slave_per_point);
-        add_rows(ip.slave_face_nodes, ip.slave_face_per_point);
-        if (!mi.debonding)
-          add_rows(ip.master_nodes, ip.master_per_point);
-        else
-        {
-          const PairedInterface &pi = mi.paired;
-          const Ply &ply = *model->plies[pi.slave_is_below ? pi.above : pi.below];
-          if (ply.n_nodes > 0)
-            add_nodes(ply.node_offset, ply.node_offset + ply.n_nodes - 1);
-        }
+        const auto [mn, mx] = std::minmax_element(first, last);
+        add_nodes(*mn, *mx);
       }
-      else
+    };
+    for (const WorkItem &w : work[t])
+    {
+      if (!w.interface)
       {
         const ElementBlock &b = model->plies[w.index]->block;
-        const auto first = b.cell_nodes.begin() + std::size_t(w.begin) * b.nodes_per_cell;
-        const auto last = b.cell_nodes.begin() + std::size_t(w.end) * b.nodes_per_cell;
-        if (first != last)
-        {
-          const auto [mn, mx] = std::minmax_element(first, last);
-          add_nodes(*mn, *mx);
-        }
+        add_rows(b.cell_nodes, b.nodes_per_cell, w.begin, w.end);
+        continue;
       }
+      // The nodes of the points (their slave side does not change); a re-pairing may
+      // give a debonding point any face of the other ply.
+      const ModelInterface &mi = model->interfaces[w.index];
+      const InterfacePoints &ip = mi.paired.points;
+      add_rows(ip.slave_nodes, ip.slave_per_point, w.begin, w.end);
+      add_rows(ip.slave_face_nodes, ip.slave_face_per_point, w.begin, w.end);
+      if (!mi.debonding)
+        add_rows(ip.master_nodes, ip.master_per_point, w.begin, w.end);
+      else
+      {
+        const PairedInterface &pi = mi.paired;
+        const Ply &ply = *model->plies[pi.slave_is_below ? pi.above : pi.below];
+        if (ply.n_nodes > 0)
+          add_nodes(ply.node_offset, ply.node_offset + ply.n_nodes - 1);
+      }
+    }
     if (lo > hi)
       lo = hi = 0;
   }
@@ -387,8 +383,10 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
                          // window, in thread order for each entry.
                          if (!distribution)
                          {
-                           std::fill(f.begin() + b, f.begin() + std::max(b, std::min(e, windows[0].first)), 0.0);
-                           std::fill(f.begin() + std::min(e, std::max(b, windows[0].second)), f.begin() + e, 0.0);
+                           const std::size_t w0 = std::max(b, std::min(e, windows[0].first)),
+                                             w1 = std::min(e, std::max(b, windows[0].second));
+                           std::fill(f.begin() + b, f.begin() + w0, 0.0);
+                           std::fill(f.begin() + w1, f.begin() + e, 0.0);
                          }
                          for (std::size_t k = 0; k < buffers.size(); ++k)
                          {
