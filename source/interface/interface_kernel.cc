@@ -1,57 +1,225 @@
 #include <plydem/interface/interface_kernel.h>
+#include <plydem/solver/lanes.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
+// The interface points are evaluated eight at a time, one point per lane: the gather of
+// the faces' nodes and the scatter of the forces point by point, the frame, the law and
+// the frame's virtual work across the lanes. Per point that is some 300 flops with four
+// square roots and five divisions in one dependent chain; one point at a time, the chain's
+// latency set the cost (a debonding point cost 1.7 hexahedra).
 namespace plydem
 {
 namespace
 {
-/// n = a x b / |a x b|; returns |a x b|.
-[[gnu::always_inline]] inline double
-unit_normal(const double a[3], const double b[3], double n[3])
-{
-  n[0] = a[1] * b[2] - a[2] * b[1];
-  n[1] = a[2] * b[0] - a[0] * b[2];
-  n[2] = a[0] * b[1] - a[1] * b[0];
-  const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  const double s = 1 / length;
-  for (int i = 0; i < 3; ++i)
-    n[i] *= s;
-  return length;
-}
+using V = Double8;
 
-[[gnu::always_inline]] inline double
-dot(const double a[3], const double b[3])
+PLYDEM_INLINE V
+dot(const V a[3], const V b[3])
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 /// c = a x b.
-[[gnu::always_inline]] inline void
-cross(const double a[3], const double b[3], double c[3])
+PLYDEM_INLINE void
+cross(const V a[3], const V b[3], V c[3])
 {
   c[0] = a[1] * b[2] - a[2] * b[1];
   c[1] = a[2] * b[0] - a[0] * b[2];
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/// What the frame of a debonding point is made of, kept for its virtual work.
-struct FrameGeometry
+/// Scales @p a to unit length; returns its length.
+PLYDEM_INLINE V
+normalise(V a[3])
 {
-  double d[3];             ///< separation x_m - x_s (global)
-  double ar[3], as[3];     ///< current master tangents
-  double nm[3], nm_length; ///< master unit normal, |a_r x a_s|
-  double br[3], bs[3];     ///< current slave tangents (mid-surface frame)
-  double ns[3], ns_length; ///< slave unit normal, |b_r x b_s|
-  double sum_length;       ///< |n_m + n_s| (mid-surface frame)
-  double q_length;         ///< |a_r - (a_r . n) n|
+  const V length = sqrt_lanes(dot(a, a));
+  const V s = 1.0 / length;
+  for (int i = 0; i < 3; ++i)
+    a[i] *= s;
+  return length;
+}
+
+/**
+ * The points of one group, lane by lane: the points first, first + 1, ... for the
+ * @p count lanes that hold one, the last of them again in the lanes after (their
+ * results are dropped). Every point goes through the same instructions whichever lane
+ * it takes and whichever points share its group, so it gets the same bits on any rank
+ * and thread split.
+ */
+struct Group
+{
+  unsigned int point[n_lanes];
+  unsigned int count;
 };
+
+PLYDEM_INLINE Group
+make_group(const unsigned int first, const unsigned int end)
+{
+  Group g;
+  g.count = std::min(n_lanes, end - first);
+  for (unsigned int l = 0; l < n_lanes; ++l)
+    g.point[l] = first + std::min(l, g.count - 1);
+  return g;
+}
+
+/// The frame of the points of a group and what it is made of, across the lanes (kept
+/// for the frame's virtual work).
+struct Frame
+{
+  V d[3];               ///< separation x_m - x_s (global)
+  V ar[3], as[3];       ///< current master tangents
+  V nm[3], nm_length;   ///< master unit normal, |a_r x a_s|
+  V br[3], bs[3];       ///< current slave tangents (mid-surface frame)
+  V ns[3], ns_length;   ///< slave unit normal, |b_r x b_s|
+  V sum_length;         ///< |n_m + n_s| (mid-surface frame)
+  V q_length;           ///< |a_r - (a_r . n) n|
+  V n[3], t1[3], t2[3]; ///< the local frame R = [n t1 t2]
+  V gap[3];             ///< the local gap R^T d - o
+};
+
+/// The node counts of the points: fixed by the template arguments, or read at run time
+/// where they are 0 (NF: -1).
+template <int NS, int NM, int NF>
+struct Counts
+{
+  int ns, nm, nf;
+  explicit Counts(const InterfacePoints &ip)
+      : ns(NS > 0 ? NS : int(ip.slave_per_point))
+      , nm(NM > 0 ? NM : int(ip.master_per_point))
+      , nf(NF >= 0 ? NF : int(ip.slave_face_per_point))
+  {
+  }
+};
+
+/**
+ * Point by point into the lanes: the displacement jump
+ *   d = sum_b N_b u_b - sum_a N_a u_a (+ g0),
+ * the current master tangents a_r = A_r + sum_b dN_b/dr u_b, a_s, and for the
+ * mid-surface frame the slave face's tangents b_r, b_s.
+ */
+template <int NS, int NM, int NF>
+PLYDEM_INLINE void
+gather(const InterfacePoints &ip, const Group &grp, const double *__restrict u, Frame &f)
+{
+  const Counts<NS, NM, NF> n(ip);
+  alignas(64) double d[3][n_lanes], ar[3][n_lanes], as[3][n_lanes], br[3][n_lanes],
+      bs[3][n_lanes];
+  for (unsigned int l = 0; l < n_lanes; ++l)
+  {
+    const unsigned int p = grp.point[l];
+    double g[3] = {0, 0, 0}, r[3], s[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      r[i] = ip.tangent_r[3 * p + i];
+      s[i] = ip.tangent_s[3 * p + i];
+    }
+    const std::size_t o = std::size_t(p) * n.nm;
+    for (int b = 0; b < n.nm; ++b)
+      for (int i = 0; i < 3; ++i)
+      {
+        const double ub = u[3 * ip.master_nodes[o + b] + i];
+        g[i] += ip.master_values[o + b] * ub;
+        r[i] += ip.master_dr[o + b] * ub;
+        s[i] += ip.master_ds[o + b] * ub;
+      }
+    // Nodal quadrature: the slave point is a node, its shape value is 1.
+    const std::size_t os = std::size_t(p) * n.ns;
+    for (int a = 0; a < n.ns; ++a)
+      for (int i = 0; i < 3; ++i)
+        g[i] -= (NS == 1 ? 1.0 : ip.slave_values[os + a]) * u[3 * ip.slave_nodes[os + a] + i];
+    // g0 = 0 everywhere on plies paired flat and never re-paired: skipped.
+    if (ip.separated)
+      for (int i = 0; i < 3; ++i)
+        g[i] += ip.g0[3 * p + i];
+    for (int i = 0; i < 3; ++i)
+    {
+      d[i][l] = g[i];
+      ar[i][l] = r[i];
+      as[i][l] = s[i];
+    }
+    if (n.nf == 0)
+      continue;
+    const std::size_t of = std::size_t(p) * n.nf;
+    for (int i = 0; i < 3; ++i)
+    {
+      r[i] = ip.slave_tangent_r[3 * p + i];
+      s[i] = ip.slave_tangent_s[3 * p + i];
+    }
+    for (int c = 0; c < n.nf; ++c)
+      for (int i = 0; i < 3; ++i)
+      {
+        const double uc = u[3 * ip.slave_face_nodes[of + c] + i];
+        r[i] += ip.slave_face_dr[of + c] * uc;
+        s[i] += ip.slave_face_ds[of + c] * uc;
+      }
+    for (int i = 0; i < 3; ++i)
+    {
+      br[i][l] = r[i];
+      bs[i][l] = s[i];
+    }
+  }
+  std::memcpy(f.d, d, sizeof d);
+  std::memcpy(f.ar, ar, sizeof ar);
+  std::memcpy(f.as, as, sizeof as);
+  if (n.nf > 0)
+  {
+    std::memcpy(f.br, br, sizeof br);
+    std::memcpy(f.bs, bs, sizeof bs);
+  }
+}
+
+/**
+ * The local frame and gap across the lanes: n_m = a_r x a_s / |a_r x a_s|; with the
+ * slave face (@p mid), n = (n_m + n_s) / |n_m + n_s|, else n = n_m; oriented from slave
+ * to master; t1 = a_r projected on the plane normal to n, t2 = n x t1; g = R^T d - o.
+ */
+PLYDEM_INLINE void
+make_frame(const InterfacePoints &ip, const Group &grp, const bool mid, Frame &f)
+{
+  cross(f.ar, f.as, f.nm);
+  f.nm_length = normalise(f.nm);
+  for (int i = 0; i < 3; ++i)
+    f.n[i] = f.nm[i];
+  if (mid)
+  {
+    cross(f.br, f.bs, f.ns);
+    f.ns_length = normalise(f.ns);
+    for (int i = 0; i < 3; ++i)
+      f.n[i] += f.ns[i];
+    f.sum_length = normalise(f.n);
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    f.n[i] *= ip.normal_sign;
+    f.t1[i] = f.ar[i];
+  }
+  // a_r is already normal to n_m; the mid-surface normal needs the projection.
+  if (mid)
+  {
+    const V an = dot(f.ar, f.n);
+    for (int i = 0; i < 3; ++i)
+      f.t1[i] -= an * f.n[i];
+  }
+  f.q_length = normalise(f.t1);
+  cross(f.n, f.t1, f.t2);
+  f.gap[0] = dot(f.d, f.n);
+  f.gap[1] = dot(f.d, f.t1);
+  f.gap[2] = dot(f.d, f.t2);
+  if (!ip.separated)
+    return;
+  for (int i = 0; i < 3; ++i)
+    for (unsigned int l = 0; l < n_lanes; ++l)
+      f.gap[i][l] -= ip.offset[3 * grp.point[l] + i];
+}
 
 /// Derivatives of the point's energy with respect to the face tangents through the
 /// frame: dU = F_ar . da_r + F_as . da_s + F_br . db_r + F_bs . db_s at fixed d.
 struct FrameForces
 {
-  double ar[3], as[3], br[3], bs[3];
+  V ar[3], as[3], br[3], bs[3];
 };
 
 /**
@@ -65,16 +233,11 @@ struct FrameForces
  * and dn, dt1 follow from n = sign (n_m + n_s) / |n_m + n_s|, n_m = a_r x a_s / |.|,
  * t1 = q / |q|, q = a_r - (a_r . n) n.
  */
-[[gnu::always_inline]] inline void
-frame_forces(const FrameGeometry &g,
-             const double t[3],
-             const double n[3],
-             const double t1[3],
-             const double sign,
-             const bool mid_surface,
-             FrameForces &f)
+PLYDEM_INLINE void
+frame_forces(const Frame &g, const V t[3], const double sign, const bool mid, FrameForces &f)
 {
-  double a[3], b[3], c[3];
+  const V *n = g.n, *t1 = g.t1;
+  V a[3], b[3], c[3];
   cross(t1, g.d, a);
   cross(g.d, n, b);
   for (int i = 0; i < 3; ++i)
@@ -83,229 +246,253 @@ frame_forces(const FrameGeometry &g,
     b[i] = t[1] * g.d[i] + t[2] * b[i]; // coefficient of dt1
   }
   // dt1 = (I - t1 t1) dq / |q|, dq = da_r - (da_r . n) n - (a_r . dn) n - (a_r . n) dn.
-  const double bt = dot(b, t1);
+  const V bt = dot(b, t1);
   for (int i = 0; i < 3; ++i)
     b[i] = (b[i] - bt * t1[i]) / g.q_length;
-  const double bn = dot(b, n), an_r = dot(g.ar, n);
+  const V bn = dot(b, n), an_r = dot(g.ar, n);
   for (int i = 0; i < 3; ++i)
   {
     f.ar[i] = b[i] - bn * n[i];
     a[i] -= bn * g.ar[i] + an_r * b[i];
   }
   // dn = sign (I - n n) d(n_m + n_s) / |n_m + n_s| (without the slave face: n = sign n_m).
-  const double an = dot(a, n), scale = sign / (mid_surface ? g.sum_length : 1.0);
+  const V an = dot(a, n);
+  const V scale = sign / (mid ? g.sum_length : V{} + 1.0);
   for (int i = 0; i < 3; ++i)
-    a[i] = scale * (a[i] - (mid_surface ? an * n[i] : 0.0));
+    a[i] = scale * (mid ? a[i] - an * n[i] : a[i]);
   // dn_m = (I - n_m n_m) (da_r x a_s + a_r x da_s) / |a_r x a_s|, likewise n_s.
-  const double am = dot(a, g.nm);
+  const V am = dot(a, g.nm);
   for (int i = 0; i < 3; ++i)
     c[i] = (a[i] - am * g.nm[i]) / g.nm_length;
-  double e[3];
+  V e[3];
   cross(g.as, c, e);
   for (int i = 0; i < 3; ++i)
     f.ar[i] += e[i];
   cross(c, g.ar, f.as);
-  if (!mid_surface)
+  if (!mid)
     return;
-  const double as_ = dot(a, g.ns);
+  const V as_ = dot(a, g.ns);
   for (int i = 0; i < 3; ++i)
     c[i] = (a[i] - as_ * g.ns[i]) / g.ns_length;
   cross(g.bs, c, f.br);
   cross(c, g.br, f.bs);
 }
 
-/// Adds the slave face's unit normal at point p to @p n (the mid-surface frame) and
-/// keeps the slave tangents in @p frame; returns |b_r x b_s|.
-[[gnu::always_inline]] inline double
-add_slave_normal(const InterfacePoints &ip,
-                 const unsigned int p,
-                 const double *__restrict u,
-                 double n[3],
-                 FrameGeometry &frame)
-{
-  const unsigned int nf = ip.slave_face_per_point;
-  const std::size_t of = static_cast<std::size_t>(p) * nf;
-  double *br = frame.br, *bs = frame.bs;
-  for (int i = 0; i < 3; ++i)
-  {
-    br[i] = ip.slave_tangent_r[3 * p + i];
-    bs[i] = ip.slave_tangent_s[3 * p + i];
-  }
-  for (unsigned int c = 0; c < nf; ++c)
-    for (int i = 0; i < 3; ++i)
-    {
-      const double uc = u[3 * ip.slave_face_nodes[of + c] + i];
-      br[i] += ip.slave_face_dr[of + c] * uc;
-      bs[i] += ip.slave_face_ds[of + c] * uc;
-    }
-  const double length = unit_normal(br, bs, frame.ns);
-  for (int i = 0; i < 3; ++i)
-    n[i] += frame.ns[i];
-  return length;
-}
-
-/// Jump, frame and traction at point p; templated on the point's node counts (0:
-/// read them at run time). Debonding laws (Law::tracks_faces) also get what the frame
-/// is made of in @p frame, for its virtual work.
-/// The displacement jump g = sum_b N_b u_b - sum_a N_a u_a (+ g0) and the current
-/// master tangents a_r, a_s at point p.
-template <int NS, int NM>
-[[gnu::always_inline]] inline void
-jump_and_tangents(const InterfacePoints &ip, const unsigned int p, const double *__restrict u,
-                  double g[3], double ar[3], double as[3])
-{
-  const int ns = NS > 0 ? NS : static_cast<int>(ip.slave_per_point);
-  const int nm = NM > 0 ? NM : static_cast<int>(ip.master_per_point);
-  const unsigned int *sn = &ip.slave_nodes[static_cast<std::size_t>(p) * ns];
-  const double *sv = &ip.slave_values[static_cast<std::size_t>(p) * ns];
-  const std::size_t o = static_cast<std::size_t>(p) * nm;
-  const unsigned int *mn = &ip.master_nodes[o];
-  const double *mv = &ip.master_values[o];
-  const double *dr = &ip.master_dr[o];
-  const double *ds = &ip.master_ds[o];
-  for (int i = 0; i < 3; ++i)
-  {
-    g[i] = 0;
-    ar[i] = ip.tangent_r[3 * p + i];
-    as[i] = ip.tangent_s[3 * p + i];
-  }
-  for (int b = 0; b < nm; ++b)
-    for (int i = 0; i < 3; ++i)
-    {
-      const double ub = u[3 * mn[b] + i];
-      g[i] += mv[b] * ub;
-      ar[i] += dr[b] * ub;
-      as[i] += ds[b] * ub;
-    }
-  // Nodal quadrature: the slave point is a node, its shape value is 1.
-  for (int a = 0; a < ns; ++a)
-    for (int i = 0; i < 3; ++i)
-      g[i] -= (NS == 1 ? 1.0 : sv[a]) * u[3 * sn[a] + i];
-  // The current separation x_m - x_s (g0 = 0 and o = 0 everywhere on plies that were
-  // paired flat and never re-paired: the loads are skipped).
-  if (ip.separated)
-    for (int i = 0; i < 3; ++i)
-      g[i] += ip.g0[3 * p + i];
-}
-
 /// Whether the slave point has slid more than a tenth of the partner face from the
 /// partner point: x_s - x_m = a_r dr + a_s ds in the least-squares sense (the metric of
 /// the tangents). A tenth: the partner point stays near the closest point, and a point
 /// on a face edge (every nodal point) does not flip between neighbours.
-[[gnu::always_inline]] inline bool
+bool
 off_partner(const double g[3], const double ar[3], const double as[3])
 {
-  const double grr = dot(ar, ar), grs = dot(ar, as), gss = dot(as, as);
-  const double hr = -dot(g, ar), hs = -dot(g, as);
+  const auto dot3 = [](const double *a, const double *b)
+  { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  const double grr = dot3(ar, ar), grs = dot3(ar, as), gss = dot3(as, as);
+  const double hr = -dot3(g, ar), hs = -dot3(g, as);
   const double det = grr * gss - grs * grs;
   constexpr double drift = 0.1;
   return std::abs(gss * hr - grs * hs) > drift * det || std::abs(grr * hs - grs * hr) > drift * det;
 }
 
-// Forced inline: the force loop is the hot path of tied interfaces (measured: 2.6 x
-// slower as a call).
-template <int NS, int NM, class Law>
-[[gnu::always_inline]] inline double
-evaluate(const InterfacePoints &ip,
-         Law &law,
-         const unsigned int p,
-         const double *__restrict u,
-         InterfacePointState &st,
-         FrameGeometry &frame)
+/// The tie as a law of the lanes.
+struct TieLanes
 {
-  double g[3], ar[3], as[3];
-  jump_and_tangents<NS, NM>(ip, p, u, g, ar, as);
-  double n[3];
-  const double nm_length = unit_normal(ar, as, n);
-  if constexpr (Law::tracks_faces)
+  static constexpr bool tracks_faces = false;
+  const TiedLaw &law;
+
+  /// Local traction @p t and stored energy density from the local gap.
+  PLYDEM_INLINE void
+  operator()(const Group &, const V gap[3], V t[3], V &stored) const
   {
-    frame.nm_length = nm_length;
-    for (int i = 0; i < 3; ++i)
+    t[0] = law.normal_stiffness * gap[0];
+    t[1] = law.tangential_stiffness * gap[1];
+    t[2] = law.tangential_stiffness * gap[2];
+    stored = 0.5 * (t[0] * gap[0] + t[1] * gap[1] + t[2] * gap[2]);
+  }
+};
+
+/// A debonding law with its per-point history, as a law of the lanes; sums what it
+/// releases.
+struct DebondingLanes
+{
+  static constexpr bool tracks_faces = true;
+  const CohesiveParameters &parameters;
+  CohesiveState *state; ///< the history of point p is state[p - first]
+  unsigned int first;
+  const double *weight;
+  InterfaceTotals &totals;
+
+  /**
+   * The intact majority across the lanes, the others point by point. A point that has
+   * never damaged and whose gap lies inside the onset ellipse
+   * (<g_N>/g0_N)^2 + (g_T/g0_T)^2 < 1 (eq. 12's kappa < 0 for Mi-Crisfield; for
+   * Benzeggagh-Kenane the same ellipse is the mixed-mode onset dm <= dm0 of Camanho and
+   * Davila) carries the linear penalty traction, eqs. 18-19 with no damage, and its
+   * history changes only by the gap and shear traction of the call: cohesive_traction()
+   * gives the same traction, bit for bit, at a fraction of the cost (no square roots,
+   * no damage functions). A margin of 1e-9 leaves the points at the ellipse to the full
+   * law, whose square roots round otherwise.
+   */
+  PLYDEM_INLINE void
+  operator()(const Group &grp, const V gap[3], V t[3], V &stored)
+  {
+    const CohesiveParameters &c = parameters;
+    const V zero = {};
+    const V gp = gap[0] > zero ? gap[0] : zero, gm = gap[0] < zero ? -gap[0] : zero;
+    const V gt2 = gap[1] * gap[1] + gap[2] * gap[2];
+    // The ellipse times g0_N^2 g0_T^2: products only.
+    const double n2 = c.g0_normal * c.g0_normal, t2 = c.g0_shear * c.g0_shear;
+    const auto inside = gp * gp * t2 + gt2 * n2 < (1 - 1e-9) * n2 * t2;
+    t[0] = gap[0] > zero ? c.stiffness_normal * gap[0] : c.contact_normal * gap[0];
+    t[1] = c.stiffness_shear * gap[1];
+    t[2] = c.stiffness_shear * gap[2];
+    stored = 0.5 * c.contact_normal * gm * gm +
+             0.5 * (c.stiffness_normal * gp * gp + c.stiffness_shear * gt2);
+    for (unsigned int l = 0; l < grp.count; ++l)
     {
-      frame.d[i] = g[i];
-      frame.ar[i] = ar[i];
-      frame.as[i] = as[i];
-      frame.nm[i] = n[i];
+      CohesiveState &s = state[grp.point[l] - first];
+      if (!inside[l] || s.past_edge || s.debonded || s.damage_driver > 0)
+      {
+        full_law(grp.point[l], l, s, gap, t, stored);
+        continue;
+      }
+      for (int i = 0; i < 3; ++i)
+        s.last_gap[i] = gap[i][l];
+      s.last_shear_traction[0] = t[1][l];
+      s.last_shear_traction[1] = t[2][l];
     }
   }
-  if (ip.slave_face_per_point > 0)
-  {
-    // Mid-surface normal: the mean of the master's and the slave face's unit normals.
-    frame.ns_length = add_slave_normal(ip, p, u, n, frame);
-    frame.sum_length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    const double nn = 1 / frame.sum_length;
-    for (int i = 0; i < 3; ++i)
-      n[i] *= nn;
-  }
-  for (int i = 0; i < 3; ++i)
-    n[i] *= ip.normal_sign;
-  // t1: the master tangent a_r in the plane normal to n (already normal to n_m).
-  if (ip.slave_face_per_point > 0)
-  {
-    const double an = dot(ar, n);
-    for (int i = 0; i < 3; ++i)
-      ar[i] -= an * n[i];
-  }
-  const double q_length = std::sqrt(dot(ar, ar));
-  frame.q_length = q_length;
-  const double nar = 1 / q_length;
-  for (int i = 0; i < 3; ++i)
-    ar[i] *= nar;
-  double t2[3];
-  cross(n, ar, t2);
-  st.gap[0] = dot(g, n);
-  st.gap[1] = dot(g, ar);
-  st.gap[2] = dot(g, t2);
-  if (ip.separated)
-    for (int i = 0; i < 3; ++i)
-      st.gap[i] -= ip.offset[3 * p + i];
-  const double energy = law(p, st.gap, st.traction);
-  for (int i = 0; i < 3; ++i)
-  {
-    st.normal[i] = n[i];
-    st.tangent1[i] = ar[i];
-    st.tangent2[i] = t2[i];
-  }
-  return energy;
-}
 
-/// Adds the virtual work of the frame's rotation (frame_forces) at point p, times its
-/// weight @p w, to the nodes of the faces that make the frame.
-template <int NM>
-[[gnu::always_inline]] inline void
-add_frame_forces(const InterfacePoints &ip,
-                 const unsigned int p,
-                 const double w,
-                 const FrameGeometry &frame,
-                 const InterfacePointState &st,
-                 double *__restrict force)
+  /// The full law in lane @p l (point @p p).
+  [[gnu::noinline]] void
+  full_law(const unsigned int p,
+           const unsigned int l,
+           CohesiveState &s,
+           const V gap[3],
+           V t[3],
+           V &stored)
+  {
+    if (s.past_edge)
+    {
+      // Slid past the edge of the other ply: nothing to touch (and no traction to
+      // start the frictional work from when it comes back).
+      t[0][l] = t[1][l] = t[2][l] = 0;
+      stored[l] = 0;
+      s.last_shear_traction[0] = s.last_shear_traction[1] = 0;
+      return;
+    }
+    const double g[3] = {gap[0][l], gap[1][l], gap[2][l]};
+    const double fracture = s.dissipated, friction = s.friction_work;
+    const CohesiveResponse r = cohesive_traction(parameters, g, s);
+    for (int i = 0; i < 3; ++i)
+      t[i][l] = r.traction[i];
+    stored[l] = r.stored_energy;
+    totals.fracture += weight[p] * (s.dissipated - fracture);
+    totals.friction += weight[p] * (s.friction_work - friction);
+  }
+
+  /// Flags the fully debonded points that slid away from their partner point (the slide
+  /// is checked only for debonded points: the others do not re-pair).
+  void
+  track(const Group &grp, const Frame &f)
+  {
+    for (unsigned int l = 0; l < grp.count; ++l)
+    {
+      CohesiveState &s = state[grp.point[l] - first];
+      if (!s.debonded || s.repair)
+        continue;
+      const double d[3] = {f.d[0][l], f.d[1][l], f.d[2][l]},
+                   ar[3] = {f.ar[0][l], f.ar[1][l], f.ar[2][l]},
+                   as[3] = {f.as[0][l], f.as[1][l], f.as[2][l]};
+      // A point past the edge is flagged every step: it re-pairs when it slides back.
+      if (s.past_edge || off_partner(d, ar, as))
+      {
+        s.repair = true;
+        ++totals.leaving;
+      }
+    }
+  }
+};
+
+/// Frame, local gap and traction of the points of a group.
+template <int NS, int NM, int NF, class Law>
+PLYDEM_INLINE void
+evaluate(const InterfacePoints &ip,
+         Law &law,
+         const Group &grp,
+         const double *__restrict u,
+         Frame &f,
+         V t[3],
+         V &stored)
 {
-  const bool mid_surface = ip.slave_face_per_point > 0;
-  FrameForces f;
-  frame_forces(frame, st.traction, st.normal, st.tangent1, ip.normal_sign, mid_surface, f);
-  const int nm = NM > 0 ? NM : static_cast<int>(ip.master_per_point);
-  const std::size_t o = static_cast<std::size_t>(p) * nm;
-  for (int b = 0; b < nm; ++b)
+  gather<NS, NM, NF>(ip, grp, u, f);
+  make_frame(ip, grp, Counts<NS, NM, NF>(ip).nf > 0, f);
+  law(grp, f.gap, t, stored);
+}
+
+/**
+ * Adds the group's forces point by point: the traction times the area weight, @p T,
+ * pulls the slave nodes towards the master nodes and vice versa (force holds internal
+ * minus contact forces); the frame's virtual work @p F (weighted) acts on the nodes of
+ * the faces that make the frame.
+ */
+template <int NS, int NM, int NF, bool FRAME>
+PLYDEM_INLINE void
+scatter(const InterfacePoints &ip,
+        const Group &grp,
+        const V T[3],
+        const FrameForces &F,
+        double *__restrict force)
+{
+  const Counts<NS, NM, NF> n(ip);
+  alignas(64) double t[3][n_lanes], far[3][n_lanes], fas[3][n_lanes], fbr[3][n_lanes],
+      fbs[3][n_lanes];
+  std::memcpy(t, T, sizeof t);
+  if (FRAME)
   {
-    double *fm = force + 3 * ip.master_nodes[o + b];
-    const double dr = w * ip.master_dr[o + b], ds = w * ip.master_ds[o + b];
-    for (int i = 0; i < 3; ++i)
-      fm[i] += dr * f.ar[i] + ds * f.as[i];
+    std::memcpy(far, F.ar, sizeof far);
+    std::memcpy(fas, F.as, sizeof fas);
+    if (n.nf > 0)
+    {
+      std::memcpy(fbr, F.br, sizeof fbr);
+      std::memcpy(fbs, F.bs, sizeof fbs);
+    }
   }
-  if (!mid_surface)
-    return;
-  const unsigned int nf = ip.slave_face_per_point;
-  const std::size_t of = static_cast<std::size_t>(p) * nf;
-  for (unsigned int c = 0; c < nf; ++c)
+  for (unsigned int l = 0; l < grp.count; ++l)
   {
-    double *fs = force + 3 * ip.slave_face_nodes[of + c];
-    const double dr = w * ip.slave_face_dr[of + c], ds = w * ip.slave_face_ds[of + c];
-    for (int i = 0; i < 3; ++i)
-      fs[i] += dr * f.br[i] + ds * f.bs[i];
+    const unsigned int p = grp.point[l];
+    const std::size_t o = std::size_t(p) * n.nm;
+    for (int b = 0; b < n.nm; ++b)
+    {
+      double *fm = force + 3 * ip.master_nodes[o + b];
+      const double v = ip.master_values[o + b], dr = ip.master_dr[o + b],
+                   ds = ip.master_ds[o + b];
+      for (int i = 0; i < 3; ++i)
+        fm[i] += FRAME ? v * t[i][l] + dr * far[i][l] + ds * fas[i][l] : v * t[i][l];
+    }
+    const std::size_t os = std::size_t(p) * n.ns;
+    for (int a = 0; a < n.ns; ++a)
+    {
+      double *fs = force + 3 * ip.slave_nodes[os + a];
+      const double v = NS == 1 ? 1.0 : ip.slave_values[os + a];
+      for (int i = 0; i < 3; ++i)
+        fs[i] -= v * t[i][l];
+    }
+    if (!FRAME || n.nf == 0)
+      continue;
+    const std::size_t of = std::size_t(p) * n.nf;
+    for (int c = 0; c < n.nf; ++c)
+    {
+      double *fs = force + 3 * ip.slave_face_nodes[of + c];
+      const double dr = ip.slave_face_dr[of + c], ds = ip.slave_face_ds[of + c];
+      for (int i = 0; i < 3; ++i)
+        fs[i] += dr * fbr[i][l] + ds * fbs[i][l];
+    }
   }
 }
 
-template <int NS, int NM, class Law>
+/// The forces of points [begin, end), a group at a time; returns the stored energy.
+template <int NS, int NM, int NF, class Law>
 double
 forces(const InterfacePoints &ip,
        Law &law,
@@ -314,44 +501,42 @@ forces(const InterfacePoints &ip,
        const double *u,
        double *__restrict force)
 {
-  const int ns = NS > 0 ? NS : static_cast<int>(ip.slave_per_point);
-  const int nm = NM > 0 ? NM : static_cast<int>(ip.master_per_point);
+  const bool mid = Counts<NS, NM, NF>(ip).nf > 0;
   double energy = 0;
-  for (unsigned int p = begin; p < end; ++p)
+  for (unsigned int first = begin; first < end; first += n_lanes)
   {
-    InterfacePointState st;
-    FrameGeometry frame{};
-    const double w = ip.weight[p];
-    energy += w * evaluate<NS, NM>(ip, law, p, u, st, frame);
+    const Group grp = make_group(first, end);
+    Frame f;
+    V t[3], stored;
+    evaluate<NS, NM, NF>(ip, law, grp, u, f, t, stored);
+    V w;
+    for (unsigned int l = 0; l < n_lanes; ++l)
+      w[l] = ip.weight[grp.point[l]];
+    V T[3];
+    for (int i = 0; i < 3; ++i)
+      T[i] = w * (t[0] * f.n[i] + t[1] * f.t1[i] + t[2] * f.t2[i]);
+    FrameForces F;
     if constexpr (Law::tracks_faces)
     {
-      law.track(p, frame);
-      add_frame_forces<NM>(ip, p, w, frame, st, force);
-    }
-    double t[3];
-    for (int i = 0; i < 3; ++i)
-      t[i] = w * (st.traction[0] * st.normal[i] + st.traction[1] * st.tangent1[i] +
-                  st.traction[2] * st.tangent2[i]);
-    // The traction pulls the slave side towards the master side and vice versa;
-    // force holds internal minus contact forces.
-    for (int a = 0; a < ns; ++a)
-    {
-      double *fs = force + 3 * ip.slave_nodes[static_cast<std::size_t>(p) * ns + a];
-      const double v = NS == 1 ? 1.0 : ip.slave_values[static_cast<std::size_t>(p) * ns + a];
+      law.track(grp, f);
+      frame_forces(f, t, ip.normal_sign, mid, F);
       for (int i = 0; i < 3; ++i)
-        fs[i] -= v * t[i];
+      {
+        F.ar[i] *= w;
+        F.as[i] *= w;
+        F.br[i] *= w;
+        F.bs[i] *= w;
+      }
     }
-    for (int b = 0; b < nm; ++b)
-    {
-      double *fm = force + 3 * ip.master_nodes[static_cast<std::size_t>(p) * nm + b];
-      const double v = ip.master_values[static_cast<std::size_t>(p) * nm + b];
-      for (int i = 0; i < 3; ++i)
-        fm[i] += v * t[i];
-    }
+    scatter<NS, NM, NF, Law::tracks_faces>(ip, grp, T, F, force);
+    for (unsigned int l = 0; l < grp.count; ++l)
+      energy += w[l] * stored[l];
   }
   return energy;
 }
-/// Dispatch on the node counts of the points.
+
+/// Dispatch on the node counts of the points: nodal (1 slave node) or Gauss points on
+/// faces of 3, 4 or 9 nodes; the slave face (NF) only on debonding interfaces.
 template <class Law>
 double
 dispatch(const InterfacePoints &ip,
@@ -361,121 +546,57 @@ dispatch(const InterfacePoints &ip,
          const double *u,
          double *force)
 {
-  const unsigned int key = 100 * ip.slave_per_point + ip.master_per_point;
-  switch (key)
+  const unsigned int nm = ip.master_per_point, nf = ip.slave_face_per_point;
+  const bool mid = Law::tracks_faces;
+  if (nf != (mid ? nm : 0))
+    return forces<0, 0, -1>(ip, law, begin, end, u, force);
+  switch (100 * ip.slave_per_point + nm)
   {
-    case 104: // nodal quadrature, quadrilateral master faces of degree 1
-      return forces<1, 4>(ip, law, begin, end, u, force);
+    case 104:
+      return mid ? forces<1, 4, 4>(ip, law, begin, end, u, force)
+                 : forces<1, 4, 0>(ip, law, begin, end, u, force);
     case 103:
-      return forces<1, 3>(ip, law, begin, end, u, force);
+      return mid ? forces<1, 3, 3>(ip, law, begin, end, u, force)
+                 : forces<1, 3, 0>(ip, law, begin, end, u, force);
     case 109:
-      return forces<1, 9>(ip, law, begin, end, u, force);
-    case 404: // Gauss quadrature
-      return forces<4, 4>(ip, law, begin, end, u, force);
+      return mid ? forces<1, 9, 9>(ip, law, begin, end, u, force)
+                 : forces<1, 9, 0>(ip, law, begin, end, u, force);
+    case 404:
+      return mid ? forces<4, 4, 4>(ip, law, begin, end, u, force)
+                 : forces<4, 4, 0>(ip, law, begin, end, u, force);
     case 303:
-      return forces<3, 3>(ip, law, begin, end, u, force);
+      return mid ? forces<3, 3, 3>(ip, law, begin, end, u, force)
+                 : forces<3, 3, 0>(ip, law, begin, end, u, force);
     case 909:
-      return forces<9, 9>(ip, law, begin, end, u, force);
+      return mid ? forces<9, 9, 9>(ip, law, begin, end, u, force)
+                 : forces<9, 9, 0>(ip, law, begin, end, u, force);
     default:
-      return forces<0, 0>(ip, law, begin, end, u, force);
+      return forces<0, 0, -1>(ip, law, begin, end, u, force);
   }
 }
 
-/// The tie as a point law.
-struct Tie
+/// The state of point @p p, evaluated in every lane.
+template <class Law>
+InterfacePointState
+point_state(const InterfacePoints &ip, Law &law, const unsigned int p, const double *u)
 {
-  static constexpr bool tracks_faces = false;
-  const TiedLaw &law;
-  double
-  operator()(unsigned int, const double gap[3], double t[3]) const
+  Group grp;
+  grp.count = 1;
+  std::fill(grp.point, grp.point + n_lanes, p);
+  Frame f;
+  V t[3], stored;
+  evaluate<0, 0, -1>(ip, law, grp, u, f, t, stored);
+  InterfacePointState st;
+  for (int i = 0; i < 3; ++i)
   {
-    return law.traction(gap, t);
+    st.gap[i] = f.gap[i][0];
+    st.traction[i] = t[i][0];
+    st.normal[i] = f.n[i][0];
+    st.tangent1[i] = f.t1[i][0];
+    st.tangent2[i] = f.t2[i][0];
   }
-};
-
-/// A debonding law with its per-point history; sums what it releases.
-struct Debonding
-{
-  static constexpr bool tracks_faces = true;
-  const CohesiveParameters &parameters;
-  CohesiveState *state; ///< the history of point p is state[p - first]
-  unsigned int first;
-  const double *weight;
-  InterfaceTotals &totals;
-  double
-  operator()(unsigned int p, const double gap[3], double t[3])
-  {
-    CohesiveState &s = state[p - first];
-    if (s.past_edge)
-    {
-      // Slid past the edge of the other ply: nothing to touch (and no traction to
-      // start the frictional work from when it comes back).
-      t[0] = t[1] = t[2] = 0;
-      s.last_shear_traction[0] = s.last_shear_traction[1] = 0;
-      return 0;
-    }
-    double stored;
-    if (below_onset(s, gap, t, stored))
-      return stored;
-    const double fracture = s.dissipated, friction = s.friction_work;
-    const CohesiveResponse r = cohesive_traction(parameters, gap, s);
-    for (int i = 0; i < 3; ++i)
-      t[i] = r.traction[i];
-    totals.fracture += weight[p] * (s.dissipated - fracture);
-    totals.friction += weight[p] * (s.friction_work - friction);
-    return r.stored_energy;
-  }
-  /**
-   * The fast path of the intact majority: a point that has never damaged and whose gap
-   * lies inside the onset ellipse (<g_N>/g0_N)^2 + (g_T/g0_T)^2 < 1 (eq. 12's kappa < 0
-   * for Mi-Crisfield; for Benzeggagh-Kenane the same ellipse is the mixed-mode onset
-   * dm <= dm0 of Camanho and Davila) carries the linear penalty traction, eqs. 18-19
-   * with no damage, and its history changes only by the gap and shear traction of the
-   * call: cohesive_traction() would give the same traction, bit for bit (the stored
-   * energy to round-off), at a fraction of the cost (no square roots, no damage
-   * functions). A margin of 1e-9 leaves the
-   * points at the ellipse to the full law, whose square roots round otherwise.
-   */
-  [[gnu::always_inline]] bool
-  below_onset(CohesiveState &s, const double gap[3], double t[3], double &stored) const
-  {
-    if (s.debonded || s.damage_driver > 0)
-      return false;
-    // The ellipse times g0_N^2 g0_T^2: products only.
-    const double gp = gap[0] > 0 ? gap[0] : 0.0, gt2 = gap[1] * gap[1] + gap[2] * gap[2];
-    const double n2 = parameters.g0_normal * parameters.g0_normal,
-                 t2 = parameters.g0_shear * parameters.g0_shear;
-    if (gp * gp * t2 + gt2 * n2 >= (1 - 1e-9) * n2 * t2)
-      return false;
-    t[0] = gap[0] > 0 ? parameters.stiffness_normal * gap[0] : parameters.contact_normal * gap[0];
-    t[1] = parameters.stiffness_shear * gap[1];
-    t[2] = parameters.stiffness_shear * gap[2];
-    for (int i = 0; i < 3; ++i)
-      s.last_gap[i] = gap[i];
-    s.last_shear_traction[0] = t[1];
-    s.last_shear_traction[1] = t[2];
-    const double gm = gap[0] < 0 ? -gap[0] : 0.0;
-    stored = 0.5 * parameters.contact_normal * gm * gm +
-             0.5 * (parameters.stiffness_normal * gp * gp + parameters.stiffness_shear * gt2);
-    return true;
-  }
-
-  /// Flags a fully debonded point that slid away from its partner point (the slide
-  /// is checked only for debonded points: the others do not re-pair).
-  [[gnu::always_inline]] void
-  track(unsigned int p, const FrameGeometry &frame)
-  {
-    CohesiveState &s = state[p - first];
-    if (!s.debonded || s.repair)
-      return;
-    // A point past the edge is flagged every step: it re-pairs when it slides back.
-    if (s.past_edge || off_partner(frame.d, frame.ar, frame.as))
-    {
-      s.repair = true;
-      ++totals.leaving;
-    }
-  }
-};
+  return st;
+}
 } // namespace
 
 double
@@ -486,7 +607,7 @@ add_interface_forces(const InterfacePoints &ip,
                      const double *u,
                      double *force)
 {
-  Tie tie{law};
+  TieLanes tie{law};
   return dispatch(ip, tie, begin, end, u, force);
 }
 
@@ -500,7 +621,7 @@ add_debonding_interface_forces(const InterfacePoints &ip,
                                double *force)
 {
   InterfaceTotals totals;
-  Debonding law{parameters, state, 0, ip.weight.data(), totals};
+  DebondingLanes law{parameters, state, 0, ip.weight.data(), totals};
   totals.stored = dispatch(ip, law, begin, end, u, force);
   return totals;
 }
@@ -511,11 +632,8 @@ interface_point_state(const InterfacePoints &ip,
                       const unsigned int p,
                       const double *u)
 {
-  InterfacePointState st;
-  FrameGeometry frame{};
-  Tie tie{law};
-  evaluate<0, 0>(ip, tie, p, u, st, frame);
-  return st;
+  TieLanes tie{law};
+  return point_state(ip, tie, p, u);
 }
 
 InterfacePointState
@@ -526,11 +644,8 @@ interface_point_state(const InterfacePoints &ip,
                       const double *u)
 {
   // Evaluated on a copy of the history: output does not advance it.
-  InterfacePointState st;
   InterfaceTotals totals;
-  FrameGeometry frame{};
-  Debonding law{parameters, &state, p, ip.weight.data(), totals};
-  evaluate<0, 0>(ip, law, p, u, st, frame);
-  return st;
+  DebondingLanes law{parameters, &state, p, ip.weight.data(), totals};
+  return point_state(ip, law, p, u);
 }
 } // namespace plydem

@@ -1,4 +1,5 @@
 #include <plydem/solver/element_kernel.h>
+#include <plydem/solver/lanes.h>
 
 #include <algorithm>
 #include <cassert>
@@ -113,8 +114,6 @@ point_stress(const ElementBlock &b,
   }
   return 0.5 * (s[0] * e[0] + s[1] * e[1] + s[2] * e[2] + s[3] * e[3] + s[4] * e[4] + s[5] * e[5]);
 }
-
-#define PLYDEM_INLINE inline __attribute__((always_inline))
 
 /// Displacement gradient H_ij = sum_a u_ai dN_a/dX_j at every point of a cell.
 template <int NPC, int NQ>
@@ -272,18 +271,6 @@ scatter_forces(const double (&P)[9][NQ], const double *__restrict G, const unsig
       fa[i] += v;
     }
   }
-}
-
-/// Eight doubles as one value (GCC's vector extension: one AVX-512 register, two AVX
-/// ones, or what the target has).
-typedef double Double8 __attribute__((vector_size(64)));
-
-/// The sum of the 8 lanes, pairwise (a fixed order: the same bits in every build of
-/// the same target).
-PLYDEM_INLINE double
-sum_lanes(const Double8 v)
-{
-  return ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
 }
 
 /// The same for cells of 8 nodes from the node-major table @p GT ([q][j][a]):
