@@ -181,6 +181,7 @@ pair_crack_faces(const unsigned int ply, const CellNodes &cells, const std::vect
       result.master_faces_of_node[b[j]].push_back(f);
     }
   }
+  compact_slave_faces(ip);
   return result;
 }
 } // namespace plydem

@@ -368,6 +368,7 @@ pair_layers(const FaceLayer &slave,
     pairing.nodal_points();
   else
     pairing.gauss_points();
+  compact_slave_faces(result.points);
   set_offsets(master, result.points);
   return result;
 }

@@ -1,7 +1,12 @@
 #include <plydem/interface/interface_kernel.h>
 #include <plydem/solver/lanes.h>
 
+#ifdef __AVX512VL__
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 
@@ -92,7 +97,55 @@ struct Counts
       , nf(NF >= 0 ? NF : int(ip.slave_face_per_point))
   {
   }
+  /// Nodal points with a slave face: the slave node is the first of its face's row
+  /// (compact_slave_faces).
+  bool
+  slave_leads() const
+  {
+    return ns == 1 && nf > 0;
+  }
 };
+
+/// A node's three components in one register (the fourth lane is zero).
+typedef double Double4 __attribute__((vector_size(32)));
+
+/// Loads a[0..2] (nothing past a[2] is touched).
+PLYDEM_INLINE Double4
+load3(const double *a)
+{
+#ifdef __AVX512VL__
+  return Double4(_mm256_maskz_loadu_pd(0x7, a));
+#else
+  return Double4{a[0], a[1], a[2], 0.0};
+#endif
+}
+
+/// a[0..2] += v[0..2] (nothing past a[2] is touched).
+PLYDEM_INLINE void
+add3(double *a, const Double4 v)
+{
+#ifdef __AVX512VL__
+  _mm256_mask_storeu_pd(a, 0x7, __m256d(load3(a) + v));
+#else
+  for (int i = 0; i < 3; ++i)
+    a[i] += v[i];
+#endif
+}
+
+/// Lane l of the three registers @p v as one node vector.
+PLYDEM_INLINE Double4
+lane_of(const double (&v)[3][n_lanes], const unsigned int l)
+{
+  return Double4{v[0][l], v[1][l], v[2][l], 0.0};
+}
+
+/// Node vectors of the 8 lanes into three registers.
+PLYDEM_INLINE void
+to_lanes(const Double4 (&a)[n_lanes], V v[3])
+{
+  for (int i = 0; i < 3; ++i)
+    v[i] = V{a[0][i], a[1][i], a[2][i], a[3][i], a[4][i], a[5][i], a[6][i], a[7][i]};
+}
 
 /**
  * Point by point into the lanes: the displacement jump
@@ -105,70 +158,73 @@ PLYDEM_INLINE void
 gather(const InterfacePoints &ip, const Group &grp, const double *__restrict u, Frame &f)
 {
   const Counts<NS, NM, NF> n(ip);
-  alignas(64) double d[3][n_lanes], ar[3][n_lanes], as[3][n_lanes], br[3][n_lanes],
-      bs[3][n_lanes];
+  Double4 d[n_lanes], ar[n_lanes], as[n_lanes], br[n_lanes], bs[n_lanes];
   for (unsigned int l = 0; l < n_lanes; ++l)
   {
     const unsigned int p = grp.point[l];
-    double g[3] = {0, 0, 0}, r[3], s[3];
-    for (int i = 0; i < 3; ++i)
-    {
-      r[i] = ip.tangent_r[3 * p + i];
-      s[i] = ip.tangent_s[3 * p + i];
-    }
+    Double4 g = {}, r = load3(&ip.tangent_r[3 * p]), s = load3(&ip.tangent_s[3 * p]);
     const std::size_t o = std::size_t(p) * n.nm;
     for (int b = 0; b < n.nm; ++b)
-      for (int i = 0; i < 3; ++i)
+    {
+      const Double4 ub = load3(u + 3 * ip.master_nodes[o + b]);
+      g += ip.master_values[o + b] * ub;
+      r += ip.master_dr[o + b] * ub;
+      s += ip.master_ds[o + b] * ub;
+    }
+    if (n.slave_leads())
+    {
+      // The slave node leads its face's row: one load for both.
+      const std::size_t of = std::size_t(p) * n.nf;
+      assert(ip.slave_nodes[p] == ip.slave_face_nodes[of]);
+      Double4 br_ = load3(&ip.slave_tangent_r[3 * p]), bs_ = load3(&ip.slave_tangent_s[3 * p]);
+      for (int c = 0; c < n.nf; ++c)
       {
-        const double ub = u[3 * ip.master_nodes[o + b] + i];
-        g[i] += ip.master_values[o + b] * ub;
-        r[i] += ip.master_dr[o + b] * ub;
-        s[i] += ip.master_ds[o + b] * ub;
+        const Double4 uc = load3(u + 3 * ip.slave_face_nodes[of + c]);
+        if (c == 0)
+          g -= uc;
+        br_ += ip.slave_face_dr[of + c] * uc;
+        bs_ += ip.slave_face_ds[of + c] * uc;
       }
-    // Nodal quadrature: the slave point is a node, its shape value is 1.
-    const std::size_t os = std::size_t(p) * n.ns;
-    for (int a = 0; a < n.ns; ++a)
-      for (int i = 0; i < 3; ++i)
-        g[i] -= (NS == 1 ? 1.0 : ip.slave_values[os + a]) * u[3 * ip.slave_nodes[os + a] + i];
+      br[l] = br_;
+      bs[l] = bs_;
+    }
+    else
+    {
+      const std::size_t os = std::size_t(p) * n.ns;
+      for (int a = 0; a < n.ns; ++a)
+        g -= (NS == 1 ? 1.0 : ip.slave_values[os + a]) * load3(u + 3 * ip.slave_nodes[os + a]);
+    }
     // g0 = 0 everywhere on plies paired flat and never re-paired: skipped.
     if (ip.separated)
-      for (int i = 0; i < 3; ++i)
-        g[i] += ip.g0[3 * p + i];
-    for (int i = 0; i < 3; ++i)
-    {
-      d[i][l] = g[i];
-      ar[i][l] = r[i];
-      as[i][l] = s[i];
-    }
-    if (n.nf == 0)
+      g += load3(&ip.g0[3 * p]);
+    d[l] = g;
+    ar[l] = r;
+    as[l] = s;
+    if (n.nf == 0 || n.slave_leads())
       continue;
     const std::size_t of = std::size_t(p) * n.nf;
-    for (int i = 0; i < 3; ++i)
-    {
-      r[i] = ip.slave_tangent_r[3 * p + i];
-      s[i] = ip.slave_tangent_s[3 * p + i];
-    }
+    r = load3(&ip.slave_tangent_r[3 * p]);
+    s = load3(&ip.slave_tangent_s[3 * p]);
     for (int c = 0; c < n.nf; ++c)
-      for (int i = 0; i < 3; ++i)
-      {
-        const double uc = u[3 * ip.slave_face_nodes[of + c] + i];
-        r[i] += ip.slave_face_dr[of + c] * uc;
-        s[i] += ip.slave_face_ds[of + c] * uc;
-      }
-    for (int i = 0; i < 3; ++i)
     {
-      br[i][l] = r[i];
-      bs[i][l] = s[i];
+      const Double4 uc = load3(u + 3 * ip.slave_face_nodes[of + c]);
+      r += ip.slave_face_dr[of + c] * uc;
+      s += ip.slave_face_ds[of + c] * uc;
     }
+    br[l] = r;
+    bs[l] = s;
   }
-  std::memcpy(f.d, d, sizeof d);
-  std::memcpy(f.ar, ar, sizeof ar);
-  std::memcpy(f.as, as, sizeof as);
+  to_lanes(d, f.d);
+  to_lanes(ar, f.ar);
+  to_lanes(as, f.as);
   if (n.nf > 0)
   {
-    std::memcpy(f.br, br, sizeof br);
-    std::memcpy(f.bs, bs, sizeof bs);
+    to_lanes(br, f.br);
+    to_lanes(bs, f.bs);
   }
+  else
+    for (int i = 0; i < 3; ++i)
+      f.br[i] = f.bs[i] = V{};
 }
 
 /**
@@ -461,32 +517,33 @@ scatter(const InterfacePoints &ip,
   for (unsigned int l = 0; l < grp.count; ++l)
   {
     const unsigned int p = grp.point[l];
+    const Double4 tl = lane_of(t, l);
     const std::size_t o = std::size_t(p) * n.nm;
-    for (int b = 0; b < n.nm; ++b)
+    if (FRAME)
     {
-      double *fm = force + 3 * ip.master_nodes[o + b];
-      const double v = ip.master_values[o + b], dr = ip.master_dr[o + b],
-                   ds = ip.master_ds[o + b];
-      for (int i = 0; i < 3; ++i)
-        fm[i] += FRAME ? v * t[i][l] + dr * far[i][l] + ds * fas[i][l] : v * t[i][l];
+      const Double4 ral = lane_of(far, l), sal = lane_of(fas, l);
+      for (int b = 0; b < n.nm; ++b)
+        add3(force + 3 * ip.master_nodes[o + b],
+             ip.master_values[o + b] * tl + ip.master_dr[o + b] * ral +
+                 ip.master_ds[o + b] * sal);
     }
+    else
+      for (int b = 0; b < n.nm; ++b)
+        add3(force + 3 * ip.master_nodes[o + b], ip.master_values[o + b] * tl);
+    const bool merged = FRAME && n.slave_leads();
     const std::size_t os = std::size_t(p) * n.ns;
-    for (int a = 0; a < n.ns; ++a)
-    {
-      double *fs = force + 3 * ip.slave_nodes[os + a];
-      const double v = NS == 1 ? 1.0 : ip.slave_values[os + a];
-      for (int i = 0; i < 3; ++i)
-        fs[i] -= v * t[i][l];
-    }
+    if (!merged)
+      for (int a = 0; a < n.ns; ++a)
+        add3(force + 3 * ip.slave_nodes[os + a],
+             -(NS == 1 ? 1.0 : ip.slave_values[os + a]) * tl);
     if (!FRAME || n.nf == 0)
       continue;
+    const Double4 rbl = lane_of(fbr, l), sbl = lane_of(fbs, l);
     const std::size_t of = std::size_t(p) * n.nf;
     for (int c = 0; c < n.nf; ++c)
     {
-      double *fs = force + 3 * ip.slave_face_nodes[of + c];
-      const double dr = ip.slave_face_dr[of + c], ds = ip.slave_face_ds[of + c];
-      for (int i = 0; i < 3; ++i)
-        fs[i] += dr * fbr[i][l] + ds * fbs[i][l];
+      const Double4 frame = ip.slave_face_dr[of + c] * rbl + ip.slave_face_ds[of + c] * sbl;
+      add3(force + 3 * ip.slave_face_nodes[of + c], merged && c == 0 ? frame - tl : frame);
     }
   }
 }
@@ -536,7 +593,8 @@ forces(const InterfacePoints &ip,
 }
 
 /// Dispatch on the node counts of the points: nodal (1 slave node) or Gauss points on
-/// faces of 3, 4 or 9 nodes; the slave face (NF) only on debonding interfaces.
+/// faces of 3, 4 or 9 nodes; the slave face (NF, compact_slave_faces) only on debonding
+/// interfaces.
 template <class Law>
 double
 dispatch(const InterfacePoints &ip,
@@ -546,33 +604,44 @@ dispatch(const InterfacePoints &ip,
          const double *u,
          double *force)
 {
-  const unsigned int nm = ip.master_per_point, nf = ip.slave_face_per_point;
-  const bool mid = Law::tracks_faces;
-  if (nf != (mid ? nm : 0))
-    return forces<0, 0, -1>(ip, law, begin, end, u, force);
-  switch (100 * ip.slave_per_point + nm)
-  {
-    case 104:
-      return mid ? forces<1, 4, 4>(ip, law, begin, end, u, force)
-                 : forces<1, 4, 0>(ip, law, begin, end, u, force);
-    case 103:
-      return mid ? forces<1, 3, 3>(ip, law, begin, end, u, force)
-                 : forces<1, 3, 0>(ip, law, begin, end, u, force);
-    case 109:
-      return mid ? forces<1, 9, 9>(ip, law, begin, end, u, force)
-                 : forces<1, 9, 0>(ip, law, begin, end, u, force);
-    case 404:
-      return mid ? forces<4, 4, 4>(ip, law, begin, end, u, force)
-                 : forces<4, 4, 0>(ip, law, begin, end, u, force);
-    case 303:
-      return mid ? forces<3, 3, 3>(ip, law, begin, end, u, force)
-                 : forces<3, 3, 0>(ip, law, begin, end, u, force);
-    case 909:
-      return mid ? forces<9, 9, 9>(ip, law, begin, end, u, force)
-                 : forces<9, 9, 0>(ip, law, begin, end, u, force);
-    default:
-      return forces<0, 0, -1>(ip, law, begin, end, u, force);
-  }
+  const unsigned int key =
+      10000 * ip.slave_per_point + 100 * ip.master_per_point + ip.slave_face_per_point;
+  if constexpr (Law::tracks_faces)
+    switch (key)
+    {
+      case 10403: // nodal, quadrilaterals of degree 1: the corner and its two neighbours
+        return forces<1, 4, 3>(ip, law, begin, end, u, force);
+      case 10303:
+        return forces<1, 3, 3>(ip, law, begin, end, u, force);
+      case 10905:
+        return forces<1, 9, 5>(ip, law, begin, end, u, force);
+      case 40404: // Gauss points
+        return forces<4, 4, 4>(ip, law, begin, end, u, force);
+      case 30303:
+        return forces<3, 3, 3>(ip, law, begin, end, u, force);
+      case 90909:
+        return forces<9, 9, 9>(ip, law, begin, end, u, force);
+      default:
+        return forces<0, 0, -1>(ip, law, begin, end, u, force);
+    }
+  else
+    switch (key)
+    {
+      case 10400:
+        return forces<1, 4, 0>(ip, law, begin, end, u, force);
+      case 10300:
+        return forces<1, 3, 0>(ip, law, begin, end, u, force);
+      case 10900:
+        return forces<1, 9, 0>(ip, law, begin, end, u, force);
+      case 40400:
+        return forces<4, 4, 0>(ip, law, begin, end, u, force);
+      case 30300:
+        return forces<3, 3, 0>(ip, law, begin, end, u, force);
+      case 90900:
+        return forces<9, 9, 0>(ip, law, begin, end, u, force);
+      default:
+        return forces<0, 0, -1>(ip, law, begin, end, u, force);
+    }
 }
 
 /// The state of point @p p, evaluated in every lane.
@@ -624,6 +693,61 @@ add_debonding_interface_forces(const InterfacePoints &ip,
   DebondingLanes law{parameters, state, 0, ip.weight.data(), totals};
   totals.stored = dispatch(ip, law, begin, end, u, force);
   return totals;
+}
+
+void
+compact_slave_faces(InterfacePoints &ip)
+{
+  const unsigned int nf = ip.slave_face_per_point, n = ip.n_points;
+  if (nf == 0 || n == 0)
+    return;
+  const bool nodal = ip.slave_per_point == 1;
+  // Each row's entries that contribute: for nodal points the slave node first (added
+  // with zero derivatives if its face row lacks it), then those with a derivative.
+  std::vector<unsigned int> kept; // [p][width]: entries of the old row, or nf for the node
+  std::vector<unsigned int> count(n);
+  unsigned int width = 0;
+  std::vector<unsigned int> row;
+  for (unsigned int p = 0; p < n; ++p)
+  {
+    row.clear();
+    const std::size_t of = std::size_t(p) * nf;
+    unsigned int lead = nf;
+    if (nodal)
+    {
+      for (unsigned int c = 0; c < nf && lead == nf; ++c)
+        if (ip.slave_face_nodes[of + c] == ip.slave_nodes[p])
+          lead = c;
+      row.push_back(lead);
+    }
+    for (unsigned int c = 0; c < nf; ++c)
+      if (c != lead && (ip.slave_face_dr[of + c] != 0 || ip.slave_face_ds[of + c] != 0))
+        row.push_back(c);
+    count[p] = row.size();
+    width = std::max<unsigned int>(width, row.size());
+    kept.insert(kept.end(), row.begin(), row.end());
+  }
+  std::vector<unsigned int> nodes(std::size_t(n) * width);
+  std::vector<double> dr(nodes.size(), 0.0), ds(nodes.size(), 0.0);
+  std::size_t k = 0;
+  for (unsigned int p = 0; p < n; ++p)
+  {
+    const std::size_t of = std::size_t(p) * nf, o = std::size_t(p) * width;
+    for (unsigned int c = 0; c < count[p]; ++c, ++k)
+    {
+      const unsigned int e = kept[k];
+      nodes[o + c] = e == nf ? ip.slave_nodes[p] : ip.slave_face_nodes[of + e];
+      dr[o + c] = e == nf ? 0.0 : ip.slave_face_dr[of + e];
+      ds[o + c] = e == nf ? 0.0 : ip.slave_face_ds[of + e];
+    }
+    // Padding: the row's first node with zero derivatives adds nothing.
+    for (unsigned int c = count[p]; c < width; ++c)
+      nodes[o + c] = nodes[o];
+  }
+  ip.slave_face_nodes = std::move(nodes);
+  ip.slave_face_dr = std::move(dr);
+  ip.slave_face_ds = std::move(ds);
+  ip.slave_face_per_point = width;
 }
 
 InterfacePointState

@@ -89,6 +89,17 @@ struct InterfacePoints
 };
 
 /**
+ * Drops from the slave face rows of @p ip the nodes whose shape derivatives at the point
+ * are both zero (at the corner of a bilinear quadrilateral, the opposite corner), and for
+ * nodal points puts the slave node first in its row, where the kernel takes the slave
+ * node's displacement and force from (one gather and one scatter fewer per point). The
+ * frame and the forces are those of the full rows: the dropped terms are exact zeros.
+ * Call once the rows are built, before any evaluation.
+ */
+void
+compact_slave_faces(InterfacePoints &ip);
+
+/**
  * Calls @p f(pointer, bytes) on the row of point @p p in every per-point array of
  * @p ip (its pairing: what a re-pairing changes), in a fixed order: a point's pairing
  * can be copied between ranks (solver/distribution.h) or stored.
