@@ -572,7 +572,7 @@ forces(const InterfacePoints &ip,
     V T[3];
     for (int i = 0; i < 3; ++i)
       T[i] = w * (t[0] * f.n[i] + t[1] * f.t1[i] + t[2] * f.t2[i]);
-    FrameForces F;
+    FrameForces F{};
     if constexpr (Law::tracks_faces)
     {
       law.track(grp, f);
@@ -581,8 +581,11 @@ forces(const InterfacePoints &ip,
       {
         F.ar[i] *= w;
         F.as[i] *= w;
-        F.br[i] *= w;
-        F.bs[i] *= w;
+        if (mid)
+        {
+          F.br[i] *= w;
+          F.bs[i] *= w;
+        }
       }
     }
     scatter<NS, NM, NF, Law::tracks_faces>(ip, grp, T, F, force);
