@@ -154,16 +154,16 @@ ExplicitSolver::partition()
   {
     // Costs in units of a degree-1 hexahedron's 64 (nodes x points), measured with
     // bench/run.sh (doc/performance.md): a tied nodal point with a 4-node master face
-    // costs a third of a hexahedron (0.032 against 0.09 us), a debonding one, which
-    // also reads the slave face and carries a history, 1.7 hexahedra; a one-point
+    // costs a fifth of a hexahedron (0.020 against 0.099 us), a debonding one, which
+    // also reads the slave face and carries a history, half of one (0.053); a one-point
     // hexahedron about as much as a fully integrated one.
     double cost = 0;
     if (r.interface)
     {
       const auto &ip = model->interfaces[r.index].paired.points;
       cost = model->interfaces[r.index].debonding
-                 ? 12.0 * (ip.slave_per_point + ip.master_per_point + ip.slave_face_per_point)
-                 : 4.6 * (ip.slave_per_point + ip.master_per_point);
+                 ? 4.3 * (ip.slave_per_point + ip.master_per_point + ip.slave_face_per_point)
+                 : 2.6 * (ip.slave_per_point + ip.master_per_point);
     }
     else
     {
@@ -188,6 +188,14 @@ ExplicitSolver::partition()
       unsigned int take =
           t + 1 == nt ? n - b : static_cast<unsigned int>(std::max(0.0, std::ceil(left / cost_each)));
       take = std::min(take, n - b);
+      // A cut at an item's end rather than just inside it, for up to 3 % of a share: an
+      // item cut between two threads shares nodes with both, whose forces then go
+      // through a buffer and its sum (a few per cent of the step; set_windows()).
+      const double slack = 0.03 * share;
+      if (take < n - b && take * cost_each < slack)
+        take = 0;
+      else if (take < n - b && (n - b - take) * cost_each < slack)
+        take = n - b;
       if (take > 0)
         work[t].push_back({r.interface, r.index, r.begin + b, r.begin + b + take, r.owned});
       b += take;
@@ -200,85 +208,139 @@ ExplicitSolver::partition()
   set_windows();
 }
 
+std::pair<std::size_t, std::size_t>
+ExplicitSolver::reach(const WorkItem &w) const
+{
+  std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
+  const auto add_nodes = [&](const std::size_t first, const std::size_t last)
+  {
+    lo = std::min(lo, 3 * first);
+    hi = std::max(hi, 3 * last + 3);
+  };
+  // Rows [begin, end) of @p per node numbers each.
+  const auto add_rows = [&](const std::vector<unsigned int> &nodes, const unsigned int per)
+  {
+    const auto first = nodes.begin() + std::size_t(w.begin) * per;
+    const auto last = nodes.begin() + std::size_t(w.end) * per;
+    if (first != last)
+    {
+      const auto [mn, mx] = std::minmax_element(first, last);
+      add_nodes(*mn, *mx);
+    }
+  };
+  if (!w.interface)
+  {
+    const ElementBlock &b = model->plies[w.index]->block;
+    add_rows(b.cell_nodes, b.nodes_per_cell);
+  }
+  else
+  {
+    // The nodes of the points (their slave side does not change); a re-pairing may
+    // give a debonding point any face of the other ply.
+    const ModelInterface &mi = model->interfaces[w.index];
+    const InterfacePoints &ip = mi.paired.points;
+    add_rows(ip.slave_nodes, ip.slave_per_point);
+    add_rows(ip.slave_face_nodes, ip.slave_face_per_point);
+    if (!mi.debonding)
+      add_rows(ip.master_nodes, ip.master_per_point);
+    else
+    {
+      const PairedInterface &pi = mi.paired;
+      const Ply &ply = *model->plies[pi.slave_is_below ? pi.above : pi.below];
+      if (ply.n_nodes > 0)
+        add_nodes(ply.node_offset, ply.node_offset + ply.n_nodes - 1);
+    }
+  }
+  if (lo > hi)
+    lo = hi = 0;
+  return {lo, hi};
+}
+
 void
 ExplicitSolver::set_windows()
 {
-  windows.assign(work.size(), {std::numeric_limits<std::size_t>::max(), 0});
-  for (std::size_t t = 0; t < work.size(); ++t)
+  // On one process the buffers are zero between steps (the sum clears its windows);
+  // new windows start from zero everywhere.
+  for (auto &b : buffers)
+    std::fill(b.begin(), b.end(), 0.0);
+  using Range = std::pair<std::size_t, std::size_t>;
+  const Range none = {std::numeric_limits<std::size_t>::max(), 0};
+  const auto join = [](Range &a, const Range &b)
   {
-    auto &[lo, hi] = windows[t];
-    const auto add_nodes = [&](const std::size_t first, const std::size_t last)
+    a.first = std::min(a.first, b.first);
+    a.second = std::max(a.second, b.second);
+  };
+  const auto meet = [](const Range &a, const Range &b)
+  { return a.first < b.second && b.first < a.second; };
+  windows.assign(work.size(), none);
+  direct_windows.assign(work.size(), none);
+  for (std::size_t t = 0; t < work.size(); ++t)
+    for (WorkItem &w : work[t])
     {
-      lo = std::min(lo, 3 * first);
-      hi = std::max(hi, 3 * last + 3);
-    };
-    // Rows [begin, end) of @p per node numbers each.
-    const auto add_rows = [&](const std::vector<unsigned int> &nodes, const unsigned int per,
-                              const unsigned int begin, const unsigned int end)
-    {
-      const auto first = nodes.begin() + std::size_t(begin) * per;
-      const auto last = nodes.begin() + std::size_t(end) * per;
-      if (first != last)
-      {
-        const auto [mn, mx] = std::minmax_element(first, last);
-        add_nodes(*mn, *mx);
-      }
-    };
-    for (const WorkItem &w : work[t])
-    {
-      if (!w.interface)
-      {
-        const ElementBlock &b = model->plies[w.index]->block;
-        add_rows(b.cell_nodes, b.nodes_per_cell, w.begin, w.end);
+      const Range r = reach(w);
+      if (r.first == r.second)
         continue;
-      }
-      // The nodes of the points (their slave side does not change); a re-pairing may
-      // give a debonding point any face of the other ply.
-      const ModelInterface &mi = model->interfaces[w.index];
-      const InterfacePoints &ip = mi.paired.points;
-      add_rows(ip.slave_nodes, ip.slave_per_point, w.begin, w.end);
-      add_rows(ip.slave_face_nodes, ip.slave_face_per_point, w.begin, w.end);
-      if (!mi.debonding)
-        add_rows(ip.master_nodes, ip.master_per_point, w.begin, w.end);
-      else
+      // Thread 0 writes into f; on one process so does another thread's item while
+      // what it and the items before it reach meets no other thread's part of f.
+      Range grown = direct_windows[t];
+      join(grown, r);
+      w.direct = t == 0;
+      if (t > 0 && !distribution)
       {
-        const PairedInterface &pi = mi.paired;
-        const Ply &ply = *model->plies[pi.slave_is_below ? pi.above : pi.below];
-        if (ply.n_nodes > 0)
-          add_nodes(ply.node_offset, ply.node_offset + ply.n_nodes - 1);
+        w.direct = true;
+        for (std::size_t k = 0; k < t; ++k)
+          w.direct = w.direct && !meet(grown, direct_windows[k]);
       }
+      join(w.direct ? direct_windows[t] : windows[t], r);
     }
-    if (lo > hi)
-      lo = hi = 0;
+  for (std::size_t t = 0; t < work.size(); ++t)
+    for (Range *r : {&windows[t], &direct_windows[t]})
+      if (r->first > r->second)
+        *r = {0, 0};
+  // What no direct write covers, the sum of the buffers zeroes.
+  std::vector<Range> written(direct_windows.begin(), direct_windows.end());
+  std::sort(written.begin(), written.end());
+  outside_direct.clear();
+  std::size_t next = 0;
+  for (const auto &[b, e] : written)
+  {
+    if (b > next)
+      outside_direct.emplace_back(next, b);
+    next = std::max(next, e);
   }
+  const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
+  if (next < nd)
+    outside_direct.emplace_back(next, nd);
 }
 
 void
 ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
 {
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
-  double *out = t == 0 ? out0 : buffers[t - 1].data();
+  double *const buffer = t == 0 ? out0 : buffers[t - 1].data();
   if (!distribution)
   {
-    // Where this thread can write (the rest of a buffer stays zero; the rest of f, which
-    // thread 0 writes into, is zeroed by the sum of the buffers).
+    // Where the thread's direct items write into f (the rest of f is zeroed by the sum
+    // of the buffers, which leaves the buffers zero for the next step).
     if (pool.size() == 1)
-      std::fill(out, out + nd, 0.0);
+      std::fill(out0, out0 + nd, 0.0);
     else
-      std::fill(out + windows[t].first, out + windows[t].second, 0.0);
+      std::fill(out0 + direct_windows[t].first, out0 + direct_windows[t].second, 0.0);
   }
   else
   {
     // Only the entries this rank's cells and points load (its owned nodes and ghosts):
     // the rest of a full-size vector is not its part of the model.
     for (const auto &[b, e] : distribution->work.owned_dofs)
-      std::fill(out + b, out + e, 0.0);
+      std::fill(buffer + b, buffer + e, 0.0);
     for (const unsigned int n : distribution->work.ghost_nodes)
-      std::fill(out + 3 * std::size_t(n), out + 3 * std::size_t(n) + 3, 0.0);
+      std::fill(buffer + 3 * std::size_t(n), buffer + 3 * std::size_t(n) + 3, 0.0);
   }
   ThreadTotals &tt = totals[t];
   tt = ThreadTotals();
   for (const auto &w : work[t])
+  {
+    double *const out = w.direct ? out0 : buffer;
     if (w.interface)
     {
       const auto &mi = model->interfaces[w.index];
@@ -304,9 +366,9 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
     }
     else
     {
-      const KernelTotals kt = add_internal_forces(model->plies[w.index]->block,
-                                                  state.plastic_of(w.index), w.begin, w.end,
-                                                  state.u.data(), out);
+      const KernelTotals kt =
+          add_internal_forces(model->plies[w.index]->block, state.plastic_of(w.index), w.begin,
+                              w.end, state.u.data(), out);
       if (w.owned)
       {
         tt.forces.strain += kt.strain_energy;
@@ -321,6 +383,7 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
         tt.failed_point = kt.failed_point;
       }
     }
+  }
 }
 
 ForceTotals
@@ -369,7 +432,10 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   f.resize(nd);
   pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data()); });
-  if (pool.size() > 1)
+  // Nothing to sum when every item wrote into f and their windows cover it.
+  const bool all_direct = std::all_of(windows.begin(), windows.end(),
+                                      [](const auto &w) { return w.first == w.second; });
+  if (pool.size() > 1 && (distribution || !all_direct || !outside_direct.empty()))
     pool.run(
         [&](const unsigned int t)
         {
@@ -379,22 +445,23 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
           for_share_of(dofs, t, pool.size(),
                        [&](const std::size_t b, const std::size_t e)
                        {
-                         // f outside thread 0's window, then each buffer within its
-                         // window, in thread order for each entry.
+                         // f outside the direct threads' windows, then each buffer
+                         // within its window, in thread order for each entry.
                          if (!distribution)
-                         {
-                           const std::size_t w0 = std::max(b, std::min(e, windows[0].first)),
-                                             w1 = std::min(e, std::max(b, windows[0].second));
-                           std::fill(f.begin() + b, f.begin() + w0, 0.0);
-                           std::fill(f.begin() + w1, f.begin() + e, 0.0);
-                         }
+                           for (const auto &[lo, hi] : outside_direct)
+                             std::fill(f.begin() + std::max(b, lo),
+                                       f.begin() + std::max(std::max(b, lo), std::min(e, hi)), 0.0);
                          for (std::size_t k = 0; k < buffers.size(); ++k)
                          {
-                           const double *buf = buffers[k].data();
+                           double *buf = buffers[k].data();
                            const std::size_t lo = std::max(b, windows[k + 1].first),
                                              hi = std::min(e, windows[k + 1].second);
                            for (std::size_t i = lo; i < hi; ++i)
                              f[i] += buf[i];
+                           // One process: the buffer starts the next step at zero (no
+                           // pass of its own to clear it).
+                           if (!distribution && lo < hi)
+                             std::fill(buf + lo, buf + hi, 0.0);
                          }
                        });
         });

@@ -100,6 +100,8 @@ private:
     bool interface;
     unsigned int index, begin, end;
     bool owned; ///< its energies count (a halo item only loads owned nodes)
+    /// It writes into f itself (else into its thread's buffer): set by set_windows().
+    bool direct = false;
   };
   /// One thread's partial sums (a cache line of its own).
   struct alignas(64) ThreadTotals
@@ -115,11 +117,17 @@ private:
   ThreadPool pool;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
   std::vector<std::vector<double>> buffers; ///< force buffers of threads 1..n-1
-  /// Per thread, the degrees of freedom [first, second) its work can load (the nodes of
-  /// its cells and interface points; for a debonding interface the whole partner ply,
-  /// whatever the pairing): a buffer is zeroed and summed there only, the rest of it
-  /// staying zero.
+  /// Per thread, the degrees of freedom [first, second) its buffered items can load (the
+  /// nodes of their cells and interface points; for a debonding interface the whole
+  /// partner ply, whatever the pairing): a buffer is summed and cleared there only, the
+  /// rest of it staying zero.
   std::vector<std::pair<std::size_t, std::size_t>> windows;
+  /// Per thread, the same for its direct items, which write into f: the threads' direct
+  /// windows do not meet, and each thread zeroes f in its own.
+  std::vector<std::pair<std::size_t, std::size_t>> direct_windows;
+  /// The degrees of freedom outside every direct window, which the sum of the buffers
+  /// zeroes.
+  std::vector<std::pair<std::size_t, std::size_t>> outside_direct;
   std::vector<double> force;
   std::vector<ThreadTotals> totals;
   std::vector<double> v_old_constrained; ///< per constraint, reused every step
@@ -130,9 +138,13 @@ private:
   /// Splits this rank's work (the whole model on one rank) among the threads.
   void
   partition();
-  /// The windows of the threads' work (after partition()).
+  /// The windows of the threads' work and which items write into f directly (after
+  /// partition()).
   void
   set_windows();
+  /// The degrees of freedom [first, second) work item @p w can load.
+  std::pair<std::size_t, std::size_t>
+  reach(const WorkItem &w) const;
   /// Sums the totals of a force evaluation over ranks; a failure on any rank (its
   /// message in @p failure) throws NumericalFailure on all.
   void

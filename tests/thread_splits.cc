@@ -1,0 +1,81 @@
+// The threads split the cells and interface points of one process among them, and each
+// piece writes its forces either straight into f or, where it shares nodes with another
+// thread's piece, into its thread's buffer, summed after. Every split must give the
+// motion of one thread up to the order of the additions at the shared nodes: a piece
+// left out, a buffer not cleared or a window too small would be off by the forces
+// themselves. Tied and debonding laminates, fully integrated and one-point hexahedra,
+// 1 to 5 threads (more than the cores: the split, not the speed, is under test), through
+// an impulse that damages part of the interfaces.
+#include "test_tools.h"
+
+#include <algorithm>
+#include <cmath>
+
+using namespace plydem;
+using namespace plydem::test;
+
+namespace
+{
+/// u after @p steps steps with @p threads threads.
+std::vector<double>
+motion(const Model &model, const unsigned int threads, const unsigned int steps)
+{
+  ExplicitSolver solver(model, threads);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
+  for (unsigned int s = 0; s < steps; ++s)
+    solver.step(state);
+  return state.u;
+}
+
+void
+compare_splits(const std::string &what, const std::string &extra)
+{
+  // Four plies of 6 x 5 cells pulled up and sideways at one corner: every interface
+  // point is loaded, some past the onset.
+  const std::string text =
+      "subsection Laminate\n set Length x = 3e-3\n set Length y = 2.5e-3\n set Layup = 0/90/90/0\n"
+      " set Ply thickness = 0.25e-3\n set Material = AS4/PEEK\nend\n"
+      "subsection Mesh\n set Cells in x = 6\n set Cells in y = 5\nend\n"
+      "subsection Boundary condition 1\n set Type = fixed\n set Region = z < 1e-9\nend\n"
+      "subsection Boundary condition 2\n set Type = velocity\n"
+      " set Region = z > 1e-3 - 1e-9 && x > 2e-3\n set Value = 20, 10, 40\nend\n" +
+      extra;
+  const Scene scene = read_scene_from_string(text, what);
+  const Model model(scene);
+  const unsigned int steps = 200;
+  const std::vector<double> one = motion(model, 1, steps);
+  double largest = 0;
+  for (const double v : one)
+    largest = std::max(largest, std::abs(v));
+  check(largest > 0 && std::isfinite(largest), what + ": the laminate moves (" +
+                                                   fmt("%.3g m", largest) + ")");
+  for (const unsigned int threads : {2u, 3u, 5u})
+  {
+    const std::vector<double> other = motion(model, threads, steps);
+    double worst = other.size() == one.size() ? 0.0 : 1.0;
+    for (std::size_t i = 0; i < std::min(one.size(), other.size()); ++i)
+      worst = std::max(worst, std::abs(other[i] - one[i]) / largest);
+    // Round-off of the sums at shared nodes, 1e-16 a step, grown over 200 steps: 1e-10
+    // of the largest displacement leaves it many orders of magnitude, and any missing
+    // force none.
+    check_below(what + ": " + std::to_string(threads) +
+                    " threads, largest difference from one thread per largest displacement",
+                worst, 1e-10);
+  }
+}
+} // namespace
+
+int
+main()
+{
+  compare_splits("tied plies", "");
+  const std::string debonding =
+      "subsection Interfaces\n set Law = mi-crisfield\n set Normal strength = 20e6\n"
+      " set Shear strength = 30e6\n set Mode I fracture energy = 200\n"
+      " set Mode II fracture energy = 400\n set Normal stiffness = 1e15\n"
+      " set Friction coefficient = 0.3\nend\n";
+  compare_splits("debonding plies", debonding);
+  compare_splits("debonding plies, one-point hexahedra",
+                 debonding + "subsection Mesh\n set Integration = reduced\nend\n");
+  return finish();
+}
