@@ -235,9 +235,11 @@ main(int argc, char **argv)
   if (!model.interfaces.empty())
   {
     // The interface forces alone, single-threaded, against the single-threaded step.
+    // (The copy of the state, whose histories the debonding laws advance, outside the
+    // timing: it costs as much as a few steps.)
     std::vector<double> f(state.u.size(), 0.0);
-    const auto t0 = std::chrono::steady_clock::now();
     State copy = state;
+    const auto t0 = std::chrono::steady_clock::now();
     for (unsigned int s = 0; s < steps; ++s)
       for (unsigned int k = 0; k < model.interfaces.size(); ++k)
       {
