@@ -27,7 +27,7 @@ constexpr unsigned int user_block = 512;
 constexpr const char *magic = "plydem checkpoint, format 3";
 
 // The point history is written field by field; a new field must be added here too.
-static_assert(sizeof(CohesiveState) == 96,
+static_assert(sizeof(CohesiveState) == 88,
               "CohesiveState changed: update points_of and points_from");
 
 std::uint64_t

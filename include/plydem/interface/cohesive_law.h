@@ -45,7 +45,6 @@ struct CohesiveParameters
 struct CohesiveState
 {
   double damage_driver = 0; ///< Mi-Crisfield: kappa_max (eq. 12); B-K: damage d_max
-  bool debonded = false;
   double slip[2] = {0, 0};  ///< stored tangential slip once debonded
   double dissipated = 0;    ///< fracture energy released so far, J/m^2
   double friction_work = 0; ///< J/m^2
@@ -56,6 +55,8 @@ struct CohesiveState
   /// Tangential traction of the previous call (zero while past the edge): the
   /// frictional work of a step is the trapezoid of the traction over the slip.
   double last_shear_traction[2] = {0, 0};
+  // The flags together at the end: 88 bytes a point, which every step streams.
+  bool debonded = false;
   /// Set by the interface kernel when the point has slid away from its partner point;
   /// the solver re-pairs it and clears the flag.
   bool repair = false;
