@@ -132,7 +132,9 @@ ExplicitSolver::prepare(const Model &m)
   model = &m;
   const std::size_t nd = 3 * static_cast<std::size_t>(m.n_nodes);
   force.assign(nd, 0.0);
-  buffers.assign(pool.size() - 1, std::vector<double>(nd, 0.0));
+  // Thread 0's buffer only when it has an item to buffer (set_windows()).
+  buffers.assign(pool.size(), std::vector<double>(nd, 0.0));
+  buffers[0].clear();
   totals.assign(pool.size(), ThreadTotals());
   v_old_constrained.assign(m.constraints.size(), 0.0);
   partition();
@@ -197,7 +199,8 @@ ExplicitSolver::partition()
       else if (take < n - b && (n - b - take) * cost_each < slack)
         take = n - b;
       if (take > 0)
-        work[t].push_back({r.interface, r.index, r.begin + b, r.begin + b + take, r.owned});
+        work[t].push_back({r.interface, r.index, r.begin + b, r.begin + b + take, r.owned, false,
+                           take * cost_each});
       b += take;
       used += take * cost_each;
       if (b < n || used >= (t + 1) * share)
@@ -274,29 +277,45 @@ ExplicitSolver::set_windows()
   { return a.first < b.second && b.first < a.second; };
   windows.assign(work.size(), none);
   direct_windows.assign(work.size(), none);
+  // The items from the costliest on: each writes into f itself while what its thread's
+  // direct items and it reach meets no other thread's direct part of f (on several
+  // ranks, thread 0's items only: the sum of the buffers also covers the ghosts).
+  struct Candidate
+  {
+    std::size_t thread;
+    WorkItem *item;
+    Range reach;
+  };
+  std::vector<Candidate> items;
   for (std::size_t t = 0; t < work.size(); ++t)
     for (WorkItem &w : work[t])
-    {
-      const Range r = reach(w);
-      if (r.first == r.second)
-        continue;
-      // Thread 0 writes into f; on one process so does another thread's item while
-      // what it and the items before it reach meets no other thread's part of f.
-      Range grown = direct_windows[t];
-      join(grown, r);
-      w.direct = t == 0;
-      if (t > 0 && !distribution)
-      {
-        w.direct = true;
-        for (std::size_t k = 0; k < t; ++k)
-          w.direct = w.direct && !meet(grown, direct_windows[k]);
-      }
-      join(w.direct ? direct_windows[t] : windows[t], r);
-    }
+      items.push_back({t, &w, reach(w)});
+  std::stable_sort(items.begin(), items.end(),
+                   [](const Candidate &a, const Candidate &b)
+                   { return a.item->cost > b.item->cost; });
+  for (const auto &[t, w, r] : items)
+  {
+    if (r.first == r.second)
+      continue;
+    Range grown = direct_windows[t];
+    join(grown, r);
+    w->direct = distribution ? t == 0 : true;
+    for (std::size_t k = 0; k < work.size() && w->direct && !distribution; ++k)
+      w->direct = k == t || !meet(grown, direct_windows[k]);
+    join(w->direct ? direct_windows[t] : windows[t], r);
+  }
   for (std::size_t t = 0; t < work.size(); ++t)
     for (Range *r : {&windows[t], &direct_windows[t]})
       if (r->first > r->second)
         *r = {0, 0};
+  if (!buffers.empty())
+  {
+    const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
+    if (windows[0].first < windows[0].second)
+      buffers[0].assign(nd, 0.0);
+    else
+      buffers[0].clear();
+  }
   // What no direct write covers, the sum of the buffers zeroes.
   std::vector<Range> written(direct_windows.begin(), direct_windows.end());
   std::sort(written.begin(), written.end());
@@ -317,7 +336,7 @@ void
 ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
 {
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
-  double *const buffer = t == 0 ? out0 : buffers[t - 1].data();
+  double *const buffer = buffers[t].empty() ? out0 : buffers[t].data();
   if (!distribution)
   {
     // Where the thread's direct items write into f (the rest of f is zeroed by the sum
@@ -453,9 +472,11 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
                                        f.begin() + std::max(std::max(b, lo), std::min(e, hi)), 0.0);
                          for (std::size_t k = 0; k < buffers.size(); ++k)
                          {
+                           if (buffers[k].empty())
+                             continue;
                            double *buf = buffers[k].data();
-                           const std::size_t lo = std::max(b, windows[k + 1].first),
-                                             hi = std::min(e, windows[k + 1].second);
+                           const std::size_t lo = std::max(b, windows[k].first),
+                                             hi = std::min(e, windows[k].second);
                            for (std::size_t i = lo; i < hi; ++i)
                              f[i] += buf[i];
                            // One process: the buffer starts the next step at zero (no

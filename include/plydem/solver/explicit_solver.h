@@ -102,6 +102,7 @@ private:
     bool owned; ///< its energies count (a halo item only loads owned nodes)
     /// It writes into f itself (else into its thread's buffer): set by set_windows().
     bool direct = false;
+    double cost = 0; ///< estimated, in the units of partition()
   };
   /// One thread's partial sums (a cache line of its own).
   struct alignas(64) ThreadTotals
@@ -116,7 +117,9 @@ private:
   Distribution *distribution;
   ThreadPool pool;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
-  std::vector<std::vector<double>> buffers; ///< force buffers of threads 1..n-1
+  /// Force buffers of the threads (thread 0's empty unless it has buffered items; on
+  /// several ranks thread 0 writes into f).
+  std::vector<std::vector<double>> buffers;
   /// Per thread, the degrees of freedom [first, second) its buffered items can load (the
   /// nodes of their cells and interface points; for a debonding interface the whole
   /// partner ply, whatever the pairing): a buffer is summed and cleared there only, the
