@@ -47,8 +47,8 @@ compare_splits(const std::string &what, const std::string &extra)
   double largest = 0;
   for (const double v : one)
     largest = std::max(largest, std::abs(v));
-  check(largest > 0 && std::isfinite(largest), what + ": the laminate moves (" +
-                                                   fmt("%.3g m", largest) + ")");
+  check(largest > 0 && std::isfinite(largest),
+        what + ": the laminate moves (" + fmt("%.3g m", largest) + ")");
   for (const unsigned int threads : {2u, 3u, 5u})
   {
     const std::vector<double> other = motion(model, threads, steps);

@@ -87,14 +87,12 @@ struct Frame
 
 /// The node counts of the points: fixed by the template arguments, or read at run time
 /// where they are 0 (NF: -1).
-template <int NS, int NM, int NF>
-struct Counts
+template <int NS, int NM, int NF> struct Counts
 {
   int ns, nm, nf;
   explicit Counts(const InterfacePoints &ip)
-      : ns(NS > 0 ? NS : int(ip.slave_per_point))
-      , nm(NM > 0 ? NM : int(ip.master_per_point))
-      , nf(NF >= 0 ? NF : int(ip.slave_face_per_point))
+      : ns(NS > 0 ? NS : int(ip.slave_per_point)), nm(NM > 0 ? NM : int(ip.master_per_point)),
+        nf(NF >= 0 ? NF : int(ip.slave_face_per_point))
   {
   }
   /// Nodal points with a slave face: the slave node is the first of its face's row
@@ -524,8 +522,7 @@ scatter(const InterfacePoints &ip,
       const Double4 ral = lane_of(far, l), sal = lane_of(fas, l);
       for (int b = 0; b < n.nm; ++b)
         add3(force + 3 * ip.master_nodes[o + b],
-             ip.master_values[o + b] * tl + ip.master_dr[o + b] * ral +
-                 ip.master_ds[o + b] * sal);
+             ip.master_values[o + b] * tl + ip.master_dr[o + b] * ral + ip.master_ds[o + b] * sal);
     }
     else
       for (int b = 0; b < n.nm; ++b)
@@ -534,8 +531,7 @@ scatter(const InterfacePoints &ip,
     const std::size_t os = std::size_t(p) * n.ns;
     if (!merged)
       for (int a = 0; a < n.ns; ++a)
-        add3(force + 3 * ip.slave_nodes[os + a],
-             -(NS == 1 ? 1.0 : ip.slave_values[os + a]) * tl);
+        add3(force + 3 * ip.slave_nodes[os + a], -(NS == 1 ? 1.0 : ip.slave_values[os + a]) * tl);
     if (!FRAME || n.nf == 0)
       continue;
     const Double4 rbl = lane_of(fbr, l), sbl = lane_of(fbs, l);
