@@ -591,9 +591,26 @@ forces(const InterfacePoints &ip,
   return energy;
 }
 
+/// The kernel for NS slave and NM master nodes a point, with NF slave face nodes on
+/// debonding interfaces (none on tied ones), where the points have those counts; the
+/// kernel that reads them at run time otherwise.
+template <int NS, int NM, int NF, class Law>
+double
+fixed_or_generic(const InterfacePoints &ip,
+                 Law &law,
+                 const unsigned int begin,
+                 const unsigned int end,
+                 const double *u,
+                 double *force)
+{
+  constexpr int nf = Law::tracks_faces ? NF : 0;
+  if (ip.slave_face_per_point != nf)
+    return forces<0, 0, -1>(ip, law, begin, end, u, force);
+  return forces<NS, NM, nf>(ip, law, begin, end, u, force);
+}
+
 /// Dispatch on the node counts of the points: nodal (1 slave node) or Gauss points on
-/// faces of 3, 4 or 9 nodes; the slave face (NF, compact_slave_faces) only on debonding
-/// interfaces.
+/// faces of 3, 4 or 9 nodes; the slave face's nodes after compact_slave_faces.
 template <class Law>
 double
 dispatch(const InterfacePoints &ip,
@@ -603,44 +620,23 @@ dispatch(const InterfacePoints &ip,
          const double *u,
          double *force)
 {
-  const unsigned int key =
-      10000 * ip.slave_per_point + 100 * ip.master_per_point + ip.slave_face_per_point;
-  if constexpr (Law::tracks_faces)
-    switch (key)
-    {
-      case 10403: // nodal, quadrilaterals of degree 1: the corner and its two neighbours
-        return forces<1, 4, 3>(ip, law, begin, end, u, force);
-      case 10303:
-        return forces<1, 3, 3>(ip, law, begin, end, u, force);
-      case 10905:
-        return forces<1, 9, 5>(ip, law, begin, end, u, force);
-      case 40404: // Gauss points
-        return forces<4, 4, 4>(ip, law, begin, end, u, force);
-      case 30303:
-        return forces<3, 3, 3>(ip, law, begin, end, u, force);
-      case 90909:
-        return forces<9, 9, 9>(ip, law, begin, end, u, force);
-      default:
-        return forces<0, 0, -1>(ip, law, begin, end, u, force);
-    }
-  else
-    switch (key)
-    {
-      case 10400:
-        return forces<1, 4, 0>(ip, law, begin, end, u, force);
-      case 10300:
-        return forces<1, 3, 0>(ip, law, begin, end, u, force);
-      case 10900:
-        return forces<1, 9, 0>(ip, law, begin, end, u, force);
-      case 40400:
-        return forces<4, 4, 0>(ip, law, begin, end, u, force);
-      case 30300:
-        return forces<3, 3, 0>(ip, law, begin, end, u, force);
-      case 90900:
-        return forces<9, 9, 0>(ip, law, begin, end, u, force);
-      default:
-        return forces<0, 0, -1>(ip, law, begin, end, u, force);
-    }
+  switch (100 * ip.slave_per_point + ip.master_per_point)
+  {
+    case 104: // nodal, quadrilaterals of degree 1: the corner and its two neighbours
+      return fixed_or_generic<1, 4, 3>(ip, law, begin, end, u, force);
+    case 103:
+      return fixed_or_generic<1, 3, 3>(ip, law, begin, end, u, force);
+    case 109:
+      return fixed_or_generic<1, 9, 5>(ip, law, begin, end, u, force);
+    case 404: // Gauss points
+      return fixed_or_generic<4, 4, 4>(ip, law, begin, end, u, force);
+    case 303:
+      return fixed_or_generic<3, 3, 3>(ip, law, begin, end, u, force);
+    case 909:
+      return fixed_or_generic<9, 9, 9>(ip, law, begin, end, u, force);
+    default:
+      return forces<0, 0, -1>(ip, law, begin, end, u, force);
+  }
 }
 
 /// The state of point @p p, evaluated in every lane.

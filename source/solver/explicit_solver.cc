@@ -99,6 +99,24 @@ for_share_of(const std::vector<std::pair<std::size_t, std::size_t>> &ranges, con
   }
 }
 
+/// The parts of [0, n) that none of @p ranges covers, in order.
+std::vector<std::pair<std::size_t, std::size_t>>
+complement(std::vector<std::pair<std::size_t, std::size_t>> ranges, const std::size_t n)
+{
+  std::sort(ranges.begin(), ranges.end());
+  std::vector<std::pair<std::size_t, std::size_t>> gaps;
+  std::size_t next = 0;
+  for (const auto &[b, e] : ranges)
+  {
+    if (b > next)
+      gaps.emplace_back(next, b);
+    next = std::max(next, e);
+  }
+  if (next < n)
+    gaps.emplace_back(next, n);
+  return gaps;
+}
+
 unsigned int
 thread_count(const Model &m, const unsigned int threads, const Distribution *d)
 {
@@ -308,28 +326,18 @@ ExplicitSolver::set_windows()
     for (Range *r : {&windows[t], &direct_windows[t]})
       if (r->first > r->second)
         *r = {0, 0};
+  const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   if (!buffers.empty())
   {
-    const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
     if (windows[0].first < windows[0].second)
       buffers[0].assign(nd, 0.0);
     else
       buffers[0].clear();
   }
-  // What no direct write covers, the sum of the buffers zeroes.
-  std::vector<Range> written(direct_windows.begin(), direct_windows.end());
-  std::sort(written.begin(), written.end());
-  outside_direct.clear();
-  std::size_t next = 0;
-  for (const auto &[b, e] : written)
-  {
-    if (b > next)
-      outside_direct.emplace_back(next, b);
-    next = std::max(next, e);
-  }
-  const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
-  if (next < nd)
-    outside_direct.emplace_back(next, nd);
+  outside_direct = complement(direct_windows, nd);
+  const bool buffered = std::any_of(windows.begin(), windows.end(),
+                                    [](const Range &w) { return w.first < w.second; });
+  sum_needed = work.size() > 1 && (distribution || buffered || !outside_direct.empty());
 }
 
 void
@@ -451,10 +459,7 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   f.resize(nd);
   pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data()); });
-  // Nothing to sum when every item wrote into f and their windows cover it.
-  const bool all_direct = std::all_of(windows.begin(), windows.end(),
-                                      [](const auto &w) { return w.first == w.second; });
-  if (pool.size() > 1 && (distribution || !all_direct || !outside_direct.empty()))
+  if (sum_needed)
     pool.run(
         [&](const unsigned int t)
         {

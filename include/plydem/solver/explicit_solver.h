@@ -131,6 +131,9 @@ private:
   /// The degrees of freedom outside every direct window, which the sum of the buffers
   /// zeroes.
   std::vector<std::pair<std::size_t, std::size_t>> outside_direct;
+  /// The buffers need the second pass (something buffered, f outside the direct
+  /// windows, or several ranks); else every item wrote into f and their windows cover it.
+  bool sum_needed = false;
   std::vector<double> force;
   std::vector<ThreadTotals> totals;
   std::vector<double> v_old_constrained; ///< per constraint, reused every step
