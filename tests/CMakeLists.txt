@@ -44,6 +44,7 @@ plydem_script_test(beam_plasticity PROCESSORS 2)
 plydem_test(cohesive_law)
 plydem_test(debonding_block)
 plydem_test(interface_frame)
+plydem_test(point_rows)
 plydem_test(thread_splits)
 plydem_test(face_shape)
 # Fracture mechanics benchmarks (minutes each; one core per run).

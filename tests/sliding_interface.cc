@@ -95,6 +95,14 @@ slide(const unsigned int degree, const bool matching)
               max_balance / state.energies.largest, 0.01);
   check(state.energies.friction > 0,
         what + fmt(": frictional work %.4g J", state.energies.friction));
+  const InterfacePoints &ip = interface_points(model, state, 0);
+  check(rows_match(ip), what + fmt(": every point's kernel row holds its pairing (%u rows of "
+                                   "their own after the re-pairings)",
+                                   unsigned(ip.row_of.size() ? ip.rows.size() : 0) /
+                                           PointRow(ip.slave_per_point, ip.master_per_point,
+                                                    ip.slave_face_per_point)
+                                               .width -
+                                       ip.shared_rows));
 }
 
 /// Debonded points re-paired "fresh" (coming back from past the other ply's edge) with

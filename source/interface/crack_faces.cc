@@ -182,6 +182,7 @@ pair_crack_faces(const unsigned int ply, const CellNodes &cells, const std::vect
     }
   }
   compact_slave_faces(ip);
+  share_rows(ip, row_tolerance);
   return result;
 }
 } // namespace plydem

@@ -129,6 +129,7 @@ tie_faces(const Ply &ply, const std::vector<FacePair> &pairs)
     for (unsigned int v = 0; v < corners; ++v)
       result.face_corners.push_back(node(fp.cell_a, da[corners == 4 ? vtk_quad[v] : v]));
   }
+  share_rows(ip, row_tolerance);
   return result;
 }
 } // namespace plydem

@@ -369,6 +369,8 @@ pair_layers(const FaceLayer &slave,
   else
     pairing.gauss_points();
   compact_slave_faces(result.points);
+  // Tangents and weights that differ by the round-off of the coordinates are one row.
+  share_rows(result.points, row_tolerance);
   set_offsets(master, result.points);
   return result;
 }
@@ -498,6 +500,7 @@ repair_point(const PairedInterface &pairing,
     ip.g0[3 * p + d] = Xm[d] - Xs[d];
     ip.offset[3 * p + d] = 0;
   }
+  share_row(ip, p);
   // The gap is continuous: the new pair's separation in its frame, less the old gap.
   // A point coming back (fresh) starts at zero tangential gap, and at its physical normal
   // gap when open; one that comes back inside the other body starts at zero normal gap,

@@ -9,6 +9,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 // The interface points are evaluated eight at a time, one point per lane: the gather of
 // the faces' nodes and the scatter of the forces point by point, the frame, the law and
@@ -90,10 +91,17 @@ struct Frame
 template <int NS, int NM, int NF> struct Counts
 {
   int ns, nm, nf;
+  PointRow at;
   explicit Counts(const InterfacePoints &ip)
       : ns(NS > 0 ? NS : int(ip.slave_per_point)), nm(NM > 0 ? NM : int(ip.master_per_point)),
-        nf(NF >= 0 ? NF : int(ip.slave_face_per_point))
+        nf(NF >= 0 ? NF : int(ip.slave_face_per_point)), at(ns, nm, nf)
   {
+  }
+  /// The row of point @p p (InterfacePoints::rows).
+  const double *
+  row(const InterfacePoints &ip, const unsigned int p) const
+  {
+    return &ip.rows[std::size_t(ip.row_of[p]) * at.width];
   }
   /// Nodal points with a slave face: the slave node is the first of its face's row
   /// (compact_slave_faces).
@@ -160,28 +168,29 @@ gather(const InterfacePoints &ip, const Group &grp, const double *__restrict u, 
   for (unsigned int l = 0; l < n_lanes; ++l)
   {
     const unsigned int p = grp.point[l];
-    Double4 g = {}, r = load3(&ip.tangent_r[3 * p]), s = load3(&ip.tangent_s[3 * p]);
+    const double *row = n.row(ip, p);
+    Double4 g = {}, r = load3(row + n.at.tangent_r), s = load3(row + n.at.tangent_s);
     const std::size_t o = std::size_t(p) * n.nm;
     for (int b = 0; b < n.nm; ++b)
     {
       const Double4 ub = load3(u + 3 * ip.master_nodes[o + b]);
-      g += ip.master_values[o + b] * ub;
-      r += ip.master_dr[o + b] * ub;
-      s += ip.master_ds[o + b] * ub;
+      g += row[n.at.master_values + b] * ub;
+      r += row[n.at.master_dr + b] * ub;
+      s += row[n.at.master_ds + b] * ub;
     }
     if (n.slave_leads())
     {
       // The slave node leads its face's row: one load for both.
       const std::size_t of = std::size_t(p) * n.nf;
       assert(ip.slave_nodes[p] == ip.slave_face_nodes[of]);
-      Double4 br_ = load3(&ip.slave_tangent_r[3 * p]), bs_ = load3(&ip.slave_tangent_s[3 * p]);
+      Double4 br_ = load3(row + n.at.slave_tangent_r), bs_ = load3(row + n.at.slave_tangent_s);
       for (int c = 0; c < n.nf; ++c)
       {
         const Double4 uc = load3(u + 3 * ip.slave_face_nodes[of + c]);
         if (c == 0)
           g -= uc;
-        br_ += ip.slave_face_dr[of + c] * uc;
-        bs_ += ip.slave_face_ds[of + c] * uc;
+        br_ += row[n.at.slave_face_dr + c] * uc;
+        bs_ += row[n.at.slave_face_ds + c] * uc;
       }
       br[l] = br_;
       bs[l] = bs_;
@@ -190,7 +199,7 @@ gather(const InterfacePoints &ip, const Group &grp, const double *__restrict u, 
     {
       const std::size_t os = std::size_t(p) * n.ns;
       for (int a = 0; a < n.ns; ++a)
-        g -= (NS == 1 ? 1.0 : ip.slave_values[os + a]) * load3(u + 3 * ip.slave_nodes[os + a]);
+        g -= (NS == 1 ? 1.0 : row[n.at.slave_values + a]) * load3(u + 3 * ip.slave_nodes[os + a]);
     }
     // g0 = 0 everywhere on plies paired flat and never re-paired: skipped.
     if (ip.separated)
@@ -201,13 +210,13 @@ gather(const InterfacePoints &ip, const Group &grp, const double *__restrict u, 
     if (n.nf == 0 || n.slave_leads())
       continue;
     const std::size_t of = std::size_t(p) * n.nf;
-    r = load3(&ip.slave_tangent_r[3 * p]);
-    s = load3(&ip.slave_tangent_s[3 * p]);
+    r = load3(row + n.at.slave_tangent_r);
+    s = load3(row + n.at.slave_tangent_s);
     for (int c = 0; c < n.nf; ++c)
     {
       const Double4 uc = load3(u + 3 * ip.slave_face_nodes[of + c]);
-      r += ip.slave_face_dr[of + c] * uc;
-      s += ip.slave_face_ds[of + c] * uc;
+      r += row[n.at.slave_face_dr + c] * uc;
+      s += row[n.at.slave_face_ds + c] * uc;
     }
     br[l] = r;
     bs[l] = s;
@@ -356,7 +365,7 @@ struct TieLanes
 
   /// Local traction @p t and stored energy density from the local gap.
   PLYDEM_INLINE void
-  operator()(const Group &, const V gap[3], V t[3], V &stored) const
+  operator()(const Group &, const V gap[3], const V &, V t[3], V &stored) const
   {
     t[0] = law.normal_stiffness * gap[0];
     t[1] = law.tangential_stiffness * gap[1];
@@ -373,7 +382,6 @@ struct DebondingLanes
   const CohesiveParameters &parameters;
   CohesiveState *state; ///< the history of point p is state[p - first]
   unsigned int first;
-  const double *weight;
   InterfaceTotals &totals;
 
   /**
@@ -388,7 +396,7 @@ struct DebondingLanes
    * law, whose square roots round otherwise.
    */
   PLYDEM_INLINE void
-  operator()(const Group &grp, const V gap[3], V t[3], V &stored)
+  operator()(const Group &grp, const V gap[3], const V &weight, V t[3], V &stored)
   {
     const CohesiveParameters &c = parameters;
     const V zero = {};
@@ -407,7 +415,7 @@ struct DebondingLanes
       CohesiveState &s = state[grp.point[l] - first];
       if (!inside[l] || s.past_edge || s.debonded || s.damage_driver > 0)
       {
-        full_law(grp.point[l], l, s, gap, t, stored);
+        full_law(l, weight[l], s, gap, t, stored);
         continue;
       }
       for (int i = 0; i < 3; ++i)
@@ -417,10 +425,10 @@ struct DebondingLanes
     }
   }
 
-  /// The full law in lane @p l (point @p p).
+  /// The full law in lane @p l (a point of area weight @p weight).
   [[gnu::noinline]] void
-  full_law(const unsigned int p,
-           const unsigned int l,
+  full_law(const unsigned int l,
+           const double weight,
            CohesiveState &s,
            const V gap[3],
            V t[3],
@@ -441,8 +449,8 @@ struct DebondingLanes
     for (int i = 0; i < 3; ++i)
       t[i][l] = r.traction[i];
     stored[l] = r.stored_energy;
-    totals.fracture += weight[p] * (s.dissipated - fracture);
-    totals.friction += weight[p] * (s.friction_work - friction);
+    totals.fracture += weight * (s.dissipated - fracture);
+    totals.friction += weight * (s.friction_work - friction);
   }
 
   /// Flags the fully debonded points that slid away from their partner point (the slide
@@ -468,7 +476,7 @@ struct DebondingLanes
   }
 };
 
-/// Frame, local gap and traction of the points of a group.
+/// Frame, local gap, area weight @p w and traction of the points of a group.
 template <int NS, int NM, int NF, class Law>
 PLYDEM_INLINE void
 evaluate(const InterfacePoints &ip,
@@ -476,12 +484,16 @@ evaluate(const InterfacePoints &ip,
          const Group &grp,
          const double *__restrict u,
          Frame &f,
+         V &w,
          V t[3],
          V &stored)
 {
+  const Counts<NS, NM, NF> n(ip);
   gather<NS, NM, NF>(ip, grp, u, f);
-  make_frame(ip, grp, Counts<NS, NM, NF>(ip).nf > 0, f);
-  law(grp, f.gap, t, stored);
+  make_frame(ip, grp, n.nf > 0, f);
+  for (unsigned int l = 0; l < n_lanes; ++l)
+    w[l] = n.row(ip, grp.point[l])[n.at.weight];
+  law(grp, f.gap, w, t, stored);
 }
 
 /**
@@ -515,30 +527,33 @@ scatter(const InterfacePoints &ip,
   for (unsigned int l = 0; l < grp.count; ++l)
   {
     const unsigned int p = grp.point[l];
+    const double *row = n.row(ip, p);
     const Double4 tl = lane_of(t, l);
     const std::size_t o = std::size_t(p) * n.nm;
     if (FRAME)
     {
       const Double4 ral = lane_of(far, l), sal = lane_of(fas, l);
       for (int b = 0; b < n.nm; ++b)
-        add3(force + 3 * ip.master_nodes[o + b],
-             ip.master_values[o + b] * tl + ip.master_dr[o + b] * ral + ip.master_ds[o + b] * sal);
+        add3(force + 3 * ip.master_nodes[o + b], row[n.at.master_values + b] * tl +
+                                                     row[n.at.master_dr + b] * ral +
+                                                     row[n.at.master_ds + b] * sal);
     }
     else
       for (int b = 0; b < n.nm; ++b)
-        add3(force + 3 * ip.master_nodes[o + b], ip.master_values[o + b] * tl);
+        add3(force + 3 * ip.master_nodes[o + b], row[n.at.master_values + b] * tl);
     const bool merged = FRAME && n.slave_leads();
     const std::size_t os = std::size_t(p) * n.ns;
     if (!merged)
       for (int a = 0; a < n.ns; ++a)
-        add3(force + 3 * ip.slave_nodes[os + a], -(NS == 1 ? 1.0 : ip.slave_values[os + a]) * tl);
+        add3(force + 3 * ip.slave_nodes[os + a],
+             -(NS == 1 ? 1.0 : row[n.at.slave_values + a]) * tl);
     if (!FRAME || n.nf == 0)
       continue;
     const Double4 rbl = lane_of(fbr, l), sbl = lane_of(fbs, l);
     const std::size_t of = std::size_t(p) * n.nf;
     for (int c = 0; c < n.nf; ++c)
     {
-      const Double4 frame = ip.slave_face_dr[of + c] * rbl + ip.slave_face_ds[of + c] * sbl;
+      const Double4 frame = row[n.at.slave_face_dr + c] * rbl + row[n.at.slave_face_ds + c] * sbl;
       add3(force + 3 * ip.slave_face_nodes[of + c], merged && c == 0 ? frame - tl : frame);
     }
   }
@@ -560,11 +575,8 @@ forces(const InterfacePoints &ip,
   {
     const Group grp = make_group(first, end);
     Frame f;
-    V t[3], stored;
-    evaluate<NS, NM, NF>(ip, law, grp, u, f, t, stored);
-    V w;
-    for (unsigned int l = 0; l < n_lanes; ++l)
-      w[l] = ip.weight[grp.point[l]];
+    V w, t[3], stored;
+    evaluate<NS, NM, NF>(ip, law, grp, u, f, w, t, stored);
     V T[3];
     for (int i = 0; i < 3; ++i)
       T[i] = w * (t[0] * f.n[i] + t[1] * f.t1[i] + t[2] * f.t2[i]);
@@ -609,6 +621,14 @@ fixed_or_generic(const InterfacePoints &ip,
   return forces<NS, NM, nf>(ip, law, begin, end, u, force);
 }
 
+/// The kernel reads the points' rows: a pairing without them is a bug of its builder.
+void
+check_rows(const InterfacePoints &ip)
+{
+  if (ip.row_of.size() != ip.n_points)
+    throw std::logic_error("interface points without their rows (share_rows() not called)");
+}
+
 /// Dispatch on the node counts of the points: nodal (1 slave node) or Gauss points on
 /// faces of 3, 4 or 9 nodes; the slave face's nodes after compact_slave_faces.
 template <class Law>
@@ -620,6 +640,7 @@ dispatch(const InterfacePoints &ip,
          const double *u,
          double *force)
 {
+  check_rows(ip);
   switch (100 * ip.slave_per_point + ip.master_per_point)
   {
     case 104: // nodal, quadrilaterals of degree 1: the corner and its two neighbours
@@ -644,12 +665,13 @@ template <class Law>
 InterfacePointState
 point_state(const InterfacePoints &ip, Law &law, const unsigned int p, const double *u)
 {
+  check_rows(ip);
   Group grp;
   grp.count = 1;
   std::fill(grp.point, grp.point + n_lanes, p);
   Frame f;
-  V t[3], stored;
-  evaluate<0, 0, -1>(ip, law, grp, u, f, t, stored);
+  V w, t[3], stored;
+  evaluate<0, 0, -1>(ip, law, grp, u, f, w, t, stored);
   InterfacePointState st;
   for (int i = 0; i < 3; ++i)
   {
@@ -685,7 +707,7 @@ add_debonding_interface_forces(const InterfacePoints &ip,
                                double *force)
 {
   InterfaceTotals totals;
-  DebondingLanes law{parameters, state, 0, ip.weight.data(), totals};
+  DebondingLanes law{parameters, state, 0, totals};
   totals.stored = dispatch(ip, law, begin, end, u, force);
   return totals;
 }
@@ -764,7 +786,7 @@ interface_point_state(const InterfacePoints &ip,
 {
   // Evaluated on a copy of the history: output does not advance it.
   InterfaceTotals totals;
-  DebondingLanes law{parameters, &state, p, ip.weight.data(), totals};
+  DebondingLanes law{parameters, &state, p, totals};
   return point_state(ip, law, p, u);
 }
 } // namespace plydem

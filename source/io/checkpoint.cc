@@ -286,6 +286,8 @@ read_pairing(File &file, const std::string &g)
   for_each_pairing_array(ip,
                          [&](const char *name, auto &v)
                          { v = file.get<typename std::decay_t<decltype(v)>::value_type>(g + "/" + name); });
+  // The rows are the arrays' copy, as the run that wrote them had them.
+  share_rows(ip);
   return ip;
 }
 

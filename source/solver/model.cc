@@ -803,8 +803,9 @@ Model::memory_estimate(const unsigned int threads) const
   {
     const auto &ip = i.paired.points;
     bytes +=
-        (ip.slave_nodes.size() + ip.master_nodes.size()) * sizeof(unsigned int) +
-        (ip.slave_values.size() + 3 * ip.master_values.size() + 10 * ip.n_points) * sizeof(double);
+        (ip.slave_nodes.size() + ip.master_nodes.size() + ip.row_of.size()) * sizeof(unsigned int) +
+        (ip.slave_values.size() + 3 * ip.master_values.size() + 10 * ip.n_points + ip.rows.size()) *
+            sizeof(double);
   }
   // Solver: u, v, force, previous velocity for energies, and one force buffer per
   // extra thread.

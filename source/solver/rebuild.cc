@@ -64,6 +64,7 @@ copy_point(const InterfacePoints &from, const unsigned int p, InterfacePoints &t
   copy(from.g0, to.g0, 3);
   copy(from.offset, to.offset, 3);
   copy(from.master_unit, to.master_unit, 2);
+  share_row(to, q);
 }
 
 /// Moves the history and current pairing of debonding interface @p k onto @p after.

@@ -27,6 +27,7 @@
 
 #include <array>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace plydem
@@ -86,7 +87,61 @@ struct InterfacePoints
   std::vector<unsigned int> master_face;
   std::vector<double> master_unit;
   bool triangle_faces = false; ///< master faces are triangles (else quadrilaterals)
+
+  /// What the kernel reads of a point besides its nodes, g0 and offset, one row per
+  /// distinct point (PointRow for its layout): the point arrays above are the pairing's
+  /// record (re-pairing, ranks, checkpoints), the rows their copy that points of a
+  /// structured mesh share, so that a step streams 4 bytes of them a point instead of
+  /// some 250 (share_rows()). [p]: the row of point p; [row][PointRow::width].
+  std::vector<unsigned int> row_of;
+  std::vector<double> rows;
+  /// Rows made by share_rows(); those after belong to one point each (share_row()).
+  unsigned int shared_rows = 0;
 };
+
+/// Where the entries of a point's row lie (InterfacePoints::rows), for ns slave nodes,
+/// nm master nodes and nf slave face nodes a point.
+struct PointRow
+{
+  unsigned int slave_values, master_values, master_dr, master_ds, tangent_r, tangent_s, weight,
+      slave_face_dr, slave_face_ds, slave_tangent_r, slave_tangent_s, width;
+
+  constexpr PointRow(const unsigned int ns, const unsigned int nm, const unsigned int nf)
+      : slave_values(0), master_values(ns), master_dr(ns + nm), master_ds(ns + 2 * nm),
+        tangent_r(ns + 3 * nm), tangent_s(tangent_r + 3), weight(tangent_s + 3),
+        slave_face_dr(weight + 1), slave_face_ds(slave_face_dr + nf),
+        slave_tangent_r(slave_face_ds + nf), slave_tangent_s(slave_tangent_r + 3),
+        width(slave_tangent_s + 3)
+  {
+  }
+};
+
+/**
+ * Makes the rows of @p ip from its point arrays, one for each distinct row. With
+ * @p tolerance > 0 (at the pairing) a point whose every entry lies within @p tolerance
+ * times the interface's largest of its field (shape values, their derivatives, tangents,
+ * weight) of an earlier row's shares that row, and its arrays take the row's values: the
+ * points of a uniform mesh then share a few rows whatever the round-off of their
+ * coordinates and projections (as cells share geometry tables), and the model is what
+ * the kernel computes with. With 0 the rows are
+ * a pure function of the arrays (ranks and restarts rebuild them bit for bit). A pairing
+ * whose arrays do not have the sizes its counts give gets no rows (the kernel refuses it;
+ * a checkpoint's is checked before use).
+ */
+void
+share_rows(InterfacePoints &ip, double tolerance = 0);
+
+/// The tolerance of share_rows() at the pairing: that of the cells' geometry tables.
+constexpr double row_tolerance = 1e-12;
+
+/// Brings the row of point @p p up to date with its arrays after they changed: a row of
+/// its own when it shared one (a re-paired point).
+void
+share_row(InterfacePoints &ip, unsigned int p);
+
+/// Whether every point's row holds its arrays' values, bit for bit.
+bool
+rows_match(const InterfacePoints &ip);
 
 /**
  * Drops from the slave face rows of @p ip the nodes whose shape derivatives at the point
@@ -102,7 +157,8 @@ compact_slave_faces(InterfacePoints &ip);
 /**
  * Calls @p f(pointer, bytes) on the row of point @p p in every per-point array of
  * @p ip (its pairing: what a re-pairing changes), in a fixed order: a point's pairing
- * can be copied between ranks (solver/distribution.h) or stored.
+ * can be copied between ranks (solver/distribution.h) or stored. Where @p f may have
+ * written them (@p ip not const), the point's kernel row follows (share_row()).
  */
 template <typename Points, typename F>
 void
@@ -131,6 +187,8 @@ for_each_point_row(Points &ip, const unsigned int p, const F &f)
   row(ip.slave_tangent_s, 3);
   row(ip.master_face, 1);
   row(ip.master_unit, 2);
+  if constexpr (!std::is_const_v<Points>)
+    share_row(ip, p);
 }
 
 /// Gap and traction of one interface point in the local frame, with the frame.
