@@ -1,8 +1,54 @@
 #include <plydem/solver/thread_pool.h>
 
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace plydem
 {
-ThreadPool::ThreadPool(const unsigned int n_threads) : n(n_threads == 0 ? 1 : n_threads)
+namespace
+{
+/// One short wait in a spin loop (the processor's hint that this is a spin).
+inline void
+relax()
+{
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+/// Spins until @p done() holds or @p limit has passed; returns whether it holds.
+template <typename Done>
+bool
+spin_until(const Done &done, const std::chrono::microseconds limit)
+{
+  if (limit.count() == 0)
+    return done();
+  const auto end = std::chrono::steady_clock::now() + limit;
+  for (unsigned int k = 1;; ++k)
+  {
+    if (done())
+      return true;
+    relax();
+    // The clock every 64 turns: reading it costs more than a turn.
+    if (k % 64 == 0 && std::chrono::steady_clock::now() > end)
+      return done();
+  }
+}
+} // namespace
+
+ThreadPool::ThreadPool(const unsigned int n_threads)
+    : n(n_threads == 0 ? 1 : n_threads),
+      // Spinning only pays while every thread has a core of its own; with more threads
+      // than cores a spinning thread takes the core a working one needs.
+      spin(n <= std::max(1u, std::thread::hardware_concurrency()) ? spin_time
+                                                                  : std::chrono::microseconds(0))
 {
   for (unsigned int t = 1; t < n; ++t)
     threads.emplace_back([this, t] { worker(t); });
@@ -12,7 +58,7 @@ ThreadPool::~ThreadPool()
 {
   {
     std::lock_guard<std::mutex> lock(mutex);
-    stop = true;
+    stop.store(true);
   }
   start.notify_all();
   for (auto &t : threads)
@@ -30,14 +76,17 @@ ThreadPool::run(const std::function<void(unsigned int)> &job)
   {
     std::lock_guard<std::mutex> lock(mutex);
     current = &job;
-    running = n - 1;
-    ++generation;
+    running.store(n - 1);
+    generation.fetch_add(1);
   }
   start.notify_all();
   job(0);
+  // The other threads' shares end about when this one's does: spin a little before
+  // sleeping (a wake-up costs tens of microseconds, more on a virtual machine).
+  if (spin_until([this] { return running.load() == 0; }, spin))
+    return;
   std::unique_lock<std::mutex> lock(mutex);
-  done.wait(lock, [this] { return running == 0; });
-  current = nullptr;
+  done.wait(lock, [this] { return running.load() == 0; });
 }
 
 void
@@ -46,20 +95,27 @@ ThreadPool::worker(const unsigned int t)
   unsigned long seen = 0;
   for (;;)
   {
-    const std::function<void(unsigned int)> *job;
+    // The phases of a step follow each other within microseconds: spin for the next
+    // before sleeping.
+    const auto ready = [&] { return stop.load() || generation.load() != seen; };
+    if (!spin_until(ready, spin))
     {
       std::unique_lock<std::mutex> lock(mutex);
-      start.wait(lock, [&] { return stop || generation != seen; });
-      if (stop)
-        return;
-      seen = generation;
+      start.wait(lock, ready);
+    }
+    if (stop.load())
+      return;
+    const std::function<void(unsigned int)> *job;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      seen = generation.load();
       job = current;
     }
     (*job)(t);
+    if (running.fetch_sub(1) == 1)
     {
       std::lock_guard<std::mutex> lock(mutex);
-      if (--running == 0)
-        done.notify_one();
+      done.notify_one();
     }
   }
 }

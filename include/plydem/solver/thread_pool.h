@@ -3,8 +3,12 @@
  * @file
  * A persistent pool of worker threads for the phases of the explicit step: run(job)
  * calls job(t) for t = 0 .. n-1, job(0) on the calling thread, and returns when all
- * have finished. Persistent threads keep the per-step cost to a wake-up.
+ * have finished. Persistent threads keep the per-step cost to a wake-up; the threads
+ * spin for a short while (spin_time) before they sleep, so that phases that follow each
+ * other closely cost no wake-up at all.
  */
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -31,17 +35,22 @@ public:
   void
   run(const std::function<void(unsigned int)> &job);
 
+  /// How long a thread spins for the next job, or the caller for the others to finish,
+  /// before it sleeps: a few phases of a step (bench/run.sh, doc/performance.md).
+  static constexpr std::chrono::microseconds spin_time{200};
+
 private:
   void
   worker(unsigned int t);
 
   unsigned int n;
   std::vector<std::thread> threads;
+  std::chrono::microseconds spin; ///< spin_time, or 0 with more threads than cores
   std::mutex mutex;
   std::condition_variable start, done;
   const std::function<void(unsigned int)> *current = nullptr;
-  unsigned long generation = 0;
-  unsigned int running = 0;
-  bool stop = false;
+  std::atomic<unsigned long> generation{0};
+  std::atomic<unsigned int> running{0};
+  std::atomic<bool> stop{false};
 };
 } // namespace plydem
