@@ -338,6 +338,75 @@ ExplicitSolver::set_windows()
   const bool buffered = std::any_of(windows.begin(), windows.end(),
                                     [](const Range &w) { return w.first < w.second; });
   sum_needed = work.size() > 1 && (distribution || buffered || !outside_direct.empty());
+  set_update_cuts();
+}
+
+void
+ExplicitSolver::set_update_cuts()
+{
+  // A degree of freedom that the items of two threads load costs the thread that updates
+  // it about three times as much as another: its cache lines come back from the other
+  // core (measured on 100 x 100 x 8 tied plies on two threads: the quarter of thread
+  // 0's update that holds the ply the other thread's interface reads took 0.32 against
+  // 0.105 ms; doc/performance.md, "Two threads").
+  constexpr double shared_cost = 3;
+  const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes), nt = work.size();
+  // How many threads load each stretch of f: +1 where a thread's windows begin, -1
+  // where they end (a thread's two windows joined where they meet).
+  std::vector<std::pair<std::size_t, int>> events = {{0, 0}, {nd, 0}};
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    std::vector<std::pair<std::size_t, std::size_t>> mine;
+    for (const auto &r : {windows[t], direct_windows[t]})
+      if (r.first < r.second)
+        mine.push_back(r);
+    if (mine.size() == 2 && mine[0].first < mine[1].second && mine[1].first < mine[0].second)
+      mine = {{std::min(mine[0].first, mine[1].first), std::max(mine[0].second, mine[1].second)}};
+    for (const auto &[lo, hi] : mine)
+      events.insert(events.end(), {{lo, 1}, {hi, -1}});
+  }
+  std::sort(events.begin(), events.end());
+  // Stretches of constant cost per degree of freedom, then cuts at equal shares of it.
+  std::vector<std::pair<std::size_t, double>> stretches; // (begin, cost each)
+  double total = 0;
+  int loaded = 0;
+  for (std::size_t k = 0; k + 1 < events.size(); ++k)
+  {
+    loaded += events[k].second;
+    const std::size_t b = events[k].first, e = events[k + 1].first;
+    if (b >= e)
+      continue;
+    const double each = loaded > 1 ? shared_cost : 1.0;
+    stretches.push_back({b, each});
+    total += (e - b) * each;
+  }
+  update_cuts.assign(nt + 1, nd);
+  update_cuts[0] = 0;
+  double before = 0;
+  std::size_t t = 1;
+  for (std::size_t k = 0; k < stretches.size() && t < nt; ++k)
+  {
+    const auto [b, each] = stretches[k];
+    const std::size_t e = k + 1 < stretches.size() ? stretches[k + 1].first : nd;
+    while (t < nt && before + (e - b) * each >= total * t / nt)
+    {
+      // Whole cache lines to each thread (8 doubles).
+      const std::size_t cut = b + static_cast<std::size_t>((total * t / nt - before) / each);
+      update_cuts[t] = std::min(nd, std::max(update_cuts[t - 1], cut / 8 * 8));
+      ++t;
+    }
+    before += (e - b) * each;
+  }
+}
+
+template <typename F>
+void
+ExplicitSolver::for_update_share(const unsigned int t, const F &f) const
+{
+  if (distribution)
+    for_share_of(distribution->work.owned_dofs, t, pool.size(), f);
+  else if (update_cuts[t] < update_cuts[t + 1])
+    f(update_cuts[t], update_cuts[t + 1]);
 }
 
 void
@@ -463,33 +532,33 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
     pool.run(
         [&](const unsigned int t)
         {
-          // Each thread a share of the owned dofs (of all, on one rank).
-          const std::vector<std::pair<std::size_t, std::size_t>> all = {{0, nd}};
-          const auto &dofs = distribution ? distribution->work.owned_dofs : all;
-          for_share_of(dofs, t, pool.size(),
-                       [&](const std::size_t b, const std::size_t e)
-                       {
-                         // f outside the direct threads' windows, then each buffer
-                         // within its window, in thread order for each entry.
-                         if (!distribution)
-                           for (const auto &[lo, hi] : outside_direct)
-                             std::fill(f.begin() + std::max(b, lo),
-                                       f.begin() + std::max(std::max(b, lo), std::min(e, hi)), 0.0);
-                         for (std::size_t k = 0; k < buffers.size(); ++k)
-                         {
-                           if (buffers[k].empty())
-                             continue;
-                           double *buf = buffers[k].data();
-                           const std::size_t lo = std::max(b, windows[k].first),
-                                             hi = std::min(e, windows[k].second);
-                           for (std::size_t i = lo; i < hi; ++i)
-                             f[i] += buf[i];
-                           // One process: the buffer starts the next step at zero (no
-                           // pass of its own to clear it).
-                           if (!distribution && lo < hi)
-                             std::fill(buf + lo, buf + hi, 0.0);
-                         }
-                       });
+          // Each thread its share of the owned dofs (of all, on one rank), the one
+          // it then updates.
+          for_update_share(t,
+                           [&](const std::size_t b, const std::size_t e)
+                           {
+                             // f outside the direct threads' windows, then each buffer
+                             // within its window, in thread order for each entry.
+                             if (!distribution)
+                               for (const auto &[lo, hi] : outside_direct)
+                                 std::fill(f.begin() + std::max(b, lo),
+                                           f.begin() + std::max(std::max(b, lo), std::min(e, hi)),
+                                           0.0);
+                             for (std::size_t k = 0; k < buffers.size(); ++k)
+                             {
+                               if (buffers[k].empty())
+                                 continue;
+                               double *buf = buffers[k].data();
+                               const std::size_t lo = std::max(b, windows[k].first),
+                                                 hi = std::min(e, windows[k].second);
+                               for (std::size_t i = lo; i < hi; ++i)
+                                 f[i] += buf[i];
+                               // One process: the buffer starts the next step at zero (no
+                               // pass of its own to clear it).
+                               if (!distribution && lo < hi)
+                                 std::fill(buf + lo, buf + hi, 0.0);
+                             }
+                           });
         });
   ForceTotals sum;
   std::string failure;
@@ -595,29 +664,26 @@ ExplicitSolver::integrate(State &state, const double h, const bool first)
   const double damp_a = 1 - 0.5 * c * h, damp_b = 1 / (1 + 0.5 * c * h);
   double *u = state.u.data(), *v = state.v.data();
   const double w = kinetic_weight(state, h, first);
-  // The dofs this rank integrates: all, or its owned ranges; each thread takes an equal
-  // share of them.
-  const std::vector<std::pair<std::size_t, std::size_t>> all = {{0, state.u.size()}};
-  const auto &dofs = distribution ? distribution->work.owned_dofs : all;
+  // The dofs this rank integrates: all, or its owned ranges; each thread its share.
   pool.run(
       [&](const unsigned int t)
       {
         double ke = 0, dd = 0;
         const double *m = model->mass.data();
-        for_share_of(dofs, t, pool.size(),
-                     [&](const std::size_t b, const std::size_t e)
-                     {
-                       for (std::size_t i = b; i < e; ++i)
-                       {
-                         const double mi = m[i / 3];
-                         const double v_old = v[i];
-                         const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
-                         ke += mi * v_old * (v_old + w * (v_new - v_old));
-                         dd += mi * v_old * v_old;
-                         v[i] = v_new;
-                         u[i] += dt * v_new;
-                       }
-                     });
+        for_update_share(t,
+                         [&](const std::size_t b, const std::size_t e)
+                         {
+                           for (std::size_t i = b; i < e; ++i)
+                           {
+                             const double mi = m[i / 3];
+                             const double v_old = v[i];
+                             const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
+                             ke += mi * v_old * (v_old + w * (v_new - v_old));
+                             dd += mi * v_old * v_old;
+                             v[i] = v_new;
+                             u[i] += dt * v_new;
+                           }
+                         });
         totals[t].kinetic = 0.5 * ke;
         totals[t].damping_power = dd;
       });

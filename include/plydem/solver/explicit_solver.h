@@ -134,6 +134,9 @@ private:
   /// The buffers need the second pass (something buffered, f outside the direct
   /// windows, or several ranks); else every item wrote into f and their windows cover it.
   bool sum_needed = false;
+  /// One process: thread t sums the buffers into and updates the degrees of freedom
+  /// [update_cuts[t], update_cuts[t + 1]) (set_update_cuts()).
+  std::vector<std::size_t> update_cuts;
   std::vector<double> force;
   std::vector<ThreadTotals> totals;
   std::vector<double> v_old_constrained; ///< per constraint, reused every step
@@ -148,6 +151,15 @@ private:
   /// partition()).
   void
   set_windows();
+  /// The threads' parts of the update on one process, of equal estimated cost (after
+  /// set_windows()).
+  void
+  set_update_cuts();
+  /// Calls @p f(b, e) on the parts [b, e) of the degrees of freedom that thread @p t
+  /// sums and updates.
+  template <typename F>
+  void
+  for_update_share(unsigned int t, const F &f) const;
   /// The degrees of freedom [first, second) work item @p w can load.
   std::pair<std::size_t, std::size_t>
   reach(const WorkItem &w) const;
