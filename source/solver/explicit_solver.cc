@@ -137,7 +137,11 @@ thread_count(const Model &m, const unsigned int threads, const Distribution *d)
 } // namespace
 
 ExplicitSolver::ExplicitSolver(const Model &m, const unsigned int threads, Distribution *d)
-    : model(&m), distribution(d), pool(thread_count(m, threads, d))
+    : model(&m), distribution(d),
+      // The ranks on this machine share its cores.
+      pool(thread_count(m, threads, d),
+           ThreadPool::usable_cores() /
+               (d != nullptr ? std::max(1u, d->ranks_on_this_machine()) : 1u))
 {
   prepare(m);
 }
@@ -174,15 +178,15 @@ ExplicitSolver::partition()
   {
     // Costs in units of a degree-1 hexahedron's 64 (nodes x points), measured with
     // bench/run.sh (doc/performance.md): a tied nodal point with a 4-node master face
-    // costs a fifth of a hexahedron (0.020 against 0.099 us), a debonding one, which
-    // also reads the slave face and carries a history, half of one (0.053); a one-point
+    // costs a fifth of a hexahedron (0.016 against 0.081 us), a debonding one, which
+    // also reads the slave face and carries a history, two fifths (0.031); a one-point
     // hexahedron about as much as a fully integrated one.
     double cost = 0;
     if (r.interface)
     {
       const auto &ip = model->interfaces[r.index].paired.points;
       cost = model->interfaces[r.index].debonding
-                 ? 4.3 * (ip.slave_per_point + ip.master_per_point + ip.slave_face_per_point)
+                 ? 3.1 * (ip.slave_per_point + ip.master_per_point + ip.slave_face_per_point)
                  : 2.6 * (ip.slave_per_point + ip.master_per_point);
     }
     else

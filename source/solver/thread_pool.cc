@@ -1,5 +1,9 @@
 #include <plydem/solver/thread_pool.h>
 
+#ifdef __linux__
+#include <sched.h>
+#endif
+
 #include <algorithm>
 #include <chrono>
 #include <thread>
@@ -43,12 +47,22 @@ spin_until(const Done &done, const std::chrono::microseconds limit)
 }
 } // namespace
 
-ThreadPool::ThreadPool(const unsigned int n_threads)
+unsigned int
+ThreadPool::usable_cores()
+{
+#ifdef __linux__
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0)
+    return std::max(1, CPU_COUNT(&set));
+#endif
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+ThreadPool::ThreadPool(const unsigned int n_threads, const unsigned int cores)
     : n(n_threads == 0 ? 1 : n_threads),
       // Spinning only pays while every thread has a core of its own; with more threads
       // than cores a spinning thread takes the core a working one needs.
-      spin(n <= std::max(1u, std::thread::hardware_concurrency()) ? spin_time
-                                                                  : std::chrono::microseconds(0))
+      spin(n <= cores ? spin_time : std::chrono::microseconds(0))
 {
   for (unsigned int t = 1; t < n; ++t)
     threads.emplace_back([this, t] { worker(t); });

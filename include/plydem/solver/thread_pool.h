@@ -20,7 +20,9 @@ namespace plydem
 class ThreadPool
 {
 public:
-  explicit ThreadPool(unsigned int n_threads);
+  /// @p n_threads threads; they spin between jobs only when @p cores (the cores this
+  /// pool may count on) are at least as many.
+  ThreadPool(unsigned int n_threads, unsigned int cores);
   ~ThreadPool();
   ThreadPool(const ThreadPool &) = delete;
   ThreadPool &
@@ -46,6 +48,13 @@ private:
   unsigned int n;
   std::vector<std::thread> threads;
   std::chrono::microseconds spin; ///< spin_time, or 0 with more threads than cores
+
+public:
+  /// The cores this process may run on (its affinity mask; the machine's where unknown).
+  static unsigned int
+  usable_cores();
+
+private:
   std::mutex mutex;
   std::condition_variable start, done;
   const std::function<void(unsigned int)> *current = nullptr;
