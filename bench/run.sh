@@ -85,11 +85,21 @@ echo "== where one thread's step goes, 100 x 100 x 8, every interface tied, then
 # (debonding: the interfaces alone; the rest is the tied run's, and the interfaces timed
 # on their own run longer than inside the step, so a difference would mislead)
 "$bench" 100 8 50 1 mi-crisfield phases | grep -A5 "phases of" | grep -E "interfaces"
-echo "== two threads against one in every mode, 100 x 100 x 8, 150 steps"
+echo "== two threads against one in every mode, 100 x 100 x 8, 150 steps, least of 3 runs each"
+# A 2-thread run waits at every phase for the slower of two cores, so another job's
+# moment on either core shows in it: three runs of each, 1 and 2 threads in turn, and
+# the least of each (the spread of the 2-thread runs beside it).
+least() { python3 -c "import sys; print(min(float(x) for x in sys.argv[1:]))" "$@"; }
+most() { python3 -c "import sys; print(max(float(x) for x in sys.argv[1:]))" "$@"; }
 for mode in "free" "tied" "mi-crisfield" "free plastic" "free reduced"; do
-  one=$("$bench" 100 8 150 1 $mode | us)
-  two=$("$bench" 100 8 150 2 $mode | us)
-  printf "%-14s %s us (1 thread)   %s us (2 threads)   speed-up %s\n" "$mode" "$one" "$two" "$(ratio "$one" "$two")"
+  ones=(); twos=()
+  for k in 1 2 3; do
+    ones+=("$("$bench" 100 8 150 1 $mode | us)")
+    twos+=("$("$bench" 100 8 150 2 $mode | us)")
+  done
+  one=$(least "${ones[@]}"); two=$(least "${twos[@]}")
+  printf "%-14s %s us (1 thread)   %s us (2 threads; runs up to %s)   speed-up %s\n" "$mode" "$one" "$two" \
+    "$(most "${twos[@]}")" "$(ratio "$one" "$two")"
 done
 echo "== one crack insertion (rebuild and state transfer) against model size, 8 plies"
 for nx in 11 35 112 354; do
