@@ -96,13 +96,14 @@ slide(const unsigned int degree, const bool matching)
   check(state.energies.friction > 0,
         what + fmt(": frictional work %.4g J", state.energies.friction));
   const InterfacePoints &ip = interface_points(model, state, 0);
-  check(rows_match(ip), what + fmt(": every point's kernel row holds its pairing (%u rows of "
-                                   "their own after the re-pairings)",
-                                   unsigned(ip.row_of.size() ? ip.rows.size() : 0) /
-                                           PointRow(ip.slave_per_point, ip.master_per_point,
-                                                    ip.slave_face_per_point)
-                                               .width -
-                                       ip.shared_rows));
+  const unsigned int width =
+      PointRow(ip.slave_per_point, ip.master_per_point, ip.slave_face_per_point).width;
+  const unsigned int own = ip.rows.size() / width - ip.shared_rows;
+  check(rows_match(ip), what + ": every point's kernel row holds its pairing");
+  // A re-paired point overwrites its own row: at most one a point, however many times.
+  check(own <= ip.n_points,
+        what +
+            fmt(": %u rows of their own after the re-pairings, for %u points", own, ip.n_points));
 }
 
 /// Debonded points re-paired "fresh" (coming back from past the other ply's edge) with
