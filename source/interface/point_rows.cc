@@ -47,7 +47,7 @@ fields_of(const InterfacePoints &ip)
   return f;
 }
 
-/// The row of point @p p from its arrays (entries of absent fields zero).
+/// The row of point @p p from its arrays (which arrays_fit()).
 void
 fill_row(const InterfacePoints &ip,
          const std::vector<Field> &fields,
@@ -57,8 +57,7 @@ fill_row(const InterfacePoints &ip,
 {
   std::fill(row, row + width, 0.0);
   for (const Field &f : fields)
-    if (!(ip.*f.array).empty())
-      std::copy_n((ip.*f.array).data() + std::size_t(p) * f.width, f.width, row + f.at);
+    std::copy_n((ip.*f.array).data() + std::size_t(p) * f.width, f.width, row + f.at);
 }
 
 /// Every array of a row's fields has the size the counts of @p ip give it.
@@ -66,13 +65,8 @@ bool
 arrays_fit(const InterfacePoints &ip, const std::vector<Field> &fields)
 {
   for (const Field &f : fields)
-  {
-    const std::size_t size = (ip.*f.array).size();
-    // Nodal points need no slave values.
-    const bool may_be_empty = f.array == &InterfacePoints::slave_values;
-    if (size != std::size_t(ip.n_points) * f.width && !(may_be_empty && size == 0))
+    if ((ip.*f.array).size() != std::size_t(ip.n_points) * f.width)
       return false;
-  }
   return true;
 }
 
@@ -158,9 +152,11 @@ share_rows(InterfacePoints &ip, const double tolerance)
   {
     fill_row(ip, fields, p, row.data(), width);
     const std::size_t h = row_hash(fields, row.data(), scale);
+    // The earliest row it may share, whatever order the map keeps them in.
     unsigned int found = ~0u;
-    for (auto [it, e] = known.equal_range(h); it != e && found == ~0u; ++it)
-      if (shares(fields, row.data(), &ip.rows[std::size_t(it->second) * width], scale, tolerance))
+    for (auto [it, e] = known.equal_range(h); it != e; ++it)
+      if (it->second < found &&
+          shares(fields, row.data(), &ip.rows[std::size_t(it->second) * width], scale, tolerance))
         found = it->second;
     if (found == ~0u)
     {
@@ -171,9 +167,8 @@ share_rows(InterfacePoints &ip, const double tolerance)
     else if (tolerance > 0)
       // The point takes the row's values (within the tolerance of its own).
       for (const Field &f : fields)
-        if (!(ip.*f.array).empty())
-          std::copy_n(&ip.rows[std::size_t(found) * width + f.at], f.width,
-                      (ip.*f.array).data() + std::size_t(p) * f.width);
+        std::copy_n(&ip.rows[std::size_t(found) * width + f.at], f.width,
+                    (ip.*f.array).data() + std::size_t(p) * f.width);
     ip.row_of[p] = found;
   }
   ip.shared_rows = ip.rows.size() / width;

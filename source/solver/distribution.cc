@@ -88,6 +88,9 @@ visit_owned(const Model &model, State &s, const Ownership &own, const unsigned i
         {
           f(&is.points[p], sizeof(CohesiveState));
           for_each_point_row(is.pairing, p, f);
+          // The kernel's row follows the pairing a rank received.
+          if constexpr (F::writes)
+            share_row(is.pairing, p);
         }
     }
   for (unsigned int k = 0; k < model.constraints.size(); ++k)
@@ -98,6 +101,7 @@ visit_owned(const Model &model, State &s, const Ownership &own, const unsigned i
 /// Appends what @p f is given to a byte buffer.
 struct Packer
 {
+  static constexpr bool writes = false; ///< reads what it is given
   std::vector<char> &buffer;
   void
   operator()(const void *data, const std::size_t bytes) const
@@ -110,6 +114,7 @@ struct Packer
 /// Copies from a byte buffer into what @p f is given.
 struct Unpacker
 {
+  static constexpr bool writes = true; ///< writes what it is given
   const char *&cursor;
   void
   operator()(void *data, const std::size_t bytes) const
@@ -321,6 +326,7 @@ Distribution::share_repaired(const Model &model,
       InterfaceState &is = state.interfaces[k];
       unpack(&is.points[p], sizeof(CohesiveState));
       for_each_point_row(is.pairing, p, unpack);
+      share_row(is.pairing, p);
       is.pairing.separated = true;
       ++count;
     }

@@ -6,8 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
+#include <thread>
 
 namespace plydem
 {
@@ -134,14 +135,23 @@ thread_count(const Model &m, const unsigned int threads, const Distribution *d)
     n = 1;
   return n;
 }
+
+/// The cores a rank's threads may count on: those the process is bound to where the
+/// launcher bound it to fewer than the machine has (its share already), else the
+/// machine's shared among the ranks on it.
+unsigned int
+pool_cores(const Distribution *d)
+{
+  const unsigned int usable = ThreadPool::usable_cores(),
+                     machine = std::max(1u, std::thread::hardware_concurrency());
+  if (d == nullptr || usable < machine)
+    return usable;
+  return std::max(1u, usable / std::max(1u, d->ranks_on_this_machine()));
+}
 } // namespace
 
 ExplicitSolver::ExplicitSolver(const Model &m, const unsigned int threads, Distribution *d)
-    : model(&m), distribution(d),
-      // The ranks on this machine share its cores.
-      pool(thread_count(m, threads, d),
-           ThreadPool::usable_cores() /
-               (d != nullptr ? std::max(1u, d->ranks_on_this_machine()) : 1u))
+    : model(&m), distribution(d), pool(thread_count(m, threads, d), pool_cores(d))
 {
   prepare(m);
 }
@@ -531,6 +541,15 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
 {
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   f.resize(nd);
+  // The kernels read the points' rows (interface/point_rows.cc): refused here, not
+  // inside a thread.
+  for (unsigned int k = 0; k < model->interfaces.size(); ++k)
+  {
+    const InterfacePoints &ip = interface_points(*model, state, k);
+    AssertThrow(ip.row_of.size() == ip.n_points,
+                dealii::ExcMessage("interface " + std::to_string(k + 1) +
+                                   ": points without their rows (share_rows() not called)"));
+  }
   pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data()); });
   if (sum_needed)
     pool.run(

@@ -27,7 +27,6 @@
 
 #include <array>
 #include <cstddef>
-#include <type_traits>
 #include <vector>
 
 namespace plydem
@@ -100,7 +99,8 @@ struct InterfacePoints
 };
 
 /// Where the entries of a point's row lie (InterfacePoints::rows), for ns slave nodes,
-/// nm master nodes and nf slave face nodes a point.
+/// nm master nodes and nf slave face nodes a point (no slave tangents without a slave
+/// face).
 struct PointRow
 {
   unsigned int slave_values, master_values, master_dr, master_ds, tangent_r, tangent_s, weight,
@@ -110,8 +110,8 @@ struct PointRow
       : slave_values(0), master_values(ns), master_dr(ns + nm), master_ds(ns + 2 * nm),
         tangent_r(ns + 3 * nm), tangent_s(tangent_r + 3), weight(tangent_s + 3),
         slave_face_dr(weight + 1), slave_face_ds(slave_face_dr + nf),
-        slave_tangent_r(slave_face_ds + nf), slave_tangent_s(slave_tangent_r + 3),
-        width(slave_tangent_s + 3)
+        slave_tangent_r(slave_face_ds + nf), slave_tangent_s(slave_tangent_r + (nf > 0 ? 3 : 0)),
+        width(slave_tangent_s + (nf > 0 ? 3 : 0))
   {
   }
 };
@@ -157,8 +157,8 @@ compact_slave_faces(InterfacePoints &ip);
 /**
  * Calls @p f(pointer, bytes) on the row of point @p p in every per-point array of
  * @p ip (its pairing: what a re-pairing changes), in a fixed order: a point's pairing
- * can be copied between ranks (solver/distribution.h) or stored. Where @p f may have
- * written them (@p ip not const), the point's kernel row follows (share_row()).
+ * can be copied between ranks (solver/distribution.h) or stored. Where @p f writes
+ * them, call share_row() after.
  */
 template <typename Points, typename F>
 void
@@ -187,8 +187,6 @@ for_each_point_row(Points &ip, const unsigned int p, const F &f)
   row(ip.slave_tangent_s, 3);
   row(ip.master_face, 1);
   row(ip.master_unit, 2);
-  if constexpr (!std::is_const_v<Points>)
-    share_row(ip, p);
 }
 
 /// Gap and traction of one interface point in the local frame, with the frame.
