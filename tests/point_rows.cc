@@ -4,7 +4,8 @@
 // (their tangents and weights differ only by the round-off of the coordinates, which the
 // sharing removes within 1e-12) and points of a distorted mesh keep their own; after a
 // point's arrays change (a re-pairing), when that point gets a row of its own and the
-// others keep theirs; and a pairing without rows is refused, not evaluated.
+// others keep theirs; and a pairing without rows is refused, not evaluated (inside a
+// step on two threads too).
 #include "test_tools.h"
 
 #include <cmath>
@@ -50,7 +51,9 @@ rows_at_pairing()
     std::string text = laminate(c.mesh);
     if (c.what.find("Gauss") != std::string::npos)
       text += "subsection Interfaces\n set Quadrature = gauss\nend\n";
-    const Model model(read_scene_from_string(text, c.what));
+    // The model keeps a reference to its scene.
+    const Scene scene = read_scene_from_string(text, c.what);
+    const Model model(scene);
     const InterfacePoints &ip = points_of(model);
     std::printf("%s: %u points, %u rows\n", c.what.c_str(), ip.n_points, ip.shared_rows);
     check(rows_match(ip), c.what + ": every point's row holds its arrays");
@@ -70,7 +73,9 @@ rows_at_pairing()
 void
 tolerance()
 {
-  const Model model(read_scene_from_string(laminate(""), "tolerance"));
+  // The model keeps a reference to its scene.
+  const Scene scene = read_scene_from_string(laminate(""), "tolerance");
+  const Model model(scene);
   for (const double relative : {1e-14, 1e-9})
   {
     InterfacePoints ip = points_of(model);
@@ -94,7 +99,9 @@ tolerance()
 void
 changed_point()
 {
-  const Model model(read_scene_from_string(laminate(""), "changed point"));
+  // The model keeps a reference to its scene.
+  const Scene scene = read_scene_from_string(laminate(""), "changed point");
+  const Model model(scene);
   InterfacePoints ip = points_of(model);
   const unsigned int p = 7, nm = ip.master_per_point, shared = ip.shared_rows;
   const unsigned int neighbour_row = ip.row_of[p + 1];
@@ -129,7 +136,9 @@ changed_point()
 void
 refused()
 {
-  const Model model(read_scene_from_string(laminate(""), "refused"));
+  // The model keeps a reference to its scene.
+  const Scene scene = read_scene_from_string(laminate(""), "refused");
+  const Model model(scene);
   InterfacePoints ip = points_of(model);
   ip.weight.pop_back();
   share_rows(ip);
@@ -145,6 +154,21 @@ refused()
     thrown = true;
   }
   check(thrown, "the kernel refuses points without rows");
+  // The same inside a step on two threads: the error reaches the caller, whichever
+  // thread met it, instead of ending the process.
+  ExplicitSolver solver(model, 2);
+  State state = initial_state(model, 0.9 * model.stable_step.combined);
+  state.interfaces[0].pairing.row_of.clear();
+  thrown = false;
+  try
+  {
+    solver.step(state);
+  }
+  catch (const std::logic_error &)
+  {
+    thrown = true;
+  }
+  check(thrown, "a step on two threads refuses points without rows, on the calling thread");
 }
 } // namespace
 

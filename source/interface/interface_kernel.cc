@@ -84,6 +84,7 @@ struct Frame
   V q_length;           ///< |a_r - (a_r . n) n|
   V n[3], t1[3], t2[3]; ///< the local frame R = [n t1 t2]
   V gap[3];             ///< the local gap R^T d - o
+  V w;                  ///< area weight
 };
 
 /// The node counts of the points: fixed by the template arguments, or read at run time
@@ -156,8 +157,8 @@ to_lanes(const Double4 (&a)[n_lanes], V v[3])
 /**
  * Point by point into the lanes: the displacement jump
  *   d = sum_b N_b u_b - sum_a N_a u_a (+ g0),
- * the current master tangents a_r = A_r + sum_b dN_b/dr u_b, a_s, and for the
- * mid-surface frame the slave face's tangents b_r, b_s.
+ * the current master tangents a_r = A_r + sum_b dN_b/dr u_b, a_s, for the
+ * mid-surface frame the slave face's tangents b_r, b_s, and the area weights.
  */
 template <int NS, int NM, int NF>
 PLYDEM_INLINE void
@@ -169,6 +170,7 @@ gather(const InterfacePoints &ip, const Group &grp, const double *__restrict u, 
   {
     const unsigned int p = grp.point[l];
     const double *row = n.row(ip, p);
+    f.w[l] = row[n.at.weight];
     Double4 g = {}, r = load3(row + n.at.tangent_r), s = load3(row + n.at.tangent_s);
     const std::size_t o = std::size_t(p) * n.nm;
     for (int b = 0; b < n.nm; ++b)
@@ -476,7 +478,7 @@ struct DebondingLanes
   }
 };
 
-/// Frame, local gap, area weight @p w and traction of the points of a group.
+/// Frame, local gap and traction of the points of a group.
 template <int NS, int NM, int NF, class Law>
 PLYDEM_INLINE void
 evaluate(const InterfacePoints &ip,
@@ -484,16 +486,12 @@ evaluate(const InterfacePoints &ip,
          const Group &grp,
          const double *__restrict u,
          Frame &f,
-         V &w,
          V t[3],
          V &stored)
 {
-  const Counts<NS, NM, NF> n(ip);
   gather<NS, NM, NF>(ip, grp, u, f);
-  make_frame(ip, grp, n.nf > 0, f);
-  for (unsigned int l = 0; l < n_lanes; ++l)
-    w[l] = n.row(ip, grp.point[l])[n.at.weight];
-  law(grp, f.gap, w, t, stored);
+  make_frame(ip, grp, Counts<NS, NM, NF>(ip).nf > 0, f);
+  law(grp, f.gap, f.w, t, stored);
 }
 
 /**
@@ -575,8 +573,9 @@ forces(const InterfacePoints &ip,
   {
     const Group grp = make_group(first, end);
     Frame f;
-    V w, t[3], stored;
-    evaluate<NS, NM, NF>(ip, law, grp, u, f, w, t, stored);
+    V t[3], stored;
+    evaluate<NS, NM, NF>(ip, law, grp, u, f, t, stored);
+    const V &w = f.w;
     V T[3];
     for (int i = 0; i < 3; ++i)
       T[i] = w * (t[0] * f.n[i] + t[1] * f.t1[i] + t[2] * f.t2[i]);
@@ -670,8 +669,8 @@ point_state(const InterfacePoints &ip, Law &law, const unsigned int p, const dou
   grp.count = 1;
   std::fill(grp.point, grp.point + n_lanes, p);
   Frame f;
-  V w, t[3], stored;
-  evaluate<0, 0, -1>(ip, law, grp, u, f, w, t, stored);
+  V t[3], stored;
+  evaluate<0, 0, -1>(ip, law, grp, u, f, t, stored);
   InterfacePointState st;
   for (int i = 0; i < 3; ++i)
   {

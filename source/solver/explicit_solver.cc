@@ -541,15 +541,6 @@ ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
 {
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   f.resize(nd);
-  // The kernels read the points' rows (interface/point_rows.cc): refused here, not
-  // inside a thread.
-  for (unsigned int k = 0; k < model->interfaces.size(); ++k)
-  {
-    const InterfacePoints &ip = interface_points(*model, state, k);
-    AssertThrow(ip.row_of.size() == ip.n_points,
-                dealii::ExcMessage("interface " + std::to_string(k + 1) +
-                                   ": points without their rows (share_rows() not called)"));
-  }
   pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data()); });
   if (sum_needed)
     pool.run(

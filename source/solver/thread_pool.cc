@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <thread>
+#include <utility>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -94,13 +95,38 @@ ThreadPool::run(const std::function<void(unsigned int)> &job)
     generation.fetch_add(1);
   }
   start.notify_all();
-  job(0);
+  call(job, 0);
   // The other threads' shares end about when this one's does: spin a little before
   // sleeping (a wake-up costs tens of microseconds, more on a virtual machine).
-  if (spin_until([this] { return running.load() == 0; }, spin))
-    return;
-  std::unique_lock<std::mutex> lock(mutex);
-  done.wait(lock, [this] { return running.load() == 0; });
+  const auto finished = [this] { return running.load() == 0; };
+  std::unique_lock<std::mutex> lock(mutex, std::defer_lock);
+  if (!spin_until(finished, spin))
+  {
+    lock.lock();
+    done.wait(lock, finished);
+  }
+  else
+    lock.lock();
+  // Every thread is done with the job: the first failure is the caller's.
+  const std::exception_ptr e = std::exchange(failure, nullptr);
+  lock.unlock();
+  if (e)
+    std::rethrow_exception(e);
+}
+
+void
+ThreadPool::call(const std::function<void(unsigned int)> &job, const unsigned int t)
+{
+  try
+  {
+    job(t);
+  }
+  catch (...)
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!failure)
+      failure = std::current_exception();
+  }
 }
 
 void
@@ -125,7 +151,7 @@ ThreadPool::worker(const unsigned int t)
       seen = generation.load();
       job = current;
     }
-    (*job)(t);
+    call(*job, t);
     if (running.fetch_sub(1) == 1)
     {
       std::lock_guard<std::mutex> lock(mutex);

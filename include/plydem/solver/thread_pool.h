@@ -3,13 +3,14 @@
  * @file
  * A persistent pool of worker threads for the phases of the explicit step: run(job)
  * calls job(t) for t = 0 .. n-1, job(0) on the calling thread, and returns when all
- * have finished. Persistent threads keep the per-step cost to a wake-up; the threads
- * spin for a short while (spin_time) before they sleep, so that phases that follow each
- * other closely cost no wake-up at all.
+ * have finished, rethrowing on the caller the first exception a job threw. Persistent threads keep
+ * the per-step cost to a wake-up; the threads spin for a short while (spin_time) before they sleep,
+ * so that phases that follow each other closely cost no wake-up at all.
  */
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -44,6 +45,9 @@ public:
 private:
   void
   worker(unsigned int t);
+  /// job(t), an exception kept in `failure` (the first one of a run).
+  void
+  call(const std::function<void(unsigned int)> &job, unsigned int t);
 
   unsigned int n;
   std::vector<std::thread> threads;
@@ -61,5 +65,6 @@ private:
   std::atomic<unsigned long> generation{0};
   std::atomic<unsigned int> running{0};
   std::atomic<bool> stop{false};
+  std::exception_ptr failure; ///< under the mutex
 };
 } // namespace plydem
