@@ -10,21 +10,97 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 using namespace plydem;
 using namespace plydem::test;
 
 namespace
 {
-/// u after @p steps steps with @p threads threads.
+/// u after @p steps steps with @p threads threads (with the cells of the zones between
+/// the threads' shares in @p zone_cells).
 std::vector<double>
-motion(const Model &model, const unsigned int threads, const unsigned int steps)
+motion(const Model &model,
+       const unsigned int threads,
+       const unsigned int steps,
+       unsigned int *zone_cells = nullptr)
 {
   ExplicitSolver solver(model, threads);
+  if (zone_cells)
+    *zone_cells = solver.zone_cells();
   State state = initial_state(model, 0.9 * model.stable_step.combined);
   for (unsigned int s = 0; s < steps; ++s)
     solver.step(state);
   return state.u;
+}
+
+/// Two threads hammering one TwoEndedClaims from its two ends take every index once.
+void
+check_claims()
+{
+  for (const unsigned int n : {0u, 1u, 2u, 7u, 1000u})
+    for (int round = 0; round < 20; ++round)
+    {
+      TwoEndedClaims claims;
+      claims.reset(n);
+      std::vector<int> taken_by(n, -1);
+      std::vector<unsigned int> counts(n, 0);
+      const auto take = [&](const bool front)
+      {
+        for (int k; (k = front ? claims.take_front() : claims.take_back()) >= 0;)
+        {
+          ++counts[k];
+          taken_by[k] = front ? 0 : 1;
+        }
+      };
+      std::thread other(take, false);
+      take(true);
+      other.join();
+      // The front taker's indices first, then the back taker's: one cut between.
+      bool once = std::all_of(counts.begin(), counts.end(), [](unsigned int c) { return c == 1; });
+      for (unsigned int k = 1; k < n; ++k)
+        once = once && taken_by[k] >= taken_by[k - 1];
+      if (!once || round == 19)
+        check(once, "claims of " + std::to_string(n) +
+                        " indices from both ends: each taken once, "
+                        "the front's before the back's");
+      if (!once)
+        break;
+    }
+}
+
+/// The zones' chunks go to whichever thread is ahead; the result must not depend on
+/// who took what: repeated 2-thread runs of a laminate large enough to have zones agree
+/// to the bit.
+void
+check_zones_repeat()
+{
+  const std::string text =
+      "subsection Laminate\n set Length x = 12e-3\n set Length y = 10e-3\n set Layup = 0/90/0\n"
+      " set Ply thickness = 0.25e-3\n set Material = AS4/PEEK\nend\n"
+      "subsection Mesh\n set Cells in x = 24\n set Cells in y = 20\nend\n"
+      "subsection Boundary condition 1\n set Type = fixed\n set Region = z < 1e-9\nend\n"
+      "subsection Boundary condition 2\n set Type = velocity\n"
+      " set Region = z > 0.75e-3 - 1e-9 && x > 8e-3\n set Value = 20, 10, 40\nend\n";
+  const Scene scene = read_scene_from_string(text, "zones");
+  const Model model(scene);
+  unsigned int zone_cells = 0;
+  const std::vector<double> first = motion(model, 2, 100, &zone_cells);
+  check(zone_cells > 0, "a 3 x 24 x 20 laminate on two threads has cells in a zone (" +
+                            std::to_string(zone_cells) + ")");
+  const std::vector<double> one = motion(model, 1, 100);
+  double largest = 0, worst = 0;
+  for (std::size_t i = 0; i < one.size(); ++i)
+  {
+    largest = std::max(largest, std::abs(one[i]));
+    worst = std::max(worst, std::abs(first[i] - one[i]));
+  }
+  check_below("zones: largest difference from one thread per largest displacement", worst / largest,
+              1e-10);
+  bool same = true;
+  for (int run = 0; run < 5 && same; ++run)
+    same = motion(model, 2, 100) == first;
+  check(same, "five more 2-thread runs give the same displacements to the bit");
 }
 
 void
@@ -68,6 +144,8 @@ compare_splits(const std::string &what, const std::string &extra)
 int
 main()
 {
+  check_claims();
+  check_zones_repeat();
   compare_splits("tied plies", "");
   const std::string debonding =
       "subsection Interfaces\n set Law = mi-crisfield\n set Normal strength = 20e6\n"

@@ -1,6 +1,7 @@
 #include <plydem/solver/distribution.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/partition.h>
+#include <plydem/solver/update_kernel.h>
 
 #include <deal.II/base/exceptions.h>
 
@@ -240,7 +241,129 @@ ExplicitSolver::partition()
           ++t;
     }
   }
+  set_zones();
   set_windows();
+}
+
+unsigned int
+ExplicitSolver::zone_cells() const
+{
+  unsigned int n = 0;
+  for (const auto &z : zones)
+    if (z)
+      for (const WorkItem &c : z->chunks)
+        n += c.end - c.begin;
+  return n;
+}
+
+void
+ExplicitSolver::set_zones()
+{
+  const std::size_t nt = work.size();
+  zones.clear();
+  zones.resize(nt > 0 ? nt - 1 : 0);
+  if (distribution)
+    return; // (each rank's threads keep fixed shares)
+  const auto cost_of = [](const std::vector<WorkItem> &items)
+  {
+    double c = 0;
+    for (const WorkItem &w : items)
+      c += w.cost;
+    return c;
+  };
+  for (std::size_t t = 0; t + 1 < nt; ++t)
+  {
+    // Cells from the last ply of thread t's share and from the first of thread t + 1's,
+    // up to zone_fraction of each share, so that the zone can move the balance either
+    // way (interface points load two plies or, debonding, any face of the other: their
+    // chunks would share nodes).
+    std::vector<WorkItem> &left = work[t], &right = work[t + 1];
+    const auto is_cells = [](const WorkItem &w) { return !w.interface; };
+    const auto l = std::find_if(left.rbegin(), left.rend(), is_cells);
+    const auto r = std::find_if(right.begin(), right.end(), is_cells);
+    const auto offered = [](const WorkItem &w, const double budget)
+    {
+      return std::min(w.end - w.begin,
+                      static_cast<unsigned int>(budget / (w.cost / (w.end - w.begin))));
+    };
+    const unsigned int n_left = l != left.rend() ? offered(*l, zone_fraction * cost_of(left)) : 0;
+    const unsigned int n_right = r != right.end() ? offered(*r, zone_fraction * cost_of(right)) : 0;
+    std::vector<WorkItem> pieces;
+    const auto piece = [&](const WorkItem &w, const unsigned int b, const unsigned int e)
+    {
+      WorkItem p = w;
+      p.begin = b, p.end = e, p.direct = false;
+      p.cost = w.cost * (e - b) / (w.end - w.begin);
+      if (!pieces.empty() && pieces.back().index == p.index && pieces.back().end == p.begin)
+        pieces.back().end = p.end, pieces.back().cost += p.cost;
+      else if (b < e)
+        pieces.push_back(p);
+    };
+    if (n_left > 0)
+      piece(*l, l->end - n_left, l->end);
+    if (n_right > 0)
+      piece(*r, r->begin, r->begin + n_right);
+    std::vector<WorkItem> chunks = zone_chunks(pieces);
+    if (chunks.empty())
+      continue;
+    const auto shrink = [](WorkItem &w, const unsigned int b, const unsigned int e)
+    {
+      w.cost *= double(e - b) / (w.end - w.begin);
+      w.begin = b, w.end = e;
+    };
+    if (n_left > 0)
+    {
+      shrink(*l, l->begin, l->end - n_left);
+      if (l->begin == l->end)
+        left.erase(std::next(l).base());
+    }
+    if (n_right > 0)
+    {
+      shrink(*r, r->begin + n_right, r->end);
+      if (r->begin == r->end)
+        right.erase(r);
+    }
+    auto z = std::make_unique<Zone>();
+    z->totals.resize(chunks.size());
+    z->chunks = std::move(chunks);
+    zones[t] = std::move(z);
+  }
+}
+
+std::vector<ExplicitSolver::WorkItem>
+ExplicitSolver::zone_chunks(const std::vector<WorkItem> &pieces) const
+{
+  // About 16 chunks (a thread's imbalance is then absorbed to a 16th of the zone), fewer
+  // and larger where the even or the odd ones would share nodes; none below 4.
+  constexpr unsigned int most = 16, least = 4;
+  unsigned int cells = 0;
+  for (const WorkItem &p : pieces)
+    cells += p.end - p.begin;
+  for (unsigned int n = most; n >= least; n /= 2)
+  {
+    const unsigned int size = std::max(1u, (cells + n - 1) / n);
+    std::vector<WorkItem> chunks;
+    for (const WorkItem &p : pieces)
+      for (unsigned int b = p.begin; b < p.end; b += size)
+      {
+        WorkItem c = p;
+        c.begin = b, c.end = std::min(p.end, b + size);
+        c.cost = p.cost * (c.end - c.begin) / (p.end - p.begin);
+        chunks.push_back(c);
+      }
+    if (chunks.size() < least)
+      return {};
+    std::vector<DofRange> reaches;
+    for (const WorkItem &c : chunks)
+      reaches.push_back(reach(c));
+    bool apart = true;
+    for (std::size_t i = 0; i < chunks.size() && apart; ++i)
+      for (std::size_t j = i + 2; j < chunks.size() && apart; j += 2)
+        apart = reaches[i].second <= reaches[j].first || reaches[j].second <= reaches[i].first;
+    if (apart)
+      return chunks;
+  }
+  return {};
 }
 
 std::pair<std::size_t, std::size_t>
@@ -349,21 +472,62 @@ ExplicitSolver::set_windows()
       buffers[0].clear();
   }
   outside_direct = complement(direct_windows, nd);
-  const bool buffered = std::any_of(windows.begin(), windows.end(),
-                                    [](const Range &w) { return w.first < w.second; });
-  sum_needed = work.size() > 1 && (distribution || buffered || !outside_direct.empty());
+  summed_buffers.clear();
+  for (std::size_t t = 0; t < work.size(); ++t)
+    if (!buffers[t].empty() && windows[t].first < windows[t].second)
+      summed_buffers.push_back({buffers[t].data(), windows[t]});
+  for (const auto &z : zones)
+    if (z)
+      for (unsigned int c = 0; c < 2; ++c)
+      {
+        Range w = none;
+        for (std::size_t k = c; k < z->chunks.size(); k += 2)
+          join(w, reach(z->chunks[k]));
+        z->windows[c] = w.first < w.second ? w : Range{0, 0};
+        z->buffers[c].assign(nd, 0.0);
+        summed_buffers.push_back({z->buffers[c].data(), z->windows[c]});
+      }
+  sum_needed =
+      work.size() > 1 && (distribution || !summed_buffers.empty() || !outside_direct.empty());
   set_update_cuts();
+  set_update_zones();
+}
+
+void
+ExplicitSolver::set_update_zones()
+{
+  const std::size_t nt = work.size();
+  update_zones.clear();
+  update_zones.resize(nt > 0 ? nt - 1 : 0);
+  if (distribution)
+    return;
+  for (std::size_t t = 0; t + 1 < nt; ++t)
+  {
+    // zone_fraction of each side's part, from a node and cache-line boundary (24 dofs).
+    const std::size_t cut = update_cuts[t + 1];
+    const auto part = [](const std::size_t n)
+    { return static_cast<std::size_t>(zone_fraction * n); };
+    const std::size_t b = std::max(update_cuts[t], (cut - part(cut - update_cuts[t])) / 24 * 24);
+    const std::size_t e = std::min(update_cuts[t + 2], cut + part(update_cuts[t + 2] - cut));
+    const std::size_t n_chunks = e > b ? (e - b + update_chunk - 1) / update_chunk : 0;
+    if (n_chunks < 2)
+      continue;
+    auto z = std::make_unique<UpdateZone>();
+    z->begin = b, z->end = e;
+    z->sums.resize(n_chunks);
+    update_zones[t] = std::move(z);
+  }
 }
 
 void
 ExplicitSolver::set_update_cuts()
 {
   // A degree of freedom that the items of two threads load costs the thread that updates
-  // it about three times as much as another: its cache lines come back from the other
-  // core (measured on 100 x 100 x 8 tied plies on two threads: the quarter of thread
-  // 0's update that holds the ply the other thread's interface reads took 0.32 against
-  // 0.105 ms; doc/performance.md, "Two threads").
-  constexpr double shared_cost = 3;
+  // it about twice as much as another: its cache lines come back from the other core
+  // (measured on 100 x 100 x 8 tied and debonding plies on two threads, each thread's
+  // update timed: 1 leaves thread 0 with 545 against 383 us, 2 balances them within
+  // 3 %, 3 gives 433 against 480 us; doc/performance.md, "Two threads").
+  constexpr double shared_cost = 2;
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes), nt = work.size();
   // How many threads load each stretch of f: +1 where a thread's windows begin, -1
   // where they end (a thread's two windows joined where they meet).
@@ -379,6 +543,12 @@ ExplicitSolver::set_update_cuts()
     for (const auto &[lo, hi] : mine)
       events.insert(events.end(), {{lo, 1}, {hi, -1}});
   }
+  // A zone's dofs, loaded by whichever thread takes a chunk: two colours, two loads.
+  for (const auto &z : zones)
+    if (z)
+      for (const auto &[lo, hi] : z->windows)
+        if (lo < hi)
+          events.insert(events.end(), {{lo, 1}, {hi, -1}});
   std::sort(events.begin(), events.end());
   // Stretches of constant cost per degree of freedom, then cuts at equal shares of it.
   std::vector<std::pair<std::size_t, double>> stretches; // (begin, cost each)
@@ -424,83 +594,115 @@ ExplicitSolver::for_update_share(const unsigned int t, const F &f) const
 }
 
 void
-ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
+ExplicitSolver::clear_forces(const unsigned int t, double *out0, double *buffer) const
 {
-  const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
-  double *const buffer = buffers[t].empty() ? out0 : buffers[t].data();
   if (!distribution)
   {
-    // Where the thread's direct items write into f (the rest of f is zeroed by the sum
-    // of the buffers, which leaves the buffers zero for the next step).
+    const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
     if (pool.size() == 1)
+    {
       std::fill(out0, out0 + nd, 0.0);
-    else
-      std::fill(out0 + direct_windows[t].first, out0 + direct_windows[t].second, 0.0);
+      return;
+    }
+    // Where the thread's direct items write into f, and its share of f outside every
+    // direct window: no item writes there in this phase (the buffers are left zero by
+    // their sum).
+    std::fill(out0 + direct_windows[t].first, out0 + direct_windows[t].second, 0.0);
+    for_update_share(t,
+                     [&](const std::size_t b, const std::size_t e)
+                     {
+                       for (const auto &[lo, hi] : outside_direct)
+                         if (std::max(b, lo) < std::min(e, hi))
+                           std::fill(out0 + std::max(b, lo), out0 + std::min(e, hi), 0.0);
+                     });
+    return;
   }
-  else
+  // Only the entries this rank's cells and points load (its owned nodes and ghosts):
+  // the rest of a full-size vector is not its part of the model.
+  for (const auto &[b, e] : distribution->work.owned_dofs)
+    std::fill(buffer + b, buffer + e, 0.0);
+  for (const unsigned int n : distribution->work.ghost_nodes)
+    std::fill(buffer + 3 * std::size_t(n), buffer + 3 * std::size_t(n) + 3, 0.0);
+}
+
+void
+ExplicitSolver::add_item_forces(State &state,
+                                const WorkItem &w,
+                                double *out,
+                                ThreadTotals &tt) const
+{
+  if (w.interface)
   {
-    // Only the entries this rank's cells and points load (its owned nodes and ghosts):
-    // the rest of a full-size vector is not its part of the model.
-    for (const auto &[b, e] : distribution->work.owned_dofs)
-      std::fill(buffer + b, buffer + e, 0.0);
-    for (const unsigned int n : distribution->work.ghost_nodes)
-      std::fill(buffer + 3 * std::size_t(n), buffer + 3 * std::size_t(n) + 3, 0.0);
+    const auto &mi = model->interfaces[w.index];
+    if (mi.debonding)
+    {
+      auto &is = state.interfaces[w.index];
+      const InterfaceTotals it = add_debonding_interface_forces(
+          is.pairing, mi.cohesive, is.points.data(), w.begin, w.end, state.u.data(), out);
+      if (!w.owned)
+        return;
+      tt.forces.interface += it.stored;
+      (mi.is_crack() ? tt.forces.crack_fracture : tt.forces.fracture) += it.fracture;
+      tt.forces.friction += it.friction;
+      tt.forces.leaving += it.leaving;
+    }
+    else
+    {
+      const double stored =
+          add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, state.u.data(), out);
+      if (w.owned)
+        tt.forces.interface += stored;
+    }
+    return;
   }
+  const KernelTotals kt = add_internal_forces(
+      model->plies[w.index]->block, state.plastic_of(w.index), w.begin, w.end, state.u.data(), out);
+  if (w.owned)
+  {
+    tt.forces.strain += kt.strain_energy;
+    tt.forces.hourglass += kt.hourglass_energy;
+    tt.forces.plastic += kt.plastic_dissipation;
+  }
+  if (kt.failed_cell != static_cast<unsigned int>(-1) && !tt.failed)
+  {
+    tt.failed = true;
+    tt.failed_ply = w.index;
+    tt.failed_cell = kt.failed_cell;
+    tt.failed_point = kt.failed_point;
+  }
+}
+
+void
+ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
+{
+  double *const buffer = buffers[t].empty() ? out0 : buffers[t].data();
+  clear_forces(t, out0, buffer);
   ThreadTotals &tt = totals[t];
   tt = ThreadTotals();
   for (const auto &w : work[t])
+    add_item_forces(state, w, w.direct ? out0 : buffer, tt);
+  // Then the zones beside the thread's fixed share: the one after it from the front,
+  // the one before it from the back, as long as chunks are left.
+  const auto take = [&](Zone &z, const bool front)
   {
-    double *const out = w.direct ? out0 : buffer;
-    if (w.interface)
+    for (int k; (k = front ? z.claims.take_front() : z.claims.take_back()) >= 0;)
     {
-      const auto &mi = model->interfaces[w.index];
-      if (mi.debonding)
-      {
-        auto &is = state.interfaces[w.index];
-        const InterfaceTotals it = add_debonding_interface_forces(
-            is.pairing, mi.cohesive, is.points.data(), w.begin, w.end, state.u.data(), out);
-        if (!w.owned)
-          continue;
-        tt.forces.interface += it.stored;
-        (mi.is_crack() ? tt.forces.crack_fracture : tt.forces.fracture) += it.fracture;
-        tt.forces.friction += it.friction;
-        tt.forces.leaving += it.leaving;
-      }
-      else
-      {
-        const double stored =
-            add_interface_forces(mi.paired.points, mi.law, w.begin, w.end, state.u.data(), out);
-        if (w.owned)
-          tt.forces.interface += stored;
-      }
+      ThreadTotals &ct = z.totals[k];
+      ct = ThreadTotals();
+      add_item_forces(state, z.chunks[k], z.buffers[k % 2].data(), ct);
     }
-    else
-    {
-      const KernelTotals kt =
-          add_internal_forces(model->plies[w.index]->block, state.plastic_of(w.index), w.begin,
-                              w.end, state.u.data(), out);
-      if (w.owned)
-      {
-        tt.forces.strain += kt.strain_energy;
-        tt.forces.hourglass += kt.hourglass_energy;
-        tt.forces.plastic += kt.plastic_dissipation;
-      }
-      if (kt.failed_cell != static_cast<unsigned int>(-1) && !tt.failed)
-      {
-        tt.failed = true;
-        tt.failed_ply = w.index;
-        tt.failed_cell = kt.failed_cell;
-        tt.failed_point = kt.failed_point;
-      }
-    }
-  }
+  };
+  if (t < zones.size() && zones[t])
+    take(*zones[t], true);
+  if (t > 0 && zones[t - 1])
+    take(*zones[t - 1], false);
 }
 
 ForceTotals
 ExplicitSolver::sum_thread_totals(const State &state)
 {
   ForceTotals sum;
-  for (const ThreadTotals &tt : totals)
+  const auto add = [&](const ThreadTotals &tt)
   {
     sum.strain += tt.forces.strain;
     sum.hourglass += tt.forces.hourglass;
@@ -518,7 +720,14 @@ ExplicitSolver::sum_thread_totals(const State &state)
           std::to_string(state.n_steps) + ", t = " + format_number(state.time) +
           " s (raise Plasticity / Maximum iterations or Maximum substeps, or lower the "
           "time step)");
-  }
+  };
+  // The threads' fixed shares, then the zones' chunks in order.
+  for (const ThreadTotals &tt : totals)
+    add(tt);
+  for (const auto &z : zones)
+    if (z)
+      for (const ThreadTotals &ct : z->totals)
+        add(ct);
   return sum;
 }
 
@@ -536,61 +745,91 @@ ExplicitSolver::add_external_forces(State &state, std::vector<double> &f) const
   }
 }
 
+template <typename F>
+void
+ExplicitSolver::add_buffers(const std::size_t b, const std::size_t e, double *f, const F &then)
+{
+  // In chunks that stay in the first-level cache, so that @p then reads the f it was
+  // just given there (the update of v and u, fused with the sum).
+  constexpr std::size_t chunk = 1032;
+  for (std::size_t c = b; c < e; c += chunk)
+  {
+    const std::size_t c_end = std::min(e, c + chunk);
+    for (const auto &[buf, window] : summed_buffers)
+    {
+      const std::size_t lo = std::max(c, window.first), hi = std::min(c_end, window.second);
+      for (std::size_t i = lo; i < hi; ++i)
+        f[i] += buf[i];
+      // One process: the buffer starts the next step at zero (no pass of its own to
+      // clear it).
+      if (!distribution && lo < hi)
+        std::fill(buf + lo, buf + hi, 0.0);
+    }
+    then(c, c_end);
+  }
+}
+
+void
+ExplicitSolver::sum_buffers(std::vector<double> &f)
+{
+  if (!buffers_pending)
+    return;
+  buffers_pending = false;
+  pool.run(
+      [&](const unsigned int t)
+      {
+        for_update_share(t, [&](const std::size_t b, const std::size_t e)
+                         { add_buffers(b, e, f.data(), [](std::size_t, std::size_t) {}); });
+      });
+}
+
 ForceTotals
-ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
+ExplicitSolver::evaluate_forces(State &state, std::vector<double> &f)
 {
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   f.resize(nd);
-  pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data()); });
-  if (sum_needed)
-    pool.run(
-        [&](const unsigned int t)
-        {
-          // Each thread its share of the owned dofs (of all, on one rank), the one
-          // it then updates.
-          for_update_share(t,
-                           [&](const std::size_t b, const std::size_t e)
-                           {
-                             // f outside the direct threads' windows, then each buffer
-                             // within its window, in thread order for each entry.
-                             if (!distribution)
-                               for (const auto &[lo, hi] : outside_direct)
-                                 std::fill(f.begin() + std::max(b, lo),
-                                           f.begin() + std::max(std::max(b, lo), std::min(e, hi)),
-                                           0.0);
-                             for (std::size_t k = 0; k < buffers.size(); ++k)
-                             {
-                               if (buffers[k].empty())
-                                 continue;
-                               double *buf = buffers[k].data();
-                               const std::size_t lo = std::max(b, windows[k].first),
-                                                 hi = std::min(e, windows[k].second);
-                               for (std::size_t i = lo; i < hi; ++i)
-                                 f[i] += buf[i];
-                               // One process: the buffer starts the next step at zero (no
-                               // pass of its own to clear it).
-                               if (!distribution && lo < hi)
-                                 std::fill(buf + lo, buf + hi, 0.0);
-                             }
-                           });
-        });
+  // A failed evaluation (or one that threw inside a thread) still leaves the buffers
+  // zero for the next.
+  buffers_pending = sum_needed;
   ForceTotals sum;
   std::string failure;
   try
   {
+    for (const auto &z : zones)
+      if (z)
+        z->claims.reset(z->chunks.size());
+    pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data()); });
     sum = sum_thread_totals(state);
   }
   catch (NumericalFailure &e)
   {
     if (!distribution)
+    {
+      sum_buffers(f);
       throw;
+    }
     failure = e.what();
+  }
+  catch (...)
+  {
+    sum_buffers(f);
+    throw;
   }
   if (distribution)
     sum_over_ranks(sum, failure);
+  // Into f beside the direct items' forces; the buffers are added after, in the same
+  // order whether by sum_buffers() or by the update that fuses the sum.
   if (model->impactor)
     sum.contact = impactor_forces(state, f);
   add_external_forces(state, f);
+  return sum;
+}
+
+ForceTotals
+ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
+{
+  const ForceTotals sum = evaluate_forces(state, f);
+  sum_buffers(f);
   return sum;
 }
 
@@ -674,32 +913,22 @@ kinetic_weight(const State &state, const double h, const bool first)
 std::pair<double, double>
 ExplicitSolver::integrate(State &state, const double h, const bool first)
 {
-  const double c = model->scene.time.damping, dt = state.dt;
-  const double damp_a = 1 - 0.5 * c * h, damp_b = 1 / (1 + 0.5 * c * h);
-  double *u = state.u.data(), *v = state.v.data();
-  const double w = kinetic_weight(state, h, first);
+  const double c = model->scene.time.damping;
+  const UpdateCoefficients coefficients = {h, state.dt, 1 - 0.5 * c * h, 1 / (1 + 0.5 * c * h),
+                                           kinetic_weight(state, h, first)};
+  double *u = state.u.data(), *v = state.v.data(), *f = force.data();
+  const bool sum = buffers_pending;
+  buffers_pending = false;
+  for (const auto &z : update_zones)
+    if (z)
+      z->claims.reset(z->sums.size());
   // The dofs this rank integrates: all, or its owned ranges; each thread its share.
   pool.run(
       [&](const unsigned int t)
       {
-        double ke = 0, dd = 0;
-        const double *m = model->mass.data();
-        for_update_share(t,
-                         [&](const std::size_t b, const std::size_t e)
-                         {
-                           for (std::size_t i = b; i < e; ++i)
-                           {
-                             const double mi = m[i / 3];
-                             const double v_old = v[i];
-                             const double v_new = (damp_a * v_old - h * force[i] / mi) * damp_b;
-                             ke += mi * v_old * (v_old + w * (v_new - v_old));
-                             dd += mi * v_old * v_old;
-                             v[i] = v_new;
-                             u[i] += dt * v_new;
-                           }
-                         });
-        totals[t].kinetic = 0.5 * ke;
-        totals[t].damping_power = dd;
+        const UpdateSums s = update_of_thread(t, coefficients, f, v, u, sum);
+        totals[t].kinetic = 0.5 * s.kinetic2;
+        totals[t].damping_power = s.damping;
       });
   double ke = 0, dd = 0;
   for (const ThreadTotals &tt : totals)
@@ -707,7 +936,66 @@ ExplicitSolver::integrate(State &state, const double h, const bool first)
     ke += tt.kinetic;
     dd += tt.damping_power;
   }
+  for (const auto &z : update_zones)
+    if (z)
+      for (const UpdateSums &c : z->sums)
+      {
+        ke += 0.5 * c.kinetic2;
+        dd += c.damping;
+      }
   return {ke, dd};
+}
+
+UpdateSums
+ExplicitSolver::update_of_thread(const unsigned int t,
+                                 const UpdateCoefficients &c,
+                                 double *f,
+                                 double *v,
+                                 double *u,
+                                 const bool sum)
+{
+  const auto update = [&](const std::size_t b, const std::size_t e, UpdateSums &into)
+  {
+    const auto part = [&](const std::size_t pb, const std::size_t pe)
+    {
+      const UpdateSums p = update_dofs(c, model->mass.data(), f, v, u, pb, pe);
+      into.kinetic2 += p.kinetic2;
+      into.damping += p.damping;
+    };
+    // The buffers' sum fused with the update: one pass over f, and one phase less.
+    if (sum)
+      add_buffers(b, e, f, part);
+    else
+      part(b, e);
+  };
+  UpdateSums s;
+  if (distribution)
+  {
+    for_update_share(t, [&](const std::size_t b, const std::size_t e) { update(b, e, s); });
+    return s;
+  }
+  // The fixed part, between the zones beside it; then the zones, as in the forces.
+  const UpdateZone *before = t > 0 ? update_zones[t - 1].get() : nullptr;
+  UpdateZone *after = t < update_zones.size() ? update_zones[t].get() : nullptr;
+  const std::size_t lo = before ? before->end : update_cuts[t];
+  const std::size_t hi = after ? after->begin : update_cuts[t + 1];
+  if (lo < hi)
+    update(lo, hi, s);
+  const auto take = [&](UpdateZone &z, const bool front)
+  {
+    for (int k; (k = front ? z.claims.take_front() : z.claims.take_back()) >= 0;)
+    {
+      const std::size_t b = z.begin + std::size_t(k) * update_chunk;
+      UpdateSums &slot = z.sums[k];
+      slot = UpdateSums();
+      update(b, std::min(z.end, b + update_chunk), slot);
+    }
+  };
+  if (after)
+    take(*after, true);
+  if (before)
+    take(*update_zones[t - 1], false);
+  return s;
 }
 
 void
@@ -904,9 +1192,14 @@ ExplicitSolver::step(State &state)
   // v^{n+1/2} = v^{n-1/2} + (dt^{n-1/2} + dt^{n+1/2}) / 2 a^n; v^{1/2} = v^0 + dt/2 a^0.
   const double h = first ? 0.5 * dt : 0.5 * (state.dt_previous + dt);
   record_external_work(state);
-  const ForceTotals f = compute_forces(state, force);
+  const ForceTotals f = evaluate_forces(state, force);
   if (f.leaving > 0)
+  {
+    // Re-pairing may re-partition the threads' work (on several ranks), which clears
+    // the buffers: their forces into f first.
+    sum_buffers(force);
     repair_interfaces(state);
+  }
   if (state.n_steps % offset_release_interval == 0)
     release_open_offsets(state);
   for (std::size_t k = 0; k < model->constraints.size(); ++k)

@@ -14,7 +14,9 @@
 #include <plydem/solver/model.h>
 #include <plydem/solver/state.h>
 #include <plydem/solver/thread_pool.h>
+#include <plydem/solver/update_kernel.h>
 
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -82,6 +84,11 @@ public:
     return pool.size();
   }
 
+  /// Cells between the threads' fixed shares, taken by whichever thread is ahead
+  /// (zero on one thread, on several ranks, or where no chunking keeps them apart).
+  unsigned int
+  zone_cells() const;
+
   /// Lets fully debonded points that are open touch again at their faces' own zero
   /// opening: the normal offset that started a crack point at its traction, or that a
   /// point coming back over the other ply penetrated keeps, is no longer needed. No
@@ -113,9 +120,43 @@ private:
     bool failed = false;
     unsigned int failed_ply = 0, failed_cell = 0, failed_point = 0;
   };
+  using DofRange = std::pair<std::size_t, std::size_t>;
+  /// Cells between two threads' fixed shares of the forces, in chunks that the left
+  /// thread takes from the front and the right one from the back (set_zones()): a core
+  /// that another job slows takes less of them. No two chunks of one colour (even, odd)
+  /// share a node, so a chunk writes into its colour's buffer whoever takes it, and its
+  /// totals go to a slot of its own: the sums do not depend on who took what.
+  struct Zone
+  {
+    std::vector<WorkItem> chunks;               ///< in the serial order
+    std::vector<ThreadTotals> totals;           ///< per chunk
+    std::array<std::vector<double>, 2> buffers; ///< of the even and the odd chunks
+    std::array<DofRange, 2> windows;            ///< the dofs each colour's chunks can load
+    TwoEndedClaims claims;
+  };
+  /// Degrees of freedom between two threads' fixed shares of the update, in chunks
+  /// taken from both ends, each chunk's sums in a slot of its own.
+  struct UpdateZone
+  {
+    std::size_t begin = 0, end = 0;
+    std::vector<UpdateSums> sums; ///< per chunk
+    TwoEndedClaims claims;
+  };
+  /// Dofs in a chunk of an update zone: a whole number of nodes and of cache lines.
+  static constexpr std::size_t update_chunk = 1032;
+  /// The part of each thread's share of the forces, and of the update, that it offers
+  /// to the zone beside it.
+  static constexpr double zone_fraction = 0.15;
+
   const Model *model;
   Distribution *distribution;
   ThreadPool pool;
+  /// zones[t] between threads t and t + 1 (null: none; none on several ranks).
+  std::vector<std::unique_ptr<Zone>> zones;
+  std::vector<std::unique_ptr<UpdateZone>> update_zones; ///< the same for the update
+  /// Every force buffer with the dofs it can load, in the order they are summed: the
+  /// threads', then the zones' (set_windows()).
+  std::vector<std::pair<double *, DofRange>> summed_buffers;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
   /// Force buffers of the threads (thread 0's empty unless it has buffered items; on
   /// several ranks thread 0 writes into f).
@@ -128,12 +169,15 @@ private:
   /// Per thread, the same for its direct items, which write into f: the threads' direct
   /// windows do not meet, and each thread zeroes f in its own.
   std::vector<std::pair<std::size_t, std::size_t>> direct_windows;
-  /// The degrees of freedom outside every direct window, which the sum of the buffers
-  /// zeroes.
+  /// The degrees of freedom outside every direct window, which each thread zeroes over
+  /// its update share at the start of the forces phase.
   std::vector<std::pair<std::size_t, std::size_t>> outside_direct;
   /// The buffers need the second pass (something buffered, f outside the direct
   /// windows, or several ranks); else every item wrote into f and their windows cover it.
   bool sum_needed = false;
+  /// The buffers of the last evaluation are still to be added into f (by
+  /// sum_buffers() or by integrate(), which fuses the sum with the update).
+  bool buffers_pending = false;
   /// One process: thread t sums the buffers into and updates the degrees of freedom
   /// [update_cuts[t], update_cuts[t + 1]) (set_update_cuts()).
   std::vector<std::size_t> update_cuts;
@@ -152,9 +196,26 @@ private:
   void
   set_windows();
   /// The threads' parts of the update on one process, of equal estimated cost (after
-  /// set_windows()).
+  /// set_windows()), and the zones between them (set_update_zones()).
   void
   set_update_cuts();
+  /// Carves the force zones out of the threads' fixed shares (after the split of
+  /// partition(), before set_windows()).
+  void
+  set_zones();
+  /// Cells [first, second) of the zone between threads @p t and t + 1 in chunks whose
+  /// colours do not share nodes (empty where no chunking does).
+  std::vector<WorkItem>
+  zone_chunks(const std::vector<WorkItem> &pieces) const;
+  void
+  set_update_zones();
+  /// The forces of one item into @p out, its totals into @p tt.
+  void
+  add_item_forces(State &state, const WorkItem &w, double *out, ThreadTotals &tt) const;
+  /// The update of thread @p t (its fixed part, then the zones beside it).
+  UpdateSums
+  update_of_thread(
+      unsigned int t, const UpdateCoefficients &c, double *f, double *v, double *u, bool sum);
   /// Calls @p f(b, e) on the parts [b, e) of the degrees of freedom that thread @p t
   /// sums and updates.
   template <typename F>
@@ -175,11 +236,27 @@ private:
   /// the ghosts up to date.
   void
   finish_distributed_step(State &state, double &kinetic, double &damping, double reaction_work_before);
+  /// Zeroes what thread @p t's items load (of f @p out0, or its @p buffer) before they
+  /// do.
+  void
+  clear_forces(unsigned int t, double *out0, double *buffer) const;
   /// The forces of thread @p t's cells and points (thread 0 into @p out0).
   void
   work_of_thread(State &state, unsigned int t, double *out0);
   ForceTotals
   sum_thread_totals(const State &state);
+  /// The forces phase and what is added to f beside it (impactor, loads), leaving the
+  /// buffers pending; compute_forces() without sum_buffers().
+  ForceTotals
+  evaluate_forces(State &state, std::vector<double> &f);
+  /// Adds the pending buffers into @p f (a phase of its own).
+  void
+  sum_buffers(std::vector<double> &f);
+  /// Adds the buffers into @p f over [b, e) in cache-sized chunks, clearing them on one
+  /// process, and calls @p then(chunk_begin, chunk_end) after each chunk.
+  template <typename F>
+  void
+  add_buffers(std::size_t b, std::size_t e, double *f, const F &then);
   void
   add_external_forces(State &state, std::vector<double> &f) const;
   void

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -66,5 +67,55 @@ private:
   std::atomic<unsigned int> running{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure; ///< under the mutex
+};
+
+/**
+ * Indices [0, n) that two threads take one at a time, one from the front and the other
+ * from the back, until they meet: the work between two threads' fixed shares goes to
+ * whichever is ahead (a core that another job slows takes less of it). Each index is
+ * taken exactly once; reset() before the phase, by the thread that runs the pool.
+ */
+class TwoEndedClaims
+{
+public:
+  /// Makes [0, @p n) available again.
+  void
+  reset(unsigned int n)
+  {
+    ends.store(std::uint64_t(n), std::memory_order_relaxed);
+  }
+
+  /// The next index from the front, or -1 when none is left.
+  int
+  take_front()
+  {
+    return take(true);
+  }
+
+  /// The next index from the back, or -1 when none is left.
+  int
+  take_back()
+  {
+    return take(false);
+  }
+
+private:
+  /// (front << 32) | back: the indices [front, back) are left.
+  alignas(64) std::atomic<std::uint64_t> ends{0};
+
+  int
+  take(const bool front)
+  {
+    std::uint64_t now = ends.load(std::memory_order_relaxed);
+    for (;;)
+    {
+      const std::uint64_t f = now >> 32, b = now & 0xffffffffu;
+      if (f >= b)
+        return -1;
+      const std::uint64_t next = front ? ((f + 1) << 32) | b : (f << 32) | (b - 1);
+      if (ends.compare_exchange_weak(now, next, std::memory_order_relaxed))
+        return static_cast<int>(front ? f : b - 1);
+    }
+  }
 };
 } // namespace plydem
