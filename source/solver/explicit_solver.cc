@@ -489,8 +489,115 @@ ExplicitSolver::set_windows()
       }
   sum_needed =
       work.size() > 1 && (distribution || !summed_buffers.empty() || !outside_direct.empty());
+  set_early_updates();
   set_update_cuts();
   set_update_zones();
+}
+
+void
+ExplicitSolver::set_early_updates()
+{
+  const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
+  late = {{0, nd}};
+  // The blocks of each thread's fixed work.
+  blocks.assign(work.size(), {});
+  for (std::size_t t = 0; t < work.size(); ++t)
+    for (std::size_t i = 0; i < work[t].size(); ++i)
+    {
+      const WorkItem &w = work[t][i];
+      const unsigned int n = w.end - w.begin;
+      const unsigned int per = static_cast<unsigned int>(
+          std::max(1.0, std::ceil(block_cost / std::max(1e-30, w.cost / std::max(1u, n)))));
+      for (unsigned int b = w.begin; b < w.end; b += per)
+        blocks[t].push_back({static_cast<unsigned int>(i), b, std::min(w.end, b + per), {}});
+    }
+  if (distribution)
+    return; // (the ghosts are exchanged after the update pass)
+  // Dofs that must wait for the update pass: those another thread's items or a zone may
+  // load (the buffers), those no direct item loads, and those that loads, constraints,
+  // the impactor or a re-pairing (reading a debonding interface's faces) touch between
+  // the passes.
+  std::vector<char> wait(nd, 0);
+  const auto mark = [&](const DofRange &r)
+  {
+    const std::size_t b = std::min(nd, r.first), e = std::min(nd, std::max(r.first, r.second));
+    std::fill(wait.begin() + b, wait.begin() + e, 1);
+  };
+  for (const auto &[buf, window] : summed_buffers)
+    mark(window);
+  for (const auto &r : outside_direct)
+    mark(r);
+  for (const auto &load : model->loads)
+    for (const unsigned int d : load.dofs)
+      wait[d] = 1;
+  for (const Constraint &c : model->constraints)
+    wait[c.dof] = 1;
+  if (model->impactor)
+    for (const unsigned int n : model->impactor->nodes)
+      mark({3 * std::size_t(n), 3 * std::size_t(n) + 3});
+  for (const auto &items : work)
+    for (const WorkItem &w : items)
+      if (w.interface && model->interfaces[w.index].debonding)
+        mark(reach(w));
+  // Each other dof after the last of its thread's items that can load it (the threads'
+  // direct windows do not meet).
+  constexpr unsigned int none = std::numeric_limits<unsigned int>::max();
+  std::vector<unsigned int> last(nd, none);
+  for (std::size_t t = 0; t < work.size(); ++t)
+  {
+    for (std::size_t k = 0; k < blocks[t].size(); ++k)
+    {
+      const Block &blk = blocks[t][k];
+      if (!work[t][blk.item].direct)
+        continue;
+      WorkItem piece = work[t][blk.item];
+      piece.begin = blk.begin, piece.end = blk.end;
+      const DofRange r = reach(piece);
+      std::fill(last.begin() + r.first, last.begin() + r.second, static_cast<unsigned int>(k));
+    }
+    const DofRange dw = direct_windows[t];
+    for (std::size_t d = dw.first; d < dw.second;)
+    {
+      if (wait[d] != 0 || last[d] == none)
+      {
+        ++d;
+        continue;
+      }
+      const unsigned int k = last[d];
+      std::size_t e = d;
+      while (e < dw.second && wait[e] == 0 && last[e] == k)
+        ++e;
+      blocks[t][k].early.push_back({d, e});
+      std::fill(wait.begin() + d, wait.begin() + e, 2); // early
+      d = e;
+    }
+  }
+  late.clear();
+  for (std::size_t d = 0; d < nd;)
+  {
+    std::size_t e = d;
+    while (e < nd && wait[e] != 2)
+      ++e;
+    if (e > d)
+      late.push_back({d, e});
+    d = e;
+    while (d < nd && wait[d] == 2)
+      ++d;
+  }
+}
+
+template <typename F>
+void
+ExplicitSolver::for_late(const std::size_t b0, const std::size_t e0, const F &f) const
+{
+  auto r = std::upper_bound(late.begin(), late.end(), b0,
+                            [](const std::size_t x, const DofRange &l) { return x < l.second; });
+  for (; r != late.end() && r->first < e0; ++r)
+  {
+    const std::size_t b = std::max(b0, r->first), e = std::min(e0, r->second);
+    if (b < e)
+      f(b, e);
+  }
 }
 
 void
@@ -530,8 +637,21 @@ ExplicitSolver::set_update_cuts()
   constexpr double shared_cost = 2;
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes), nt = work.size();
   // How many threads load each stretch of f: +1 where a thread's windows begin, -1
-  // where they end (a thread's two windows joined where they meet).
-  std::vector<std::pair<std::size_t, int>> events = {{0, 0}, {nd, 0}};
+  // where they end (a thread's two windows joined where they meet); the dofs updated
+  // in the forces pass cost nothing here.
+  struct Event
+  {
+    std::size_t at;
+    int loads, early;
+    bool
+    operator<(const Event &o) const
+    {
+      return at < o.at;
+    }
+  };
+  std::vector<Event> events = {{0, 0, 1}, {nd, 0, 0}};
+  for (const auto &[lo, hi] : late)
+    events.insert(events.end(), {{lo, 0, -1}, {hi, 0, 1}});
   for (std::size_t t = 0; t < nt; ++t)
   {
     std::vector<std::pair<std::size_t, std::size_t>> mine;
@@ -541,26 +661,27 @@ ExplicitSolver::set_update_cuts()
     if (mine.size() == 2 && mine[0].first < mine[1].second && mine[1].first < mine[0].second)
       mine = {{std::min(mine[0].first, mine[1].first), std::max(mine[0].second, mine[1].second)}};
     for (const auto &[lo, hi] : mine)
-      events.insert(events.end(), {{lo, 1}, {hi, -1}});
+      events.insert(events.end(), {{lo, 1, 0}, {hi, -1, 0}});
   }
   // A zone's dofs, loaded by whichever thread takes a chunk: two colours, two loads.
   for (const auto &z : zones)
     if (z)
       for (const auto &[lo, hi] : z->windows)
         if (lo < hi)
-          events.insert(events.end(), {{lo, 1}, {hi, -1}});
-  std::sort(events.begin(), events.end());
+          events.insert(events.end(), {{lo, 1, 0}, {hi, -1, 0}});
+  std::stable_sort(events.begin(), events.end());
   // Stretches of constant cost per degree of freedom, then cuts at equal shares of it.
   std::vector<std::pair<std::size_t, double>> stretches; // (begin, cost each)
   double total = 0;
-  int loaded = 0;
+  int loaded = 0, early = 0;
   for (std::size_t k = 0; k + 1 < events.size(); ++k)
   {
-    loaded += events[k].second;
-    const std::size_t b = events[k].first, e = events[k + 1].first;
+    loaded += events[k].loads;
+    early += events[k].early;
+    const std::size_t b = events[k].at, e = events[k + 1].at;
     if (b >= e)
       continue;
-    const double each = loaded > 1 ? shared_cost : 1.0;
+    const double each = early > 0 ? 0.0 : loaded > 1 ? shared_cost : 1.0;
     stretches.push_back({b, each});
     total += (e - b) * each;
   }
@@ -572,7 +693,7 @@ ExplicitSolver::set_update_cuts()
   {
     const auto [b, each] = stretches[k];
     const std::size_t e = k + 1 < stretches.size() ? stretches[k + 1].first : nd;
-    while (t < nt && before + (e - b) * each >= total * t / nt)
+    while (t < nt && each > 0 && before + (e - b) * each >= total * t / nt)
     {
       // Whole cache lines to each thread (8 doubles).
       const std::size_t cut = b + static_cast<std::size_t>((total * t / nt - before) / each);
@@ -679,8 +800,21 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
   clear_forces(t, out0, buffer);
   ThreadTotals &tt = totals[t];
   tt = ThreadTotals();
-  for (const auto &w : work[t])
+  const bool early = step_update != nullptr && out0 == force.data();
+  for (const Block &blk : blocks[t])
+  {
+    WorkItem w = work[t][blk.item];
+    w.begin = blk.begin, w.end = blk.end;
     add_item_forces(state, w, w.direct ? out0 : buffer, tt);
+    if (early)
+      for (const auto &[b, e] : blk.early)
+      {
+        const UpdateSums p = update_dofs(*step_update, model->mass.data(), out0, state.v.data(),
+                                         state.u.data(), b, e);
+        tt.early.kinetic2 += p.kinetic2;
+        tt.early.damping += p.damping;
+      }
+  }
   // Then the zones beside the thread's fixed share: the one after it from the front,
   // the one before it from the back, as long as chunks are left.
   const auto take = [&](Zone &z, const bool front)
@@ -910,12 +1044,16 @@ kinetic_weight(const State &state, const double h, const bool first)
 }
 } // namespace
 
-std::pair<double, double>
-ExplicitSolver::integrate(State &state, const double h, const bool first)
+UpdateCoefficients
+ExplicitSolver::update_coefficients(const State &state, const double h, const bool first) const
 {
   const double c = model->scene.time.damping;
-  const UpdateCoefficients coefficients = {h, state.dt, 1 - 0.5 * c * h, 1 / (1 + 0.5 * c * h),
-                                           kinetic_weight(state, h, first)};
+  return {h, state.dt, 1 - 0.5 * c * h, 1 / (1 + 0.5 * c * h), kinetic_weight(state, h, first)};
+}
+
+std::pair<double, double>
+ExplicitSolver::integrate(State &state, const UpdateCoefficients &coefficients)
+{
   double *u = state.u.data(), *v = state.v.data(), *f = force.data();
   const bool sum = buffers_pending;
   buffers_pending = false;
@@ -933,8 +1071,8 @@ ExplicitSolver::integrate(State &state, const double h, const bool first)
   double ke = 0, dd = 0;
   for (const ThreadTotals &tt : totals)
   {
-    ke += tt.kinetic;
-    dd += tt.damping_power;
+    ke += 0.5 * tt.early.kinetic2 + tt.kinetic;
+    dd += tt.early.damping + tt.damping_power;
   }
   for (const auto &z : update_zones)
     if (z)
@@ -962,11 +1100,16 @@ ExplicitSolver::update_of_thread(const unsigned int t,
       into.kinetic2 += p.kinetic2;
       into.damping += p.damping;
     };
-    // The buffers' sum fused with the update: one pass over f, and one phase less.
-    if (sum)
-      add_buffers(b, e, f, part);
-    else
-      part(b, e);
+    // The buffers' sum fused with the update: one pass over f, and one phase less (the
+    // buffers load late dofs only).
+    for_late(b, e,
+             [&](const std::size_t lb, const std::size_t le)
+             {
+               if (sum)
+                 add_buffers(lb, le, f, part);
+               else
+                 part(lb, le);
+             });
   };
   UpdateSums s;
   if (distribution)
@@ -1192,7 +1335,19 @@ ExplicitSolver::step(State &state)
   // v^{n+1/2} = v^{n-1/2} + (dt^{n-1/2} + dt^{n+1/2}) / 2 a^n; v^{1/2} = v^0 + dt/2 a^0.
   const double h = first ? 0.5 * dt : 0.5 * (state.dt_previous + dt);
   record_external_work(state);
-  const ForceTotals f = evaluate_forces(state, force);
+  const UpdateCoefficients coefficients = update_coefficients(state, h, first);
+  step_update = &coefficients;
+  ForceTotals f;
+  try
+  {
+    f = evaluate_forces(state, force);
+  }
+  catch (...)
+  {
+    step_update = nullptr;
+    throw;
+  }
+  step_update = nullptr;
   if (f.leaving > 0)
   {
     // Re-pairing may re-partition the threads' work (on several ranks), which clears
@@ -1205,7 +1360,7 @@ ExplicitSolver::step(State &state)
   for (std::size_t k = 0; k < model->constraints.size(); ++k)
     v_old_constrained[k] = state.v[model->constraints[k].dof];
   const double reaction_work_before = state.energies.reaction_work;
-  auto [ke, dd] = integrate(state, h, first);
+  auto [ke, dd] = integrate(state, coefficients);
   apply_constraints(state, h, first, ke, dd);
   if (distribution)
     finish_distributed_step(state, ke, dd, reaction_work_before);

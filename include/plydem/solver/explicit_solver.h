@@ -116,6 +116,8 @@ private:
   {
     ForceTotals forces;
     double kinetic = 0, damping_power = 0;
+    /// What the updates within the forces pass added up (blocks).
+    UpdateSums early;
     /// A failed return mapping: ply, cell, point.
     bool failed = false;
     unsigned int failed_ply = 0, failed_cell = 0, failed_point = 0;
@@ -157,6 +159,25 @@ private:
   /// Every force buffer with the dofs it can load, in the order they are summed: the
   /// threads', then the zones' (set_windows()).
   std::vector<std::pair<double *, DofRange>> summed_buffers;
+  /// A piece of a thread's fixed work: cells or points [begin, end) of its item, and
+  /// the dofs it updates right after them.
+  struct Block
+  {
+    unsigned int item, begin, end;
+    std::vector<DofRange> early;
+  };
+  /// Cost of a block, in the units of partition(): some 500 hexahedra, whose nodes'
+  /// f, u and v still fit in a core's cache when they are updated.
+  static constexpr double block_cost = 512 * 64;
+  /// blocks[t]: thread t's fixed work in blocks; a block's early dofs are those whose
+  /// forces are then complete (only that thread's direct items load them, and no load,
+  /// constraint, impactor or re-pairing touches them between the passes), updated
+  /// while their f, u and v are still in the core's cache (set_early_updates()).
+  std::vector<std::vector<Block>> blocks;
+  /// The dofs the update pass does: all but the early ones, in order.
+  std::vector<DofRange> late;
+  /// The step's update, for the early updates of the forces pass (null outside step()).
+  const UpdateCoefficients *step_update = nullptr;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
   /// Force buffers of the threads (thread 0's empty unless it has buffered items; on
   /// several ranks thread 0 writes into f).
@@ -209,6 +230,16 @@ private:
   zone_chunks(const std::vector<WorkItem> &pieces) const;
   void
   set_update_zones();
+  /// The blocks and late (after the windows and zones, before the update cuts).
+  void
+  set_early_updates();
+  /// Calls @p f(b, e) for the parts of [b0, e0) that the update pass does.
+  template <typename F>
+  void
+  for_late(std::size_t b0, std::size_t e0, const F &f) const;
+  /// The coefficients of the step's update.
+  UpdateCoefficients
+  update_coefficients(const State &state, double h, bool first) const;
   /// The forces of one item into @p out, its totals into @p tt.
   void
   add_item_forces(State &state, const WorkItem &w, double *out, ThreadTotals &tt) const;
@@ -261,9 +292,10 @@ private:
   add_external_forces(State &state, std::vector<double> &f) const;
   void
   record_external_work(State &state);
-  /// v and u of the free dofs; returns (kinetic energy, damping power / c).
+  /// v and u of the free dofs (those the forces pass has not updated); returns the
+  /// kinetic energy and damping power / c of all.
   std::pair<double, double>
-  integrate(State &state, double h, bool first);
+  integrate(State &state, const UpdateCoefficients &c);
   /// Constraints on v^{n+1/2}: their reactions and reaction work; corrects the kinetic
   /// energy and damping power of the constrained dofs.
   void
