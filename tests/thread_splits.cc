@@ -139,11 +139,71 @@ compare_splits(const std::string &what, const std::string &extra)
                 worst, 1e-10);
   }
 }
+/// Debonded plies pressed together and slid past each other (the scene of the test
+/// sliding_interface, shorter): points re-pair, by the thread that holds their interface
+/// in the forces pass, or between the passes where it is split. The re-pairings and the
+/// motion must be those of one thread.
+void
+check_sliding()
+{
+  const std::string text =
+      "subsection Laminate\n set Length x = 0.01\n set Length y = 2e-3\n set Layup = 0/0\n"
+      " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
+      "subsection Mesh\n set Cells in x = 10\n set Cells in y = 2\n set Ply cells in x = 10, "
+      "7\nend\n"
+      "subsection Interfaces\n set Law = mi-crisfield\n set Normal strength = 80e6\n"
+      " set Shear strength = 100e6\n set Mode I fracture energy = 969\n"
+      " set Mode II fracture energy = 1719\n set Normal stiffness = 1e14\n"
+      " set Tangential stiffness = 1e14\n set Friction coefficient = 0.3\n"
+      " set Initial crack = 1\nend\n"
+      "subsection Boundary condition 1\n set Type = fixed\n set Region = z < 1e-9\nend\n"
+      "subsection Boundary condition 2\n set Type = velocity\n set Region = z > 2e-3 - 1e-9\n"
+      " set Components = x\n set Value = 10, 0, 0\nend\n"
+      "subsection Load 1\n set Type = pressure\n set Region = z > 2e-3 - 1e-9\n"
+      " set Pressure = 1e6\nend\n"
+      "subsection Time\n set Damping = 1e5\nend\n";
+  const Scene scene = read_scene_from_string(text, "sliding plies");
+  const Model model(scene);
+  const auto run = [&](const unsigned int threads, unsigned long &repaired)
+  {
+    ExplicitSolver solver(model, threads);
+    State state = initial_state(model, 0.9 * model.stable_step.combined);
+    // 0.25 mm of sliding: the first re-pairings (the meshes do not match). Later, a few
+    // chattering points grow the round-off by orders of magnitude (1e-8 of the largest
+    // displacement at 50 us, 1e-4 at 100 us, the same growth as between any two orders
+    // of the sums): the motion of this scene cannot be compared to round-off beyond.
+    while (state.time < 2.5e-5)
+      solver.step(state);
+    repaired = state.n_repaired;
+    return state.u;
+  };
+  unsigned long repaired_one = 0;
+  const std::vector<double> one = run(1, repaired_one);
+  check(repaired_one >= 20, "sliding plies: points re-pair (" + std::to_string(repaired_one) + ")");
+  double largest = 0;
+  for (const double x : one)
+    largest = std::max(largest, std::abs(x));
+  for (const unsigned int threads : {2u, 3u})
+  {
+    unsigned long repaired = 0;
+    const std::vector<double> other = run(threads, repaired);
+    double worst = 0;
+    for (std::size_t i = 0; i < one.size(); ++i)
+      worst = std::max(worst, std::abs(other[i] - one[i]) / largest);
+    check(repaired == repaired_one, "sliding plies, " + std::to_string(threads) +
+                                        " threads: as many re-pairings as one thread (" +
+                                        std::to_string(repaired) + ")");
+    check_below("sliding plies, " + std::to_string(threads) +
+                    " threads: largest difference from one thread per largest displacement",
+                worst, 1e-10);
+  }
+}
 } // namespace
 
 int
 main()
 {
+  check_sliding();
   check_claims();
   check_zones_repeat();
   compare_splits("tied plies", "");
