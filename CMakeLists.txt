@@ -35,6 +35,11 @@ set_source_files_properties(${PLYDEM_KERNELS} PROPERTIES COMPILE_OPTIONS "-O3;-f
 if(PLYDEM_NATIVE)
   set_property(SOURCE ${PLYDEM_KERNELS} APPEND PROPERTY COMPILE_OPTIONS "-march=native")
 endif()
+# The update of v and u goes through its vector or its scalar path depending on where a
+# range of dofs begins (a thread's, a rank's): the same IEEE operations in the same
+# order in both, so that a dof's motion does not depend on the split.
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/source/solver/update_kernel.cc APPEND PROPERTY
+             COMPILE_OPTIONS "-fno-fast-math;-ffp-contract=off")
 
 add_executable(plydem source/main.cc)
 target_link_libraries(plydem plydem_lib)

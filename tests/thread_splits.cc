@@ -101,6 +101,12 @@ check_zones_repeat()
   for (int run = 0; run < 5 && same; ++run)
     same = motion(model, 2, 100) == first;
   check(same, "five more 2-thread runs give the same displacements to the bit");
+  // Three threads: the middle one has a zone on either side.
+  const std::vector<double> three = motion(model, 3, 100);
+  same = true;
+  for (int run = 0; run < 3 && same; ++run)
+    same = motion(model, 3, 100) == three;
+  check(same, "three more 3-thread runs give the same displacements to the bit");
 }
 
 void
@@ -140,9 +146,9 @@ compare_splits(const std::string &what, const std::string &extra)
   }
 }
 /// Debonded plies pressed together and slid past each other (the scene of the test
-/// sliding_interface, shorter): points re-pair, by the thread that holds their interface
-/// in the forces pass, or between the passes where it is split. The re-pairings and the
-/// motion must be those of one thread.
+/// sliding_interface, shorter): points re-pair between the passes, from the
+/// displacements of the faces their interface reaches, which no thread updates in the
+/// forces pass. The re-pairings and the motion must be those of one thread.
 void
 check_sliding()
 {

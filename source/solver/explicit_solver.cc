@@ -567,8 +567,15 @@ ExplicitSolver::set_early_updates()
       std::size_t e = d;
       while (e < dw.second && wait[e] == 0 && last[e] == k)
         ++e;
-      blocks[t][k].early.push_back({d, e});
-      std::fill(wait.begin() + d, wait.begin() + e, 2); // early
+      // Stretches shorter than a few nodes stay for the update pass: between the
+      // constrained or loaded nodes of a face (every other node of a ply one cell thick)
+      // they would cut the update into pieces of a node or two (an impactor on the top
+      // face made the step 4 % slower, not faster).
+      if (e - d >= min_early_dofs)
+      {
+        blocks[t][k].early.push_back({d, e});
+        std::fill(wait.begin() + d, wait.begin() + e, 2); // early
+      }
       d = e;
     }
   }
@@ -608,14 +615,22 @@ ExplicitSolver::set_update_zones()
   update_zones.resize(nt > 0 ? nt - 1 : 0);
   if (distribution)
     return;
+  // zone_fraction of each side's part around each cut, from a node and cache-line
+  // boundary (24 dofs); a zone ends where the next begins at the latest (a share of a
+  // few dofs between two zones would else be in both).
+  const auto part = [](const std::size_t n) { return static_cast<std::size_t>(zone_fraction * n); };
+  std::vector<DofRange> spans(nt > 0 ? nt - 1 : 0);
   for (std::size_t t = 0; t + 1 < nt; ++t)
   {
-    // zone_fraction of each side's part, from a node and cache-line boundary (24 dofs).
     const std::size_t cut = update_cuts[t + 1];
-    const auto part = [](const std::size_t n)
-    { return static_cast<std::size_t>(zone_fraction * n); };
-    const std::size_t b = std::max(update_cuts[t], (cut - part(cut - update_cuts[t])) / 24 * 24);
-    const std::size_t e = std::min(update_cuts[t + 2], cut + part(update_cuts[t + 2] - cut));
+    spans[t] = {std::max(update_cuts[t], (cut - part(cut - update_cuts[t])) / 24 * 24),
+                std::min(update_cuts[t + 2], cut + part(update_cuts[t + 2] - cut))};
+  }
+  for (std::size_t t = 0; t + 1 < spans.size(); ++t)
+    spans[t].second = std::max(spans[t].first, std::min(spans[t].second, spans[t + 1].first));
+  for (std::size_t t = 0; t < spans.size(); ++t)
+  {
+    const auto [b, e] = spans[t];
     const std::size_t n_chunks = e > b ? (e - b + update_chunk - 1) / update_chunk : 0;
     if (n_chunks < 2)
       continue;
@@ -624,6 +639,21 @@ ExplicitSolver::set_update_zones()
     z->sums.resize(n_chunks);
     update_zones[t] = std::move(z);
   }
+  // The threads' fixed parts and the zones tile the dofs (update_of_thread()).
+  std::size_t next = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+  {
+    const UpdateZone *before = t > 0 ? update_zones[t - 1].get() : nullptr;
+    const UpdateZone *after = t + 1 < nt ? update_zones[t].get() : nullptr;
+    const std::size_t lo = before ? before->end : update_cuts[t];
+    const std::size_t hi = after ? after->begin : update_cuts[t + 1];
+    Assert(lo == next && lo <= hi, dealii::ExcInternalError());
+    (void)lo;
+    next = after ? after->end : hi;
+  }
+  Assert(next == 3 * static_cast<std::size_t>(model->n_nodes) || nt == 0,
+         dealii::ExcInternalError());
+  (void)next;
 }
 
 void

@@ -169,6 +169,8 @@ private:
   /// Cost of a block, in the units of partition(): some 500 hexahedra, whose nodes'
   /// f, u and v still fit in a core's cache when they are updated.
   static constexpr double block_cost = 512 * 64;
+  /// The shortest stretch of dofs updated within the forces pass (16 nodes).
+  static constexpr std::size_t min_early_dofs = 48;
   /// blocks[t]: thread t's fixed work in blocks; a block's early dofs are those whose
   /// forces are then complete (only that thread's direct items load them, and no load,
   /// constraint, impactor or re-pairing touches them between the passes), updated
