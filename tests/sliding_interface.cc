@@ -20,17 +20,10 @@ slide(const unsigned int degree, const bool matching)
 {
   const double mu = 0.3, t_end = 1e-3, slide = 3e-3;
   const std::string text =
-      "subsection Laminate\n set Length x = 0.01\n set Length y = 2e-3\n set Layup = 0/0\n"
-      " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
-      "subsection Mesh\n set Polynomial degree = " +
-      std::to_string(degree) + "\n set Cells in x = 10\n set Cells in y = 2\n" +
-      (matching ? std::string() : " set Ply cells in x = 10, 7\n") +
-      "end\n"
-      "subsection Interfaces\n set Law = mi-crisfield\n set Normal strength = 80e6\n"
-      " set Shear strength = 100e6\n set Mode I fracture energy = 969\n"
-      " set Mode II fracture energy = 1719\n set Normal stiffness = 1e14\n"
-      " set Tangential stiffness = 1e14\n set Friction coefficient = 0.3\n"
-      " set Initial crack = 1\nend\n"
+      // (debonded_plies: friction coefficient mu)
+      debonded_plies(" set Polynomial degree = " + std::to_string(degree) +
+                     "\n set Cells in x = 10\n set Cells in y = 2\n" +
+                     (matching ? std::string() : " set Ply cells in x = 10, 7\n")) +
       "subsection Boundary condition 1\n set Type = fixed\n set Region = z < 1e-9\nend\n"
       // The top face slides by 3 mm at constant speed after a smooth start (0.1 ms).
       "subsection Boundary condition 2\n set Type = displacement\n set Region = z > 2e-3 - 1e-9\n"

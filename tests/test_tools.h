@@ -131,4 +131,21 @@ position(const Model &m, unsigned int n)
 {
   return &m.X[3 * n];
 }
+/// The scene text of two debonded plies of AS4/PEEK (10 x 2 mm, 1 mm each) whose
+/// interface has an initial crack over its whole area and Coulomb friction 0.3 (the
+/// sliding tests), with the mesh subsection @p mesh; the loads are the caller's.
+inline std::string
+debonded_plies(const std::string &mesh)
+{
+  return "subsection Laminate\n set Length x = 0.01\n set Length y = 2e-3\n set Layup = 0/0\n"
+         " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
+         "subsection Mesh\n" +
+         mesh +
+         "end\n"
+         "subsection Interfaces\n set Law = mi-crisfield\n set Normal strength = 80e6\n"
+         " set Shear strength = 100e6\n set Mode I fracture energy = 969\n"
+         " set Mode II fracture energy = 1719\n set Normal stiffness = 1e14\n"
+         " set Tangential stiffness = 1e14\n set Friction coefficient = 0.3\n"
+         " set Initial crack = 1\nend\n";
+}
 } // namespace plydem::test

@@ -47,11 +47,12 @@ check_claims()
       std::vector<unsigned int> counts(n, 0);
       const auto take = [&](const bool front)
       {
-        for (int k; (k = front ? claims.take_front() : claims.take_back()) >= 0;)
-        {
-          ++counts[k];
-          taken_by[k] = front ? 0 : 1;
-        }
+        claims.take_each(front,
+                         [&](const unsigned int k)
+                         {
+                           ++counts[k];
+                           taken_by[k] = front ? 0 : 1;
+                         });
       };
       std::thread other(take, false);
       take(true);
@@ -153,15 +154,7 @@ void
 check_sliding()
 {
   const std::string text =
-      "subsection Laminate\n set Length x = 0.01\n set Length y = 2e-3\n set Layup = 0/0\n"
-      " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
-      "subsection Mesh\n set Cells in x = 10\n set Cells in y = 2\n set Ply cells in x = 10, "
-      "7\nend\n"
-      "subsection Interfaces\n set Law = mi-crisfield\n set Normal strength = 80e6\n"
-      " set Shear strength = 100e6\n set Mode I fracture energy = 969\n"
-      " set Mode II fracture energy = 1719\n set Normal stiffness = 1e14\n"
-      " set Tangential stiffness = 1e14\n set Friction coefficient = 0.3\n"
-      " set Initial crack = 1\nend\n"
+      debonded_plies(" set Cells in x = 10\n set Cells in y = 2\n set Ply cells in x = 10, 7\n") +
       "subsection Boundary condition 1\n set Type = fixed\n set Region = z < 1e-9\nend\n"
       "subsection Boundary condition 2\n set Type = velocity\n set Region = z > 2e-3 - 1e-9\n"
       " set Components = x\n set Value = 10, 0, 0\nend\n"

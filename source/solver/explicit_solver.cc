@@ -824,23 +824,25 @@ ExplicitSolver::add_item_forces(State &state,
 }
 
 void
-ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
+ExplicitSolver::work_of_thread(State &state,
+                               const unsigned int t,
+                               double *out0,
+                               const UpdateCoefficients *update)
 {
   double *const buffer = buffers[t].empty() ? out0 : buffers[t].data();
   clear_forces(t, out0, buffer);
   ThreadTotals &tt = totals[t];
   tt = ThreadTotals();
-  const bool early = step_update != nullptr && out0 == force.data();
   for (const Block &blk : blocks[t])
   {
     WorkItem w = work[t][blk.item];
     w.begin = blk.begin, w.end = blk.end;
     add_item_forces(state, w, w.direct ? out0 : buffer, tt);
-    if (early)
+    if (update)
       for (const auto &[b, e] : blk.early)
       {
-        const UpdateSums p = update_dofs(*step_update, model->mass.data(), out0, state.v.data(),
-                                         state.u.data(), b, e);
+        const UpdateSums p =
+            update_dofs(*update, model->mass.data(), out0, state.v.data(), state.u.data(), b, e);
         tt.early.kinetic2 += p.kinetic2;
         tt.early.damping += p.damping;
       }
@@ -849,12 +851,12 @@ ExplicitSolver::work_of_thread(State &state, const unsigned int t, double *out0)
   // the one before it from the back, as long as chunks are left.
   const auto take = [&](Zone &z, const bool front)
   {
-    for (int k; (k = front ? z.claims.take_front() : z.claims.take_back()) >= 0;)
-    {
-      ThreadTotals &ct = z.totals[k];
-      ct = ThreadTotals();
-      add_item_forces(state, z.chunks[k], z.buffers[k % 2].data(), ct);
-    }
+    z.claims.take_each(front,
+                       [&](const unsigned int k)
+                       {
+                         z.totals[k] = ThreadTotals();
+                         add_item_forces(state, z.chunks[k], z.buffers[k % 2].data(), z.totals[k]);
+                       });
   };
   if (t < zones.size() && zones[t])
     take(*zones[t], true);
@@ -948,7 +950,9 @@ ExplicitSolver::sum_buffers(std::vector<double> &f)
 }
 
 ForceTotals
-ExplicitSolver::evaluate_forces(State &state, std::vector<double> &f)
+ExplicitSolver::evaluate_forces(State &state,
+                                std::vector<double> &f,
+                                const UpdateCoefficients *update)
 {
   const std::size_t nd = 3 * static_cast<std::size_t>(model->n_nodes);
   f.resize(nd);
@@ -962,7 +966,7 @@ ExplicitSolver::evaluate_forces(State &state, std::vector<double> &f)
     for (const auto &z : zones)
       if (z)
         z->claims.reset(z->chunks.size());
-    pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data()); });
+    pool.run([&](const unsigned int t) { work_of_thread(state, t, f.data(), update); });
     sum = sum_thread_totals(state);
   }
   catch (NumericalFailure &e)
@@ -1148,7 +1152,7 @@ ExplicitSolver::update_of_thread(const unsigned int t,
     return s;
   }
   // The fixed part, between the zones beside it; then the zones, as in the forces.
-  const UpdateZone *before = t > 0 ? update_zones[t - 1].get() : nullptr;
+  UpdateZone *before = t > 0 ? update_zones[t - 1].get() : nullptr;
   UpdateZone *after = t < update_zones.size() ? update_zones[t].get() : nullptr;
   const std::size_t lo = before ? before->end : update_cuts[t];
   const std::size_t hi = after ? after->begin : update_cuts[t + 1];
@@ -1156,18 +1160,18 @@ ExplicitSolver::update_of_thread(const unsigned int t,
     update(lo, hi, s);
   const auto take = [&](UpdateZone &z, const bool front)
   {
-    for (int k; (k = front ? z.claims.take_front() : z.claims.take_back()) >= 0;)
-    {
-      const std::size_t b = z.begin + std::size_t(k) * update_chunk;
-      UpdateSums &slot = z.sums[k];
-      slot = UpdateSums();
-      update(b, std::min(z.end, b + update_chunk), slot);
-    }
+    z.claims.take_each(front,
+                       [&](const unsigned int k)
+                       {
+                         const std::size_t b = z.begin + std::size_t(k) * update_chunk;
+                         z.sums[k] = UpdateSums();
+                         update(b, std::min(z.end, b + update_chunk), z.sums[k]);
+                       });
   };
   if (after)
     take(*after, true);
   if (before)
-    take(*update_zones[t - 1], false);
+    take(*before, false);
   return s;
 }
 
@@ -1366,18 +1370,7 @@ ExplicitSolver::step(State &state)
   const double h = first ? 0.5 * dt : 0.5 * (state.dt_previous + dt);
   record_external_work(state);
   const UpdateCoefficients coefficients = update_coefficients(state, h, first);
-  step_update = &coefficients;
-  ForceTotals f;
-  try
-  {
-    f = evaluate_forces(state, force);
-  }
-  catch (...)
-  {
-    step_update = nullptr;
-    throw;
-  }
-  step_update = nullptr;
+  const ForceTotals f = evaluate_forces(state, force, &coefficients);
   if (f.leaving > 0)
   {
     // Re-pairing may re-partition the threads' work (on several ranks), which clears

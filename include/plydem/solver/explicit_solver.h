@@ -178,8 +178,6 @@ private:
   std::vector<std::vector<Block>> blocks;
   /// The dofs the update pass does: all but the early ones, in order.
   std::vector<DofRange> late;
-  /// The step's update, for the early updates of the forces pass (null outside step()).
-  const UpdateCoefficients *step_update = nullptr;
   std::vector<std::vector<WorkItem>> work;  ///< per thread
   /// Force buffers of the threads (thread 0's empty unless it has buffered items; on
   /// several ranks thread 0 writes into f).
@@ -273,15 +271,17 @@ private:
   /// do.
   void
   clear_forces(unsigned int t, double *out0, double *buffer) const;
-  /// The forces of thread @p t's cells and points (thread 0 into @p out0).
+  /// The forces of thread @p t's cells and points (thread 0 into @p out0); with
+  /// @p update (the step's), each block's early dofs updated after it.
   void
-  work_of_thread(State &state, unsigned int t, double *out0);
+  work_of_thread(State &state, unsigned int t, double *out0, const UpdateCoefficients *update);
   ForceTotals
   sum_thread_totals(const State &state);
   /// The forces phase and what is added to f beside it (impactor, loads), leaving the
-  /// buffers pending; compute_forces() without sum_buffers().
+  /// buffers pending; compute_forces() without sum_buffers(). With @p update (step()
+  /// only, @p f the solver's own), the blocks' early dofs are updated in the pass.
   ForceTotals
-  evaluate_forces(State &state, std::vector<double> &f);
+  evaluate_forces(State &state, std::vector<double> &f, const UpdateCoefficients *update = nullptr);
   /// Adds the pending buffers into @p f (a phase of its own).
   void
   sum_buffers(std::vector<double> &f);

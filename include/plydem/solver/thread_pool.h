@@ -85,24 +85,21 @@ public:
     ends.store(std::uint64_t(n), std::memory_order_relaxed);
   }
 
-  /// The next index from the front, or -1 when none is left.
-  int
-  take_front()
+  /// Calls @p f(k) for each index this thread takes, from the front or the back, until
+  /// none is left.
+  template <typename F>
+  void
+  take_each(const bool from_front, const F &f)
   {
-    return take(true);
-  }
-
-  /// The next index from the back, or -1 when none is left.
-  int
-  take_back()
-  {
-    return take(false);
+    for (int k; (k = take(from_front)) >= 0;)
+      f(static_cast<unsigned int>(k));
   }
 
 private:
   /// (front << 32) | back: the indices [front, back) are left.
   alignas(64) std::atomic<std::uint64_t> ends{0};
 
+  /// The next index from the front or the back, or -1 when none is left.
   int
   take(const bool front)
   {
