@@ -35,6 +35,9 @@ add_test(NAME quickstart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DI
 # The quick-start plate coming apart under 4 x and 10 x pulses and other variants:
 # the energy balance within 0.5 % (about a minute on one core).
 plydem_script_test(energy_under_damage)
+# Debonded plies slapping together for 1 ms: the balance within 0.05 %, and the watch
+# naming the growth of the full contact penalty (four runs of about 5 s).
+plydem_script_test(slapping_plies)
 plydem_test(boundary_conditions)
 plydem_test(hoffman_point)
 plydem_test(hourglass_cell)
@@ -116,7 +119,7 @@ plydem_script_test(mpi_runs PROCESSORS 2)
 # build ctest has no timings of its own, and a long test started last runs alone.
 foreach(entry dcb_b:183 mpi_runs:110 enf:110 mmb:105 dcb_a:103 stability_extremes:92 impactor:82
               command_line:76 fe_de_regions:39 paper_plate_6_3:37 advisor_dcb:36 paper_beam_6_1:35
-              fuzz_scene:31 energy_under_damage:28 restart:28 sliding_interface:25 beam_plasticity:20)
+              fuzz_scene:31 energy_under_damage:28 slapping_plies:20 restart:28 sliding_interface:25 beam_plasticity:20)
   string(REPLACE ":" ";" pair ${entry})
   list(GET pair 0 name)
   list(GET pair 1 seconds)

@@ -1,7 +1,9 @@
 // The interface laws at one point: pure mode I and II traction-separation curves and
 // their dissipated energy (G_Ic, G_IIc), unloading and reloading along the damaged
 // branch, proportional mixed-mode paths against the energy the law implies, contact in
-// compression without damage, and Coulomb friction (stick, slide at mu p, reversal).
+// compression without damage, Coulomb friction (stick, slide at mu p, reversal), the
+// contact penalty of damaged and debonded points (Released contact fraction) and the
+// record of the contact kinks' excess work.
 // Data: the AS4/PEEK interface of DCB-B (doc/benchmarks.md).
 #include "test_tools.h"
 
@@ -186,6 +188,74 @@ check_energy_identity(const CohesiveParameters &p, const std::string &n)
   check_relative(n + ", a step across g_N = 0: work - stored change = ½ (k_a - k_b) g_a g_b",
                  w - (after - before), 0.5 * (ka - kb) * ga[0] * gb[0], 1e-9);
 }
+/// A point that touches and parts again: the normal gap swings across zero with a
+/// shear that reverses, in coarse steps, from intact through damage to debonded. The
+/// records minus the steps' work is the energy the contact kinks create, as the law
+/// reports it (CohesiveResponse::contact_error), to round-off.
+void
+check_kink_record(const CohesiveParameters &p, const std::string &n)
+{
+  CohesiveState s;
+  std::array<double, 3> g_old{{0, 0, 0}};
+  auto r = cohesive_traction(p, g_old.data(), s);
+  double work = 0, kinks = 0, scale = 0;
+  const double start = r.stored_energy;
+  for (unsigned int k = 1; k <= 400; ++k)
+  {
+    const std::array<double, 3> g{{1.3 * p.g0_normal * std::sin(0.9 * k),
+                                   4 * p.gmax_shear * (k / 400.0) * std::sin(0.23 * k), 0}};
+    const auto next = cohesive_traction(p, g.data(), s);
+    for (int i = 0; i < 3; ++i)
+      work += 0.5 * (r.traction[i] + next.traction[i]) * (g[i] - g_old[i]);
+    kinks += next.contact_error;
+    scale = std::max({scale, std::abs(work), next.stored_energy + s.dissipated});
+    r = next;
+    g_old = g;
+  }
+  check(s.debonded, n + ", swinging across g_N = 0: debonded");
+  check(kinks != 0, n + ", swinging across g_N = 0: the kinks do work");
+  const double recorded = r.stored_energy + s.dissipated + s.friction_work - start;
+  check_below(n + ", swinging across g_N = 0 in 400 steps: |records - work - energy the kinks "
+                  "create| / energy of the path",
+              std::abs(recorded - work - kinks) / scale, 1e-12);
+}
+
+/// The contact penalty from alpha_N (intact) to f alpha_N (debonded), and the step
+/// between opening and contact stiffness at most f alpha_N on the way.
+void
+check_released_contact(CohesiveParameters p, const std::string &n)
+{
+  p.released_fraction = 0.125;
+  p.finalise();
+  const double press[3] = {-0.1 * p.g0_normal, 0, 0};
+  CohesiveState intact;
+  check_relative(n + ", f = 1/8: an intact point presses with alpha_N (Pa)",
+                 cohesive_traction(p, press, intact).traction[0], p.contact_normal * press[0],
+                 1e-15);
+  // Damage in shear under a slight opening, then a step to either side of g_N = 0.
+  CohesiveState s;
+  const double sheared[3] = {0.01 * p.g0_normal, 0.5 * (p.g0_shear + p.gmax_shear), 0};
+  cohesive_traction(p, sheared, s);
+  check(s.damage_driver > 0 && !s.debonded, n + ", f = 1/8: damaged, not debonded");
+  const double d = damage_of(p, s);
+  CohesiveState a = s, b = s;
+  const double open[3] = {1e-3 * p.g0_normal, sheared[1], 0}, shut[3] = {-1e-3 * p.g0_normal, sheared[1], 0};
+  const double k_open = cohesive_traction(p, open, a).traction[0] / open[0];
+  const double k_shut = cohesive_traction(p, shut, b).traction[0] / shut[0];
+  check_relative(n + ", f = 1/8: a damaged point presses with alpha_N (1 - S_N (1 - f)) (Pa/m)",
+                 k_shut, p.contact_normal * (1 - d * (1 - p.released_fraction)), 1e-12);
+  check_below(n + ", f = 1/8: opening and contact stiffness of a damaged point differ by at most "
+                  "f alpha_N (ratio)",
+              std::abs(k_shut - k_open) / (p.released_fraction * p.contact_normal), 1 + 1e-12);
+  CohesiveState gone;
+  const double far[3] = {2 * p.gmax_normal, 2 * p.gmax_shear, 0};
+  cohesive_traction(p, far, gone);
+  check(gone.debonded, n + ", f = 1/8: debonded");
+  check_relative(n + ", f = 1/8: a debonded point presses with f alpha_N (Pa)",
+                 cohesive_traction(p, press, gone).traction[0], p.released_normal * press[0], 1e-15);
+  check_energy_identity(p, n + " (f = 1/8)");
+  check_kink_record(p, n + " (f = 1/8)");
+}
 } // namespace
 
 int
@@ -196,6 +266,8 @@ main()
   {
     const CohesiveParameters p = parameters(law);
     const std::string n = name(p);
+    check_kink_record(p, n);
+    check_released_contact(p, n);
     // Pure modes: open to 1.2 x the final gap in 2e5 steps, the onset gap on a step.
     for (int mode = 0; mode < 2; ++mode)
     {

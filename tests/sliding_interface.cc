@@ -146,13 +146,13 @@ come_back(const double depth)
   }
   lift(-0.5 * depth);
   for (unsigned int p = 0; p < ip.n_points; ++p)
-    pressed = std::min(pressed, -normal(p, true) / (0.5 * depth * law.contact_normal));
+    pressed = std::min(pressed, -normal(p, true) / (0.5 * depth * law.released_normal));
   const std::string what = fmt("pressed %.0e m in: ", depth);
   check_below(what + "normal gap at the fresh re-pairing / depth", worst_gap / depth, 1e-9);
   check_below(what + "normal traction then (Pa)", worst_traction, 1e-9 * law.contact_normal * depth);
   check_below(what + "normal offset once open again (m)", released, 0);
   check_relative(what + "open gap after the release / lift", open_gap, 1.0, 1e-9);
-  check_relative(what + "contact traction pressed in again / K depth", pressed, 1.0, 1e-9);
+  check_relative(what + "contact traction pressed in again / (f alpha_N depth)", pressed, 1.0, 1e-9);
 }
 } // namespace
 

@@ -5,6 +5,7 @@
 #include <plydem/solver/state.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/scene/parameters.h>
+#include <plydem/scene/symmetry.h>
 #include <plydem/solver/model.h>
 
 #include <algorithm>
@@ -320,6 +321,8 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
       << "  steps            " << n_steps << " to " << scene.time.end_time << " s\n";
   report_mass_scaling(model, out);
   report_loading_rate(scene, model, out);
+  for (const std::string &m : false_symmetries(scene))
+    out << "  WARNING: " << m << "\n";
   // A frame a step (or more often) is asked for where a frame every few hundred steps
   // shows the motion: say what it costs.
   if (scene.output.write_vtu && scene.output.vtu_interval > 0 && scene.output.vtu_interval < dt)

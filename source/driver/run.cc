@@ -1,3 +1,4 @@
+#include <plydem/driver/balance_watch.h>
 #include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
 #include <plydem/fracture/crack_insertion.h>
@@ -5,6 +6,7 @@
 #include <plydem/io/checkpoint.h>
 #include <plydem/io/output.h>
 #include <plydem/scene/parameters.h>
+#include <plydem/scene/symmetry.h>
 #include <plydem/solver/distribution.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
@@ -157,6 +159,9 @@ private:
     double time = 0;
     unsigned long n_steps = 0;
   } good;
+  /// The energy balance error's growth, and where the contact kinks are largest.
+  BalanceWatch watch;
+  std::string balance_growth; ///< the watch's report (empty: none)
   /// The step this process started from (0, or a checkpoint's).
   unsigned long first_step = 0;
   bool resumed = false;
@@ -214,6 +219,10 @@ private:
   keep_good();
   void
   remember_good();
+  void
+  watch_balance();
+  std::string
+  kink_place(const ContactKinkMark &mark) const;
   void
   progress();
   int
@@ -350,6 +359,8 @@ Run::prepare_run()
                         " %: watch added_mass_kinetic in history.csv)"
                   : std::string())
           << std::endl;
+    for (const std::string &m : false_symmetries(scene))
+      log << "plydem: WARNING: " << m << std::endl;
     if (resumed)
       log << "plydem: continuing from " << checkpoint_path(options.restart_directory)
           << " at step " << state.n_steps << ", t = " << format_number(state.time) << " s"
@@ -572,6 +583,43 @@ Run::remember_good()
 }
 
 void
+Run::watch_balance()
+{
+  if (!watch.observe(state.time, state.energies.balance(), state.energies.largest,
+                     solver->last_totals()))
+    return;
+  std::string place = kink_place(watch.worst());
+  if (distribution)
+  {
+    // Every rank takes part in both collectives (the watch fires on every rank alike).
+    const double largest = distribution->max(watch.worst().error);
+    place = distribution->first_message(!place.empty() && watch.worst().error == largest, place);
+  }
+  balance_growth = watch.report(place);
+  if (!options.quiet)
+    log << "plydem: " << (watch.exponential() ? "WARNING: " : "note: ") << balance_growth
+        << std::endl;
+}
+
+std::string
+Run::kink_place(const ContactKinkMark &mark) const
+{
+  if (mark.error <= 0 || mark.interface >= model->interfaces.size())
+    return "";
+  const InterfacePoints &ip = interface_points(*model, state, mark.interface);
+  if (mark.point >= ip.n_points)
+    return "";
+  double x[3] = {0, 0, 0};
+  const unsigned int ns = ip.slave_per_point;
+  for (unsigned int a = 0; a < ns; ++a)
+    for (unsigned int d = 0; d < 3; ++d)
+      x[d] += ip.slave_values[mark.point * ns + a] * model->X[3 * ip.slave_nodes[mark.point * ns + a] + d];
+  return model->interface_name(mark.interface) + ", the point at (" + format_number(x[0]) + ", " +
+         format_number(x[1]) + ", " + format_number(x[2]) + ") m (" +
+         format_number(mark.error) + " J)";
+}
+
+void
 Run::progress()
 {
   if (options.quiet || seconds_since(last_progress) < out.progress_seconds)
@@ -623,6 +671,8 @@ Run::finish(const int code, const std::string &status, const std::string &messag
       state.energies.largest > 0 ? state.max_balance_abs / state.energies.largest : 0.0;
   // More than 1 % of the largest energy unaccounted for: not to be trusted unseen.
   facts.balance_warning = facts.max_balance_fraction > balance_warning_limit;
+  facts.balance_growth = balance_growth;
+  facts.balance_growth_exponential = watch.reported() && watch.exponential();
   root_writes([&] { write_summary(out.directory + "/summary.json", *model, state, solver->n_threads(), facts); });
   if (!options.quiet)
     log << "plydem: " << status << ": " << state.n_steps << " steps in "
@@ -657,6 +707,7 @@ Run::execute()
     while (!done())
     {
       solver->step(state);
+      watch_balance();
       insert_cracks();
       write_due_output();
       keep_good();

@@ -27,6 +27,7 @@ positive(const double x)
  */
 void
 friction(const CohesiveParameters &p,
+         const double stick,
          const double gap[3],
          const double t_normal,
          CohesiveState &s,
@@ -35,7 +36,7 @@ friction(const CohesiveParameters &p,
 {
   double trial[2];
   for (int k = 0; k < 2; ++k)
-    trial[k] = p.contact_shear * (gap[1 + k] - s.slip[k]);
+    trial[k] = stick * (gap[1 + k] - s.slip[k]);
   const double limit = p.friction * positive(-t_normal);
   const double norm = std::hypot(trial[0], trial[1]);
   if (norm > limit)
@@ -45,7 +46,7 @@ friction(const CohesiveParameters &p,
     for (int k = 0; k < 2; ++k)
     {
       const double tk = scale * trial[k];
-      const double new_slip = gap[1 + k] - tk / p.contact_shear;
+      const double new_slip = gap[1 + k] - tk / stick;
       s.friction_work += 0.5 * (tk + s.last_shear_traction[k]) * (new_slip - s.slip[k]);
       s.slip[k] = new_slip;
       trial[k] = tk;
@@ -53,7 +54,7 @@ friction(const CohesiveParameters &p,
   }
   t[1] = trial[0];
   t[2] = trial[1];
-  stored += 0.5 * (t[1] * t[1] + t[2] * t[2]) / p.contact_shear;
+  stored += 0.5 * (t[1] * t[1] + t[2] * t[2]) / stick;
 }
 
 /// The released energy of a step in which the secant stiffness E drops by E dS: the
@@ -68,13 +69,15 @@ struct GapProducts
 {
   double normal;     ///< E_N <g_N,old> <g_N>
   double tangential; ///< E_T g_T,old . g_T
+  double contact;    ///< (alpha_N - f alpha_N) <-g_N,old> <-g_N>: the contact penalty's share
 };
 
 GapProducts
 gap_products(const CohesiveParameters &p, const double gap[3], const double old[3])
 {
   return {p.stiffness_normal * positive(gap[0]) * positive(old[0]),
-          p.stiffness_shear * (gap[1] * old[1] + gap[2] * old[2])};
+          p.stiffness_shear * (gap[1] * old[1] + gap[2] * old[2]),
+          (p.contact_normal - p.released_normal) * positive(-gap[0]) * positive(-old[0])};
 }
 } // namespace
 
@@ -92,6 +95,10 @@ CohesiveParameters::finalise()
     contact_normal = stiffness_normal;
   if (contact_shear <= 0)
     contact_shear = stiffness_shear;
+  AssertThrow(released_fraction > 0 && released_fraction <= 1,
+              ExcMessage("interface law: the released contact fraction must lie in (0, 1]"));
+  released_normal = released_fraction * contact_normal;
+  released_shear = released_fraction * contact_shear;
   g0_normal = strength_normal / stiffness_normal;
   g0_shear = strength_shear / stiffness_shear;
   gmax_normal = 2 * G_Ic / strength_normal; // eq. 8
@@ -121,7 +128,8 @@ mi_crisfield_damage(const CohesiveParameters &p, const double gn, const double g
   };
   const double sn = S(k, rn), st = S(k, rt);
   // Released energy: the secant stiffness drops by E dS over the step.
-  s.dissipated += 0.5 * (mid.normal * (sn - S(k_old, rn)) + mid.tangential * (st - S(k_old, rt)));
+  s.dissipated += 0.5 * ((mid.normal + mid.contact) * (sn - S(k_old, rn)) +
+                        mid.tangential * (st - S(k_old, rt)));
   s.damage_driver = k;
   factor_n = 1 - sn;
   factor_t = 1 - st;
@@ -156,7 +164,7 @@ benzeggagh_kenane_damage(const CohesiveParameters &p, const double gn, const dou
   }
   const double d_new = dm <= dm0 ? 0.0 : (dm >= dmf ? 1.0 : dmf * (dm - dm0) / (dm * (dmf - dm0)));
   const double d = std::max(s.damage_driver, d_new);
-  s.dissipated += 0.5 * (mid.normal + mid.tangential) * (d - s.damage_driver);
+  s.dissipated += 0.5 * (mid.normal + mid.tangential + mid.contact) * (d - s.damage_driver);
   s.damage_driver = d;
   factor_n = factor_t = 1 - d;
   if (d >= 1)
@@ -165,19 +173,50 @@ benzeggagh_kenane_damage(const CohesiveParameters &p, const double gn, const dou
 }
 } // namespace
 
+namespace
+{
+/// The normal stiffness on the side of g_N = 0 where @p gap lies, at normal damage
+/// @p damage: (1 - S_N) E_N opening, alpha_N (1 - S_N (1 - f)) in contact.
+double
+side_stiffness(const CohesiveParameters &p, const double gap, const double damage)
+{
+  return gap > 0 ? (1 - damage) * p.stiffness_normal
+                 : p.contact_normal - damage * (p.contact_normal - p.released_normal);
+}
+
+/// The energy a step from @p g_old to @p g_new across g_N = 0 creates: the change of
+/// stored energy minus the trapezoidal work done on the point, ½ (k_new - k_old) g_old g_new
+/// (lost stepping into the stiffer side, gained stepping out of it).
+double
+kink_error(const CohesiveParameters &p, const double g_old, const double damage_old,
+           const double g_new, const double damage_new)
+{
+  return 0.5 * (side_stiffness(p, g_new, damage_new) - side_stiffness(p, g_old, damage_old)) *
+         g_old * g_new;
+}
+} // namespace
+
 CohesiveResponse
 cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveState &s)
 {
   CohesiveResponse r{};
   const double gn = gap[0], gt = std::hypot(gap[1], gap[2]);
+  const double g_old = s.last_gap[0];
+  const bool crossing = gn * g_old < 0;
+  const double damage_old = crossing ? damage_of(p, s) : 0.0;
   const double energy_n = p.stiffness_normal * positive(gn) * positive(gn);
   const double energy_t = p.stiffness_shear * gt * gt;
   const GapProducts mid = gap_products(p, gap, s.last_gap);
   for (int i = 0; i < 3; ++i)
     s.last_gap[i] = gap[i];
   r.mode_mixity = energy_n + energy_t > 0 ? energy_t / (energy_n + energy_t) : 0.0;
-  const double contact = gn < 0 ? p.contact_normal * gn : 0.0;
-  r.stored_energy = 0.5 * p.contact_normal * positive(-gn) * positive(-gn);
+  // Contact: alpha_N (1 - S_N (1 - f)), f alpha_N once debonded.
+  auto press = [&](const double damage_n)
+  {
+    const double alpha = p.contact_normal - damage_n * (p.contact_normal - p.released_normal);
+    r.stored_energy += 0.5 * alpha * positive(-gn) * positive(-gn);
+    return gn < 0 ? alpha * gn : 0.0;
+  };
 
   if (!s.debonded)
   {
@@ -187,6 +226,9 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
                    : benzeggagh_kenane_damage(p, gn, gt, mid, s, factor_n, factor_t);
     if (!s.debonded)
     {
+      if (crossing)
+        r.contact_error = kink_error(p, g_old, damage_old, gn, 1 - factor_n);
+      const double contact = press(1 - factor_n);
       r.traction[0] = gn > 0 ? factor_n * p.stiffness_normal * gn : contact; // eq. 18
       r.traction[1] = factor_t * p.stiffness_shear * gap[1];                 // eq. 19
       r.traction[2] = factor_t * p.stiffness_shear * gap[2];
@@ -196,13 +238,15 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
       return r;
     }
     // Debonded now: stick starts from the tangential gap reached at failure (the role
-    // of g*_Tu, eq. 17).
+    // of g*_Tu, eq. 17), with no stick energy, so its stiffness may be f alpha_T.
     s.slip[0] = gap[1];
     s.slip[1] = gap[2];
   }
   r.damage = 1;
-  r.traction[0] = contact;
-  friction(p, gap, contact, s, r.traction, r.stored_energy);
+  if (crossing)
+    r.contact_error = kink_error(p, g_old, damage_old, gn, 1);
+  r.traction[0] = press(1);
+  friction(p, p.released_shear, gap, r.traction[0], s, r.traction, r.stored_energy);
   s.last_shear_traction[0] = r.traction[1];
   s.last_shear_traction[1] = r.traction[2];
   return r;

@@ -417,7 +417,7 @@ struct DebondingLanes
       CohesiveState &s = state[grp.point[l] - first];
       if (!inside[l] || s.past_edge || s.debonded || s.damage_driver > 0)
       {
-        full_law(l, weight[l], s, gap, t, stored);
+        full_law(l, grp.point[l], weight[l], s, gap, t, stored);
         continue;
       }
       for (int i = 0; i < 3; ++i)
@@ -427,9 +427,10 @@ struct DebondingLanes
     }
   }
 
-  /// The full law in lane @p l (a point of area weight @p weight).
+  /// The full law in lane @p l (point @p point, of area weight @p weight).
   [[gnu::noinline]] void
   full_law(const unsigned int l,
+           const unsigned int point,
            const double weight,
            CohesiveState &s,
            const V gap[3],
@@ -453,6 +454,16 @@ struct DebondingLanes
     stored[l] = r.stored_energy;
     totals.fracture += weight * (s.dissipated - fracture);
     totals.friction += weight * (s.friction_work - friction);
+    if (r.contact_error != 0)
+    {
+      const double e = weight * r.contact_error;
+      totals.contact_error += e;
+      if (e > totals.worst_contact_error)
+      {
+        totals.worst_contact_error = e;
+        totals.worst_point = point;
+      }
+    }
   }
 
   /// Flags the fully debonded points that slid away from their partner point (the slide

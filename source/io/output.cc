@@ -1119,7 +1119,12 @@ write_summary(const std::string &path,
     write_impactor_summary(out, model, s, num);
   out << "  \"balance_error\": " << num(e.balance_fraction()) << ",\n"
       << "  \"max_balance_error\": " << num(facts.max_balance_fraction) << ",\n"
-      << "  \"balance_warning\": " << (facts.balance_warning ? "true" : "false") << "\n"
+      << "  \"balance_warning\": " << (facts.balance_warning ? "true" : "false");
+  if (!facts.balance_growth.empty())
+    out << ",\n  \"balance_growth\": {\"exponential\": "
+        << (facts.balance_growth_exponential ? "true" : "false")
+        << ", \"report\": " << quote(facts.balance_growth) << "}";
+  out << "\n"
       << "}\n";
   file.commit();
 }

@@ -57,7 +57,7 @@ struct SlotInput
 struct InterfaceLists
 {
   Entry<std::string> law, normal_stiffness, tangential_stiffness, penalty_factor, normal_strength,
-      shear_strength, G_Ic, G_IIc, eta, friction, contact;
+      shear_strength, G_Ic, G_IIc, eta, friction, contact, released;
 };
 
 /// What the file says, entry by entry, before it is checked and combined: entries that
@@ -451,6 +451,17 @@ declare_interfaces(Declarations &d, SceneInput &in)
         "debonding; 0 takes the normal and the tangential stiffness." +
             per,
         l.contact);
+  d.add("Released contact fraction", "0.125", list_of_doubles(1e-3, 1), "",
+        "f: the contact penalty of a point follows its normal damage S from the contact "
+        "stiffness alpha_N (intact) to f alpha_N (debonded), alpha_N (1 - S (1 - f)), and the "
+        "stick spring of a debonded point is f alpha_T. Debonded plies touch and part again many "
+        "times (slapping under impact); central differences keep their energy only where that "
+        "contact is well resolved: at the default the claps happen at omega dt <= 0.32 within "
+        "the stable step (doc/theory.md §4b, the study in doc/verification.md). A debonded "
+        "interface then interpenetrates by p / (f alpha_N) under a pressure p. 1: the full "
+        "penalty (the paper's method)." +
+            per,
+        l.released);
   d.add("Initial crack", "", anything, "",
         "Expression in x, y, z (reference coordinates): the interface points where it is non-zero "
         "start debonded (a pre-crack, e.g. 'x < 0.0329' for a DCB); empty: none. Debonding laws "
@@ -1034,6 +1045,7 @@ interface_spec(const SceneInput &in, const std::size_t k, const std::size_t n_in
   is.bk_exponent = number(l.eta);
   is.friction = number(l.friction);
   is.contact_stiffness = number(l.contact);
+  is.released_contact_fraction = number(l.released);
   is.normal_stiffness = number(l.normal_stiffness);
   is.tangential_stiffness = number(l.tangential_stiffness);
   is.penalty_factor = number(l.penalty_factor);

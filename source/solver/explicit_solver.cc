@@ -796,6 +796,8 @@ ExplicitSolver::add_item_forces(State &state,
       (mi.is_crack() ? tt.forces.crack_fracture : tt.forces.fracture) += it.fracture;
       tt.forces.friction += it.friction;
       tt.forces.leaving += it.leaving;
+      tt.forces.contact_error += it.contact_error;
+      tt.forces.worst_kink.merge({it.worst_contact_error, w.index, it.worst_point});
     }
     else
     {
@@ -878,6 +880,8 @@ ExplicitSolver::sum_thread_totals(const State &state)
     sum.crack_fracture += tt.forces.crack_fracture;
     sum.friction += tt.forces.friction;
     sum.leaving += tt.forces.leaving;
+    sum.contact_error += tt.forces.contact_error;
+    sum.worst_kink.merge(tt.forces.worst_kink);
     if (tt.failed)
       throw NumericalFailure(
           "the Hoffman return mapping did not converge in ply " +
@@ -1006,13 +1010,14 @@ ExplicitSolver::sum_over_ranks(ForceTotals &f, const std::string &failure) const
 {
   std::vector<double> t = {f.strain,   f.hourglass,      f.interface,       f.plastic,
                            f.fracture, f.crack_fracture, f.friction,        double(f.leaving),
-                           failure.empty() ? 0.0 : 1.0};
+                           failure.empty() ? 0.0 : 1.0, f.contact_error};
   distribution->sum(t);
   if (t[8] > 0)
     throw NumericalFailure(distribution->first_message(!failure.empty(), failure));
   f.strain = t[0], f.hourglass = t[1], f.interface = t[2], f.plastic = t[3];
   f.fracture = t[4], f.crack_fracture = t[5], f.friction = t[6];
   f.leaving = static_cast<unsigned int>(t[7]);
+  f.contact_error = t[9];
 }
 
 ContactTotals
@@ -1391,6 +1396,7 @@ ExplicitSolver::step(State &state)
     state.energies.impactor_kinetic = integrate_impactor(state, f, h, first);
   state.dt_previous = dt;
   record_energies(state, f, ke, dd, first);
+  last_totals_ = f;
   check_finite(state);
   state.energy_time = state.time;
   state.time += dt;

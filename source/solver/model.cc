@@ -296,6 +296,7 @@ Model::make_interface(const unsigned int p) const
   c.stiffness_shear = mi.law.tangential_stiffness;
   c.contact_normal = is.contact_stiffness;
   c.contact_shear = is.contact_stiffness;
+  c.released_fraction = is.released_contact_fraction;
   try
   {
     c.finalise();
@@ -699,17 +700,7 @@ Model::compute_stable_step()
       if (row[n] / mass[n] > omega2_i)
       {
         omega2_i = row[n] / mass[n];
-        const unsigned int below = interfaces[k].paired.below;
-        interface_limit = (interfaces[k].is_crack()
-                               ? "the crack faces in ply " + std::to_string(below + 1)
-                           : interfaces[k].transition
-                               ? "the transition tie of ply " + std::to_string(below + 1)
-                           : interfaces[k].internal
-                               ? "the crack tie in ply " + std::to_string(below + 1)
-                               : "interface " + std::to_string(below + 1) + " (plies " +
-                                     std::to_string(below + 1) + "/" + std::to_string(below + 2) +
-                                     ")") +
-                          " at node " + format_point(&X[3 * n]);
+        interface_limit = interface_name(k) + " at node " + format_point(&X[3 * n]);
       }
   }
   if (impactor)
@@ -719,6 +710,18 @@ Model::compute_stable_step()
       omega2_i > 0 ? 2 / std::sqrt(omega2_i) : std::numeric_limits<double>::infinity();
   stable_step.combined = 2 / std::sqrt(omega_e * omega_e + omega2_i);
   stable_step.limited_by = omega2_i > omega_e * omega_e ? interface_limit : element_limit;
+}
+
+std::string
+Model::interface_name(const unsigned int k) const
+{
+  const ModelInterface &mi = interfaces[k];
+  const std::string below = std::to_string(mi.paired.below + 1);
+  return mi.is_crack()     ? "the crack faces in ply " + below
+         : mi.transition ? "the transition tie of ply " + below
+         : mi.internal   ? "the crack tie in ply " + below
+                         : "interface " + below + " (plies " + below + "/" +
+                             std::to_string(mi.paired.below + 2) + ")";
 }
 
 void

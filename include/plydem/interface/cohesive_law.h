@@ -29,11 +29,19 @@ struct CohesiveParameters
   double contact_normal = 0;   ///< alpha_N: penalty in compression, Pa/m
   double contact_shear = 0;    ///< alpha_T: stick penalty after debonding, Pa/m
   double friction = 0;         ///< Coulomb coefficient mu
+  /// The fraction f of alpha_N and alpha_T that a fully debonded point keeps: the contact
+  /// penalty of a point is alpha_N (1 - S_N (1 - f)), from alpha_N intact to f alpha_N
+  /// debonded, so the step between opening and contact stiffness is never more than
+  /// f alpha_N. Faces that touch and part again gain energy under central differences
+  /// unless that step is small against what the time step resolves (doc/theory.md §4b,
+  /// "Contact of damaged and debonded faces").
+  double released_fraction = 1;
   double eta = 1;              ///< Benzeggagh-Kenane exponent
 
   // Derived (finalise()).
   double g0_normal = 0, g0_shear = 0;     ///< onset gaps
   double gmax_normal = 0, gmax_shear = 0; ///< final gaps in pure modes (eqs. 8-9)
+  double released_normal = 0, released_shear = 0; ///< f alpha_N, f alpha_T
 
   /// Computes the derived gaps; throws (ExcMessage) for inconsistent data, e.g. a final
   /// gap not beyond the onset gap (2 G_c / sigma_bar <= sigma_bar / E).
@@ -72,6 +80,12 @@ struct CohesiveResponse
   double stored_energy; ///< recoverable energy density at this gap, J/m^2
   double mode_mixity;   ///< G_II / (G_I + G_II) of the current gap (0 pure mode I)
   double damage;        ///< 0 intact ... 1 debonded (normal component for Mi-Crisfield)
+  /// The energy a step across g_N = 0 between stiffnesses k_old and k_new creates: the
+  /// change of stored energy minus the trapezoidal work done on the point,
+  /// ½ (k_new - k_old) g_old g_new (the kink of the contact law inside a step, doc/
+  /// theory.md §4b), J/m^2, for diagnosis: it is not booked, so it is part of the energy
+  /// balance error; 0 on other steps.
+  double contact_error;
 };
 
 /**

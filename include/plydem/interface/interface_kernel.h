@@ -218,6 +218,12 @@ struct InterfaceTotals
   /// Fully debonded points that slid away from their partner point in this call (their
   /// state has repair set; re-pair them before the next step).
   unsigned int leaving = 0;
+  /// The energy the contact kinks created in this call (CohesiveResponse::contact_error
+  /// times the area weights), J: a diagnosis of what the balance error is made of.
+  double contact_error = 0;
+  /// The largest created at one point, J, and that point (none: -1).
+  double worst_contact_error = 0;
+  unsigned int worst_point = static_cast<unsigned int>(-1);
 };
 
 /**

@@ -175,6 +175,9 @@ struct RunFacts
   bool balance_warning = false;
   /// MPI ranks of the run (threads are per rank).
   unsigned int ranks = 1;
+  /// The balance watch's report when the error passed its report level (empty: never).
+  std::string balance_growth;
+  bool balance_growth_exponential = false;
 };
 
 void

@@ -131,6 +131,7 @@ struct InterfaceSpec
   double bk_exponent = 2;          ///< Benzeggagh-Kenane eta
   double friction = 0.3;           ///< Coulomb coefficient after debonding
   double contact_stiffness = 0;    ///< N/m^3; 0: the normal stiffness
+  double released_contact_fraction = 0.125; ///< of the contact stiffness, once debonded and open
   std::string initial_crack; ///< expression in x, y, z: points where it is non-zero start debonded
 
   /// A law that damages and debonds (Mi-Crisfield or Benzeggagh-Kenane).

@@ -38,6 +38,24 @@ set_initial_velocity(const Model &model, State &state, const std::vector<double>
 const InterfacePoints &
 interface_points(const Model &model, const State &state, unsigned int k);
 
+/// The largest contact-kink error of a step at one interface point (InterfaceTotals),
+/// to say where an energy balance error comes from.
+struct ContactKinkMark
+{
+  double error = 0; ///< J
+  unsigned int interface = static_cast<unsigned int>(-1), point = static_cast<unsigned int>(-1);
+
+  /// Keeps the larger, the lower interface and point on a tie (the same on any thread split).
+  void
+  merge(const ContactKinkMark &o)
+  {
+    if (o.error > error ||
+        (o.error == error && o.error > 0 &&
+         (o.interface < interface || (o.interface == interface && o.point < point))))
+      *this = o;
+  }
+};
+
 /// What one evaluation of the forces adds up.
 struct ForceTotals
 {
@@ -50,6 +68,10 @@ struct ForceTotals
   ContactTotals contact;
   /// Interface points that slid off their partner face (to be re-paired).
   unsigned int leaving = 0;
+  /// The energy the contact kinks created (not booked: part of the balance error), J,
+  /// summed over the ranks, and this rank's largest at one point.
+  double contact_error = 0;
+  ContactKinkMark worst_kink;
 };
 
 class ExplicitSolver
@@ -96,6 +118,14 @@ public:
   /// offset_release_interval steps, crack insertion before each check.
   void
   release_open_offsets(State &state) const;
+
+  /// The last step's force totals (contact_error and worst_kink for the driver's watch
+  /// of the energy balance).
+  const ForceTotals &
+  last_totals() const
+  {
+    return last_totals_;
+  }
 
   /// Steps between release_open_offsets() calls: an open point keeps its offset at most
   /// this long, a cost of a few flops per debonded point per interval.
@@ -203,6 +233,7 @@ private:
   /// [update_cuts[t], update_cuts[t + 1]) (set_update_cuts()).
   std::vector<std::size_t> update_cuts;
   std::vector<double> force;
+  ForceTotals last_totals_;
   std::vector<ThreadTotals> totals;
   std::vector<double> v_old_constrained; ///< per constraint, reused every step
   /// Per load, its power of the step; per impactor node on several ranks, its contact

@@ -173,6 +173,10 @@ public:
   unsigned int
   nearest_node(const std::array<double, 3> &point) const;
 
+  /// "interface 2 (plies 2/3)", "the crack faces in ply 3", ... of interfaces[@p k].
+  std::string
+  interface_name(unsigned int k) const;
+
   unsigned int
   n_cells() const;
   /// The continuum body of FE/DE regions, or null.
