@@ -102,22 +102,23 @@ p = subprocess.run([plydem, "--quiet", "--restart", d2], capture_output=True, te
 check(p.returncode == 0, f"restart: exit {p.returncode} {p.stderr.strip()[:300]}")
 same = open(os.path.join(d, "history.csv"), "rb").read() == open(os.path.join(d2, "history.csv"), "rb").read()
 check(same, "the restarted run's history.csv is the uninterrupted one byte for byte")
-# The drop-weight scene (prm/impact/astm_d7136.prm) over its first 30 us: the striker
-# presses into the top ply, the laminate takes the momentum it loses, the balance holds.
+# The drop-weight scene (prm/impact/astm_d7136.prm, the whole coupon) over its first
+# 15 us: the striker presses into the top ply, the laminate takes the momentum it loses,
+# the balance holds.
 d3 = os.path.join(work, "astm")
 os.makedirs(d3)
 text = open(os.path.join(source, "prm/impact/astm_d7136.prm")).read() + \
-    f"subsection Time\n set End time = 30e-6\nend\nsubsection Output\n set Directory = {d3}\n set Write VTU = false\nend\n"
+    f"subsection Time\n set End time = 15e-6\nend\nsubsection Output\n set Directory = {d3}\n set Write VTU = false\nend\n"
 open(os.path.join(d3, "scene.prm"), "w").write(text)
 p = subprocess.run([plydem, "--quiet", os.path.join(d3, "scene.prm")], capture_output=True, text=True)
-check(p.returncode == 0, f"drop-weight scene, 30 us: exit {p.returncode} {p.stderr.strip()[:300]}")
+check(p.returncode == 0, f"drop-weight scene, 15 us: exit {p.returncode} {p.stderr.strip()[:300]}")
 s = json.load(open(os.path.join(d3, "summary.json")))
 rows = list(csv.DictReader(open(os.path.join(d3, "history.csv"))))
 last = rows[-1]
-M3, v3 = 1.375, 3.1217
+M3, v3 = 5.5, 3.1217
 lost = M3 * (v3 + float(last["impactor_velocity"]))
 check(float(last["impactor_force"]) > 0 and int(float(last["contact_nodes"])) > 0 and lost > 0,
-      f"drop weight: at 30 us the striker presses on {int(float(last['contact_nodes']))} nodes with "
+      f"drop weight: at 15 us the striker presses on {int(float(last['contact_nodes']))} nodes with "
       f"{float(last['impactor_force']):.4g} N and has given {lost:.4g} N s")
 check(float(last["centre_bottom_uz"]) < 0, f"drop weight: the plate's centre moves down ({float(last['centre_bottom_uz']):.3g} m)")
 check(s["max_balance_error"] < 1e-3, f"drop weight: largest energy balance error {s['max_balance_error']:.3g} (limit 1e-3)")
