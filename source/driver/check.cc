@@ -1,6 +1,7 @@
 #include <plydem/driver/advisor.h>
 #include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
+#include <plydem/fracture/crack_insertion.h>
 #include <plydem/solver/partition.h>
 #include <plydem/solver/state.h>
 #include <plydem/solver/explicit_solver.h>
@@ -182,6 +183,11 @@ report_fracture(const Scene &scene, const Model &model, std::ostream &out)
           << 2 * G / c.strength_normal << " m (" << 2 * G / c.strength_normal / smallest_cell_size(*ply)
           << " of the smallest cell)\n";
     }
+    const auto n = CrackInsertion::facet_counts(model, *ply);
+    out << "    ply " << ply->index + 1 << " facets that may crack: " << n[0] << " along the fibres, "
+        << n[1] << " across them\n";
+    if (const std::string w = uncrackable_ply(*ply, n); !w.empty())
+      out << "  WARNING: " << w << "\n";
   }
 }
 /// The impactor: its shape, energy and contact, and for a hemisphere what Hertz's

@@ -361,6 +361,11 @@ Run::prepare_run()
           << std::endl;
     for (const std::string &m : false_symmetries(scene))
       log << "plydem: WARNING: " << m << std::endl;
+    for (const auto &ply : model->plies)
+      if (scene.fracture.on(ply->index))
+        if (const std::string w = uncrackable_ply(*ply, CrackInsertion::facet_counts(*model, *ply));
+            !w.empty())
+          log << "plydem: WARNING: " << w << std::endl;
     if (resumed)
       log << "plydem: continuing from " << checkpoint_path(options.restart_directory)
           << " at step " << state.n_steps << ", t = " << format_number(state.time) << " s"

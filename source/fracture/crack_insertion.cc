@@ -13,6 +13,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <sstream>
 
 namespace plydem
 {
@@ -263,6 +264,34 @@ CrackInsertion::ply_facets(const Model &model, const Ply &ply)
   }
   pf->mean_gradient = mean_gradients(ply.block);
   return pf;
+}
+
+std::array<std::size_t, 2>
+CrackInsertion::facet_counts(const Model &model, const Ply &ply)
+{
+  std::array<std::size_t, 2> n{{0, 0}};
+  const auto pf = ply_facets(model, ply);
+  for (const Facet &f : pf->facets)
+    ++n[f.kind == CrackKind::matrix ? 0 : 1];
+  return n;
+}
+
+std::string
+uncrackable_ply(const Ply &ply, const std::array<std::size_t, 2> &counts)
+{
+  if (counts[0] > 0 && counts[1] > 0)
+    return "";
+  std::ostringstream s;
+  s << "ply " << ply.index + 1 << " (" << ply.angle * 180 / M_PI << "°) has fracture on but "
+    << (counts[0] + counts[1] == 0 ? "no facet that can crack"
+        : counts[0] == 0           ? "no facet along its fibres (no matrix crack can form)"
+                                   : "no facet across its fibres (no fibre can break)")
+    << ": cracks open only on cell faces within 5° of the fibre plane or normal to the fibres, "
+       "and its mesh has "
+    << (counts[0] + counts[1] == 0 ? "none" : "none of that kind")
+    << " (the laminate grid has both for 0° and 90° plies only; mesh the ply along its fibres, "
+       "e.g. with 'Ply mesh files')";
+  return s.str();
 }
 
 bool

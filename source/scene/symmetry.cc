@@ -37,8 +37,8 @@ false_symmetries(const Scene &scene)
       const char axis = "xy"[d];
       messages.push_back(
           "'" + bc.section + "' (symmetry, the " + axis +
-          " component) is a mirror plane normal to " + axis + " that ply" + (n > 1 ? "s " : " ") +
-          plies.str() + " do" + (n > 1 ? "" : "es") +
+          " component) is a mirror plane normal to " + axis + " that " +
+          (n > 1 ? "plies " : "ply ") + plies.str() + " do" + (n > 1 ? "" : "es") +
           " not have: fibres at +θ reflect into −θ, so the model is "
           "another laminate than the layup (a quarter of a quasi-isotropic plate forces its "
           "±45° delaminations onto the axes); model the whole plate");

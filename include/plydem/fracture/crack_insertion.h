@@ -19,6 +19,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace plydem
@@ -74,6 +75,12 @@ public:
          const std::vector<CrackedFacet> &facets,
          const std::function<double(const Model &)> &time_step);
 
+  /// How many facets of ply @p ply of @p model may crack, by kind (matrix, fibre): facets
+  /// within 5° of the fibre plane or normal to the fibres, not cracked yet. An off-axis
+  /// ply on the laminate grid has none.
+  static std::array<std::size_t, 2>
+  facet_counts(const Model &model, const Ply &ply);
+
 private:
   struct PlyFacets;
   std::vector<std::unique_ptr<HoffmanModel>> hoffman; ///< per ply (null: no Hoffman gate)
@@ -87,6 +94,12 @@ private:
   static std::unique_ptr<PlyFacets>
   ply_facets(const Model &model, const Ply &ply);
 };
+
+/// A warning for ply @p ply, where fracture is on, that has no facet of one kind or of
+/// either kind that can crack (@p counts from CrackInsertion::facet_counts), e.g. a ±45°
+/// ply on the laminate grid; empty when it has both.
+std::string
+uncrackable_ply(const Ply &ply, const std::array<std::size_t, 2> &counts);
 
 /// The fragments of @p model at @p state.
 Fragments
