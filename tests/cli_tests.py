@@ -194,6 +194,16 @@ HOSTILE = {
         "subsection Interfaces\n  set Law = benzeggagh-kenane\n  set Normal strength = 80e6\n  set Shear strength = 100e6\n"
         "  set Mode I fracture energy = 1e-6\n  set Mode II fracture energy = 1719\nend\n", "both",
         ["Interfaces / Mode I fracture energy' = 1e-06", "Normal strength' = 8e+07", "allowed"]),
+    "fracture energy of 1e-300": (
+        "subsection Laminate\n  set Material = T300/976\nend\nsubsection Fracture\n  set Plies = true\n"
+        "  set Matrix mode I fracture energy = 1e-300\n  set Matrix mode II fracture energy = 1000\n"
+        "  set Fibre fracture energy = 40000\nend\n", "both",
+        ["Fracture / Matrix mode I fracture energy' = 1e-300", "ply 1", "allowed: a fracture energy >="]),
+    "fibre fracture energy of 1e-12": (
+        "subsection Laminate\n  set Material = T300/976\nend\nsubsection Fracture\n  set Plies = false, true\n"
+        "  set Matrix mode I fracture energy = 200\n  set Matrix mode II fracture energy = 1000\n"
+        "  set Fibre fracture energy = 1e-12\nend\n", "both",
+        ["Fracture / Fibre fracture energy' = 1e-12", "ply 2", "allowed"]),
     "binary bytes in a value": ("subsection Laminate\n  set Layup = 0/\x01\xff/90\nend\n", "check", ["Layup", "\\x01"]),
     "a very long value": ("subsection Boundary condition 2\n  set Type = fixed\n  set Region = x <<< " + "1 + " * 3000 +
                           "1\nend\n", "check", ["Boundary condition 2 / Region", "..."]),

@@ -1,9 +1,12 @@
 #include <plydem/fracture/crack_law.h>
+#include <plydem/scene/input_error.h>
+#include <plydem/scene/text.h>
 #include <plydem/solver/ply.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace plydem
 {
@@ -48,6 +51,47 @@ smallest_cell_size(const Ply &ply)
     v = std::min(v, volume);
   }
   return std::cbrt(v);
+}
+
+void
+check_crack_energies(const FractureSpec &f, const Ply &ply, const std::string &file)
+{
+  constexpr double smallest_fraction = 1e-6;
+  const OrthotropicMaterial &m = ply.material;
+  const double h = smallest_cell_size(ply);
+  struct Mode
+  {
+    CrackKind kind;
+    const char *entry;
+    double G, strength, stiffness;
+  };
+  const FacetStrength matrix = facet_strength(f, m, CrackKind::matrix),
+                      fibre = facet_strength(f, m, CrackKind::fibre);
+  const Mode modes[] = {{CrackKind::matrix, "Matrix mode I fracture energy", f.matrix_G_Ic,
+                         matrix.normal, f.penalty_factor * m.E2 / h},
+                        {CrackKind::matrix, "Matrix mode II fracture energy", f.matrix_G_IIc,
+                         matrix.shear, f.penalty_factor * m.G12 / h},
+                        {CrackKind::fibre, "Fibre fracture energy", f.fibre_G, fibre.normal,
+                         f.penalty_factor * m.E1 / h},
+                        {CrackKind::fibre, "Fibre fracture energy", f.fibre_G, fibre.shear,
+                         f.penalty_factor * m.G12 / h}};
+  for (const Mode &mode : modes)
+  {
+    const double onset = mode.strength * mode.strength / (2 * mode.stiffness);
+    if (mode.G >= smallest_fraction * onset)
+      continue;
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "bad input in " << printable(file) << ": entry 'Fracture / " << mode.entry
+        << "' = " << mode.G << " J/m^2 is too small for the " << crack_kind_name(mode.kind)
+        << " cracks of ply " << ply.index + 1 << " (strength " << mode.strength
+        << " Pa, penalty stiffness " << mode.stiffness
+        << " N/m^3): their law adds the onset energy strength^2 / (2 stiffness) = " << onset
+        << " J/m^2, and an energy this small is lost in rounding next to it (the law would "
+           "have no softening); allowed: a fracture energy >= "
+        << smallest_fraction * onset << " J/m^2 (" << smallest_fraction << " of it)";
+    throw InputError(msg.str());
+  }
 }
 
 CohesiveParameters

@@ -166,6 +166,9 @@ Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
 {
   topology.meshes.resize(scene.plies.size());
   build_plies();
+  for (const auto &ply : plies)
+    if (scene.fracture.on(ply->index))
+      check_crack_energies(scene.fracture, *ply, scene.file);
   build_interfaces();
   build_ties();
   build_cracks();

@@ -52,6 +52,15 @@ facet_index(const FacetStrength &strength, const double t[3], const double n[3])
 double
 smallest_cell_size(const Ply &ply);
 
+/**
+ * Throws InputError (naming @p file, the entry and its value) when a fracture energy of
+ * @p ply is lost in rounding next to the energy its crack faces' penalty spring holds at
+ * onset, strength^2 / (2 K), which the law adds to it: below a millionth of that the
+ * softening branch has no length in doubles and the law cannot be built.
+ */
+void
+check_crack_energies(const FractureSpec &fracture, const Ply &ply, const std::string &file);
+
 /// The crack-face law of @p ply for cracks of @p kind (finalised).
 CohesiveParameters
 crack_law(const FractureSpec &fracture, const Ply &ply, CrackKind kind);
