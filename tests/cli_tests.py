@@ -204,6 +204,8 @@ HOSTILE = {
         "  set Matrix mode I fracture energy = 200\n  set Matrix mode II fracture energy = 1000\n"
         "  set Fibre fracture energy = 1e-12\nend\n", "both",
         ["Fracture / Fibre fracture energy' = 1e-12", "ply 2", "allowed"]),
+    "damping of 1e200": ("subsection Time\n  set Damping = 1e200\nend\n", "both",
+                         ["Time / Damping' = 1e+200", "reverses the velocities", "allowed: 0 to"]),
     "binary bytes in a value": ("subsection Laminate\n  set Layup = 0/\x01\xff/90\nend\n", "check", ["Layup", "\\x01"]),
     "a very long value": ("subsection Boundary condition 2\n  set Type = fixed\n  set Region = x <<< " + "1 + " * 3000 +
                           "1\nend\n", "check", ["Boundary condition 2 / Region", "..."]),
@@ -276,6 +278,30 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write(f"INCLUDE {os.path.join(source, 'prm', 'quickstart.prm')}\n")
     code, out, err = run(["--check", "shipped.prm"], d)
     check(code == 0 and "plies            4" in out, f"INCLUDE of a scene under prm/ by its absolute name: exit {code} {err.strip()}")
+
+with tempfile.TemporaryDirectory() as tmp:
+    # A scene in which nothing ever loads the model says so (--check and the run); a
+    # thread count the scene gives is honoured on a small model.
+    unloaded = {"no load": SMALL + "subsection Load 1\n  set Type = none\nend\n",
+                "an impactor 1 m away": SMALL + "subsection Load 1\n  set Type = none\nend\n"
+                "subsection Impactor\n  set Shape = hemisphere\n  set Radius = 0.004\n  set Mass = 1\n"
+                "  set Velocity = 1\n  set Gap = 1\n  set Position = 0.005, 0.005\nend\n",
+                "a zero amplitude": SMALL + "subsection Load 1\n  set Time function = expr(0)\nend\n"}
+    for name, text in unloaded.items():
+        with open(os.path.join(tmp, "unloaded.prm"), "w") as f:
+            f.write(text + "subsection Output\n  set Directory = unloaded_out\nend\n")
+        code, out, err = run(["--check", "unloaded.prm"], tmp)
+        check(code == 0 and "WARNING: nothing loads the model" in out and
+              ("impactor" in out.split("nothing loads")[1]) == ("impactor" in name),
+              f"--check of a scene with {name} warns that nothing loads it: exit {code}")
+    code, out, err = run(["unloaded.prm"], tmp)
+    check(code == 0 and "WARNING: nothing loads the model" in out, f"... and so does the run: exit {code}")
+    with open(os.path.join(tmp, "loaded.prm"), "w") as f:
+        f.write(SMALL + "subsection Time\n  set Threads = 2\nend\nsubsection Output\n  set Directory = loaded_out\nend\n")
+    code, out, err = run(["--check", "loaded.prm"], tmp)
+    check(code == 0 and "nothing loads" not in out, f"a loaded scene has no such warning: exit {code}")
+    code, out, err = run(["loaded.prm"], tmp)
+    check(code == 0 and "2 thread(s)" in out, f"'Time / Threads = 2' on a small model runs 2 threads: {out.splitlines()[:1]}")
 
 with tempfile.TemporaryDirectory() as tmp:
     for name, (extra, entry) in BAD.items():

@@ -260,6 +260,7 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
   const Model model(scene);
   const double dt = choose_time_step(model);
   const unsigned long n_steps = check_step_count(model, dt);
+  check_damping(model, dt);
   out << "scene " << scene.file << ": valid\n";
   for (const auto &o : scene.overridden)
     out << "  overridden: '" << o.entry << "' = " << o.value << " (" << o.place << ") by "
@@ -326,6 +327,8 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
     out << "  WARNING: 'Output / VTU interval' = " << scene.output.vtu_interval
         << " s is below the time step: a frame every step, " << n_steps
         << " frames of the whole model\n";
+  if (const std::string why = nothing_loads(model); !why.empty())
+    out << "  WARNING: " << why << "\n";
   if (n_steps > many_steps)
     out << "  WARNING: more than " << many_steps
         << " steps; the run will take long (a longer step needs larger or fewer cells, or a "

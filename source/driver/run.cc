@@ -45,6 +45,48 @@ choose_time_step(const Model &model)
   return t.fixed_step;
 }
 
+namespace
+{
+/// Whether the time function @p f is nonzero somewhere in [0, @p end]: sampled as the
+/// reader samples it for finite values.
+bool
+ever_nonzero(const TimeFunction &f, const double end)
+{
+  constexpr unsigned int n_samples = 256;
+  for (unsigned int i = 0; i <= n_samples; ++i)
+    if (f(end * i / n_samples) != 0)
+      return true;
+  return false;
+}
+} // namespace
+
+std::string
+nothing_loads(const Model &model)
+{
+  const Scene &scene = model.scene;
+  const double end = scene.time.end_time;
+  for (const NodalLoad &l : model.loads)
+    if (std::any_of(l.values.begin(), l.values.end(), [](double v) { return v != 0; }) &&
+        ever_nonzero(model.time_functions[l.time_function], end))
+      return "";
+  for (const Constraint &c : model.constraints)
+    if (is_driven(c) && ever_nonzero(model.time_functions[c.time_function], end))
+      return "";
+  if (std::any_of(model.initial_velocity.begin(), model.initial_velocity.end(),
+                  [](double v) { return v != 0; }))
+    return "";
+  const ImpactorSpec &im = scene.impactor;
+  if (im.on() && im.velocity > 0 && im.gap < im.velocity * end)
+    return "";
+  std::string why = "nothing loads the model: no load, prescribed motion or initial velocity "
+                    "is nonzero during the run";
+  if (im.on())
+    why +=
+        ", and the impactor (Gap " + format_number(im.gap) + " m at " + format_number(im.velocity) +
+        " m/s) does not reach the laminate before 'Time / End time' = " + format_number(end) + " s";
+  return why + "; every displacement and energy will stay 0";
+}
+
 void
 check_output_directory(const Scene &scene)
 {
@@ -257,6 +299,7 @@ Run::build()
                        format_number(scene.time.end_time) + " s is before the checkpoint's time " +
                        format_number(c.state.time) + " s; allowed: an end time at or after it");
     check_step_count(*model, c.state.dt);
+    check_damping(*model, c.state.dt);
     state = std::move(c.state);
     // An interval changed on restart: the next output is the first one due after now
     // (not a frame every step until the old schedule has caught up).
@@ -281,6 +324,7 @@ Run::build()
     model = std::make_unique<Model>(scene);
     const double dt = choose_time_step(*model);
     check_step_count(*model, dt);
+    check_damping(*model, dt);
     state = initial_state(*model, dt);
     state.output.next_vtu = out.vtu_interval;
     state.output.next_checkpoint = out.checkpoint_interval;
@@ -350,6 +394,8 @@ Run::prepare_run()
                         " %: watch added_mass_kinetic in history.csv)"
                   : std::string())
           << std::endl;
+    if (const std::string why = nothing_loads(*model); !why.empty())
+      log << "plydem: WARNING: " << why << std::endl;
     if (resumed)
       log << "plydem: continuing from " << checkpoint_path(options.restart_directory)
           << " at step " << state.n_steps << ", t = " << format_number(state.time) << " s"

@@ -129,6 +129,24 @@ interface_causes(const Model &model, std::ostream &out)
 }
 } // namespace
 
+void
+check_damping(const Model &model, const double dt)
+{
+  const double c = model.scene.time.damping;
+  // The step scales the velocity by (1 - c dt / 2) / (1 + c dt / 2): beyond c dt = 2
+  // it reverses every velocity each step instead of damping it.
+  if (!(c * dt > 2))
+    return;
+  std::ostringstream s;
+  s.precision(3);
+  s << "bad input in " << printable(model.scene.file) << ": entry 'Time / Damping' = " << c
+    << " 1/s with the time step " << dt << " s gives c dt = " << c * dt
+    << ", at which each step reverses the velocities instead of damping them; allowed: 0 to 2 "
+       "/ dt = "
+    << 2 / dt << " 1/s (critical damping of a mode of angular frequency w is c = 2 w)";
+  throw InputError(s.str());
+}
+
 unsigned long
 check_step_count(const Model &model, const double dt)
 {

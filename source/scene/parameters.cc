@@ -701,10 +701,14 @@ declare_time(Declarations &d, TimeSpec &t)
         "Fraction of the stable time step used by the automatic step.", t.safety_factor);
   d.add("Damping", "0", Patterns::Double(0, max_double), "1/s",
         "Mass-proportional damping coefficient c (force -c M v), for quasi-static runs; "
-        "critical damping of a mode of angular frequency w is c = 2 w.",
+        "critical damping of a mode of angular frequency w is c = 2 w. At most 2 / dt (dt the "
+        "time step): beyond it a step would reverse the velocities instead of damping them.",
         t.damping);
   d.add("Threads", "0", Patterns::Integer(0, 256), "",
-        "Threads of the explicit step; 0: all cores.", t.threads);
+        "Threads of the explicit step (the option --threads overrides it); 0: all cores, or one "
+        "on a model below about 2000 degree-1 hexahedra, where a thread's wake-up costs more "
+        "than its share.",
+        t.threads);
   d.add("Mass scaling step", "0", Patterns::Double(0, max_double), "s",
         "Selective mass scaling: the time step the run should take; mass is added to the cells "
         "and interface nodes whose stable step is below it, and nowhere else (quasi-static "

@@ -128,11 +128,12 @@ thread_count(const Model &m, const unsigned int threads, const Distribution *d)
   if (d != nullptr && threads == 0 && m.scene.time.threads == 0)
     n = std::max(1u, n / d->n_ranks);
   // Below a few thousand degree-1 hexahedra (or the same work in nodes x points of
-  // other cells) a thread's wake-up costs more than its share.
+  // other cells) a thread's wake-up costs more than its share: "all cores" is one there,
+  // while a count the user gave (option or scene) is kept.
   double work = 0;
   for (const auto &p : m.plies)
     work += double(p->block.n_cells) * p->block.nodes_per_cell * p->block.n_qp;
-  if (threads == 0 && work < 2000.0 * 8 * 8)
+  if (threads == 0 && m.scene.time.threads == 0 && work < 2000.0 * 8 * 8)
     n = 1;
   return n;
 }

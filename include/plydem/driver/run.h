@@ -61,6 +61,17 @@ constexpr double mass_scaling_warning = 0.05;
 unsigned long
 check_step_count(const Model &model, double dt);
 
+/// Empty when something loads @p model during the run (a load, a prescribed motion, an
+/// initial velocity, an impactor that reaches the laminate); else what is missing, for
+/// the warning of `--check` and the run's log.
+std::string
+nothing_loads(const Model &model);
+
+/// Throws InputError when 'Time / Damping' times @p dt exceeds 2, where the step
+/// would reverse velocities rather than damp them. source/driver/time_step.cc.
+void
+check_damping(const Model &model, double dt);
+
 /// Runs the scene (or continues it from options.restart_directory); writes its output;
 /// returns an ExitCode. InputError propagates.
 int
