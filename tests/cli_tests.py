@@ -206,6 +206,12 @@ HOSTILE = {
         ["Fracture / Fibre fracture energy' = 1e-12", "ply 2", "allowed"]),
     "damping of 1e200": ("subsection Time\n  set Damping = 1e200\nend\n", "both",
                          ["Time / Damping' = 1e+200", "reverses the velocities", "allowed: 0 to"]),
+    "continuum cells of 1e-7 m": ("subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\n"
+                                  "  set Continuum cell size = 1e-7\nend\n", "both",
+                                  ["Regions / Continuum cell size' = 1e-07", "about 1e+10 cells", "at most"]),
+    "fixed step above a small mass scaling step": ("subsection Time\n  set Time step = 1e-9\n"
+                                                   "  set Mass scaling step = 1e-10\nend\n", "both",
+                                                   ["Time / Time step' = 1e-09", "1e-10 s", "allowed"]),
     "binary bytes in a value": ("subsection Laminate\n  set Layup = 0/\x01\xff/90\nend\n", "check", ["Layup", "\\x01"]),
     "a very long value": ("subsection Boundary condition 2\n  set Type = fixed\n  set Region = x <<< " + "1 + " * 3000 +
                           "1\nend\n", "check", ["Boundary condition 2 / Region", "..."]),
@@ -240,6 +246,7 @@ def hostile_case(tmp, name, extra, mode, needles):
               f"{what}: no internal error text or muParser report")
         check(PASSWD_FIRST_LINE not in err and printable_utf8(p.stderr), f"{what}: no file content or raw bytes echoed")
         check(len(err) < 3000, f"{what}: message of {len(err)} characters")
+        check(".000000" not in err, f"{what}: numbers in engineering notation, not fixed-point")
         check(not os.path.exists(os.path.join(d, "out")) and not os.path.exists(os.path.join(d, "output")),
               f"{what}: nothing written")
 

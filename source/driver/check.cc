@@ -302,9 +302,9 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
       if (scene.fracture.on(ply->index))
         out << " " << ply->index + 1;
     out << "; checked at most every " << scene.fracture.check_interval << " steps"
-        << (scene.fracture.imminence > 0 ? ", where Hoffman's index reaches " +
-                                               std::to_string(scene.fracture.imminence)
-                                         : std::string())
+        << (scene.fracture.imminence > 0
+                ? ", where Hoffman's index reaches " + format_number(scene.fracture.imminence)
+                : std::string())
         << "\n";
     report_fracture(scene, model, out);
   }

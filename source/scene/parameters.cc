@@ -1305,16 +1305,16 @@ build_regions(SceneInput &in)
                          ", which leaves no continuum; allowed: a smaller box, or empty for an "
                          "all-discrete laminate"));
   r.cell_size = in.continuum_cell_size.value;
-  AssertThrow(r.cell_size > 0,
-              ExcMessage("entry '" + in.continuum_cell_size.name + "' = " +
-                         std::to_string(r.cell_size) + " but " + given +
-                         " sets a continuum; allowed: a cell size > 0 (m)"));
+  AssertThrow(r.cell_size > 0, ExcMessage("entry '" + in.continuum_cell_size.name +
+                                          "' = " + format_number(r.cell_size) + " but " + given +
+                                          " sets a continuum; allowed: a cell size > 0 (m)"));
   // Cells of the continuum's grid over the whole plan (those in the box are left out).
   const double n = std::ceil(s.length_x / r.cell_size + 2) * std::ceil(s.length_y / r.cell_size + 2);
-  AssertThrow(n <= 1e7, ExcMessage("entry '" + in.continuum_cell_size.name + "' = " +
-                                       std::to_string(r.cell_size) + " gives about " +
-                                       std::to_string(n) + " cells per layer; allowed: at most "
-                                       "1e7 (a larger cell size)"));
+  AssertThrow(n <= 1e7, ExcMessage("entry '" + in.continuum_cell_size.name +
+                                   "' = " + format_number(r.cell_size) + " m gives about " +
+                                   format_number(n) +
+                                   " cells per layer; allowed: at most 1e7 (a larger cell "
+                                   "size)"));
   r.plies_per_layer = std::min<unsigned int>(in.plies_per_layer.value, s.plies.size());
   for (const auto &ply : s.plies)
     AssertThrow(ply.mesh_file.empty(),
@@ -1383,7 +1383,7 @@ check_mass_scaling(const Scene &s)
                          " s with 'Fracture / Plies' on: crack insertion rebuilds the model and "
                          "would change the added mass; allowed with fracture: 0 (off)"));
   AssertThrow(s.time.automatic_step || s.time.fixed_step <= s.time.mass_scaling_step,
-              ExcMessage("entry 'Time / Time step' = " + std::to_string(s.time.fixed_step) +
+              ExcMessage("entry 'Time / Time step' = " + format_number(s.time.fixed_step) +
                          " s is above 'Time / Mass scaling step' = " + v.str() +
                          " s; allowed: a fixed step up to the scaled one, or 0 (automatic)"));
 }

@@ -1,6 +1,7 @@
 #include <plydem/scene/text.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 
@@ -20,6 +21,14 @@ parse_number(const std::string &text, double &value)
   }
   // Infinities and NaN are no input values (they arrive as "inf", "nan" or overflow).
   return used == text.size() && used > 0 && std::isfinite(value);
+}
+
+std::string
+format_number(const double x)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
 }
 
 std::vector<std::string>

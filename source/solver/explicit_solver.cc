@@ -13,14 +13,6 @@
 
 namespace plydem
 {
-std::string
-format_number(const double x)
-{
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
-
 State
 initial_state(const Model &model, const double dt)
 {

@@ -11,6 +11,11 @@ namespace plydem
 bool
 parse_number(const std::string &text, double &value);
 
+/// @p x in engineering notation with 4 significant digits ("1.234e-05"), as every
+/// message and log line prints numbers.
+std::string
+format_number(double x);
+
 /// Splits at @p separator and trims blanks; a trailing separator gives an empty item.
 std::vector<std::string>
 split_trimmed(const std::string &text, char separator);

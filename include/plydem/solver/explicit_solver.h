@@ -11,6 +11,7 @@
  * + reaction work. The solver keeps only scratch space and the thread partition of the
  * model; everything a step changes is in the State it is given.
  */
+#include <plydem/scene/text.h>
 #include <plydem/solver/model.h>
 #include <plydem/solver/state.h>
 #include <plydem/solver/thread_pool.h>
@@ -330,8 +331,4 @@ struct NumericalFailure : std::runtime_error
 {
   using std::runtime_error::runtime_error;
 };
-
-/// @p x in engineering notation with 4 significant digits ("1.234e-05").
-std::string
-format_number(double x);
 } // namespace plydem
