@@ -206,6 +206,10 @@ HOSTILE = {
         ["Fracture / Fibre fracture energy' = 1e-12", "ply 2", "allowed"]),
     "damping of 1e200": ("subsection Time\n  set Damping = 1e200\nend\n", "both",
                          ["Time / Damping' = 1e+200", "reverses the velocities", "allowed: 0 to"]),
+    "probe name starting with a quote": ("subsection Output\n  set Probes = \"tip: 0.01, 0.01, 1e-3\nend\n", "both",
+                                         ["Output / Probes", "'\"tip'", "letters, digits", "history.csv"]),
+    "probe name with a quote inside": ("subsection Output\n  set Probes = a\"b: 0.01, 0.01, 1e-3\nend\n",
+                                                 "check", ["Output / Probes", "letters, digits"]),
     "continuum cells of 1e-7 m": ("subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\n"
                                   "  set Continuum cell size = 1e-7\nend\n", "both",
                                   ["Regions / Continuum cell size' = 1e-07", "about 1e+10 cells", "at most"]),

@@ -746,7 +746,8 @@ declare_output(Declarations &d, SceneInput &in)
         o.checkpoint_wall_seconds);
   d.add("Probes", "", anything, "m",
         "Named probe points whose displacement goes into history.csv: "
-        "'name: x, y, z; name2: x, y, z'. Each reads the node nearest the point.",
+        "'name: x, y, z; name2: x, y, z'. Each reads the node nearest the point. Names are "
+        "letters, digits, '_', '-' and '.' (they head columns of history.csv).",
         in.probes);
   d.leave();
 }
@@ -1346,6 +1347,15 @@ build_probes(SceneInput &in)
     }
     AssertThrow(ok, ExcMessage("entry '" + in.probes.name + "': '" + printable(item) +
                                "' is not of the form 'name: x, y, z'"));
+    // The name heads columns of history.csv: characters that need no CSV quoting.
+    const std::string allowed = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-.";
+    const bool safe =
+        !probe.name.empty() && probe.name.find_first_not_of(allowed) == std::string::npos;
+    AssertThrow(safe,
+                ExcMessage("entry '" + in.probes.name + "': the name '" + printable(probe.name) +
+                           "' has characters other than letters, digits, '_', '-' and "
+                           "'.'; allowed: a name of those (it heads columns of "
+                           "history.csv)"));
     for (const auto &other : o.probes)
       AssertThrow(other.name != probe.name,
                   ExcMessage("entry '" + in.probes.name + "': the name '" + printable(probe.name) +
