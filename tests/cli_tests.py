@@ -210,6 +210,10 @@ HOSTILE = {
                                          ["Output / Probes", "'\"tip'", "letters, digits", "history.csv"]),
     "probe name with a quote inside": ("subsection Output\n  set Probes = a\"b: 0.01, 0.01, 1e-3\nend\n",
                                                  "check", ["Output / Probes", "letters, digits"]),
+    "ply cells for plies that all have mesh files": (
+        "subsection Mesh\n  set Cell type = wedge\n  set Ply cells in x = 4, 8\n  set Mesh file = " +
+        os.path.join(source, "prm", "meshes", "quarter_plate_coarse.msh") + "\nend\n", "both",
+        ["Mesh / Ply cells in x' = '4, 8'", "no ply uses", "allowed"]),
     "continuum cells of 1e-7 m": ("subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\n"
                                   "  set Continuum cell size = 1e-7\nend\n", "both",
                                   ["Regions / Continuum cell size' = 1e-07", "about 1e+10 cells", "at most"]),

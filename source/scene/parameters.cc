@@ -933,6 +933,24 @@ content_digest(const std::string &path)
   return out.str();
 }
 
+/// A per-ply cell count @p list (non-empty) that no ply uses, since every ply takes its
+/// in-plane mesh from a file, is refused rather than silently ignored.
+void
+check_ignored_cells(const SceneInput &in, const Entry<std::string> &list)
+{
+  if (list.value.find_first_not_of(" \t") == std::string::npos)
+    return;
+  for (const PlySpec &ply : in.scene.plies)
+    if (ply.mesh_file.empty())
+      return;
+  AssertThrow(false, ExcMessage("entry '" + list.name + "' = '" + printable(list.value) +
+                                "' sets cells no ply uses: every ply takes its in-plane mesh "
+                                "from '" +
+                                in.scene.plies.front().mesh_entry +
+                                "'; allowed: empty, or 'grid' in 'Mesh / Ply mesh files' for "
+                                "the plies that take them"));
+}
+
 /// The plies from the layup and the per-ply lists, with admissible materials.
 void
 build_plies(SceneInput &in)
@@ -991,6 +1009,8 @@ build_plies(SceneInput &in)
     }
     s.plies.push_back(ply);
   }
+  check_ignored_cells(in, in.ply_cells_x);
+  check_ignored_cells(in, in.ply_cells_y);
   for (const auto &[name, m] : s.materials)
   {
     try
