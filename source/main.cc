@@ -22,6 +22,8 @@ usage(std::ostream &out)
          "size,\n"
          "                                                  stable time step and memory, without "
          "running\n"
+         "       plydem --include-dir DIR ...               the scene may also INCLUDE files "
+         "below DIR\n"
          "       plydem --restart DIR [SCENE.prm]           continue the run whose output "
          "directory\n"
          "                                                  DIR holds a checkpoint (the scene "
@@ -118,9 +120,22 @@ main(int argc, char **argv)
       check = true;
     else if (a == "--quiet")
       options.quiet = true;
-    else if (a == "--restart" && i + 1 < argc)
+    else if ((a == "--restart" || a == "--threads" || a == "--include-dir") && i + 1 == argc)
+    {
+      std::cerr << "plydem: option '" << a << "' needs a value; allowed: "
+                << (a == "--restart"   ? "--restart DIR, the output directory of a run with a "
+                                         "checkpoint"
+                    : a == "--threads" ? "--threads N, an integer 0..256 (0: all cores)"
+                                       : "--include-dir DIR, a directory")
+                << "\n";
+      usage(std::cerr);
+      return exit_bad_input;
+    }
+    else if (a == "--restart")
       options.restart_directory = argv[++i];
-    else if (a == "--threads" && i + 1 < argc)
+    else if (a == "--include-dir")
+      options.include_dirs.push_back(argv[++i]);
+    else if (a == "--threads")
     {
       const std::string n = argv[++i];
       if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos ||

@@ -294,7 +294,54 @@ with tempfile.TemporaryDirectory() as tmp:
     code, out, err = run(["--check", "shipped.prm"], d)
     check(code == 0 and "plies            4" in out, f"INCLUDE of a scene under prm/ by its absolute name: exit {code} {err.strip()}")
 
+# What a parameter file is: blank lines, '#' comments, 'subsection NAME', 'set ENTRY =
+# VALUE', 'end' and 'INCLUDE FILE'. Any other line makes it none, and no line of it is
+# quoted (a shell script's secret); a UTF-8 byte-order mark is accepted, UTF-16 named.
 with tempfile.TemporaryDirectory() as tmp:
+    SECRET = "hunter2-s3cret-token"
+    not_scenes = {
+        "shell script": ("deploy.sh", f"#!/bin/sh\nset -euo pipefail\nexport API_TOKEN={SECRET}\n".encode()),
+        "scene with a stray line": ("stray.prm", (SMALL + SECRET + "\n").encode()),
+        "set without '='": ("noeq.prm", f"subsection Time\n  set {SECRET}\nend\n".encode()),
+        "UTF-16 scene": ("utf16.prm", SMALL.encode("utf-16")),
+    }
+    for name, (file, data) in not_scenes.items():
+        with open(os.path.join(tmp, file), "wb") as f:
+            f.write(data)
+        for args in ([file], ["--check", file]):
+            code, out, err = run(args, tmp)
+            check(code == 2 and file in err and SECRET not in err and SECRET not in out
+                  and ("not a parameter file" in err or "UTF-16" in err)
+                  and not os.path.exists(os.path.join(tmp, "out")),
+                  f"{name} ({' '.join(args)}): exit {code}, refused without quoting it: {err.strip()[:300]!r}")
+    with open(os.path.join(tmp, "stray.prm"), "wb") as f:
+        f.write((SMALL + "oops\n").encode())
+    code, out, err = run(["--check", "stray.prm"], tmp)
+    check(code == 2 and f"line {len(SMALL.splitlines()) + 1}" in err and "oops" not in err,
+          f"a stray line is named by its line number only: {err.strip()[:200]!r}")
+    with open(os.path.join(tmp, "bom.prm"), "wb") as f:
+        f.write(b"\xef\xbb\xbf" + SMALL.encode())
+    code, out, err = run(["--check", "bom.prm"], tmp)
+    check(code == 0 and "valid" in out, f"a scene with a UTF-8 byte-order mark is read: exit {code} {err.strip()[:200]}")
+
+    # Options without their value say so; --include-dir lets a scene include files below it.
+    for option in ("--threads", "--restart", "--include-dir"):
+        code, out, err = run(["scene.prm", option], tmp)
+        check(code == 2 and f"'{option}' needs a value" in err and "unknown option" not in err,
+              f"{option} without a value: exit {code}, {err.strip().splitlines()[0] if err.strip() else ''!r}")
+    os.makedirs(os.path.join(tmp, "runs"))
+    os.makedirs(os.path.join(tmp, "base"))
+    with open(os.path.join(tmp, "base", "plate.prm"), "w") as f:
+        f.write(SMALL)
+    with open(os.path.join(tmp, "runs", "scene.prm"), "w") as f:
+        f.write(f"INCLUDE {os.path.join(tmp, 'base', 'plate.prm')}\nsubsection Time\n  set End time = 1e-6\nend\n")
+    code, out, err = run(["--check", "runs/scene.prm"], tmp)
+    check(code == 2 and "--include-dir" in err, f"an INCLUDE beside the scene's directory is refused: exit {code}")
+    code, out, err = run(["--check", "--include-dir", "base", "runs/scene.prm"], tmp)
+    check(code == 0 and "valid" in out, f"... and read with --include-dir: exit {code} {err.strip()[:200]}")
+    code, out, err = run(["--check", "--include-dir", "nowhere", "runs/scene.prm"], tmp)
+    check(code == 2 and "--include-dir 'nowhere'" in err, f"--include-dir of no directory: exit {code} {err.strip()[:200]}")
+
     # A scene in which nothing ever loads the model says so (--check and the run); a
     # thread count the scene gives is honoured on a small model.
     unloaded = {"no load": SMALL + "subsection Load 1\n  set Type = none\nend\n",

@@ -754,7 +754,7 @@ execute_scene(std::string scene_file, const bool check, const RunOptions &option
       if (scene_file.empty())
         scene_file = options.checkpoint->scene_file;
     }
-    const Scene scene = read_scene(scene_file);
+    const Scene scene = read_scene(scene_file, options.include_dirs);
     if (check)
     {
       check_scene(scene, std::cout, distribution ? distribution->n_ranks : 1);

@@ -1551,9 +1551,9 @@ parse_layup(const std::string &text)
 }
 
 Scene
-read_scene(const std::string &filename)
+read_scene(const std::string &filename, const std::vector<std::string> &include_dirs)
 {
-  return read_text(expand_scene_file(filename));
+  return read_text(expand_scene_file(filename, include_dirs));
 }
 
 Scene

@@ -128,15 +128,19 @@ Expander::expand(const std::string &text, const std::string &name, const fs::pat
 {
   const std::size_t base_depth = section.size();
   const bool included = chain.size() > 1;
+  // Editors on Windows write a UTF-8 byte-order mark first; it is no part of a statement.
+  const std::string bom = "\xEF\xBB\xBF";
+  const bool has_bom = text.compare(0, bom.size(), bom) == 0;
+  if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0)
+    fail(name, 1,
+         "this file is UTF-16 (it starts with a UTF-16 byte-order mark); allowed: a "
+         "parameter file in ASCII or UTF-8");
   std::vector<std::string> raw;
   {
-    std::istringstream in(text);
+    std::istringstream in(has_bom ? text.substr(bom.size()) : text);
     for (std::string l; std::getline(in, l);)
       raw.push_back(l);
   }
-  // Whether this file has shown a parameter-file statement yet: until it has, it may
-  // be no scene at all, and no line of it is quoted.
-  bool scene_like = false;
   for (std::size_t first = 0, next = 0; first < raw.size(); first = next)
   {
     // deal.II joins a line that ends in a backslash with the next one.
@@ -175,17 +179,15 @@ Expander::expand(const std::string &text, const std::string &name, const fs::pat
       if (!section.empty())
         section.pop_back();
     }
-    else if (starts_with(s, "set ", "SET "))
+    else if (starts_with(s, "set ", "SET ") && s.find('=') != std::string::npos)
       record_set(s.substr(4), text_line);
-    else if (!starts_with(s, "end", "END"))
+    else
+      // A line that is no statement may belong to a file that is no scene at all (a
+      // shell script, a key file): it is never quoted.
       fail(name, line,
-           scene_like ? "the line '" + printable(s) +
-                            "' is none of 'subsection NAME', 'set ENTRY = VALUE', 'end', "
-                            "'INCLUDE FILE' or a '#' comment"
-                      : std::string("this is not a parameter file: its first statement is none "
-                                    "of 'subsection', 'set', 'end', 'INCLUDE' or a '#' comment "
-                                    "(its content is not shown)"));
-    scene_like = true;
+           "this line is none of 'subsection NAME', 'set ENTRY = VALUE', 'end', 'INCLUDE "
+           "FILE', a '#' comment or blank, so the file is not a parameter file (its content is "
+           "not shown)");
   }
   if (included && section.size() > base_depth)
     fail(name, raw.size(),
@@ -238,9 +240,9 @@ Expander::include(const std::string &target,
   if (!allowed)
     fail(name, line,
          quoted +
-             ": allowed: files in the scene's directory or below it, or under the prm/ "
+             ": allowed: files in the scene's directory or below it, under the prm/ "
              "directory of plydem (" +
-             std::string(PLYDEM_PRM_DIR) + ")");
+             std::string(PLYDEM_PRM_DIR) + "), or below a directory given with --include-dir");
   if (!fs::is_regular_file(canonical, ec))
     fail(name, line,
          quoted + ": no such file (relative names are taken from the directory of " +
@@ -260,7 +262,7 @@ Expander::include(const std::string &target,
 }
 
 std::vector<fs::path>
-include_roots(const fs::path &scene_directory)
+include_roots(const fs::path &scene_directory, const std::vector<std::string> &include_dirs)
 {
   std::vector<fs::path> roots;
   std::error_code ec;
@@ -268,6 +270,14 @@ include_roots(const fs::path &scene_directory)
   const std::string prm = PLYDEM_PRM_DIR;
   if (!prm.empty() && fs::is_directory(prm, ec))
     roots.push_back(fs::weakly_canonical(prm, ec));
+  for (const std::string &d : include_dirs)
+  {
+    if (!fs::is_directory(d, ec))
+      throw InputError("--include-dir '" + printable(d) +
+                       "': no such directory; allowed: a directory whose scene files may be "
+                       "included");
+    roots.push_back(fs::weakly_canonical(d, ec));
+  }
   return roots;
 }
 
@@ -275,11 +285,12 @@ SceneText
 expand(const std::string &text,
        const std::string &name,
        const fs::path &directory,
-       const fs::path &top)
+       const fs::path &top,
+       const std::vector<std::string> &include_dirs = {})
 {
   SceneText out;
   out.name = name;
-  Expander e(out, include_roots(directory), top);
+  Expander e(out, include_roots(directory, include_dirs), top);
   e.expand(text, name, directory);
   return out;
 }
@@ -332,7 +343,7 @@ SceneText::map_line_numbers(const std::string &message) const
 }
 
 SceneText
-expand_scene_file(const std::string &filename)
+expand_scene_file(const std::string &filename, const std::vector<std::string> &include_dirs)
 {
   std::error_code ec;
   const fs::path path(filename);
@@ -346,7 +357,7 @@ expand_scene_file(const std::string &filename)
                      "' is not a regular file; allowed: a parameter file (SCENE.prm)");
   const std::string text = read_file_text(path, filename);
   const fs::path directory = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  return expand(text, filename, directory, fs::weakly_canonical(path, ec));
+  return expand(text, filename, directory, fs::weakly_canonical(path, ec), include_dirs);
 }
 
 SceneText

@@ -21,6 +21,8 @@ struct RunOptions
 {
   unsigned int threads = 0; ///< 0: the scene's Time / Threads
   bool quiet = false;
+  /// Directories below which the scene may INCLUDE files besides its own (--include-dir).
+  std::vector<std::string> include_dirs;
   /// Continue from the checkpoint in this directory (empty: a new run).
   std::string restart_directory;
   /// That checkpoint, if it has been read already (else the run reads it).

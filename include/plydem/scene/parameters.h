@@ -9,13 +9,14 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace plydem
 {
-/// Reads and validates a scene file (INCLUDE lines as scene/scene_file.h says).
-/// Throws InputError (scene/input_error.h).
+/// Reads and validates a scene file (INCLUDE lines as scene/scene_file.h says; files
+/// below @p include_dirs may be included too). Throws InputError (scene/input_error.h).
 Scene
-read_scene(const std::string &filename);
+read_scene(const std::string &filename, const std::vector<std::string> &include_dirs = {});
 
 /// Same, from the text of a parameter file (@p name is used in messages).
 Scene

@@ -57,10 +57,10 @@ constexpr std::size_t max_scene_bytes = 16u << 20;
 /// Reads @p filename (a regular file) and expands its INCLUDE lines: a relative name
 /// is taken from the including file's directory; the file must end in .prm and lie
 /// in the top-level scene's directory or below it, or under the prm/ tree of the
-/// plydem sources; at most max_include_depth levels; no file may include itself.
-/// Throws InputError.
+/// plydem sources, or below one of @p include_dirs (the command line's --include-dir);
+/// at most max_include_depth levels; no file may include itself. Throws InputError.
 SceneText
-expand_scene_file(const std::string &filename);
+expand_scene_file(const std::string &filename, const std::vector<std::string> &include_dirs = {});
 
 /// The same for a text held in memory; INCLUDE names are taken from the current
 /// directory, which is then the scene's directory.
