@@ -15,7 +15,7 @@ DIR/run_K (VTU frames off). QUANTITY, from each run's history.csv or summary.jso
     max:COLUMN        largest value        min:COLUMN   smallest value
     final:COLUMN      the last row's value
     at:COLUMN@TIME    the value at TIME (s), interpolated between rows
-    summary:KEY[.KEY] an entry of summary.json (e.g. summary:projected_delamination_area)
+    summary:KEY[.KEY] a number in summary.json (e.g. summary:projected_delamination_area)
 
 The reference is the run that did the most work (cells x steps; --reference auto), run K
 (--reference K, counted from 0 in the table's order), or a known value (value=X, e.g.
@@ -98,6 +98,9 @@ def measure(kind, what, d):
                 value = value[key]
             else:
                 raise KeyError(f"summary.json has no '{what}'")
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise KeyError(f"summary.json's '{what}' is {json.dumps(value)[:80]}, not a number; "
+                           "allowed: an entry that holds a number")
         return float(value)
     rows = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
     column = what[0] if kind == "at" else what
@@ -129,7 +132,10 @@ def run_one(args, k, settings):
     with open(prm, "w") as f:
         f.write(f"include {os.path.abspath(args.scene)}\n" + overrides(settings) +
                 f"subsection Output\n  set Directory = {d}\n  set Write VTU = false\nend\n")
-    p = subprocess.run([args.plydem, "--quiet", "--threads", str(args.threads), prm],
+    # The generated scene lies in the run's directory: the user's scene (and what it
+    # includes from its own directory) is allowed to it by --include-dir.
+    p = subprocess.run([args.plydem, "--quiet", "--threads", str(args.threads), "--include-dir",
+                        os.path.dirname(os.path.abspath(args.scene)), prm],
                        capture_output=True, text=True)
     result = {"run": k, "settings": settings, "exit": p.returncode, "dir": d,
               "message": " ".join(p.stderr.split())[:400]}
@@ -204,6 +210,8 @@ def main(argv):
             raise UsageError(f"--tolerance {args.tolerance}: allowed: a fraction > 0")
         if args.threads < 1:
             raise UsageError(f"--threads {args.threads}: allowed: 1 or more")
+        if args.jobs < 0:
+            raise UsageError(f"--jobs {args.jobs}: allowed: 0 (the cores over --threads) or more")
         reference_value = None
         if args.reference.startswith("value="):
             try:

@@ -6,8 +6,10 @@
   beaten by another in both error and wall time; a recommendation within the tolerance.
 - A given reference value (value=X) is used as given.
 - A run whose setting plydem refuses is reported failed; the others still count.
-- Bad arguments (no '=' in --vary, an unknown column, a time outside the run) exit 2
-  and write no table; every run failing exits 3.
+- Bad arguments (no '=' in --vary, an unknown column, a time outside the run, a summary
+  entry that is no number, a negative --jobs) exit 2 and write no table (--jobs: no
+  directory); every run failing exits 3.
+- A scene outside the source tree is swept like one under prm/.
 """
 import csv
 import os
@@ -64,4 +66,27 @@ for name, args, what in [("no_equals", ["--vary", "Mesh/Cells in x", "--measure"
     p, out = run(name, *args)
     check(p.returncode == 2 and what in p.stderr and not os.path.exists(os.path.join(out, "sweep.csv")),
           f"{name}: exit {p.returncode}, '{what}' in the message, no table: {p.stderr.strip()[:120]}")
+
+# A scene outside the source tree (its generated scenes include it from elsewhere).
+outside = os.path.join(work, "elsewhere")
+os.makedirs(outside, exist_ok=True)
+shutil.rmtree(os.path.join(work, "outside"), ignore_errors=True)
+shutil.copy(os.path.join(source, "prm", "verification", "ss_beam_vibration.prm"), os.path.join(outside, "beam.prm"))
+p = subprocess.run([sys.executable, os.path.join(source, "scripts", "sweep.py"), os.path.join(outside, "beam.prm"),
+                    "--plydem", plydem, "--out", os.path.join(work, "outside"), "--vary", "Mesh/Cells in x=5",
+                    "--measure", "peak:midspan_uz"], capture_output=True, text=True)
+check(p.returncode == 0 and "Recommendation" in p.stdout,
+      f"a scene outside the source tree is swept: exit {p.returncode} {p.stderr.strip()[:200]}")
+# Arguments that once ended in a traceback: a summary entry that is no number, and a
+# negative job count (refused before the output directory is made).
+p, out = run("status", "--vary", "Mesh/Cells in x=5", "--measure", "summary:status")
+check(p.returncode == 2 and "not a number" in p.stderr and "Traceback" not in p.stderr
+      and not os.path.exists(os.path.join(out, "sweep.csv")),
+      f"--measure summary:status: exit {p.returncode}, {p.stderr.strip()[-160:]!r}")
+out = os.path.join(work, "jobs")
+shutil.rmtree(out, ignore_errors=True)
+p = subprocess.run(sweep + ["--out", out, "--jobs", "-1", "--vary", "Mesh/Cells in x=5", "--measure",
+                            "peak:midspan_uz"], capture_output=True, text=True)
+check(p.returncode == 2 and "--jobs -1" in p.stderr and "Traceback" not in p.stderr and not os.path.exists(out),
+      f"--jobs -1: exit {p.returncode}, nothing made: {p.stderr.strip()[-160:]!r}")
 sys.exit(check.finish())
