@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Hostile input: seeded mutations of prm/quickstart.prm (numbers replaced by extremes,
 NaN, negative and huge values; entries deleted, duplicated, misspelt; sections dropped or
-unbalanced; truncations; byte flips and insertions; INCLUDE lines), each checked as by
+unbalanced; truncations; byte flips and insertions; INCLUDE lines; lines of a file that is
+no scene, never to be quoted, and a byte-order mark), each checked as by
 `plydem --check`, and a subset run for a few steps on one thread. Every case must exit
 0, 2 or 3, never by a signal, never with a deal.II internal error, and on exit 2 (and
 for every check) write nothing.
@@ -144,8 +145,26 @@ def include_line(rng, text):
     return b"\n".join(lines[:k] + [b"INCLUDE " + target] + lines[k:])
 
 
+# A line no parameter file has, which no message may quote.
+SECRET = b"fuzz-secret-7f3a"
+
+
+def foreign_lines(rng, text):
+    """Lines of a file that is no scene (a shell script's head, an export, a 'set' without
+    '='), or a UTF-8 byte-order mark in front."""
+    op = rng.randrange(4)
+    if op == 0:
+        return b"#!/bin/sh\nset -euo pipefail\nexport TOKEN=" + SECRET + b"\n" + text
+    if op == 3:
+        return b"\xef\xbb\xbf" + text
+    line = b"export TOKEN=" + SECRET if op == 1 else b"  set " + SECRET
+    k = rng.randrange(len(lines) + 1)
+    return b"\n".join(lines[:k] + [line] + lines[k:])
+
+
 MUTATIONS = [numeric_extreme, numeric_extreme, value_replace, delete_entry, duplicate_entry,
-             misspell_entry, drop_section, unbalance, truncate, flip_bytes, insert_bytes, include_line]
+             misspell_entry, drop_section, unbalance, truncate, flip_bytes, insert_bytes, include_line,
+             foreign_lines]
 
 
 def write_case(d, name, out, text, more=b""):
@@ -170,6 +189,8 @@ def judge(mode, directory, code, signal, err):
         problems.append(f"exit {code}, signal {signal}" + (" (time limit)" if signal == 14 else ""))
     if "contact the" in err or "internal error" in err:
         problems.append("internal error text")
+    if SECRET.decode() in err:
+        problems.append("a line of a file that is no parameter file quoted")
     out = "out" if mode == "check" else "run_out"
     if (code == 2 or mode == "check") and os.path.exists(os.path.join(directory, out)):
         problems.append(f"wrote {out}/")
