@@ -194,6 +194,32 @@ HOSTILE = {
         "subsection Interfaces\n  set Law = benzeggagh-kenane\n  set Normal strength = 80e6\n  set Shear strength = 100e6\n"
         "  set Mode I fracture energy = 1e-6\n  set Mode II fracture energy = 1719\nend\n", "both",
         ["Interfaces / Mode I fracture energy' = 1e-06", "Normal strength' = 8e+07", "allowed"]),
+    "fracture energy of 1e-300": (
+        "subsection Laminate\n  set Material = T300/976\nend\nsubsection Fracture\n  set Plies = true\n"
+        "  set Matrix mode I fracture energy = 1e-300\n  set Matrix mode II fracture energy = 1000\n"
+        "  set Fibre fracture energy = 40000\nend\n", "both",
+        ["Fracture / Matrix mode I fracture energy' = 1e-300", "ply 1", "allowed: a fracture energy >="]),
+    "fibre fracture energy of 1e-12": (
+        "subsection Laminate\n  set Material = T300/976\nend\nsubsection Fracture\n  set Plies = false, true\n"
+        "  set Matrix mode I fracture energy = 200\n  set Matrix mode II fracture energy = 1000\n"
+        "  set Fibre fracture energy = 1e-12\nend\n", "both",
+        ["Fracture / Fibre fracture energy' = 1e-12", "ply 2", "allowed"]),
+    "damping of 1e200": ("subsection Time\n  set Damping = 1e200\nend\n", "both",
+                         ["Time / Damping' = 1e+200", "reverses the velocities", "allowed: 0 to"]),
+    "probe name starting with a quote": ("subsection Output\n  set Probes = \"tip: 0.01, 0.01, 1e-3\nend\n", "both",
+                                         ["Output / Probes", "'\"tip'", "letters, digits", "history.csv"]),
+    "probe name with a quote inside": ("subsection Output\n  set Probes = a\"b: 0.01, 0.01, 1e-3\nend\n",
+                                                 "check", ["Output / Probes", "letters, digits"]),
+    "ply cells for plies that all have mesh files": (
+        "subsection Mesh\n  set Cell type = wedge\n  set Ply cells in x = 4, 8\n  set Mesh file = " +
+        os.path.join(source, "prm", "meshes", "quarter_plate_coarse.msh") + "\nend\n", "both",
+        ["Mesh / Ply cells in x' = '4, 8'", "no ply uses", "allowed"]),
+    "continuum cells of 1e-7 m": ("subsection Regions\n  set Discrete region = 0, 0.005, 0, 0.005\n"
+                                  "  set Continuum cell size = 1e-7\nend\n", "both",
+                                  ["Regions / Continuum cell size' = 1e-07", "about 1e+10 cells", "at most"]),
+    "fixed step above a small mass scaling step": ("subsection Time\n  set Time step = 1e-9\n"
+                                                   "  set Mass scaling step = 1e-10\nend\n", "both",
+                                                   ["Time / Time step' = 1e-09", "1e-10 s", "allowed"]),
     "binary bytes in a value": ("subsection Laminate\n  set Layup = 0/\x01\xff/90\nend\n", "check", ["Layup", "\\x01"]),
     "a very long value": ("subsection Boundary condition 2\n  set Type = fixed\n  set Region = x <<< " + "1 + " * 3000 +
                           "1\nend\n", "check", ["Boundary condition 2 / Region", "..."]),
@@ -228,6 +254,7 @@ def hostile_case(tmp, name, extra, mode, needles):
               f"{what}: no internal error text or muParser report")
         check(PASSWD_FIRST_LINE not in err and printable_utf8(p.stderr), f"{what}: no file content or raw bytes echoed")
         check(len(err) < 3000, f"{what}: message of {len(err)} characters")
+        check(".000000" not in err, f"{what}: numbers in engineering notation, not fixed-point")
         check(not os.path.exists(os.path.join(d, "out")) and not os.path.exists(os.path.join(d, "output")),
               f"{what}: nothing written")
 
@@ -266,6 +293,77 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write(f"INCLUDE {os.path.join(source, 'prm', 'quickstart.prm')}\n")
     code, out, err = run(["--check", "shipped.prm"], d)
     check(code == 0 and "plies            4" in out, f"INCLUDE of a scene under prm/ by its absolute name: exit {code} {err.strip()}")
+
+# What a parameter file is: blank lines, '#' comments, 'subsection NAME', 'set ENTRY =
+# VALUE', 'end' and 'INCLUDE FILE'. Any other line makes it none, and no line of it is
+# quoted (a shell script's secret); a UTF-8 byte-order mark is accepted, UTF-16 named.
+with tempfile.TemporaryDirectory() as tmp:
+    SECRET = "hunter2-s3cret-token"
+    not_scenes = {
+        "shell script": ("deploy.sh", f"#!/bin/sh\nset -euo pipefail\nexport API_TOKEN={SECRET}\n".encode()),
+        "scene with a stray line": ("stray.prm", (SMALL + SECRET + "\n").encode()),
+        "set without '='": ("noeq.prm", f"subsection Time\n  set {SECRET}\nend\n".encode()),
+        "UTF-16 scene": ("utf16.prm", SMALL.encode("utf-16")),
+    }
+    for name, (file, data) in not_scenes.items():
+        with open(os.path.join(tmp, file), "wb") as f:
+            f.write(data)
+        for args in ([file], ["--check", file]):
+            code, out, err = run(args, tmp)
+            check(code == 2 and file in err and SECRET not in err and SECRET not in out
+                  and ("not a parameter file" in err or "UTF-16" in err)
+                  and not os.path.exists(os.path.join(tmp, "out")),
+                  f"{name} ({' '.join(args)}): exit {code}, refused without quoting it: {err.strip()[:300]!r}")
+    with open(os.path.join(tmp, "stray.prm"), "wb") as f:
+        f.write((SMALL + "oops\n").encode())
+    code, out, err = run(["--check", "stray.prm"], tmp)
+    check(code == 2 and f"line {len(SMALL.splitlines()) + 1}" in err and "oops" not in err,
+          f"a stray line is named by its line number only: {err.strip()[:200]!r}")
+    with open(os.path.join(tmp, "bom.prm"), "wb") as f:
+        f.write(b"\xef\xbb\xbf" + SMALL.encode())
+    code, out, err = run(["--check", "bom.prm"], tmp)
+    check(code == 0 and "valid" in out, f"a scene with a UTF-8 byte-order mark is read: exit {code} {err.strip()[:200]}")
+
+    # Options without their value say so; --include-dir lets a scene include files below it.
+    for option in ("--threads", "--restart", "--include-dir"):
+        code, out, err = run(["scene.prm", option], tmp)
+        check(code == 2 and f"'{option}' needs a value" in err and "unknown option" not in err,
+              f"{option} without a value: exit {code}, {err.strip().splitlines()[0] if err.strip() else ''!r}")
+    os.makedirs(os.path.join(tmp, "runs"))
+    os.makedirs(os.path.join(tmp, "base"))
+    with open(os.path.join(tmp, "base", "plate.prm"), "w") as f:
+        f.write(SMALL)
+    with open(os.path.join(tmp, "runs", "scene.prm"), "w") as f:
+        f.write(f"INCLUDE {os.path.join(tmp, 'base', 'plate.prm')}\nsubsection Time\n  set End time = 1e-6\nend\n")
+    code, out, err = run(["--check", "runs/scene.prm"], tmp)
+    check(code == 2 and "--include-dir" in err, f"an INCLUDE beside the scene's directory is refused: exit {code}")
+    code, out, err = run(["--check", "--include-dir", "base", "runs/scene.prm"], tmp)
+    check(code == 0 and "valid" in out, f"... and read with --include-dir: exit {code} {err.strip()[:200]}")
+    code, out, err = run(["--check", "--include-dir", "nowhere", "runs/scene.prm"], tmp)
+    check(code == 2 and "--include-dir 'nowhere'" in err, f"--include-dir of no directory: exit {code} {err.strip()[:200]}")
+
+    # A scene in which nothing ever loads the model says so (--check and the run); a
+    # thread count the scene gives is honoured on a small model.
+    unloaded = {"no load": SMALL + "subsection Load 1\n  set Type = none\nend\n",
+                "an impactor 1 m away": SMALL + "subsection Load 1\n  set Type = none\nend\n"
+                "subsection Impactor\n  set Shape = hemisphere\n  set Radius = 0.004\n  set Mass = 1\n"
+                "  set Velocity = 1\n  set Gap = 1\n  set Position = 0.005, 0.005\nend\n",
+                "a zero amplitude": SMALL + "subsection Load 1\n  set Time function = expr(0)\nend\n"}
+    for name, text in unloaded.items():
+        with open(os.path.join(tmp, "unloaded.prm"), "w") as f:
+            f.write(text + "subsection Output\n  set Directory = unloaded_out\nend\n")
+        code, out, err = run(["--check", "unloaded.prm"], tmp)
+        check(code == 0 and "WARNING: nothing loads the model" in out and
+              ("impactor" in out.split("nothing loads")[1]) == ("impactor" in name),
+              f"--check of a scene with {name} warns that nothing loads it: exit {code}")
+    code, out, err = run(["unloaded.prm"], tmp)
+    check(code == 0 and "WARNING: nothing loads the model" in out, f"... and so does the run: exit {code}")
+    with open(os.path.join(tmp, "loaded.prm"), "w") as f:
+        f.write(SMALL + "subsection Time\n  set Threads = 2\nend\nsubsection Output\n  set Directory = loaded_out\nend\n")
+    code, out, err = run(["--check", "loaded.prm"], tmp)
+    check(code == 0 and "nothing loads" not in out, f"a loaded scene has no such warning: exit {code}")
+    code, out, err = run(["loaded.prm"], tmp)
+    check(code == 0 and "2 thread(s)" in out, f"'Time / Threads = 2' on a small model runs 2 threads: {out.splitlines()[:1]}")
 
 with tempfile.TemporaryDirectory() as tmp:
     for name, (extra, entry) in BAD.items():

@@ -712,10 +712,14 @@ declare_time(Declarations &d, TimeSpec &t)
         "Fraction of the stable time step used by the automatic step.", t.safety_factor);
   d.add("Damping", "0", Patterns::Double(0, max_double), "1/s",
         "Mass-proportional damping coefficient c (force -c M v), for quasi-static runs; "
-        "critical damping of a mode of angular frequency w is c = 2 w.",
+        "critical damping of a mode of angular frequency w is c = 2 w. At most 2 / dt (dt the "
+        "time step): beyond it a step would reverse the velocities instead of damping them.",
         t.damping);
   d.add("Threads", "0", Patterns::Integer(0, 256), "",
-        "Threads of the explicit step; 0: all cores.", t.threads);
+        "Threads of the explicit step (the option --threads overrides it); 0: all cores, or one "
+        "on a model below about 2000 degree-1 hexahedra, where a thread's wake-up costs more "
+        "than its share.",
+        t.threads);
   d.add("Mass scaling step", "0", Patterns::Double(0, max_double), "s",
         "Selective mass scaling: the time step the run should take; mass is added to the cells "
         "and interface nodes whose stable step is below it, and nowhere else (quasi-static "
@@ -753,7 +757,8 @@ declare_output(Declarations &d, SceneInput &in)
         o.checkpoint_wall_seconds);
   d.add("Probes", "", anything, "m",
         "Named probe points whose displacement goes into history.csv: "
-        "'name: x, y, z; name2: x, y, z'. Each reads the node nearest the point.",
+        "'name: x, y, z; name2: x, y, z'. Each reads the node nearest the point. Names are "
+        "letters, digits, '_', '-' and '.' (they head columns of history.csv).",
         in.probes);
   d.leave();
 }
@@ -939,6 +944,24 @@ content_digest(const std::string &path)
   return out.str();
 }
 
+/// A per-ply cell count @p list (non-empty) that no ply uses, since every ply takes its
+/// in-plane mesh from a file, is refused rather than silently ignored.
+void
+check_ignored_cells(const SceneInput &in, const Entry<std::string> &list)
+{
+  if (list.value.find_first_not_of(" \t") == std::string::npos)
+    return;
+  for (const PlySpec &ply : in.scene.plies)
+    if (ply.mesh_file.empty())
+      return;
+  AssertThrow(false, ExcMessage("entry '" + list.name + "' = '" + printable(list.value) +
+                                "' sets cells no ply uses: every ply takes its in-plane mesh "
+                                "from '" +
+                                in.scene.plies.front().mesh_entry +
+                                "'; allowed: empty, or 'grid' in 'Mesh / Ply mesh files' for "
+                                "the plies that take them"));
+}
+
 /// The plies from the layup and the per-ply lists, with admissible materials.
 void
 build_plies(SceneInput &in)
@@ -997,6 +1020,8 @@ build_plies(SceneInput &in)
     }
     s.plies.push_back(ply);
   }
+  check_ignored_cells(in, in.ply_cells_x);
+  check_ignored_cells(in, in.ply_cells_y);
   for (const auto &[name, m] : s.materials)
   {
     try
@@ -1313,16 +1338,16 @@ build_regions(SceneInput &in)
                          ", which leaves no continuum; allowed: a smaller box, or empty for an "
                          "all-discrete laminate"));
   r.cell_size = in.continuum_cell_size.value;
-  AssertThrow(r.cell_size > 0,
-              ExcMessage("entry '" + in.continuum_cell_size.name + "' = " +
-                         std::to_string(r.cell_size) + " but " + given +
-                         " sets a continuum; allowed: a cell size > 0 (m)"));
+  AssertThrow(r.cell_size > 0, ExcMessage("entry '" + in.continuum_cell_size.name +
+                                          "' = " + format_number(r.cell_size) + " but " + given +
+                                          " sets a continuum; allowed: a cell size > 0 (m)"));
   // Cells of the continuum's grid over the whole plan (those in the box are left out).
   const double n = std::ceil(s.length_x / r.cell_size + 2) * std::ceil(s.length_y / r.cell_size + 2);
-  AssertThrow(n <= 1e7, ExcMessage("entry '" + in.continuum_cell_size.name + "' = " +
-                                       std::to_string(r.cell_size) + " gives about " +
-                                       std::to_string(n) + " cells per layer; allowed: at most "
-                                       "1e7 (a larger cell size)"));
+  AssertThrow(n <= 1e7, ExcMessage("entry '" + in.continuum_cell_size.name +
+                                   "' = " + format_number(r.cell_size) + " m gives about " +
+                                   format_number(n) +
+                                   " cells per layer; allowed: at most 1e7 (a larger cell "
+                                   "size)"));
   r.plies_per_layer = std::min<unsigned int>(in.plies_per_layer.value, s.plies.size());
   for (const auto &ply : s.plies)
     AssertThrow(ply.mesh_file.empty(),
@@ -1354,6 +1379,15 @@ build_probes(SceneInput &in)
     }
     AssertThrow(ok, ExcMessage("entry '" + in.probes.name + "': '" + printable(item) +
                                "' is not of the form 'name: x, y, z'"));
+    // The name heads columns of history.csv: characters that need no CSV quoting.
+    const std::string allowed = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-.";
+    const bool safe =
+        !probe.name.empty() && probe.name.find_first_not_of(allowed) == std::string::npos;
+    AssertThrow(safe,
+                ExcMessage("entry '" + in.probes.name + "': the name '" + printable(probe.name) +
+                           "' has characters other than letters, digits, '_', '-' and "
+                           "'.'; allowed: a name of those (it heads columns of "
+                           "history.csv)"));
     for (const auto &other : o.probes)
       AssertThrow(other.name != probe.name,
                   ExcMessage("entry '" + in.probes.name + "': the name '" + printable(probe.name) +
@@ -1391,7 +1425,7 @@ check_mass_scaling(const Scene &s)
                          " s with 'Fracture / Plies' on: crack insertion rebuilds the model and "
                          "would change the added mass; allowed with fracture: 0 (off)"));
   AssertThrow(s.time.automatic_step || s.time.fixed_step <= s.time.mass_scaling_step,
-              ExcMessage("entry 'Time / Time step' = " + std::to_string(s.time.fixed_step) +
+              ExcMessage("entry 'Time / Time step' = " + format_number(s.time.fixed_step) +
                          " s is above 'Time / Mass scaling step' = " + v.str() +
                          " s; allowed: a fixed step up to the scaled one, or 0 (automatic)"));
 }
@@ -1529,9 +1563,9 @@ parse_layup(const std::string &text)
 }
 
 Scene
-read_scene(const std::string &filename)
+read_scene(const std::string &filename, const std::vector<std::string> &include_dirs)
 {
-  return read_text(expand_scene_file(filename));
+  return read_text(expand_scene_file(filename, include_dirs));
 }
 
 Scene

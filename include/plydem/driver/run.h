@@ -21,6 +21,8 @@ struct RunOptions
 {
   unsigned int threads = 0; ///< 0: the scene's Time / Threads
   bool quiet = false;
+  /// Directories below which the scene may INCLUDE files besides its own (--include-dir).
+  std::vector<std::string> include_dirs;
   /// Continue from the checkpoint in this directory (empty: a new run).
   std::string restart_directory;
   /// That checkpoint, if it has been read already (else the run reads it).
@@ -60,6 +62,17 @@ constexpr double mass_scaling_warning = 0.05;
 /// grading, the cells; the interface stiffness). source/driver/time_step.cc.
 unsigned long
 check_step_count(const Model &model, double dt);
+
+/// Empty when something loads @p model during the run (a load, a prescribed motion, an
+/// initial velocity, an impactor that reaches the laminate); else what is missing, for
+/// the warning of `--check` and the run's log.
+std::string
+nothing_loads(const Model &model);
+
+/// Throws InputError when 'Time / Damping' times @p dt exceeds 2, where the step
+/// would reverse velocities rather than damp them. source/driver/time_step.cc.
+void
+check_damping(const Model &model, double dt);
 
 /// Runs the scene (or continues it from options.restart_directory); writes its output;
 /// returns an ExitCode. InputError propagates.
