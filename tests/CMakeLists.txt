@@ -38,6 +38,9 @@ plydem_script_test(energy_under_damage)
 # Debonded plies slapping together for 1 ms: the balance within 0.05 %, and the watch
 # naming the growth of the full contact penalty (four runs of about 5 s).
 plydem_script_test(slapping_plies)
+# What --check and the run say of symmetry planes a ply lacks and of plies that cannot
+# crack (a few seconds).
+plydem_script_test(model_warnings)
 plydem_test(boundary_conditions)
 plydem_test(hoffman_point)
 plydem_test(hourglass_cell)
