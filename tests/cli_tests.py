@@ -503,6 +503,23 @@ with tempfile.TemporaryDirectory() as tmp:
           f"1e6 m/s initial velocity: exit {code}, caught at step {m.group(1) if m else '?'} "
           "(engineering notation)")
     check(os.path.exists(os.path.join(tmp, "out", "ply1_last_good.vtu")), "1e6 m/s: last good state written")
+    # A load of 1e10 N with a row every step: the blow-up is caught where it starts (the
+    # kinetic energy turns negative), the last good state is a step before the failing
+    # one, and history.csv holds no row of the failing step or after it.
+    with open(os.path.join(tmp, "huge.prm"), "w") as f:
+        f.write(quick + "subsection Load 1\n  set Force = 0, 0, -1e10\nend\n"
+                "subsection Output\n  set Directory = huge_out\n  set History interval = 0\nend\n")
+    code, out, err = run(["--threads", "1", "huge.prm"], tmp)
+    m = re.search(r"at step (\d+), t = (\S+) s.*last good state \(step (\d+), t = (\S+) s\)", out)
+    with open(os.path.join(tmp, "huge_out", "history.csv")) as f:
+        hist = [l.split(",") for l in f.read().splitlines()[1:]]
+    check(code == 3 and m and int(m.group(3)) < int(m.group(1)),
+          f"1e10 N load: exit {code}, failing step {m.group(1) if m else '?'}, "
+          f"last good step {m.group(3) if m else '?'} (a step before it)")
+    check(m and hist and all(float(r[1]) >= 0 for r in hist) and
+          float(hist[-1][0]) <= float(m.group(4)) * (1 + 1e-3) < float(m.group(2)),
+          f"1e10 N load: {len(hist)} history rows, none of the failing step, no negative kinetic energy "
+          f"(last row t = {hist[-1][0] if hist else '?'} s)")
     with open(os.path.join(tmp, "far.prm"), "w") as f:
         f.write(quick + "subsection Load 1\n  set Type = point\n  set Point = 100, 0, 0\nend\n"
                 "subsection Output\n  set Directory = far_out\nend\n")

@@ -193,14 +193,28 @@ private:
   std::unique_ptr<HistoryWriter> history;
   /// Crack insertion (null where no ply may crack).
   std::unique_ptr<CrackInsertion> cracks;
-  /// What the failure report writes of the last state known to be good.
+  /// What the failure report writes of the last state known to be good. A state's
+  /// energies are checked only by the step after it (the strain energy of u^n in step
+  /// n): the copy taken last is a candidate, and becomes the good one at the next copy.
   struct Good
   {
     std::vector<double> u, v;
     Energies energies;
-    double time = 0;
+    double time = 0, max_balance_abs = 0;
     unsigned long n_steps = 0;
-  } good;
+    bool valid = false;
+  } good, candidate;
+  static void
+  copy_state(const State &s, Good &g)
+  {
+    g.u = s.u; // copy assignment: the storage is reused
+    g.v = s.v;
+    g.energies = s.energies;
+    g.time = s.time;
+    g.max_balance_abs = s.max_balance_abs;
+    g.n_steps = s.n_steps;
+    g.valid = true;
+  }
   /// The energy balance error's growth, and where the contact kinks are largest.
   BalanceWatch watch;
   std::string balance_growth; ///< the watch's report (empty: none)
@@ -256,11 +270,20 @@ private:
   write_due_output();
   void
   maybe_checkpoint();
-  /// Keeps the state as the last good one at the steps it is due.
+  /// Keeps the state as the candidate at the steps it is due (the previous candidate,
+  /// checked since, becomes the good one).
   void
   keep_good();
+  /// The state as the good one, no candidate (where an older one no longer fits the
+  /// model).
   void
   remember_good();
+  /// The last state whose energies a step has checked before the one that failed.
+  const Good &
+  last_good() const
+  {
+    return candidate.valid && candidate.n_steps < state.n_steps ? candidate : good;
+  }
   void
   watch_balance();
   std::string
@@ -620,17 +643,16 @@ Run::keep_good()
   // it), then every 16 steps: a copy of u and v costs a few per cent of a step.
   if (state.n_steps > 256 && state.n_steps % 16 != 0)
     return;
-  remember_good();
+  if (candidate.valid)
+    std::swap(good, candidate);
+  copy_state(state, candidate);
 }
 
 void
 Run::remember_good()
 {
-  good.u = state.u; // copy assignment: the storage is reused
-  good.v = state.v;
-  good.energies = state.energies;
-  good.time = state.time;
-  good.n_steps = state.n_steps;
+  copy_state(state, good);
+  candidate.valid = false;
 }
 
 void
@@ -690,6 +712,7 @@ Run::progress()
 int
 Run::numerical_failure(const NumericalFailure &f)
 {
+  const Good &good = last_good();
   log << "plydem: numerical failure: " << f.what() << "; writing the last good state (step "
       << good.n_steps << ", t = " << format_number(good.time) << " s) as frame 'last_good'"
       << std::endl;
@@ -702,6 +725,7 @@ Run::numerical_failure(const NumericalFailure &f)
   state.time = good.time;
   state.n_steps = good.n_steps;
   state.energies = good.energies;
+  state.max_balance_abs = good.max_balance_abs;
   if (out.write_vtu)
     write_frame("last_good");
   return finish(exit_numerical_failure, "numerical_failure", f.what());

@@ -1350,6 +1350,17 @@ ExplicitSolver::check_finite(const State &state) const
     throw NumericalFailure("energy blow-up: stored energy " + format_number(stored) +
                            " J exceeds ten times the energy put in (" + format_number(input) +
                            " J)" + when() + "; " + locate_fastest(state));
+  // A negative kinetic energy with a balance off by a tenth is that mode at its start
+  // (a sound run's is a small negative at most, with the balance within a per cent):
+  // caught there, the state before it is sound.
+  if (e.kinetic < -0.01 * e.largest && std::abs(e.balance()) > 0.1 * e.largest)
+    throw NumericalFailure("energy blow-up: the kinetic energy is negative (" +
+                           format_number(e.kinetic) + " J: velocities that reverse every step) "
+                           "and the energy balance is off by " + format_number(e.balance()) +
+                           " J, more than a tenth of the largest energy of the run (" +
+                           format_number(e.largest) + " J)" + when() + "; " + locate_fastest(state) +
+                           " (a mode beyond the stable step: lower Time / Safety factor, or look "
+                           "at the last good frame there)");
   if (state.n_steps > 10 && e.largest > 0 && std::abs(e.balance()) > 0.5 * e.largest)
     throw NumericalFailure("energy blow-up: the energy balance is off by " +
                            format_number(e.balance()) + " J, more than half the largest energy of "
