@@ -6,7 +6,10 @@ series; SIGTERM and SIGINT write a checkpoint and an "interrupted" summary and e
 143/130 (also with one-point cells and mass scaling, which the restart rebuilds from the
 scene); a restart refuses a scene changed in a way that changes the model, and a
 truncated, corrupted or missing checkpoint (exit 2, nothing written), and accepts a
-longer end time; an output file that cannot be written stops the run (exit 4).
+longer end time; a restart refuses a history.csv changed or cut within the rows its
+checkpoint covers (exit 2 naming the file, nothing written); an
+output file that cannot be written stops the run (exit 4), and a full disk leaves
+history.csv with whole rows.
 usage: restart.py PLYDEM SOURCE_DIR WORK_DIR"""
 import json
 import os
@@ -163,6 +166,26 @@ check(p.returncode == 0 and cut.returncode in (0, 143) and again.returncode == 0
       f"one-point cells with mass scaling: SIGTERM (exit {cut.returncode}) and restart give the "
       "uninterrupted history byte for byte")
 
+def files_of(name):
+    d = os.path.join(work, name)
+    return {f: (os.path.getmtime(os.path.join(d, f)), open(os.path.join(d, f), "rb").read())
+            for f in os.listdir(d)}
+
+
+# history.csv edited inside the rows the checkpoint covers (3 bytes into row 10), or cut
+# short: a restart refuses it, exit 2 naming the file, nothing written.
+whole_history = os.path.join(work, "whole", "history.csv")
+lines = ref_history.split(b"\n")
+edited = b"\n".join(lines[:10] + [lines[10][:8] + b"123" + lines[10][8:]] + lines[11:])
+for what, content in (("edited", edited), ("shortened", ref_history[:len(ref_history) // 10])):
+    open(whole_history, "wb").write(content)
+    before = files_of("whole")
+    p = subprocess.run([plydem, "--restart", os.path.join(work, "whole")], capture_output=True, text=True)
+    check(p.returncode == 2 and whole_history in p.stderr and files_of("whole") == before,
+          f"restart of a run whose history.csv was {what}: exit {p.returncode}, names the file, "
+          f"nothing written: {p.stderr.strip()[:200]}")
+open(whole_history, "wb").write(ref_history)
+
 # A restart with a scene that changes the model is refused and writes nothing.
 changed = scene("killed", "subsection Mesh\n  set Cells in x = 21\nend\n")
 before = {f: os.path.getmtime(os.path.join(work, "killed", f)) for f in os.listdir(os.path.join(work, "killed"))}
@@ -227,6 +250,16 @@ check(p.returncode == 4 and "full" in p.stderr and "completed" not in p.stdout,
       f"disk full: exit {p.returncode}: {p.stderr.strip()[:200]}")
 check(not any(".tmp" in f for f in os.listdir(os.path.join(work, "full"))),
       "disk full: no temporary file left")
+# The disk full while history.csv is appended (no frames, no checkpoints): exit 4 naming
+# it, and it ends with its last whole row.
+p = subprocess.run([plydem, "--quiet", scene("full_history", "subsection Output\n  set Write VTU = false\n"
+                                                             "  set Checkpoint interval = 0\nend\n")],
+                   capture_output=True, text=True, preexec_fn=limit_file_size)
+text = open(os.path.join(work, "full_history", "history.csv"), "rb").read()
+widths = {len(r.split(b",")) for r in text.split(b"\n")[:-1]}
+check(p.returncode == 4 and "history.csv" in p.stderr and text.endswith(b"\n") and len(widths) == 1,
+      f"disk full while history.csv is appended: exit {p.returncode}, {len(text)} bytes, "
+      f"rows of {sorted(widths)} fields: {p.stderr.strip()[:200]}")
 open(os.path.join(work, "a_file"), "w").write("in the way\n")
 bad_dir = f"subsection Output\n  set Directory = {os.path.join(work, 'a_file', 'out')}\nend\n"
 p = subprocess.run([plydem, "--quiet", scene("x", bad_dir)], capture_output=True, text=True)

@@ -333,6 +333,9 @@ Run::build()
     check_step_count(*model, c.state.dt);
     check_damping(*model, c.state.dt);
     state = std::move(c.state);
+    // Before anything is written: the rows the checkpoint covers must be the file's.
+    if (root)
+      check_history_continues(out.directory + "/history.csv", state.output);
     // An interval changed on restart: the next output is the first one due after now
     // (not a frame every step until the old schedule has caught up).
     const auto changed = [&](const std::string &key, const double now)

@@ -491,7 +491,7 @@ write_state(File &file, const State &s)
   file.put("/state/output/times",
            std::vector<double>{o.next_vtu, o.next_history, o.next_checkpoint});
   file.put("/state/output/counts",
-           std::vector<unsigned long long>{o.frames, o.history_bytes});
+           std::vector<unsigned long long>{o.frames, o.history_bytes, o.history_digest});
   std::vector<double> pt, it;
   file.put("/state/output/ply_record_names", join_records(o.ply_records, pt));
   file.put("/state/output/ply_record_times", pt);
@@ -597,13 +597,15 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   OutputSchedule &o = s.output;
   const auto ot = file.get<double>("/state/output/times");
   const auto oc = file.get<unsigned long long>("/state/output/counts");
-  if (ot.size() != 3 || oc.size() != 2)
+  // Two counts: a checkpoint written before history.csv's digest was kept.
+  if (ot.size() != 3 || (oc.size() != 2 && oc.size() != 3))
     file.fail("bad output schedule in");
   o.next_vtu = ot[0];
   o.next_history = ot[1];
   o.next_checkpoint = ot[2];
   o.frames = oc[0];
   o.history_bytes = oc[1];
+  o.history_digest = oc.size() == 3 ? oc[2] : 0;
   o.ply_records = split_records(file.get<double>("/state/output/ply_record_times"),
                                 file.get_string("/state/output/ply_record_names"), file);
   o.interface_records = split_records(file.get<double>("/state/output/interface_record_times"),

@@ -2,6 +2,7 @@
 #include <plydem/io/impact_measures.h>
 #include <plydem/io/impactor_vtu.h>
 #include <plydem/io/output.h>
+#include <plydem/scene/input_error.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/partition.h>
 
@@ -11,7 +12,9 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -812,6 +815,56 @@ OutputWriter::write_interfaces(const Model &model, const State &state, const std
   file.commit();
 }
 
+namespace
+{
+constexpr std::uint64_t fnv1a_basis = 1469598103934665603ull;
+
+std::uint64_t
+fnv1a(const char *data, const std::size_t n, std::uint64_t h)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+} // namespace
+
+void
+check_history_continues(const std::string &file, const OutputSchedule &o)
+{
+  // The digest of the first history_bytes bytes, read in pieces (a long run's file is
+  // large), and the last of them.
+  std::ifstream in(file, std::ios::binary);
+  std::vector<char> buffer(1 << 20);
+  std::uint64_t got = 0, digest = fnv1a_basis;
+  char last = '\n';
+  while (in && got < o.history_bytes)
+  {
+    in.read(buffer.data(), static_cast<std::streamsize>(std::min<std::uint64_t>(buffer.size(), o.history_bytes - got)));
+    const std::size_t n = static_cast<std::size_t>(in.gcount());
+    digest = fnv1a(buffer.data(), n, digest);
+    got += n;
+    last = n > 0 ? buffer[n - 1] : last;
+  }
+  const std::string head = "bad input in " + file + ": ";
+  const std::string allowed = "; allowed: the history.csv the checkpoint's run wrote (put it back, "
+                              "or start the run anew)";
+  if (got < o.history_bytes)
+    throw InputError(head + (got == 0 && !std::filesystem::exists(file)
+                                 ? std::string("it is missing")
+                                 : "it has " + std::to_string(got) + " bytes") +
+                     ", fewer than the " + std::to_string(o.history_bytes) +
+                     " of the rows the checkpoint covers" + allowed);
+  // An older checkpoint has no digest: the cut must at least fall after a whole row.
+  if (o.history_digest != 0 ? digest != o.history_digest : last != '\n')
+    throw InputError(head + "its first " + std::to_string(o.history_bytes) +
+                     " bytes, the rows the checkpoint covers, have changed since the checkpoint "
+                     "was written (a restart would cut it mid-row or join rows of another run)" +
+                     allowed);
+}
+
 HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &state, const bool resume)
     : file(f)
 {
@@ -820,19 +873,15 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
     throw OutputError("cannot write '" + file + "' (" + std::strerror(errno) + ")");
   if (resume)
   {
-    // Rows written after the checkpoint are dropped: the run writes them again. A file
-    // shorter than the checkpoint's rows is not this run's.
-    const off_t size = ::lseek(fd, 0, SEEK_END);
-    if (size < static_cast<off_t>(state.output.history_bytes))
-      throw OutputError("cannot continue '" + file + "': it has " + std::to_string(size) +
-                        " bytes, fewer than the " + std::to_string(state.output.history_bytes) +
-                        " the checkpoint's run had written");
+    // Rows written after the checkpoint are dropped: the run writes them again (the
+    // rows before were checked by check_history_continues()).
     if (::ftruncate(fd, static_cast<off_t>(state.output.history_bytes)) != 0 ||
         ::lseek(fd, 0, SEEK_END) < 0)
       throw OutputError("cannot continue '" + file + "' (" + std::strerror(errno) + ")");
     return;
   }
   state.output.history_bytes = 0;
+  state.output.history_digest = fnv1a_basis;
   std::ostringstream out;
   out << "time,kinetic,strain,interface,damping,plastic_dissipation,fracture_energy,friction_work,"
          "external_work,reaction_work,"
@@ -888,10 +937,18 @@ HistoryWriter::write_text(const std::string &text, State &state)
     if (n < 0 && errno == EINTR)
       continue;
     if (n <= 0)
-      throw OutputError("writing '" + file + "' failed (" + std::strerror(errno) + ")");
+    {
+      // A full disk takes part of a row: the file is cut back to its whole rows.
+      const int error = n < 0 ? errno : ENOSPC;
+      const bool cut = ::ftruncate(fd, static_cast<off_t>(state.output.history_bytes)) == 0;
+      throw OutputError("writing '" + file + "' failed (" + std::strerror(error) + ")" +
+                        (cut ? "; it ends with its last whole row"
+                             : "; it could not be cut back to its last whole row"));
+    }
     done += n;
   }
   state.output.history_bytes += text.size();
+  state.output.history_digest = fnv1a(text.data(), text.size(), state.output.history_digest);
 }
 
 void

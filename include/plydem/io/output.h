@@ -19,6 +19,7 @@
 namespace plydem
 {
 class Model;
+struct OutputSchedule;
 struct Ownership;
 struct State;
 
@@ -108,10 +109,17 @@ struct RowTotals
 RowTotals
 row_totals(const Model &model, const State &state, const OutputShare &share);
 
+/// Throws InputError naming @p file when a restart cannot continue it: shorter than the
+/// rows the checkpoint covers (@p o's history_bytes), or those rows changed since (their
+/// digest).
+void
+check_history_continues(const std::string &file, const OutputSchedule &o);
+
 /**
  * history.csv: one row per call, written whole with one system call so that a kill
- * never leaves a ragged row. A restart truncates the file to the rows of its
- * checkpoint (state.output.history_bytes) and appends.
+ * never leaves a ragged row, and cut back to its whole rows when a write fails (a full
+ * disk). A restart truncates the file to the rows of its checkpoint
+ * (state.output.history_bytes, checked by check_history_continues()) and appends.
  */
 class HistoryWriter
 {

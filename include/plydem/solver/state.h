@@ -140,8 +140,10 @@ struct OutputSchedule
   unsigned int frames = 0;
   /// (time, file) of every frame of plies.pvd and interfaces.pvd.
   std::vector<std::pair<double, std::string>> ply_records, interface_records, crack_records;
-  /// Bytes of history.csv written so far (whole rows).
-  std::uint64_t history_bytes = 0;
+  /// Bytes of history.csv written so far (whole rows), and their FNV-1a digest: a
+  /// restart continues the file only where its first bytes are still these (0: a
+  /// checkpoint written before the digest was kept).
+  std::uint64_t history_bytes = 0, history_digest = 0;
   /// Simulated time of the next checkpoint (infinite: none by time).
   double next_checkpoint = 0;
 };
