@@ -6,8 +6,9 @@ series; SIGTERM and SIGINT write a checkpoint and an "interrupted" summary and e
 143/130 (also with one-point cells and mass scaling, which the restart rebuilds from the
 scene); a restart refuses a scene changed in a way that changes the model, and a
 truncated, corrupted or missing checkpoint (exit 2, nothing written), and accepts a
-longer end time; a restart refuses a history.csv changed or cut within the rows its
-checkpoint covers (exit 2 naming the file, nothing written); an
+longer end time; a restart writes into the directory it was given (a copied or moved
+run continues there, the original untouched) and refuses a history.csv changed or cut
+within the rows its checkpoint covers (exit 2 naming the file, nothing written); an
 output file that cannot be written stops the run (exit 4), and a full disk leaves
 history.csv with whole rows.
 usage: restart.py PLYDEM SOURCE_DIR WORK_DIR"""
@@ -185,6 +186,23 @@ for what, content in (("edited", edited), ("shortened", ref_history[:len(ref_his
           f"restart of a run whose history.csv was {what}: exit {p.returncode}, names the file, "
           f"nothing written: {p.stderr.strip()[:200]}")
 open(whole_history, "wb").write(ref_history)
+
+# A restart writes where it was pointed: a copy of a run (cp -a) continues in the copy,
+# the original untouched; a moved run continues where it now is.
+copied = os.path.join(work, "copy")
+shutil.copytree(os.path.join(work, "whole"), copied, symlinks=True)
+original = files_of("whole")
+p = subprocess.run([plydem, "--restart", copied], capture_output=True, text=True)
+check(p.returncode == 0 and open(os.path.join(copied, "history.csv"), "rb").read() == ref_history and
+      summary("copy") == summary("whole") and f"writing into {copied}/" in p.stdout,
+      f"restart of a copied run: exit {p.returncode}, continues in the copy (the uninterrupted history)")
+check(files_of("whole") == original, "restart of a copied run: the original run's directory untouched")
+moved = os.path.join(work, "moved")
+os.rename(copied, moved)
+p = subprocess.run([plydem, "--quiet", "--restart", moved], capture_output=True, text=True)
+check(p.returncode == 0 and open(os.path.join(moved, "history.csv"), "rb").read() == ref_history and
+      not os.path.exists(copied),
+      f"restart of a moved run: exit {p.returncode}, continues where it is, nothing made where it was")
 
 # A restart with a scene that changes the model is refused and writes nothing.
 changed = scene("killed", "subsection Mesh\n  set Cells in x = 21\nend\n")

@@ -117,6 +117,22 @@ checkpoint_path(const std::string &directory)
 
 namespace
 {
+/// For a restart's log: where it writes, when the scene's 'Output / Directory' names
+/// another directory (a run moved or copied); else empty.
+std::string
+elsewhere_than_named(const Scene &scene)
+{
+  namespace fs = std::filesystem;
+  const auto named = std::find_if(scene.entries.begin(), scene.entries.end(),
+                                  [](const auto &e) { return e.first == "Output / Directory"; });
+  std::error_code ec;
+  if (named == scene.entries.end() || named->second == scene.output.directory ||
+      fs::equivalent(named->second, scene.output.directory, ec))
+    return "";
+  return "; writing into " + scene.output.directory + "/, not into 'Output / Directory' = '" +
+         named->second + "'";
+}
+
 volatile std::sig_atomic_t received_signal = 0;
 
 extern "C" void
@@ -441,7 +457,7 @@ Run::prepare_run()
     if (resumed)
       log << "plydem: continuing from " << checkpoint_path(options.restart_directory)
           << " at step " << state.n_steps << ", t = " << format_number(state.time) << " s"
-          << std::endl;
+          << elsewhere_than_named(scene) << std::endl;
   }
   if (!resumed && out.write_vtu)
     write_frame();
@@ -837,7 +853,11 @@ execute_scene(std::string scene_file, const bool check, const RunOptions &option
       if (scene_file.empty())
         scene_file = options.checkpoint->scene_file;
     }
-    const Scene scene = read_scene(scene_file, options.include_dirs);
+    Scene scene = read_scene(scene_file, options.include_dirs);
+    // A restart writes where it was pointed, whatever 'Output / Directory' says: a run
+    // moved or copied continues in its new place, never in the one it came from.
+    if (!options.restart_directory.empty())
+      scene.output.directory = options.restart_directory;
     if (check)
     {
       check_scene(scene, std::cout, distribution ? distribution->n_ranks : 1);

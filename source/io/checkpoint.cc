@@ -747,14 +747,13 @@ read_checkpoint(const std::string &path)
 void
 check_scene_unchanged(const Scene &scene, const Checkpoint &checkpoint)
 {
-  // Entries a restart may change: when to stop, how many threads, what to write.
+  // Entries a restart may change: when to stop, how many threads, what to write (the
+  // directory too: a restart writes into the one it continues).
   const auto may_change = [](const std::string &key)
   {
-    // Not the directory (the series continues where it was written) nor the probes
-    // (history.csv's columns).
+    // Not the probes (history.csv's columns).
     return key == "Time / End time" || key == "Time / Threads" ||
-           (key.rfind("Output / ", 0) == 0 && key != "Output / Directory" &&
-            key != "Output / Probes");
+           (key.rfind("Output / ", 0) == 0 && key != "Output / Probes");
   };
   std::map<std::string, std::string> old(checkpoint.entries.begin(), checkpoint.entries.end());
   for (const auto &[key, value] : scene.entries)
@@ -771,7 +770,7 @@ check_scene_unchanged(const Scene &scene, const Checkpoint &checkpoint)
                        "' differs from the checkpoint's '" + it->second +
                        "': it changes the model, so the run cannot continue from the "
                        "checkpoint (allowed changes: Time / End time, Time / Threads, the Output "
-                       "entries but Directory and Probes)");
+                       "entries but Probes)");
   }
 }
 

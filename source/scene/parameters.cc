@@ -738,7 +738,8 @@ declare_output(Declarations &d, SceneInput &in)
   OutputSpec &o = in.scene.output;
   d.enter("Output");
   d.add("Directory", "output", anything, "",
-        "Where VTU/PVD, history.csv and summary.json are written.", in.directory);
+        "Where VTU/PVD, history.csv, summary.json and checkpoints are written (a restart "
+        "writes into the directory it continues, whatever this says).", in.directory);
   d.add("Write VTU", "true", Patterns::Bool(), "",
         "Write VTU/PVD fields of the plies and interfaces.", o.write_vtu);
   d.add("VTU interval", "0", Patterns::Double(0, max_double), "s",
