@@ -11,8 +11,10 @@ mid-span ones and set the step).
   added mass (history column added_mass_kinetic) is below 1 % of the largest kinetic
   energy (measured 0.05 % and 0.37 %: the mass sits where the beam hardly moves).
 - Hostile: a step that needs more mass than 'Maximum added mass' allows, mass scaling
-  with fracture, a fixed step above the scaling step: exit 2, the entry named, nothing
-  written.
+  with fracture, a fixed step above or below the scaling step, a scaling step beyond the
+  end time, and one that the impactor limits (the quick start under a 1e-9 kg striker,
+  whose own mass on its contact springs no added mass changes): exit 2, the entry named,
+  nothing written.
 """
 import csv
 import json
@@ -67,8 +69,20 @@ for name, extra, what in [
         ("with_fracture", scaled(2e-8) + "subsection Laminate\n set Material = T300/976\nend\nsubsection Fracture\n"
          " set Plies = true\n set Matrix mode I fracture energy = 200\n set Matrix mode II fracture energy = 1000\n"
          " set Fibre fracture energy = 40000\nend\n", ["Mass scaling step", "Fracture / Plies", "allowed"]),
-        ("fixed_above", scaled(2e-8) + "subsection Time\n set Time step = 3e-8\nend\n", ["Time / Time step", "Mass scaling step"])]:
-    d, p = start_included(plydem, scene, work, name, extra)
+        ("fixed_above", scaled(2e-8) + "subsection Time\n set Time step = 3e-8\nend\n", ["Time / Time step", "Mass scaling step"]),
+        # Mass that buys nothing: a fixed step below the scaling step (the run would take
+        # it, not the scaled one), a scaling step beyond the end time (one step), a step
+        # the impactor's own mass on its contact springs limits (the added mass cannot
+        # raise it).
+        ("fixed_below", scaled(2e-8) + "subsection Time\n set Time step = 1e-8\nend\n",
+         ["Time / Time step' = 1e-08", "Mass scaling step' = 2e-08", "allowed with mass scaling: 0"]),
+        ("beyond_end", scaled(1e-3), ["Time / Mass scaling step' = 0.001", "End time' = 0.0007", "allowed"]),
+        ("impactor_limits", "subsection Impactor\n set Shape = hemisphere\n set Radius = 0.005\n"
+         " set Position = 0, 0\n set Mass = 1e-9\n set Velocity = 5\nend\nsubsection Time\n"
+         " set Mass scaling step = 3e-8\n set Maximum added mass = 100\nend\n",
+         ["Time / Mass scaling step' = 3e-08", "cannot be reached", "Impactor / Mass", "allowed"])]:
+    base = os.path.join(source, "prm", "quickstart.prm") if name == "impactor_limits" else scene
+    d, p = start_included(plydem, base, work, name, extra)
     _, err = p.communicate()
     written = [f for f in os.listdir(d) if f != "scene.prm"]
     check(p.returncode == 2 and all(w in err for w in what) and not written,

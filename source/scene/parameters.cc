@@ -723,7 +723,9 @@ declare_time(Declarations &d, TimeSpec &t)
   d.add("Mass scaling step", "0", Patterns::Double(0, max_double), "s",
         "Selective mass scaling: the time step the run should take; mass is added to the cells "
         "and interface nodes whose stable step is below it, and nowhere else (quasi-static "
-        "runs; check the kinetic energy of the added mass in history.csv). 0: off.",
+        "runs; check the kinetic energy of the added mass in history.csv). 0: off. Needs the "
+        "automatic 'Time step' (0) and a step below the end time; a step that added mass "
+        "cannot reach (the impactor's own mass on its contact springs limits it) is refused.",
         t.mass_scaling_step);
   d.add("Maximum added mass", "0.1", Patterns::Double(0, 1e6), "",
         "With mass scaling: the most mass it may add, as a fraction of the model's; a scene that "
@@ -1425,10 +1427,19 @@ check_mass_scaling(const Scene &s)
               ExcMessage("entry 'Time / Mass scaling step' = " + v.str() +
                          " s with 'Fracture / Plies' on: crack insertion rebuilds the model and "
                          "would change the added mass; allowed with fracture: 0 (off)"));
-  AssertThrow(s.time.automatic_step || s.time.fixed_step <= s.time.mass_scaling_step,
+  // Mass added for a step the run does not take buys nothing: the run takes the scaled
+  // step (the automatic one), and more than one of them.
+  AssertThrow(s.time.automatic_step,
               ExcMessage("entry 'Time / Time step' = " + format_number(s.time.fixed_step) +
-                         " s is above 'Time / Mass scaling step' = " + v.str() +
-                         " s; allowed: a fixed step up to the scaled one, or 0 (automatic)"));
+                         " s with 'Time / Mass scaling step' = " + v.str() +
+                         " s: the mass is added for the scaling step, which a fixed step "
+                         "replaces; allowed with mass scaling: 0 (automatic, the run takes the "
+                         "scaling step)"));
+  AssertThrow(s.time.mass_scaling_step < s.time.end_time,
+              ExcMessage("entry 'Time / Mass scaling step' = " + v.str() +
+                         " s is not below 'Time / End time' = " + format_number(s.time.end_time) +
+                         " s: the run would be a single step past its end, and the mass added for it "
+                         "buys nothing; allowed: a step below the end time, or 0 (off)"));
 }
 
 /// The scene from what the file says: each section checked, then combined.

@@ -891,6 +891,7 @@ Model::apply_mass_scaling()
   {
     scaled_element_step = 2 / std::sqrt(e_target);
     compute_stable_step();
+    check_mass_scaling_reached();
     return;
   }
   std::ostringstream need;
@@ -900,5 +901,23 @@ Model::apply_mass_scaling()
        << t.max_added_mass << "; allowed: a smaller step (the stable step without scaling is "
        << stable_step.combined << " s) or a larger fraction";
   throw InputError(need.str());
+}
+
+void
+Model::check_mass_scaling_reached() const
+{
+  // What mass on the laminate cannot change (the impactor's mass on its contact
+  // springs) may keep the step below the one asked for: that mass would buy nothing.
+  const TimeSpec &t = scene.time;
+  const double reached = t.safety_factor * stable_step.combined;
+  if (reached >= t.mass_scaling_step * (1 - 1e-6))
+    return;
+  const MassScaling &ms = mass_scaling;
+  throw InputError("bad input in " + printable(scene.file) + ": entry 'Time / Mass scaling step' = " +
+                   format_number(t.mass_scaling_step) + " s cannot be reached by adding mass: with " +
+                   format_number(ms.added) + " kg added (" + format_number(100 * ms.added / ms.model_mass) +
+                   " % of the mass) the step would be " + format_number(reached) + " s, limited by " +
+                   stable_step.limited_by + ", which mass on the laminate does not raise; allowed: "
+                   "a step the added mass reaches, or 0 (off)");
 }
 } // namespace plydem

@@ -226,6 +226,10 @@ private:
   /// Adds mass where the stable step is below `Time / Mass scaling step` / safety.
   void
   apply_mass_scaling();
+  /// Throws InputError when the scaled stable step falls short of the one asked for
+  /// (a limit the added mass does not raise).
+  void
+  check_mass_scaling_reached() const;
   /// The elements' bound after mass scaling (0: the plies' own).
   double scaled_element_step = 0;
   /// Raises @p omega2 (with what limits it) by the impactor's contact springs.
