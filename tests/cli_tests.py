@@ -293,6 +293,29 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write(f"INCLUDE {os.path.join(source, 'prm', 'quickstart.prm')}\n")
     code, out, err = run(["--check", "shipped.prm"], d)
     check(code == 0 and "plies            4" in out, f"INCLUDE of a scene under prm/ by its absolute name: exit {code} {err.strip()}")
+    # An unknown subsection or entry in an included file (two levels deep) is reported
+    # against that file and its own line, with the INCLUDEs that reached it; in the top
+    # file against its own line.
+    with open(os.path.join(d, "sub", "inner.prm"), "w") as f:
+        f.write("# three lines\nsubsection Nonsense\nend\n")
+    with open(os.path.join(d, "sub", "outer.prm"), "w") as f:
+        f.write("# one level\nINCLUDE inner.prm\n")
+    with open(os.path.join(d, "nested.prm"), "w") as f:
+        f.write(SMALL + "INCLUDE sub/outer.prm\n")
+    chain = f"(INCLUDE in nested.prm line {n + 1}, INCLUDE in sub/outer.prm line 2)"
+    for what, text, where in (
+            ("an unknown subsection", "# three lines\nsubsection Nonsense\nend\n", "Line <2> of file <inner.prm> " + chain),
+            ("an unknown entry", "subsection Time\n  set Bogus = 1\nend\n", "Line <2> of file <inner.prm> " + chain)):
+        with open(os.path.join(d, "sub", "inner.prm"), "w") as f:
+            f.write(text)
+        code, out, err = run(["--check", "nested.prm"], d)
+        check(code == 2 and err.startswith("plydem: bad input in inner.prm:") and where in err,
+              f"{what} in an included file: exit {code}, named with its own line and the INCLUDE chain: {err.strip()[:300]}")
+    with open(os.path.join(d, "top.prm"), "w") as f:
+        f.write(SMALL + "subsection Nonsense\nend\n")
+    code, out, err = run(["--check", "top.prm"], d)
+    check(code == 2 and f"Line <{n + 1}> of file <top.prm>: There is no such subsection" in err,
+          f"an unknown subsection in the top file: exit {code}, its line: {err.strip()[:200]}")
 
 # What a parameter file is: blank lines, '#' comments, 'subsection NAME', 'set ENTRY =
 # VALUE', 'end' and 'INCLUDE FILE'. Any other line makes it none, and no line of it is

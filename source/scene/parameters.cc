@@ -1502,10 +1502,12 @@ read_text(const SceneText &text)
   {
     std::ostringstream msg;
     e.print_info(msg);
-    std::string m = printable_message(text.map_line_numbers(msg.str()));
+    // Named after the file the line is in (an included one with its INCLUDE chain).
+    std::string file = name;
+    std::string m = printable_message(text.map_line_numbers(msg.str(), &file));
     while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
       m.pop_back();
-    throw InputError("bad input in " + printable(name) + ":\n" + m);
+    throw InputError("bad input in " + printable(file) + ":\n" + m);
   }
   catch (std::exception &e)
   {

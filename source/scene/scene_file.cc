@@ -166,7 +166,8 @@ Expander::expand(const std::string &text, const std::string &name, const fs::pat
     for (std::size_t k = first; k < next; ++k)
     {
       out.text += raw[k] + "\n";
-      out.origin.push_back({name, static_cast<unsigned int>(k + 1), directory.string()});
+      out.origin.push_back({name, static_cast<unsigned int>(k + 1), directory.string(),
+                            included ? chain.back().second : std::string()});
     }
     if (s.empty())
       continue;
@@ -316,22 +317,33 @@ SceneText::place(const unsigned int text_line) const
 }
 
 std::string
-SceneText::map_line_numbers(const std::string &message) const
+SceneText::map_line_numbers(const std::string &message, std::string *file) const
 {
-  const std::string head = "Line <", tail = "> of file <" + name + ">";
+  // deal.II's message of a missing subsection leaves the file's '>' out.
+  const std::string head = "Line <", tails[] = {"> of file <" + name + ">", "> of file <" + name + ":"};
   std::string result;
   std::size_t pos = 0;
+  bool first = true;
   for (std::size_t at; (at = message.find(head, pos)) != std::string::npos;)
   {
     std::size_t end = at + head.size(), n = 0;
     while (end < message.size() && std::isdigit(static_cast<unsigned char>(message[end])))
       n = 10 * n + (message[end++] - '0');
     result += message.substr(pos, at - pos);
-    if (message.compare(end, tail.size(), tail) == 0 && n > 0 && n <= origin.size())
+    const std::string *tail = nullptr;
+    for (const std::string &t : tails)
+      if (message.compare(end, t.size(), t) == 0)
+        tail = &t;
+    if (tail && n > 0 && n <= origin.size())
     {
       const SourceLine &o = origin[n - 1];
-      result += "Line <" + std::to_string(o.line) + "> of file <" + o.file + ">";
-      pos = end + tail.size();
+      result += "Line <" + std::to_string(o.line) + "> of file <" + o.file + ">" +
+                (o.chain.empty() ? "" : " (" + printable(o.chain, 240) + ")") +
+                (tail->back() == ':' ? ":" : "");
+      pos = end + tail->size();
+      if (file && first)
+        *file = o.file;
+      first = false;
     }
     else
     {

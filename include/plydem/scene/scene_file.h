@@ -21,6 +21,9 @@ struct SourceLine
   unsigned int line; ///< 1-based
   /// The directory of that file, from which the file names it sets are taken.
   std::string directory;
+  /// The INCLUDEs that reached that file ("INCLUDE in main.prm line 3"); empty for the
+  /// top-level file.
+  std::string chain;
 };
 
 /// A scene's text with its INCLUDE lines expanded.
@@ -44,9 +47,11 @@ struct SceneText
   std::string
   place(unsigned int text_line) const;
 
-  /// Rewrites deal.II's "Line <N> of file <name>" to the file and line N came from.
+  /// Rewrites deal.II's "Line <N> of file <name>" (and its "<name: " of a missing
+  /// subsection) to the file and line N came from, with the INCLUDE chain of an included
+  /// file; @p file, if given, becomes the file of the first line rewritten.
   std::string
-  map_line_numbers(const std::string &message) const;
+  map_line_numbers(const std::string &message, std::string *file = nullptr) const;
 };
 
 /// Deepest chain of INCLUDEs accepted.
