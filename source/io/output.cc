@@ -842,7 +842,8 @@ check_history_continues(const std::string &file, const OutputSchedule &o)
   char last = '\n';
   while (in && got < o.history_bytes)
   {
-    in.read(buffer.data(), static_cast<std::streamsize>(std::min<std::uint64_t>(buffer.size(), o.history_bytes - got)));
+    const std::uint64_t want = std::min<std::uint64_t>(buffer.size(), o.history_bytes - got);
+    in.read(buffer.data(), static_cast<std::streamsize>(want));
     const std::size_t n = static_cast<std::size_t>(in.gcount());
     digest = fnv1a(buffer.data(), n, digest);
     got += n;

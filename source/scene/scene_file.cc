@@ -320,7 +320,8 @@ std::string
 SceneText::map_line_numbers(const std::string &message, std::string *file) const
 {
   // deal.II's message of a missing subsection leaves the file's '>' out.
-  const std::string head = "Line <", tails[] = {"> of file <" + name + ">", "> of file <" + name + ":"};
+  const std::string head = "Line <";
+  const std::string tails[] = {"> of file <" + name + ">", "> of file <" + name + ":"};
   std::string result;
   std::size_t pos = 0;
   bool first = true;

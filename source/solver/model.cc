@@ -913,11 +913,12 @@ Model::check_mass_scaling_reached() const
   if (reached >= t.mass_scaling_step * (1 - 1e-6))
     return;
   const MassScaling &ms = mass_scaling;
-  throw InputError("bad input in " + printable(scene.file) + ": entry 'Time / Mass scaling step' = " +
-                   format_number(t.mass_scaling_step) + " s cannot be reached by adding mass: with " +
-                   format_number(ms.added) + " kg added (" + format_number(100 * ms.added / ms.model_mass) +
-                   " % of the mass) the step would be " + format_number(reached) + " s, limited by " +
-                   stable_step.limited_by + ", which mass on the laminate does not raise; allowed: "
-                   "a step the added mass reaches, or 0 (off)");
+  throw InputError(
+      "bad input in " + printable(scene.file) + ": entry 'Time / Mass scaling step' = " +
+      format_number(t.mass_scaling_step) + " s cannot be reached by adding mass: with " +
+      format_number(ms.added) + " kg added (" + format_number(100 * ms.added / ms.model_mass) +
+      " % of the mass) the step would be " + format_number(reached) + " s, limited by " +
+      stable_step.limited_by + ", which mass on the laminate does not raise; allowed: a step "
+      "the added mass reaches, or 0 (off)");
 }
 } // namespace plydem
