@@ -293,6 +293,29 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write(f"INCLUDE {os.path.join(source, 'prm', 'quickstart.prm')}\n")
     code, out, err = run(["--check", "shipped.prm"], d)
     check(code == 0 and "plies            4" in out, f"INCLUDE of a scene under prm/ by its absolute name: exit {code} {err.strip()}")
+    # An unknown subsection or entry in an included file (two levels deep) is reported
+    # against that file and its own line, with the INCLUDEs that reached it; in the top
+    # file against its own line.
+    with open(os.path.join(d, "sub", "inner.prm"), "w") as f:
+        f.write("# three lines\nsubsection Nonsense\nend\n")
+    with open(os.path.join(d, "sub", "outer.prm"), "w") as f:
+        f.write("# one level\nINCLUDE inner.prm\n")
+    with open(os.path.join(d, "nested.prm"), "w") as f:
+        f.write(SMALL + "INCLUDE sub/outer.prm\n")
+    chain = f"(INCLUDE in nested.prm line {n + 1}, INCLUDE in sub/outer.prm line 2)"
+    for what, text, where in (
+            ("an unknown subsection", "# three lines\nsubsection Nonsense\nend\n", "Line <2> of file <inner.prm> " + chain),
+            ("an unknown entry", "subsection Time\n  set Bogus = 1\nend\n", "Line <2> of file <inner.prm> " + chain)):
+        with open(os.path.join(d, "sub", "inner.prm"), "w") as f:
+            f.write(text)
+        code, out, err = run(["--check", "nested.prm"], d)
+        check(code == 2 and err.startswith("plydem: bad input in inner.prm:") and where in err,
+              f"{what} in an included file: exit {code}, named with its own line and the INCLUDE chain: {err.strip()[:300]}")
+    with open(os.path.join(d, "top.prm"), "w") as f:
+        f.write(SMALL + "subsection Nonsense\nend\n")
+    code, out, err = run(["--check", "top.prm"], d)
+    check(code == 2 and f"Line <{n + 1}> of file <top.prm>: There is no such subsection" in err,
+          f"an unknown subsection in the top file: exit {code}, its line: {err.strip()[:200]}")
 
 # What a parameter file is: blank lines, '#' comments, 'subsection NAME', 'set ENTRY =
 # VALUE', 'end' and 'INCLUDE FILE'. Any other line makes it none, and no line of it is
@@ -503,6 +526,23 @@ with tempfile.TemporaryDirectory() as tmp:
           f"1e6 m/s initial velocity: exit {code}, caught at step {m.group(1) if m else '?'} "
           "(engineering notation)")
     check(os.path.exists(os.path.join(tmp, "out", "ply1_last_good.vtu")), "1e6 m/s: last good state written")
+    # A load of 1e10 N with a row every step: the blow-up is caught where it starts (the
+    # kinetic energy turns negative), the last good state is a step before the failing
+    # one, and history.csv holds no row of the failing step or after it.
+    with open(os.path.join(tmp, "huge.prm"), "w") as f:
+        f.write(quick + "subsection Load 1\n  set Force = 0, 0, -1e10\nend\n"
+                "subsection Output\n  set Directory = huge_out\n  set History interval = 0\nend\n")
+    code, out, err = run(["--threads", "1", "huge.prm"], tmp)
+    m = re.search(r"at step (\d+), t = (\S+) s.*last good state \(step (\d+), t = (\S+) s\)", out)
+    with open(os.path.join(tmp, "huge_out", "history.csv")) as f:
+        hist = [l.split(",") for l in f.read().splitlines()[1:]]
+    check(code == 3 and m and int(m.group(3)) < int(m.group(1)),
+          f"1e10 N load: exit {code}, failing step {m.group(1) if m else '?'}, "
+          f"last good step {m.group(3) if m else '?'} (a step before it)")
+    check(m and hist and all(float(r[1]) >= 0 for r in hist) and
+          float(hist[-1][0]) <= float(m.group(4)) * (1 + 1e-3) < float(m.group(2)),
+          f"1e10 N load: {len(hist)} history rows, none of the failing step, no negative kinetic energy "
+          f"(last row t = {hist[-1][0] if hist else '?'} s)")
     with open(os.path.join(tmp, "far.prm"), "w") as f:
         f.write(quick + "subsection Load 1\n  set Type = point\n  set Point = 100, 0, 0\nend\n"
                 "subsection Output\n  set Directory = far_out\nend\n")

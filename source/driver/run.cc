@@ -117,6 +117,22 @@ checkpoint_path(const std::string &directory)
 
 namespace
 {
+/// For a restart's log: where it writes, when the scene's 'Output / Directory' names
+/// another directory (a run moved or copied); else empty.
+std::string
+elsewhere_than_named(const Scene &scene)
+{
+  namespace fs = std::filesystem;
+  const auto named = std::find_if(scene.entries.begin(), scene.entries.end(),
+                                  [](const auto &e) { return e.first == "Output / Directory"; });
+  std::error_code ec;
+  if (named == scene.entries.end() || named->second == scene.output.directory ||
+      fs::equivalent(named->second, scene.output.directory, ec))
+    return "";
+  return "; writing into " + scene.output.directory + "/, not into 'Output / Directory' = '" +
+         named->second + "'";
+}
+
 volatile std::sig_atomic_t received_signal = 0;
 
 extern "C" void
@@ -193,14 +209,28 @@ private:
   std::unique_ptr<HistoryWriter> history;
   /// Crack insertion (null where no ply may crack).
   std::unique_ptr<CrackInsertion> cracks;
-  /// What the failure report writes of the last state known to be good.
+  /// What the failure report writes of the last state known to be good. A state's
+  /// energies are checked only by the step after it (the strain energy of u^n in step
+  /// n): the copy taken last is a candidate, and becomes the good one at the next copy.
   struct Good
   {
     std::vector<double> u, v;
     Energies energies;
-    double time = 0;
+    double time = 0, max_balance_abs = 0;
     unsigned long n_steps = 0;
-  } good;
+    bool valid = false;
+  } good, candidate;
+  static void
+  copy_state(const State &s, Good &g)
+  {
+    g.u = s.u; // copy assignment: the storage is reused
+    g.v = s.v;
+    g.energies = s.energies;
+    g.time = s.time;
+    g.max_balance_abs = s.max_balance_abs;
+    g.n_steps = s.n_steps;
+    g.valid = true;
+  }
   /// The energy balance error's growth, and where the contact kinks are largest.
   BalanceWatch watch;
   std::string balance_growth; ///< the watch's report (empty: none)
@@ -256,11 +286,20 @@ private:
   write_due_output();
   void
   maybe_checkpoint();
-  /// Keeps the state as the last good one at the steps it is due.
+  /// Keeps the state as the candidate at the steps it is due (the previous candidate,
+  /// checked since, becomes the good one).
   void
   keep_good();
+  /// The state as the good one, no candidate (where an older one no longer fits the
+  /// model).
   void
   remember_good();
+  /// The last state whose energies a step has checked before the one that failed.
+  const Good &
+  last_good() const
+  {
+    return candidate.valid && candidate.n_steps < state.n_steps ? candidate : good;
+  }
   void
   watch_balance();
   std::string
@@ -310,6 +349,9 @@ Run::build()
     check_step_count(*model, c.state.dt);
     check_damping(*model, c.state.dt);
     state = std::move(c.state);
+    // Before anything is written: the rows the checkpoint covers must be the file's.
+    if (root)
+      check_history_continues(out.directory + "/history.csv", state.output);
     // An interval changed on restart: the next output is the first one due after now
     // (not a frame every step until the old schedule has caught up).
     const auto changed = [&](const std::string &key, const double now)
@@ -415,7 +457,7 @@ Run::prepare_run()
     if (resumed)
       log << "plydem: continuing from " << checkpoint_path(options.restart_directory)
           << " at step " << state.n_steps << ", t = " << format_number(state.time) << " s"
-          << std::endl;
+          << elsewhere_than_named(scene) << std::endl;
   }
   if (!resumed && out.write_vtu)
     write_frame();
@@ -620,17 +662,16 @@ Run::keep_good()
   // it), then every 16 steps: a copy of u and v costs a few per cent of a step.
   if (state.n_steps > 256 && state.n_steps % 16 != 0)
     return;
-  remember_good();
+  if (candidate.valid)
+    std::swap(good, candidate);
+  copy_state(state, candidate);
 }
 
 void
 Run::remember_good()
 {
-  good.u = state.u; // copy assignment: the storage is reused
-  good.v = state.v;
-  good.energies = state.energies;
-  good.time = state.time;
-  good.n_steps = state.n_steps;
+  copy_state(state, good);
+  candidate.valid = false;
 }
 
 void
@@ -690,6 +731,7 @@ Run::progress()
 int
 Run::numerical_failure(const NumericalFailure &f)
 {
+  const Good &good = last_good();
   log << "plydem: numerical failure: " << f.what() << "; writing the last good state (step "
       << good.n_steps << ", t = " << format_number(good.time) << " s) as frame 'last_good'"
       << std::endl;
@@ -702,6 +744,7 @@ Run::numerical_failure(const NumericalFailure &f)
   state.time = good.time;
   state.n_steps = good.n_steps;
   state.energies = good.energies;
+  state.max_balance_abs = good.max_balance_abs;
   if (out.write_vtu)
     write_frame("last_good");
   return finish(exit_numerical_failure, "numerical_failure", f.what());
@@ -810,7 +853,11 @@ execute_scene(std::string scene_file, const bool check, const RunOptions &option
       if (scene_file.empty())
         scene_file = options.checkpoint->scene_file;
     }
-    const Scene scene = read_scene(scene_file, options.include_dirs);
+    Scene scene = read_scene(scene_file, options.include_dirs);
+    // A restart writes where it was pointed, whatever 'Output / Directory' says: a run
+    // moved or copied continues in its new place, never in the one it came from.
+    if (!options.restart_directory.empty())
+      scene.output.directory = options.restart_directory;
     if (check)
     {
       check_scene(scene, std::cout, distribution ? distribution->n_ranks : 1);

@@ -491,7 +491,7 @@ write_state(File &file, const State &s)
   file.put("/state/output/times",
            std::vector<double>{o.next_vtu, o.next_history, o.next_checkpoint});
   file.put("/state/output/counts",
-           std::vector<unsigned long long>{o.frames, o.history_bytes});
+           std::vector<unsigned long long>{o.frames, o.history_bytes, o.history_digest});
   std::vector<double> pt, it;
   file.put("/state/output/ply_record_names", join_records(o.ply_records, pt));
   file.put("/state/output/ply_record_times", pt);
@@ -597,13 +597,15 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   OutputSchedule &o = s.output;
   const auto ot = file.get<double>("/state/output/times");
   const auto oc = file.get<unsigned long long>("/state/output/counts");
-  if (ot.size() != 3 || oc.size() != 2)
+  // Two counts: a checkpoint written before history.csv's digest was kept.
+  if (ot.size() != 3 || (oc.size() != 2 && oc.size() != 3))
     file.fail("bad output schedule in");
   o.next_vtu = ot[0];
   o.next_history = ot[1];
   o.next_checkpoint = ot[2];
   o.frames = oc[0];
   o.history_bytes = oc[1];
+  o.history_digest = oc.size() == 3 ? oc[2] : 0;
   o.ply_records = split_records(file.get<double>("/state/output/ply_record_times"),
                                 file.get_string("/state/output/ply_record_names"), file);
   o.interface_records = split_records(file.get<double>("/state/output/interface_record_times"),
@@ -745,14 +747,13 @@ read_checkpoint(const std::string &path)
 void
 check_scene_unchanged(const Scene &scene, const Checkpoint &checkpoint)
 {
-  // Entries a restart may change: when to stop, how many threads, what to write.
+  // Entries a restart may change: when to stop, how many threads, what to write (the
+  // directory too: a restart writes into the one it continues).
   const auto may_change = [](const std::string &key)
   {
-    // Not the directory (the series continues where it was written) nor the probes
-    // (history.csv's columns).
+    // Not the probes (history.csv's columns).
     return key == "Time / End time" || key == "Time / Threads" ||
-           (key.rfind("Output / ", 0) == 0 && key != "Output / Directory" &&
-            key != "Output / Probes");
+           (key.rfind("Output / ", 0) == 0 && key != "Output / Probes");
   };
   std::map<std::string, std::string> old(checkpoint.entries.begin(), checkpoint.entries.end());
   for (const auto &[key, value] : scene.entries)
@@ -769,7 +770,7 @@ check_scene_unchanged(const Scene &scene, const Checkpoint &checkpoint)
                        "' differs from the checkpoint's '" + it->second +
                        "': it changes the model, so the run cannot continue from the "
                        "checkpoint (allowed changes: Time / End time, Time / Threads, the Output "
-                       "entries but Directory and Probes)");
+                       "entries but Probes)");
   }
 }
 
