@@ -5,6 +5,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -48,6 +49,9 @@ int
 main(int argc, char **argv)
 {
   using namespace plydem;
+  // Beyond the file size limit (ulimit -f) a write fails with EFBIG, reported as an
+  // output failure naming the file, instead of the process dying without a word.
+  std::signal(SIGXFSZ, SIG_IGN);
   // Under mpirun every rank runs the scene, each its part; rank 0 alone prints (the
   // others' messages are the same). A process started without a launcher never
   // initialises MPI.

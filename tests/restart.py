@@ -278,6 +278,21 @@ widths = {len(r.split(b",")) for r in text.split(b"\n")[:-1]}
 check(p.returncode == 4 and "history.csv" in p.stderr and text.endswith(b"\n") and len(widths) == 1,
       f"disk full while history.csv is appended: exit {p.returncode}, {len(text)} bytes, "
       f"rows of {sorted(widths)} fields: {p.stderr.strip()[:200]}")
+# The file size limit reached while a VTU is written, SIGXFSZ left at its default (which
+# kills the process): exit 4 naming the .vtu, no temporary file left behind.
+def limit_vtu_size():
+    import resource
+    signal.signal(signal.SIGXFSZ, signal.SIG_DFL)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (50000, 50000))
+
+
+p = subprocess.run([plydem, "--quiet", scene("full_vtu", "subsection Output\n  set History interval = 1e-3\n"
+                                                         "  set Checkpoint interval = 0\nend\n")],
+                   capture_output=True, text=True, preexec_fn=limit_vtu_size)
+check(p.returncode == 4 and re.search(r"ply\d_\d+\.vtu'", p.stderr) is not None and
+      not any(".tmp" in f for f in os.listdir(os.path.join(work, "full_vtu"))),
+      f"file size limit while a VTU is written: exit {p.returncode}, no temporary file: "
+      f"{p.stderr.strip()[:200]}")
 open(os.path.join(work, "a_file"), "w").write("in the way\n")
 bad_dir = f"subsection Output\n  set Directory = {os.path.join(work, 'a_file', 'out')}\nend\n"
 p = subprocess.run([plydem, "--quiet", scene("x", bad_dir)], capture_output=True, text=True)

@@ -326,7 +326,7 @@ void
 write_pvd(const std::string &file, const std::vector<std::pair<double, std::string>> &list)
 {
   AtomicFile pvd(file);
-  dealii::DataOutBase::write_pvd_record(pvd.stream(), list);
+  pvd.write([&](std::ostream &o) { dealii::DataOutBase::write_pvd_record(o, list); });
   pvd.commit();
 }
 
@@ -367,7 +367,8 @@ OutputWriter::write_records(const Model &model, State &state, const std::string 
   flags.compression_level = DataOutBase::VtkFlags::best_speed;
   {
     AtomicFile pvtu(directory + "/plies_" + tag + ".pvtu");
-    DataOutBase::write_pvtu_record(pvtu.stream(), pieces, names, vectors, flags);
+    pvtu.write([&](std::ostream &o)
+               { DataOutBase::write_pvtu_record(o, pieces, names, vectors, flags); });
     pvtu.commit();
   }
   record(records.ply_records, state.time, "plies_" + tag + ".pvtu");
@@ -393,7 +394,9 @@ OutputWriter::write_records(const Model &model, State &state, const std::string 
           face_pieces.push_back(piece_file(stem, share, r));
       AtomicFile pvtu(directory + "/" + stem + ".pvtu");
       const auto fields = interface_field_names(cracks);
-      DataOutBase::write_pvtu_record(pvtu.stream(), face_pieces, fields.first, fields.second, flags);
+      pvtu.write(
+          [&](std::ostream &o)
+          { DataOutBase::write_pvtu_record(o, face_pieces, fields.first, fields.second, flags); });
       pvtu.commit();
       record(list, state.time, stem + ".pvtu");
     }
@@ -576,7 +579,7 @@ OutputWriter::write_plies(const Model &model, const State &state, const std::str
     flags.compression_level = DataOutBase::VtkFlags::best_speed;
     out.set_flags(flags);
     AtomicFile file(directory + "/" + piece_file(ply_stem(*ply, tag), share, share.rank));
-    out.write_vtu(file.stream());
+    file.write([&](std::ostream &o) { out.write_vtu(o); });
     file.commit();
   }
 }
@@ -811,7 +814,8 @@ OutputWriter::write_interfaces(const Model &model, const State &state, const std
   dealii::DataOutBase::VtkFlags flags;
   flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
   AtomicFile file(directory + "/" + piece_file(stem, share, share.rank));
-  dealii::DataOutBase::write_vtu(patches, names.first, names.second, flags, file.stream());
+  file.write([&](std::ostream &o)
+             { dealii::DataOutBase::write_vtu(patches, names.first, names.second, flags, o); });
   file.commit();
 }
 

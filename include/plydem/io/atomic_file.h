@@ -5,6 +5,8 @@
  * its directory and renamed into place when complete (rename is atomic on POSIX file
  * systems), so a reader or a kill sees the old file or the new one, never a part.
  */
+#include <deal.II/base/exceptions.h>
+
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -33,6 +35,23 @@ public:
   stream()
   {
     return out;
+  }
+  /// Runs @p write on the stream; deal.II's error of a failed write (disk full, the
+  /// file size limit) becomes an OutputError naming the file, and the temporary file
+  /// goes with the unwinding.
+  template <typename F>
+  void
+  write(const F &write)
+  {
+    try
+    {
+      write(out);
+    }
+    catch (const dealii::ExceptionBase &)
+    {
+      throw OutputError("writing '" + path +
+                        "' failed (disk full, file size limit or file system error)");
+    }
   }
   /// Closes the file and renames it to its path; throws OutputError on any failure.
   void
