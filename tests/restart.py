@@ -145,6 +145,36 @@ for sig, expected in ((signal.SIGTERM, 143), (signal.SIGINT, 130)):
     check(p.returncode == 0 and open(os.path.join(work, name, "history.csv"), "rb").read() == ref_history,
           f"{sig.name}: the restarted run ends with the uninterrupted history (exit {p.returncode})")
 
+# A repeated signal (Ctrl-C twice 0.3 s apart, three SIGTERMs 50 ms apart) is counted,
+# not obeyed at once: the checkpoint and the summary are still written.
+for sig, expected, repeats, gap in ((signal.SIGINT, 130, 2, 0.3), (signal.SIGTERM, 143, 3, 0.05)):
+    name = f"repeated_{sig.name}"
+    p = subprocess.Popen([plydem, "--quiet", scene(name)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    while p.poll() is None and not (rows(name) > 0.3 * total and
+                                    os.path.exists(os.path.join(work, name, "checkpoint.h5"))):
+        time.sleep(0.01)
+    os.remove(os.path.join(work, name, "checkpoint.h5"))
+    for _ in range(repeats):
+        p.send_signal(sig)
+        time.sleep(gap)
+    out, err = p.communicate()
+    s = json.load(open(os.path.join(work, name, "summary.json")))
+    check(p.returncode == expected and s["status"] == "interrupted" and "checkpoint written" in out and
+          os.path.exists(os.path.join(work, name, "checkpoint.h5")),
+          f"{sig.name} {repeats} times {gap} s apart: exit {p.returncode} (expected {expected}), "
+          f"summary '{s['status']}', checkpoint: {out.strip()[:200]}")
+
+# SIGTERM while the model is being built: said so, exit 143, nothing written.
+big = scene("build_term", "subsection Mesh\n  set Cells in x = 120\n  set Cells in y = 120\nend\n")
+p = subprocess.Popen([plydem, "--quiet", big], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+time.sleep(1.0)
+p.send_signal(signal.SIGTERM)
+out, err = p.communicate()
+left = os.listdir(os.path.join(work, "build_term")) if os.path.isdir(os.path.join(work, "build_term")) else []
+check(p.returncode == 143 and "while the model was being built" in out and not left,
+      f"SIGTERM during the build: exit {p.returncode}, files {left}: {(out + err).strip()[:200]}")
+
 # One-point cells with selective mass scaling: the hourglass energy and the added mass
 # come back with the model (rebuilt from the scene), the history byte for byte.
 extra = ("subsection Mesh\n  set Integration = reduced\nend\n"

@@ -134,11 +134,17 @@ elsewhere_than_named(const Scene &scene)
 }
 
 volatile std::sig_atomic_t received_signal = 0;
+/// Signals received so far (capped): a repeated one is counted, not obeyed at once.
+volatile std::sig_atomic_t signal_count = 0;
 
 extern "C" void
 on_signal(const int signal)
 {
-  received_signal = signal;
+  // The first signal decides the exit code; the others only add to the count.
+  if (received_signal == 0)
+    received_signal = signal;
+  if (signal_count < 1000)
+    signal_count = signal_count + 1;
 }
 
 /// SIGINT and SIGTERM end the run at the next step boundary (with a checkpoint) while
@@ -149,11 +155,16 @@ public:
   SignalGuard()
   {
     received_signal = 0;
+    signal_count = 0;
     struct sigaction sa = {};
     sa.sa_handler = on_signal;
-    // A second signal stops the run at once (the default action), checkpoint or not.
-    sa.sa_flags = SA_RESETHAND;
+    // The handler stays for repeated signals: an impatient second Ctrl-C must not kill
+    // the process while it writes the checkpoint and the summary. SA_RESTART: a write
+    // the signal interrupts goes on.
+    sa.sa_flags = SA_RESTART;
     sigemptyset(&sa.sa_mask);
+    sigaddset(&sa.sa_mask, SIGINT);
+    sigaddset(&sa.sa_mask, SIGTERM);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
   }
@@ -321,7 +332,6 @@ Run::set_up()
   agreed<InputError>([this] { build(); });
   if (distribution)
     distribution->prepare(*model, state);
-  prepare_run();
 }
 
 void
@@ -794,8 +804,19 @@ Run::finish(const int code, const std::string &status, const std::string &messag
 int
 Run::execute()
 {
-  set_up();
+  // Installed before the build: a signal during it ends the run before anything is
+  // written, with a word, rather than silently.
   SignalGuard signals;
+  set_up();
+  const int build_signal =
+      distribution ? static_cast<int>(distribution->max(received_signal)) : received_signal;
+  if (build_signal != 0)
+  {
+    log << "plydem: interrupted by signal " << build_signal
+        << " while the model was being built; nothing written" << std::endl;
+    return build_signal == SIGINT ? exit_interrupted_int : exit_interrupted_term;
+  }
+  prepare_run();
   try
   {
     while (!done())
@@ -813,7 +834,10 @@ Run::execute()
         log << "plydem: interrupted by signal " << signal << " at step " << state.n_steps
             << ", t = " << format_number(state.time) << " s; checkpoint written to "
             << checkpoint_path(out.directory) << " (continue with plydem --restart "
-            << out.directory << ")" << std::endl;
+            << out.directory << ")";
+        if (signal_count > 1)
+          log << "; " << signal_count << " signals received, the checkpoint completed first";
+        log << std::endl;
         return finish(signal == SIGINT ? exit_interrupted_int : exit_interrupted_term,
                       "interrupted", "interrupted by signal " + std::to_string(signal));
       }
