@@ -3,14 +3,16 @@
 restarted from its last checkpoint ends with a history.csv identical byte for byte to the
 uninterrupted run, the same summary.json (wall-clock figures aside) and the same PVD
 series; SIGTERM and SIGINT write a checkpoint and an "interrupted" summary and exit
-143/130 (also with one-point cells and mass scaling, which the restart rebuilds from the
-scene); a restart refuses a scene changed in a way that changes the model, and a
-truncated, corrupted or missing checkpoint (exit 2, nothing written), and accepts a
-longer end time; a restart writes into the directory it was given (a copied or moved
+143/130, also when repeated (and with one-point cells and mass scaling, which the
+restart rebuilds from the scene); one during the build says so and writes nothing; a
+restart refuses a scene changed in a way that changes the model, and a truncated,
+corrupted or missing checkpoint (exit 2, nothing written), and accepts a longer end
+time; a restart writes into the directory it was given (a copied or moved
 run continues there, the original untouched) and refuses a history.csv changed or cut
 within the rows its checkpoint covers (exit 2 naming the file, nothing written); an
-output file that cannot be written stops the run (exit 4), and a full disk leaves
-history.csv with whole rows.
+output file that cannot be written stops the run (exit 4), a full disk leaves
+history.csv with whole rows, and the file size limit reached in a VTU is exit 4 naming
+it with no temporary file left.
 usage: restart.py PLYDEM SOURCE_DIR WORK_DIR"""
 import json
 import os
