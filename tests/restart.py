@@ -3,14 +3,16 @@
 restarted from its last checkpoint ends with a history.csv identical byte for byte to the
 uninterrupted run, the same summary.json (wall-clock figures aside) and the same PVD
 series; SIGTERM and SIGINT write a checkpoint and an "interrupted" summary and exit
-143/130 (also with one-point cells and mass scaling, which the restart rebuilds from the
-scene); a restart refuses a scene changed in a way that changes the model, and a
-truncated, corrupted or missing checkpoint (exit 2, nothing written), and accepts a
-longer end time; a restart writes into the directory it was given (a copied or moved
+143/130, also when repeated (and with one-point cells and mass scaling, which the
+restart rebuilds from the scene); one during the build says so and writes nothing; a
+restart refuses a scene changed in a way that changes the model, and a truncated,
+corrupted or missing checkpoint (exit 2, nothing written), and accepts a longer end
+time; a restart writes into the directory it was given (a copied or moved
 run continues there, the original untouched) and refuses a history.csv changed or cut
 within the rows its checkpoint covers (exit 2 naming the file, nothing written); an
-output file that cannot be written stops the run (exit 4), and a full disk leaves
-history.csv with whole rows.
+output file that cannot be written stops the run (exit 4), a full disk leaves
+history.csv with whole rows, and the file size limit reached in a VTU is exit 4 naming
+it with no temporary file left.
 usage: restart.py PLYDEM SOURCE_DIR WORK_DIR"""
 import json
 import os
@@ -145,6 +147,36 @@ for sig, expected in ((signal.SIGTERM, 143), (signal.SIGINT, 130)):
     check(p.returncode == 0 and open(os.path.join(work, name, "history.csv"), "rb").read() == ref_history,
           f"{sig.name}: the restarted run ends with the uninterrupted history (exit {p.returncode})")
 
+# A repeated signal (Ctrl-C twice 0.3 s apart, three SIGTERMs 50 ms apart) is counted,
+# not obeyed at once: the checkpoint and the summary are still written.
+for sig, expected, repeats, gap in ((signal.SIGINT, 130, 2, 0.3), (signal.SIGTERM, 143, 3, 0.05)):
+    name = f"repeated_{sig.name}"
+    p = subprocess.Popen([plydem, "--quiet", scene(name)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    while p.poll() is None and not (rows(name) > 0.3 * total and
+                                    os.path.exists(os.path.join(work, name, "checkpoint.h5"))):
+        time.sleep(0.01)
+    os.remove(os.path.join(work, name, "checkpoint.h5"))
+    for _ in range(repeats):
+        p.send_signal(sig)
+        time.sleep(gap)
+    out, err = p.communicate()
+    s = json.load(open(os.path.join(work, name, "summary.json")))
+    check(p.returncode == expected and s["status"] == "interrupted" and "checkpoint written" in out and
+          os.path.exists(os.path.join(work, name, "checkpoint.h5")),
+          f"{sig.name} {repeats} times {gap} s apart: exit {p.returncode} (expected {expected}), "
+          f"summary '{s['status']}', checkpoint: {out.strip()[:200]}")
+
+# SIGTERM while the model is being built: said so, exit 143, nothing written.
+big = scene("build_term", "subsection Mesh\n  set Cells in x = 120\n  set Cells in y = 120\nend\n")
+p = subprocess.Popen([plydem, "--quiet", big], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+time.sleep(1.0)
+p.send_signal(signal.SIGTERM)
+out, err = p.communicate()
+left = os.listdir(os.path.join(work, "build_term")) if os.path.isdir(os.path.join(work, "build_term")) else []
+check(p.returncode == 143 and "while the model was being built" in out and not left,
+      f"SIGTERM during the build: exit {p.returncode}, files {left}: {(out + err).strip()[:200]}")
+
 # One-point cells with selective mass scaling: the hourglass energy and the added mass
 # come back with the model (rebuilt from the scene), the history byte for byte.
 extra = ("subsection Mesh\n  set Integration = reduced\nend\n"
@@ -278,6 +310,21 @@ widths = {len(r.split(b",")) for r in text.split(b"\n")[:-1]}
 check(p.returncode == 4 and "history.csv" in p.stderr and text.endswith(b"\n") and len(widths) == 1,
       f"disk full while history.csv is appended: exit {p.returncode}, {len(text)} bytes, "
       f"rows of {sorted(widths)} fields: {p.stderr.strip()[:200]}")
+# The file size limit reached while a VTU is written, SIGXFSZ left at its default (which
+# kills the process): exit 4 naming the .vtu, no temporary file left behind.
+def limit_vtu_size():
+    import resource
+    signal.signal(signal.SIGXFSZ, signal.SIG_DFL)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (50000, 50000))
+
+
+p = subprocess.run([plydem, "--quiet", scene("full_vtu", "subsection Output\n  set History interval = 1e-3\n"
+                                                         "  set Checkpoint interval = 0\nend\n")],
+                   capture_output=True, text=True, preexec_fn=limit_vtu_size)
+check(p.returncode == 4 and re.search(r"ply\d_\d+\.vtu'", p.stderr) is not None and
+      not any(".tmp" in f for f in os.listdir(os.path.join(work, "full_vtu"))),
+      f"file size limit while a VTU is written: exit {p.returncode}, no temporary file: "
+      f"{p.stderr.strip()[:200]}")
 open(os.path.join(work, "a_file"), "w").write("in the way\n")
 bad_dir = f"subsection Output\n  set Directory = {os.path.join(work, 'a_file', 'out')}\nend\n"
 p = subprocess.run([plydem, "--quiet", scene("x", bad_dir)], capture_output=True, text=True)
