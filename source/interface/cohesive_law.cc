@@ -175,13 +175,19 @@ benzeggagh_kenane_damage(const CohesiveParameters &p, const double gn, const dou
 
 namespace
 {
+/// The contact penalty at normal damage @p damage: alpha_N (1 - S_N (1 - f)).
+double
+contact_stiffness(const CohesiveParameters &p, const double damage)
+{
+  return p.contact_normal - damage * (p.contact_normal - p.released_normal);
+}
+
 /// The normal stiffness on the side of g_N = 0 where @p gap lies, at normal damage
-/// @p damage: (1 - S_N) E_N opening, alpha_N (1 - S_N (1 - f)) in contact.
+/// @p damage: (1 - S_N) E_N opening, the contact penalty in contact.
 double
 side_stiffness(const CohesiveParameters &p, const double gap, const double damage)
 {
-  return gap > 0 ? (1 - damage) * p.stiffness_normal
-                 : p.contact_normal - damage * (p.contact_normal - p.released_normal);
+  return gap > 0 ? (1 - damage) * p.stiffness_normal : contact_stiffness(p, damage);
 }
 
 /// The energy a step from @p g_old to @p g_new across g_N = 0 creates: the change of
@@ -213,7 +219,7 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
   // Contact: alpha_N (1 - S_N (1 - f)), f alpha_N once debonded.
   auto press = [&](const double damage_n)
   {
-    const double alpha = p.contact_normal - damage_n * (p.contact_normal - p.released_normal);
+    const double alpha = contact_stiffness(p, damage_n);
     r.stored_energy += 0.5 * alpha * positive(-gn) * positive(-gn);
     return gn < 0 ? alpha * gn : 0.0;
   };
