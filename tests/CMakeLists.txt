@@ -17,6 +17,7 @@ target_link_libraries(test_vibration plydem_lib)
 deal_ii_setup_target(test_vibration)
 add_test(NAME vibration COMMAND test_vibration ${CMAKE_SOURCE_DIR}/prm/verification/ss_beam_vibration.prm)
 plydem_test(tied_plies)
+plydem_test(interface_ties)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # A Python test run as NAME.py PLYDEM SOURCE_DIR WORK_DIR (WORK_DIR: tests/NAME of the
 # build); PROCESSORS n for one that runs n plydem processes side by side.

@@ -103,6 +103,11 @@ CohesiveParameters::finalise()
   g0_shear = strength_shear / stiffness_shear;
   gmax_normal = 2 * G_Ic / strength_normal; // eq. 8
   gmax_shear = 2 * G_IIc / strength_shear;  // eq. 9
+  if (starts_at_onset)
+  {
+    gmax_normal += g0_normal;
+    gmax_shear += g0_shear;
+  }
   AssertThrow(
       gmax_normal > g0_normal && gmax_shear > g0_shear,
       ExcMessage(
@@ -155,7 +160,8 @@ benzeggagh_kenane_damage(const CohesiveParameters &p, const double gn, const dou
     const double beta = gt / gn, d30 = p.g0_normal, d10 = p.g0_shear;
     dm0 = d30 * d10 * std::sqrt((1 + beta * beta) / (d10 * d10 + beta * beta * d30 * d30));
     const double ratio = beta * beta / (1 + beta * beta); // G_II / G_T
-    dmf = 2 / (K * dm0) * (p.G_Ic + (p.G_IIc - p.G_Ic) * std::pow(ratio, p.eta));
+    dmf = 2 / (K * dm0) * (p.G_Ic + (p.G_IIc - p.G_Ic) * std::pow(ratio, p.eta)) +
+          (p.starts_at_onset ? dm0 : 0.0);
   }
   else
   {

@@ -415,6 +415,13 @@ struct DebondingLanes
     for (unsigned int l = 0; l < grp.count; ++l)
     {
       CohesiveState &s = state[grp.point[l] - first];
+      if (s.tied)
+      {
+        // Held by its tie (solver/ties.h): no spring.
+        t[0][l] = t[1][l] = t[2][l] = 0;
+        stored[l] = 0;
+        continue;
+      }
       if (!inside[l] || s.past_edge || s.debonded || s.damage_driver > 0)
       {
         full_law(l, grp.point[l], weight[l], s, gap, t, stored);

@@ -24,7 +24,7 @@ namespace plydem
 namespace
 {
 constexpr unsigned int user_block = 512;
-constexpr const char *magic = "plydem checkpoint, format 3";
+constexpr const char *magic = "plydem checkpoint, format 4";
 
 // The point history is written field by field; a new field must be added here too.
 static_assert(sizeof(CohesiveState) == 88,
@@ -173,12 +173,13 @@ energies_of(const Energies &e)
   return {e.kinetic, e.strain,          e.interface, e.external_work, e.reaction_work, e.damping,
           e.initial_kinetic, e.plastic, e.fracture,  e.friction,      e.largest,
           e.crack_fracture, e.crack_insertion, e.impactor_kinetic, e.contact,
-          e.hourglass, e.max_hourglass_ratio, e.max_kinetic_ratio_damage};
+          e.hourglass, e.max_hourglass_ratio, e.max_kinetic_ratio_damage, e.tie_release,
+          e.tie_release_pending};
 }
 
 /// Energies of a checkpoint; one written before one-point cells existed has 15 (no
 /// hourglass energy, which is then zero), one before the kinetic ratio of damage 17.
-constexpr std::size_t n_energies = 18, n_energies_before_kinetic_ratio = 17,
+constexpr std::size_t n_energies = 20, n_energies_before_kinetic_ratio = 17,
                       n_energies_before_hourglass = 15;
 
 Energies
@@ -188,13 +189,14 @@ energies_from(const std::vector<double> &v)
   double *f[] = {&e.kinetic, &e.strain,          &e.interface, &e.external_work, &e.reaction_work,
                  &e.damping, &e.initial_kinetic, &e.plastic,   &e.fracture,      &e.friction,
                  &e.largest, &e.crack_fracture, &e.crack_insertion, &e.impactor_kinetic,
-                 &e.contact, &e.hourglass, &e.max_hourglass_ratio, &e.max_kinetic_ratio_damage};
+                 &e.contact, &e.hourglass, &e.max_hourglass_ratio, &e.max_kinetic_ratio_damage,
+                 &e.tie_release, &e.tie_release_pending};
   for (std::size_t i = 0; i < n_energies && i < v.size(); ++i)
     *f[i] = v[i];
   return e;
 }
 
-constexpr unsigned int point_fields = 13;
+constexpr unsigned int point_fields = 14;
 
 std::vector<double>
 points_of(const std::vector<CohesiveState> &points)
@@ -205,7 +207,7 @@ points_of(const std::vector<CohesiveState> &points)
     d.insert(d.end(), {p.damage_driver, double(p.debonded), p.slip[0], p.slip[1], p.dissipated,
                        p.friction_work, p.last_gap[0], p.last_gap[1], p.last_gap[2],
                        p.last_shear_traction[0], p.last_shear_traction[1], double(p.repair),
-                       double(p.past_edge)});
+                       double(p.past_edge), double(p.tied)});
   return d;
 }
 
@@ -229,6 +231,7 @@ points_from(const std::vector<double> &d)
     p.last_shear_traction[1] = x[10];
     p.repair = x[11] != 0;
     p.past_edge = x[12] != 0;
+    p.tied = x[13] != 0;
   }
   return points;
 }

@@ -5,6 +5,7 @@
 #include <plydem/scene/input_error.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/partition.h>
+#include <plydem/solver/ties.h>
 
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/mapping.h>
@@ -913,6 +914,8 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
   }
   if (model.scene.mesh.reduced_integration)
     out << ",hourglass";
+  if (has_ties(model))
+    out << ",tie_release";
   if (model.mass_scaling.step > 0)
     out << ",added_mass_kinetic";
   if (has_delamination(model))
@@ -995,6 +998,8 @@ HistoryWriter::write_row(const Model &model, State &s, const RowTotals &totals)
   const double back = s.n_steps > 0 ? s.dt_previous : 0.0;
   if (model.scene.mesh.reduced_integration)
     out << ',' << e.hourglass;
+  if (has_ties(model))
+    out << ',' << e.tie_release;
   if (model.mass_scaling.step > 0)
     out << ',' << *sum++;
   if (has_delamination(model))
@@ -1111,6 +1116,7 @@ write_summary(const std::string &path,
       << ", \"initial_kinetic\": " << num(e.initial_kinetic)
       << ", \"crack_release\": " << num(e.crack_fracture)
       << ", \"crack_insertion\": " << num(e.crack_insertion)
+      << ", \"tie_release\": " << num(e.tie_release)
       << ", \"impactor_kinetic\": " << num(e.impactor_kinetic)
       << ", \"contact\": " << num(e.contact) << "},\n"
       << "  \"interface_points_repaired\": " << s.n_repaired << ",\n"

@@ -74,6 +74,8 @@ struct SceneInput
   Entry<std::string> crack;
   /// 'Interfaces / Quadrature': auto, nodal or gauss.
   std::string quadrature = "auto";
+  /// 'Interfaces / Intact points': penalty or tie.
+  std::string intact = "penalty";
   std::array<SlotInput, n_bc_slots> bcs;
   std::array<SlotInput, n_load_slots> loads;
   std::array<SlotInput, n_velocity_slots> velocities;
@@ -476,6 +478,18 @@ declare_interfaces(Declarations &d, SceneInput &in)
         "nodal points overshoot by up to 20 %), nodal points elsewhere. Degree-2 wedge faces "
         "always use Gauss points.",
         [&in](const std::string &v) { in.quadrature = v; });
+  d.add("Intact points", "penalty", Patterns::Selection("penalty|tie"), "",
+        "How intact interface points hold the plies together: 'penalty', the springs of the "
+        "paper (their stiffness sets the time step, 2.5-14 x below the elements' own), or "
+        "'tie': kinematic ties (the slave node follows its partner point on the master face, "
+        "its mass and force carried to the master nodes; LS-DYNA's tied contact, Abaqus/"
+        "Explicit's *TIE), which cost nothing in the stable step and add no compliance. A tied "
+        "interface is then a pure tie; a debonding interface releases a point when its tie "
+        "traction reaches the onset criterion, and its law starts there on the softening "
+        "branch (an extrinsic law, Camacho & Ortiz 1996) with springs that fit the elements' "
+        "step (doc/theory.md §4c). Needs nodal interface points ('auto' picks them); one MPI "
+        "rank.",
+        [&in](const std::string &v) { in.intact = v; });
   d.leave();
 }
 
@@ -1079,6 +1093,7 @@ interface_spec(const SceneInput &in, const std::size_t k, const std::size_t n_in
   is.penalty_factor = number(l.penalty_factor);
   is.initial_crack = in.crack.value;
   is.nodal_quadrature = in.quadrature != "gauss";
+  is.tie_intact = in.intact == "tie";
   if (is.debonding())
     AssertThrow(is.normal_strength > 0 && is.shear_strength > 0 && is.G_Ic > 0 && is.G_IIc > 0,
                 ExcMessage("entry '" + l.law.name + "' = '" + law + "' (interface " +
@@ -1100,7 +1115,9 @@ build_interfaces(SceneInput &in, const Corners &box)
     s.interfaces.push_back(interface_spec(in, k, n_interfaces));
     // 'auto' (doc/theory.md §13): Gauss points where the study shows nodal ones cost
     // accuracy at the peak, debonding interfaces of degree-2 plies.
-    if (in.quadrature == "auto" && s.interfaces.back().debonding() && s.mesh.degree == 2)
+    // Ties hold nodes, so tied interfaces keep nodal points.
+    if (in.quadrature == "auto" && s.interfaces.back().debonding() && s.mesh.degree == 2 &&
+        in.intact != "tie")
       s.interfaces.back().nodal_quadrature = false;
   }
   const bool debonds = std::any_of(s.interfaces.begin(), s.interfaces.end(),
@@ -1111,6 +1128,11 @@ build_interfaces(SceneInput &in, const Corners &box)
                          printable(in.lists.law.value) +
                          "' has none; allowed: an empty crack, or a law 'mi-crisfield' or "
                          "'benzeggagh-kenane' at some interface"));
+  AssertThrow(in.intact != "tie" || in.quadrature != "gauss",
+              ExcMessage("entry 'Interfaces / Intact points' = 'tie' ties nodes to faces and "
+                         "needs nodal interface points, but 'Interfaces / Quadrature' = 'gauss'; "
+                         "allowed: Quadrature 'auto' or 'nodal' with ties, or Intact points "
+                         "'penalty'"));
 }
 
 void

@@ -1,6 +1,8 @@
+#include <plydem/scene/input_error.h>
 #include <plydem/solver/distribution.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/partition.h>
+#include <plydem/solver/ties.h>
 #include <plydem/solver/update_kernel.h>
 
 #include <deal.II/base/exceptions.h>
@@ -33,8 +35,12 @@ initial_state(const Model &model, const double dt)
       auto &is = s.interfaces[k];
       is.points.resize(ip.n_points);
       is.pairing = ip;
+      const auto &eligible = model.interfaces[k].tie_eligible;
       for (unsigned int p = 0; p < ip.n_points; ++p)
+      {
         is.points[p].debonded = model.interfaces[k].initially_debonded[p];
+        is.points[p].tied = !eligible.empty() && eligible[p] && !is.points[p].debonded;
+      }
     }
   if (model.scene.fracture.any())
     s.cracks.resize(model.plies.size());
@@ -53,9 +59,33 @@ set_initial_velocity(const Model &model, State &s, const std::vector<double> &ve
 {
   Assert(s.n_steps == 0, dealii::ExcInternalError());
   s.v = velocity;
+  // A tied slave node moves with its partner point from the start, and its mass counts
+  // at its masters, as the step integrates them (solver/ties.h).
+  std::vector<double> mass = model.mass;
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  {
+    const ModelInterface &mi = model.interfaces[k];
+    const InterfacePoints &ip = mi.paired.points;
+    const unsigned int nm = ip.master_per_point;
+    for (unsigned int p = 0; p < mi.tie_eligible.size(); ++p)
+      if (mi.tie_eligible[p] && (!mi.debonding || s.interfaces[k].points[p].tied))
+      {
+        const unsigned int slave = ip.slave_nodes[p];
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          double v = 0;
+          for (unsigned int b = 0; b < nm; ++b)
+            v += ip.master_values[p * nm + b] * velocity[3 * ip.master_nodes[p * nm + b] + d];
+          s.v[3 * slave + d] = v;
+        }
+        for (unsigned int b = 0; b < nm; ++b)
+          mass[ip.master_nodes[p * nm + b]] += ip.master_values[p * nm + b] * model.mass[slave];
+        mass[slave] = 0;
+      }
+  }
   s.energies.initial_kinetic = 0;
   for (std::size_t i = 0; i < s.v.size(); ++i)
-    s.energies.initial_kinetic += 0.5 * model.mass[i / 3] * s.v[i] * s.v[i];
+    s.energies.initial_kinetic += 0.5 * mass[i / 3] * s.v[i] * s.v[i];
   s.energies.kinetic = s.energies.initial_kinetic;
   // The impactor's part stays in (it is set once, by initial_state).
   s.energies.initial_kinetic += s.energies.impactor_kinetic;
@@ -163,7 +193,32 @@ ExplicitSolver::prepare(const Model &m)
   buffers[0].clear();
   totals.assign(pool.size(), ThreadTotals());
   v_old_constrained.assign(m.constraints.size(), 0.0);
+  ties = has_ties(m) ? std::make_unique<TieSet>(m) : nullptr;
+  tie_state = nullptr;
+  if (ties && distribution && distribution->n_ranks > 1)
+    throw InputError("bad input in " + printable(m.scene.file) +
+                     ": entry 'Interfaces / Intact points' = 'tie' runs on one MPI rank; "
+                     "allowed on several ranks: 'penalty'");
   partition();
+}
+
+const double *
+ExplicitSolver::update_mass() const
+{
+  return ties ? ties->mass().data() : model->mass.data();
+}
+
+void
+ExplicitSolver::carry_tie_forces(State &state)
+{
+  if (&state != tie_state || state.n_steps != tie_step)
+    ties->refresh(state);
+  if (buffers_pending)
+  {
+    sum_buffers(force);
+    buffers_pending = false;
+  }
+  ties->carry_forces(force.data(), state);
 }
 
 void
@@ -525,6 +580,9 @@ ExplicitSolver::set_early_updates()
       wait[d] = 1;
   for (const Constraint &c : model->constraints)
     wait[c.dof] = 1;
+  if (ties)
+    for (const unsigned int n : ties->nodes())
+      mark({3 * std::size_t(n), 3 * std::size_t(n) + 3});
   if (model->impactor)
     for (const unsigned int n : model->impactor->nodes)
       mark({3 * std::size_t(n), 3 * std::size_t(n) + 3});
@@ -837,7 +895,7 @@ ExplicitSolver::work_of_thread(State &state,
       for (const auto &[b, e] : blk.early)
       {
         const UpdateSums p =
-            update_dofs(*update, model->mass.data(), out0, state.v.data(), state.u.data(), b, e);
+            update_dofs(*update, update_mass(), out0, state.v.data(), state.u.data(), b, e);
         tt.early.kinetic2 += p.kinetic2;
         tt.early.damping += p.damping;
       }
@@ -1128,7 +1186,7 @@ ExplicitSolver::update_of_thread(const unsigned int t,
   {
     const auto part = [&](const std::size_t pb, const std::size_t pe)
     {
-      const UpdateSums p = update_dofs(c, model->mass.data(), f, v, u, pb, pe);
+      const UpdateSums p = update_dofs(c, update_mass(), f, v, u, pb, pe);
       into.kinetic2 += p.kinetic2;
       into.damping += p.damping;
     };
@@ -1195,7 +1253,9 @@ ExplicitSolver::apply_constraints(State &state,
     const std::size_t k = distribution ? distribution->work.owned_constraints[j] : j;
     const Constraint &con = model->constraints[k];
     const unsigned int i = con.dof;
-    const double mi = model->mass[i / 3];
+    if (ties && ties->is_slave(i / 3))
+      continue; // its masters hold the same constraint and carry its reaction
+    const double mi = update_mass()[i / 3];
     const double v_new = state.v[i];
     const double u_old = state.u[i] - dt * v_new;
     double v_c = 0;
@@ -1392,8 +1452,18 @@ ExplicitSolver::step(State &state)
   for (std::size_t k = 0; k < model->constraints.size(); ++k)
     v_old_constrained[k] = state.v[model->constraints[k].dof];
   const double reaction_work_before = state.energies.reaction_work;
+  if (ties)
+    carry_tie_forces(state);
   auto [ke, dd] = integrate(state, coefficients);
   apply_constraints(state, h, first, ke, dd);
+  if (ties)
+  {
+    ties->follow(state, coefficients, ke, dd);
+    state.energies.tie_release += state.energies.tie_release_pending;
+    state.energies.tie_release_pending = ties->release_at_onset(state, coefficients);
+    tie_state = &state;
+    tie_step = state.n_steps + 1;
+  }
   if (distribution)
     finish_distributed_step(state, ke, dd, reaction_work_before);
   if (model->impactor)

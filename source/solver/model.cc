@@ -15,9 +15,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <limits>
+#include <numeric>
 #include <sstream>
+#include <unordered_map>
 
 namespace plydem
 {
@@ -160,6 +161,49 @@ make_probes(const Model &model)
                       ps.point});
   return probes;
 }
+/**
+ * Ties (`Interfaces / Intact points = tie`): the law a point starts with when its tie
+ * is released at onset (doc/theory.md §4c). Its springs are fitted to the elements'
+ * step: the Gershgorin row of a debonding point, counted with omega dt <= 1 (four times
+ * its stiffness, add_spring_rows), reaches a quarter of the elements' omega^2 at the
+ * worst node, so that the step is 1 / sqrt(1.25) = 0.89 of the elements'. A released
+ * point starts at its tie's traction t, its spring holding t^2 / (2 K), which the law
+ * dissipates as well (CohesiveParameters::starts_at_onset), so that the body gives G_c
+ * per area in every mode and the opening at zero traction is 2 G_c / sigma, that of an
+ * initially rigid law.
+ */
+void
+set_release_law(ModelInterface &mi, const double element_step, const std::vector<double> &mass)
+{
+  const InterfacePoints &ip = mi.paired.points;
+  std::vector<double> row(mass.size(), 0.0);
+  const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
+  for (unsigned int p = 0; p < ip.n_points; ++p)
+  {
+    double sum = 0;
+    for (unsigned int a = 0; a < ns; ++a)
+      sum += std::abs(ip.slave_values[p * ns + a]);
+    for (unsigned int b = 0; b < nm; ++b)
+      sum += std::abs(ip.master_values[p * nm + b]);
+    for (unsigned int a = 0; a < ns; ++a)
+      row[ip.slave_nodes[p * ns + a]] += 4 * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
+    for (unsigned int b = 0; b < nm; ++b)
+      row[ip.master_nodes[p * nm + b]] += 4 * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
+  }
+  double worst = 0;
+  for (std::size_t n = 0; n < row.size(); ++n)
+    if (row[n] > 0)
+      worst = std::max(worst, row[n] / mass[n]);
+  if (!(worst > 0))
+    return;
+  const double omega_e = 2 / element_step;
+  const double K = 0.25 * omega_e * omega_e / worst;
+  CohesiveParameters &c = mi.cohesive;
+  c.stiffness_normal = c.stiffness_shear = c.contact_normal = c.contact_shear = K;
+  c.released_fraction = 1; // already resolved by the step
+  c.starts_at_onset = true;
+  mi.release_stiffness = K;
+}
 } // namespace
 
 Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
@@ -173,6 +217,7 @@ Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
   build_ties();
   build_cracks();
   build_constraints();
+  build_tie_eligibility();
   build_loads();
   build_initial_velocity();
   build_impactor();
@@ -300,6 +345,8 @@ Model::make_interface(const unsigned int p) const
   c.contact_normal = is.contact_stiffness;
   c.contact_shear = is.contact_stiffness;
   c.released_fraction = is.released_contact_fraction;
+  if (is.tie_intact && is.nodal_quadrature)
+    set_release_law(mi, std::min(a.dt_element, b.dt_element), mass);
   try
   {
     c.finalise();
@@ -329,6 +376,64 @@ Model::make_interface(const unsigned int p) const
   mi.law.normal_stiffness = std::max(c.stiffness_normal, c.contact_normal);
   mi.law.tangential_stiffness = std::max(c.stiffness_shear, c.contact_shear);
   return mi;
+}
+
+void
+Model::build_tie_eligibility()
+{
+  // Roles: 1 slave of a tie, 2 master. A tie may not hang on another (a slave's masters
+  // are no slaves, a slave is in one tie and masters none): each tie then carries its
+  // slave's mass and force to nodes that move by themselves, and only adds mass to them.
+  std::vector<unsigned char> role(n_nodes, 0);
+  std::unordered_map<unsigned int, const Constraint *> constraint_of;
+  for (const Constraint &c : constraints)
+    constraint_of.emplace(c.dof, &c);
+  const auto same = [&](const unsigned int slave_dof, const unsigned int master_dof)
+  {
+    const auto m = constraint_of.find(master_dof);
+    if (m == constraint_of.end())
+      return false;
+    const Constraint &a = *constraint_of.at(slave_dof), &b = *m->second;
+    return a.kind == b.kind && a.value == b.value && a.time_function == b.time_function;
+  };
+  for (ModelInterface &mi : interfaces)
+  {
+    if (mi.is_crack() || mi.internal || mi.transition)
+      continue;
+    const InterfaceSpec &is = scene.interfaces[mi.paired.below];
+    const InterfacePoints &ip = mi.paired.points;
+    if (!is.tie_intact || ip.slave_per_point != 1)
+      continue;
+    mi.tie_eligible.assign(ip.n_points, 0);
+    const unsigned int nm = ip.master_per_point;
+    unsigned int tied = 0;
+    for (unsigned int p = 0; p < ip.n_points; ++p)
+    {
+      const unsigned int s = ip.slave_nodes[p];
+      bool ok = role[s] == 0;
+      for (unsigned int b = 0; b < nm && ok; ++b)
+      {
+        const unsigned int m = ip.master_nodes[p * nm + b];
+        if (ip.master_values[p * nm + b] == 0)
+          continue;
+        // A negative shape value (a quadratic master face) would take mass from its
+        // node: the carried masses would no longer make the elements' step a bound.
+        ok = m != s && role[m] != 1 && ip.master_values[p * nm + b] > -1e-12;
+        for (unsigned int d = 0; d < 3 && ok; ++d)
+          if (constraint_of.count(3 * s + d))
+            ok = same(3 * s + d, 3 * m + d);
+      }
+      if (!ok)
+        continue;
+      mi.tie_eligible[p] = 1;
+      ++tied;
+      role[s] = 1;
+      for (unsigned int b = 0; b < nm; ++b)
+        if (ip.master_values[p * nm + b] != 0)
+          role[ip.master_nodes[p * nm + b]] = 2;
+    }
+    mi.pure_tie = !mi.debonding && tied == ip.n_points;
+  }
 }
 
 void
@@ -697,6 +802,8 @@ Model::compute_stable_step()
   std::vector<double> row(n_nodes);
   for (unsigned int k = 0; k < interfaces.size(); ++k)
   {
+    if (interfaces[k].pure_tie)
+      continue;
     std::fill(row.begin(), row.end(), 0.0);
     add_spring_rows(interfaces[k], row);
     for (unsigned int n = 0; n < n_nodes; ++n)
@@ -826,6 +933,8 @@ Model::spring_rows() const
   std::vector<double> largest(n_nodes, 0.0), row(n_nodes);
   for (const auto &mi : interfaces)
   {
+    if (mi.pure_tie)
+      continue;
     std::fill(row.begin(), row.end(), 0.0);
     add_spring_rows(mi, row);
     for (unsigned int n = 0; n < n_nodes; ++n)

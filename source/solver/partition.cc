@@ -18,7 +18,7 @@ serial_work(const Model &model)
   {
     work.push_back({false, p->index, 0, p->block.n_cells, true});
     for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-      if (model.interfaces[k].paired.above == p->index)
+      if (model.interfaces[k].paired.above == p->index && !model.interfaces[k].pure_tie)
         work.push_back({true, k, 0, model.interfaces[k].paired.points.n_points, true});
   }
   return work;

@@ -37,6 +37,12 @@ struct CohesiveParameters
   /// "Contact of damaged and debonded faces").
   double released_fraction = 1;
   double eta = 1;              ///< Benzeggagh-Kenane exponent
+  /// Points start on the onset surface with the energy of their spring there (released
+  /// at onset from a tie, solver/ties.h), which the softening releases as well: every
+  /// final gap is that of the fracture energies plus the onset gap, 2 G / sigma + g0
+  /// (mixed-mode B-K: 2 G_c(B) / (K dm0) + dm0), so that the body gives G_c per area in
+  /// every mode for a proportional opening (doc/theory.md §4c).
+  bool starts_at_onset = false;
 
   // Derived (finalise()).
   double g0_normal = 0, g0_shear = 0;     ///< onset gaps
@@ -71,6 +77,9 @@ struct CohesiveState
   /// The point has slid past the edge of the other ply: no traction until a re-pairing
   /// finds a face under it again.
   bool past_edge = false;
+  /// Held by a kinematic tie (intact, `Intact points = tie`): no law, no traction from
+  /// the gap; released at onset (solver/ties.h).
+  bool tied = false;
 };
 
 /// What a law evaluation reports besides the traction.

@@ -133,6 +133,9 @@ struct InterfaceSpec
   double contact_stiffness = 0;    ///< N/m^3; 0: the normal stiffness
   double released_contact_fraction = 0.125; ///< of the contact stiffness, once debonded and open
   std::string initial_crack; ///< expression in x, y, z: points where it is non-zero start debonded
+  /// Intact points held by kinematic ties (`Interfaces / Intact points = tie`): a tied
+  /// interface is a pure tie, a debonding one releases its points at onset (solver/ties.h).
+  bool tie_intact = false;
 
   /// A law that damages and debonds (Mi-Crisfield or Benzeggagh-Kenane).
   bool

@@ -25,6 +25,7 @@
 namespace plydem
 {
 class Distribution;
+class TieSet;
 
 /// The state of @p model at t = 0 (initial velocities, pre-cracks) with time step @p dt.
 State
@@ -128,6 +129,13 @@ public:
     return last_totals_;
   }
 
+  /// The kinematic ties of intact interface points (null: none in the model).
+  const TieSet *
+  tie_set() const
+  {
+    return ties.get();
+  }
+
   /// Steps between release_open_offsets() calls: an open point keeps its offset at most
   /// this long, a cost of a few flops per debonded point per interval.
   static constexpr unsigned int offset_release_interval = 16;
@@ -184,6 +192,18 @@ private:
   const Model *model;
   Distribution *distribution;
   ThreadPool pool;
+  /// Kinematic ties (solver/ties.h), and the state and step they were last made for (a
+  /// new state, a restart or a rebuild makes them again).
+  std::unique_ptr<TieSet> ties;
+  const State *tie_state = nullptr;
+  unsigned long tie_step = 0;
+  /// The masses the update integrates with: the model's, or the tied masses.
+  const double *
+  update_mass() const;
+  /// The step's ties: forces carried to the masters before the update (their buffers
+  /// summed first).
+  void
+  carry_tie_forces(State &state);
   /// zones[t] between threads t and t + 1 (null: none; none on several ranks).
   std::vector<std::unique_ptr<Zone>> zones;
   std::vector<std::unique_ptr<UpdateZone>> update_zones; ///< the same for the update

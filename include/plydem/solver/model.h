@@ -41,6 +41,16 @@ struct ModelInterface
   /// Ties a discrete ply's side faces to the continuum of FE/DE regions (below: the ply,
   /// above: the continuum body); never debonds.
   bool transition = false;
+  /// Intact points held by kinematic ties (`Interfaces / Intact points = tie`,
+  /// solver/ties.h): per point, whether it can be tied (its slave node is in no other
+  /// tie, none of its master nodes is a slave, its constraints are its masters'); empty:
+  /// the penalty form.
+  std::vector<unsigned char> tie_eligible;
+  /// A tied interface all of whose points are tied: no springs, no work in the step.
+  bool pure_tie = false;
+  /// Debonding with ties: the stiffness of the springs a released point starts with
+  /// (normal and tangential), fitted to the elements' step; 0 otherwise (N/m^3).
+  double release_stiffness = 0;
 
   bool
   is_crack() const
@@ -207,6 +217,10 @@ private:
   build_transitions();
   void
   build_ties();
+  /// Which points of the interfaces with `Intact points = tie` can be tied (after the
+  /// constraints).
+  void
+  build_tie_eligibility();
   void
   build_cracks();
   void

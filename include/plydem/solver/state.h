@@ -42,6 +42,12 @@ struct Energies
   /// facet's traction; doc/theory.md §8d): the body has given the cracks
   /// crack_fracture - crack_insertion + what their springs hold now.
   double crack_fracture = 0, crack_insertion = 0;
+  /// Ties (`Interfaces / Intact points = tie`): the energy the springs of points released
+  /// at onset held when they started at their tie's traction (as crack_insertion).
+  double tie_release = 0;
+  /// Of it, what the last step released: its springs count in the interface energy from
+  /// the next evaluation of the forces, and so does this in tie_release.
+  double tie_release_pending = 0;
   /// The rigid impactor's kinetic energy and the energy of its contact springs.
   double impactor_kinetic = 0, contact = 0;
   /// Largest of kinetic, strain + interface and input energy so far.
@@ -59,14 +65,14 @@ struct Energies
   balance() const
   {
     return kinetic + impactor_kinetic + strain + interface + contact + damping + plastic + fracture + friction + crack_fracture -
-           crack_insertion - initial_kinetic - external_work - reaction_work;
+           crack_insertion - tie_release - initial_kinetic - external_work - reaction_work;
   }
   /// Everything put in so far: initial kinetic energy and the work of loads and
   /// constraints (either sign counts).
   double
   input() const
   {
-    return initial_kinetic + std::abs(external_work) + std::abs(reaction_work) + crack_insertion;
+    return initial_kinetic + std::abs(external_work) + std::abs(reaction_work) + crack_insertion + tie_release;
   }
   /// |balance| / largest energy of the run.
   double

@@ -1,0 +1,162 @@
+#include <plydem/solver/explicit_solver.h>
+#include <plydem/solver/model.h>
+#include <plydem/solver/state.h>
+#include <plydem/solver/ties.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace plydem
+{
+bool
+has_ties(const Model &model)
+{
+  return std::any_of(model.interfaces.begin(), model.interfaces.end(),
+                     [](const ModelInterface &mi) { return !mi.tie_eligible.empty(); });
+}
+
+TieSet::TieSet(const Model &m) : model(m)
+{
+  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  {
+    const ModelInterface &mi = model.interfaces[k];
+    const InterfacePoints &ip = mi.paired.points;
+    for (unsigned int p = 0; p < mi.tie_eligible.size(); ++p)
+    {
+      if (!mi.tie_eligible[p])
+        continue;
+      Tie t{k, p, ip.slave_nodes[p], 0, {}, {}};
+      for (unsigned int b = 0; b < ip.master_per_point; ++b)
+        if (ip.master_values[p * ip.master_per_point + b] != 0)
+        {
+          t.masters[t.n_masters] = ip.master_nodes[p * ip.master_per_point + b];
+          t.values[t.n_masters++] = ip.master_values[p * ip.master_per_point + b];
+        }
+      candidates.push_back(t);
+      touched.push_back(t.slave);
+      touched.insert(touched.end(), t.masters.begin(), t.masters.begin() + t.n_masters);
+    }
+  }
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  tied_mass = model.mass;
+}
+
+void
+TieSet::refresh(const State &state)
+{
+  ties.clear();
+  tied_mass = model.mass;
+  slave_flag.assign(empty() ? 0 : model.n_nodes, 0);
+  for (const Tie &t : candidates)
+  {
+    const ModelInterface &mi = model.interfaces[t.interface];
+    // A tied interface's points are tied for good; a debonding one's until released.
+    if (mi.debonding && !state.interfaces[t.interface].points[t.point].tied)
+      continue;
+    ties.push_back(t);
+    slave_flag[t.slave] = 1;
+    for (unsigned int b = 0; b < t.n_masters; ++b)
+      tied_mass[t.masters[b]] += t.values[b] * model.mass[t.slave];
+  }
+  kept.resize(ties.size());
+}
+
+void
+TieSet::carry_forces(double *f, const State &state)
+{
+  for (std::size_t i = 0; i < ties.size(); ++i)
+  {
+    const Tie &t = ties[i];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const double fs = f[3 * t.slave + d];
+      kept[i][d] = fs;
+      kept[i][3 + d] = state.v[3 * t.slave + d];
+      for (unsigned int b = 0; b < t.n_masters; ++b)
+        f[3 * t.masters[b] + d] += t.values[b] * fs;
+      f[3 * t.slave + d] = 0;
+    }
+  }
+}
+
+void
+TieSet::follow(State &state, const UpdateCoefficients &c, double &ke, double &dd) const
+{
+  for (std::size_t i = 0; i < ties.size(); ++i)
+  {
+    const Tie &t = ties[i];
+    const double m = model.mass[t.slave];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const std::size_t j = 3 * std::size_t(t.slave) + d;
+      const double v_old = kept[i][3 + d], v_coast = state.v[j];
+      // The update's terms for the slave (update_dofs), which is not a degree of
+      // freedom of the tied system.
+      ke -= 0.5 * m * v_old * (v_old + c.w * (v_coast - v_old));
+      dd -= m * v_old * v_old;
+      double v_new = 0;
+      for (unsigned int b = 0; b < t.n_masters; ++b)
+        v_new += t.values[b] * state.v[3 * std::size_t(t.masters[b]) + d];
+      state.u[j] += c.dt * (v_new - v_coast);
+      state.v[j] = v_new;
+    }
+  }
+}
+
+double
+TieSet::release_at_onset(State &state, const UpdateCoefficients &c)
+{
+  double energy = 0;
+  bool any = false;
+  for (std::size_t i = 0; i < ties.size(); ++i)
+  {
+    const Tie &t = ties[i];
+    const ModelInterface &mi = model.interfaces[t.interface];
+    if (!mi.debonding)
+      continue;
+    // The tie's force on the slave over the step just taken, and its traction.
+    const double m = model.mass[t.slave];
+    double lambda[3];
+    for (unsigned int d = 0; d < 3; ++d)
+      lambda[d] =
+          m * (state.v[3 * t.slave + d] / c.damp_b - c.damp_a * kept[i][3 + d]) / c.h + kept[i][d];
+    InterfaceState &is = state.interfaces[t.interface];
+    InterfacePoints &ip = is.pairing;
+    const CohesiveParameters &law = mi.cohesive;
+    const InterfacePointState st =
+        interface_point_state(ip, law, is.points[t.point], t.point, state.u.data());
+    const double *axes[3] = {st.normal, st.tangent1, st.tangent2};
+    const double w = ip.weight[t.point];
+    double tl[3];
+    for (unsigned int a = 0; a < 3; ++a)
+      tl[a] = (axes[a][0] * lambda[0] + axes[a][1] * lambda[1] + axes[a][2] * lambda[2]) / w;
+    const double tn = std::max(tl[0], 0.0) / law.strength_normal;
+    const double tt2 = (tl[1] * tl[1] + tl[2] * tl[2]) / (law.strength_shear * law.strength_shear);
+    const double index = tn * tn + tt2;
+    if (!(index >= 1))
+      continue;
+    const double scale = 1 / std::sqrt(index);
+    const double K = mi.release_stiffness;
+    CohesiveState &cs = is.points[t.point];
+    cs = CohesiveState();
+    double stored = 0;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      const double ta = scale * tl[a], g = ta / K;
+      ip.offset[3 * t.point + a] = st.gap[a] - g;
+      cs.last_gap[a] = g;
+      stored += 0.5 * ta * g;
+    }
+    cs.last_shear_traction[0] = scale * tl[1];
+    cs.last_shear_traction[1] = scale * tl[2];
+    ip.separated = true;
+    energy += w * stored;
+    ++released;
+    any = true;
+  }
+  if (any)
+    refresh(state);
+  return energy;
+}
+} // namespace plydem
