@@ -304,7 +304,11 @@ def serial_summary(name):
         return json.load(f)
 
 
-cases = [("quickstart", quickstart), ("dcb", dcb), ("sliding_2", sliding(2, True)),
+# Intact points held by kinematic ties and released at onset (doc/theory.md §4c): the
+# owners of the released points send them to every rank.
+quickstart_ties = quickstart + "subsection Interfaces\n  set Intact points = tie\nend\n"
+cases = [("quickstart", quickstart), ("quickstart_ties", quickstart_ties), ("dcb", dcb),
+         ("sliding_2", sliding(2, True)),
          ("sliding_1_nonmatching", sliding(1, False)), ("hertz", hertz), ("transverse_crack", crack)]
 for name, text in cases:
     reference = write_scene(name + "_serial", text)
@@ -360,6 +364,18 @@ for ranks in (4, 0):
     if r.returncode == 0:
         compare_histories(os.path.join(work, "sliding_1_nonmatching_serial"), target,
                           f"continued on {ranks or 'one'} rank(s)")
+
+# Ties: a checkpoint on 2 ranks (its last at 14 us, with points still being released
+# after it), continued on one process.
+path = write_scene("ties_checkpointed", quickstart_ties + "subsection Output\n  set Checkpoint interval = 7e-6\nend\n")
+r = run(path, 2)
+target = os.path.join(work, "ties_checkpointed")
+check(r.returncode == 0 and os.path.exists(os.path.join(target, "checkpoint.h5")),
+      f"ties: a run on 2 ranks writes its checkpoint (exit {r.returncode})")
+r = run(path, 0, "--restart", target)
+check(r.returncode == 0, f"ties: restart on one process of a 2-rank checkpoint (exit {r.returncode}) " + r.stderr[-300:])
+if r.returncode == 0:
+    compare_histories(os.path.join(work, "quickstart_ties_serial"), target, "ties, continued on one process")
 
 # --check on 2 ranks: the partition, every cell owned once.
 r = subprocess.run(["mpirun", "-np", "2", plydem, "--check", os.path.join(work, "quickstart_serial.prm")],

@@ -8,6 +8,7 @@
 #include <plydem/scene/parameters.h>
 #include <plydem/scene/symmetry.h>
 #include <plydem/solver/model.h>
+#include <plydem/solver/ties.h>
 
 #include <algorithm>
 #include <cmath>
@@ -135,6 +136,32 @@ report_mass_scaling(const Model &model, std::ostream &out)
            "added_mass_kinetic in history.csv against the strain energy\n";
 }
 
+/// The points of an interface with `Intact points = tie` that cannot be tied (their
+/// slave node in another tie, a master that is a slave, a constraint their masters lack,
+/// a negative shape value of a quadratic master face), and what they do instead.
+void
+report_untied(const Model &model, const unsigned int k, std::ostream &out)
+{
+  const ModelInterface &mi = model.interfaces[k];
+  if (mi.tie_eligible.empty())
+    return;
+  const auto n = static_cast<unsigned int>(
+      std::count(mi.tie_eligible.begin(), mi.tie_eligible.end(), 0));
+  if (n == 0)
+    return;
+  out << "  WARNING: " << n << " of the " << mi.paired.points.n_points << " points of "
+      << model.interface_name(k)
+      << " cannot be tied (a node in two ties, a constraint the partner face lacks, or a "
+         "quadratic partner face)";
+  if (mi.debonding)
+    out << "; they start as springs of " << mi.release_stiffness
+        << " N/m^3 at zero traction and release a little more than G_c (the onset energy of "
+           "those springs)\n";
+  else
+    out << "; the interface keeps its penalty springs (" << mi.law.normal_stiffness
+        << " N/m^3), which set the step\n";
+}
+
 /// One interface: its plies, law, points and stiffnesses; the cohesive zone of a
 /// debonding one.
 void
@@ -150,12 +177,19 @@ report_interface(const Scene &scene, const Model &model, const unsigned int k, c
   out << (!mi.debonding                                              ? "tied"
           : mi.cohesive.law == CohesiveParameters::Law::mi_crisfield ? "mi-crisfield"
                                                                      : "benzeggagh-kenane")
-      << ", " << mi.paired.points.n_points << " points, normal stiffness "
-      << mi.law.normal_stiffness << " N/m^3, tangential " << mi.law.tangential_stiffness
-      << " N/m^3";
+      << ", " << mi.paired.points.n_points << " points, ";
+  if (mi.pure_tie)
+    out << "kinematic ties (no springs)";
+  else if (mi.release_stiffness > 0)
+    out << "kinematic ties released at onset into springs of " << mi.release_stiffness
+        << " N/m^3 (fitted to the elements' step)";
+  else
+    out << "normal stiffness " << mi.law.normal_stiffness << " N/m^3, tangential "
+        << mi.law.tangential_stiffness << " N/m^3";
   if (mi.paired.n_unpaired > 0)
     out << ", " << mi.paired.n_unpaired << " points without a partner face";
   out << "\n";
+  report_untied(model, k, out);
   if (mi.debonding)
   {
     report_cohesive_zone(scene, model, mi, out);
@@ -330,6 +364,8 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
   report_loading_rate(scene, model, out);
   for (const std::string &m : false_symmetries(scene))
     out << "  WARNING: " << m << "\n";
+  if (const std::string w = tie_caveat(model); !w.empty())
+    out << "  WARNING: " << w << "\n";
   // A frame a step (or more often) is asked for where a frame every few hundred steps
   // shows the motion: say what it costs.
   if (scene.output.write_vtu && scene.output.vtu_interval > 0 && scene.output.vtu_interval < dt)

@@ -10,6 +10,7 @@
 #include <plydem/solver/distribution.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
+#include <plydem/solver/ties.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -457,6 +458,8 @@ Run::prepare_run()
           << std::endl;
     for (const std::string &m : false_symmetries(scene))
       log << "plydem: WARNING: " << m << std::endl;
+    if (const std::string w = tie_caveat(*model); !w.empty())
+      log << "plydem: WARNING: " << w << std::endl;
     for (const auto &ply : model->plies)
       if (scene.fracture.on(ply->index))
         if (const std::string w = uncrackable_ply(*ply, CrackInsertion::facet_counts(*model, *ply));

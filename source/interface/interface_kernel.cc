@@ -473,6 +473,16 @@ struct DebondingLanes
     }
   }
 
+  /// Every point of the group is held by its tie: it has no forces to add.
+  bool
+  all_tied(const Group &grp) const
+  {
+    for (unsigned int l = 0; l < grp.count; ++l)
+      if (!state[grp.point[l] - first].tied)
+        return false;
+    return true;
+  }
+
   /// Flags the fully debonded points that slid away from their partner point (the slide
   /// is checked only for debonded points: the others do not re-pair).
   void
@@ -590,6 +600,9 @@ forces(const InterfacePoints &ip,
   for (unsigned int first = begin; first < end; first += n_lanes)
   {
     const Group grp = make_group(first, end);
+    if constexpr (Law::tracks_faces)
+      if (law.all_tied(grp))
+        continue; // no traction, no frame forces, no energy
     Frame f;
     V t[3], stored;
     evaluate<NS, NM, NF>(ip, law, grp, u, f, t, stored);

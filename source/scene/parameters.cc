@@ -487,8 +487,8 @@ declare_interfaces(Declarations &d, SceneInput &in)
         "interface is then a pure tie; a debonding interface releases a point when its tie "
         "traction reaches the onset criterion, and its law starts there on the softening "
         "branch (an extrinsic law, Camacho & Ortiz 1996) with springs that fit the elements' "
-        "step (doc/theory.md §4c). Needs nodal interface points ('auto' picks them); one MPI "
-        "rank.",
+        "step (doc/theory.md §4c). Needs nodal interface points; on degree-2 plies the "
+        "release is less tried (--check warns).",
         [&in](const std::string &v) { in.intact = v; });
   d.leave();
 }
@@ -1115,7 +1115,7 @@ build_interfaces(SceneInput &in, const Corners &box)
     s.interfaces.push_back(interface_spec(in, k, n_interfaces));
     // 'auto' (doc/theory.md §13): Gauss points where the study shows nodal ones cost
     // accuracy at the peak, debonding interfaces of degree-2 plies.
-    // Ties hold nodes, so tied interfaces keep nodal points.
+    // (Ties hold nodes: with them 'auto' keeps nodal points.)
     if (in.quadrature == "auto" && s.interfaces.back().debonding() && s.mesh.degree == 2 &&
         in.intact != "tie")
       s.interfaces.back().nodal_quadrature = false;

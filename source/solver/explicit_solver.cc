@@ -72,14 +72,17 @@ set_initial_velocity(const Model &model, State &s, const std::vector<double> &ve
       {
         const unsigned int slave = ip.slave_nodes[p];
         for (unsigned int d = 0; d < 3; ++d)
-        {
-          double v = 0;
-          for (unsigned int b = 0; b < nm; ++b)
-            v += ip.master_values[p * nm + b] * velocity[3 * ip.master_nodes[p * nm + b] + d];
-          s.v[3 * slave + d] = v;
-        }
+          s.v[3 * slave + d] = 0;
         for (unsigned int b = 0; b < nm; ++b)
-          mass[ip.master_nodes[p * nm + b]] += ip.master_values[p * nm + b] * model.mass[slave];
+        {
+          const double N = ip.master_values[p * nm + b];
+          const unsigned int m = ip.master_nodes[p * nm + b];
+          if (std::abs(N) <= tie_weight_floor)
+            continue;
+          for (unsigned int d = 0; d < 3; ++d)
+            s.v[3 * slave + d] += N * velocity[3 * m + d];
+          mass[m] += N * model.mass[slave];
+        }
         mass[slave] = 0;
       }
   }
@@ -195,17 +198,40 @@ ExplicitSolver::prepare(const Model &m)
   v_old_constrained.assign(m.constraints.size(), 0.0);
   ties = has_ties(m) ? std::make_unique<TieSet>(m) : nullptr;
   tie_state = nullptr;
-  if (ties && distribution && distribution->n_ranks > 1)
-    throw InputError("bad input in " + printable(m.scene.file) +
-                     ": entry 'Interfaces / Intact points' = 'tie' runs on one MPI rank; "
-                     "allowed on several ranks: 'penalty'");
   partition();
+  if (ties && distribution)
+    ties->set_rank(distribution->ownership.node_rank, distribution->rank, m.scene.file);
 }
 
 const double *
 ExplicitSolver::update_mass() const
 {
   return ties ? ties->mass().data() : model->mass.data();
+}
+
+void
+ExplicitSolver::release_ties(State &state, const UpdateCoefficients &coefficients)
+{
+  state.energies.tie_release += state.energies.tie_release_pending;
+  state.energies.tie_release_pending = ties->release_at_onset(state, coefficients);
+  if (distribution)
+  {
+    // The owners decide; every rank takes the released points' history and offset, and
+    // the ties they leave.
+    std::vector<double> t = {double(ties->last_released().size()),
+                             state.energies.tie_release_pending};
+    distribution->sum(t);
+    state.energies.tie_release_pending = t[1];
+    if (t[0] > 0)
+    {
+      distribution->share_repaired(*model, state, ties->last_released());
+      partition();
+      ties->set_rank(distribution->ownership.node_rank, distribution->rank, model->scene.file);
+      ties->refresh(state);
+    }
+  }
+  tie_state = &state;
+  tie_step = state.n_steps + 1;
 }
 
 void
@@ -1457,15 +1483,11 @@ ExplicitSolver::step(State &state)
   auto [ke, dd] = integrate(state, coefficients);
   apply_constraints(state, h, first, ke, dd);
   if (ties)
-  {
     ties->follow(state, coefficients, ke, dd);
-    state.energies.tie_release += state.energies.tie_release_pending;
-    state.energies.tie_release_pending = ties->release_at_onset(state, coefficients);
-    tie_state = &state;
-    tie_step = state.n_steps + 1;
-  }
   if (distribution)
     finish_distributed_step(state, ke, dd, reaction_work_before);
+  if (ties)
+    release_ties(state, coefficients);
   if (model->impactor)
     state.energies.impactor_kinetic = integrate_impactor(state, f, h, first);
   state.dt_previous = dt;

@@ -414,11 +414,11 @@ Model::build_tie_eligibility()
       for (unsigned int b = 0; b < nm && ok; ++b)
       {
         const unsigned int m = ip.master_nodes[p * nm + b];
-        if (ip.master_values[p * nm + b] == 0)
+        if (std::abs(ip.master_values[p * nm + b]) <= tie_weight_floor)
           continue;
         // A negative shape value (a quadratic master face) would take mass from its
         // node: the carried masses would no longer make the elements' step a bound.
-        ok = m != s && role[m] != 1 && ip.master_values[p * nm + b] > -1e-12;
+        ok = m != s && role[m] != 1 && ip.master_values[p * nm + b] > 0;
         for (unsigned int d = 0; d < 3 && ok; ++d)
           if (constraint_of.count(3 * s + d))
             ok = same(3 * s + d, 3 * m + d);
@@ -429,7 +429,7 @@ Model::build_tie_eligibility()
       ++tied;
       role[s] = 1;
       for (unsigned int b = 0; b < nm; ++b)
-        if (ip.master_values[p * nm + b] != 0)
+        if (std::abs(ip.master_values[p * nm + b]) > tie_weight_floor)
           role[ip.master_nodes[p * nm + b]] = 2;
     }
     mi.pure_tie = !mi.debonding && tied == ip.n_points;

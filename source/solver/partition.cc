@@ -189,6 +189,21 @@ partition_model(const Model &model, const unsigned int n_ranks)
       }
   }
   std::replace(own.node_rank.begin(), own.node_rank.end(), none, 0u);
+  // A tied slave node belongs to the rank of its master nodes, which integrates the
+  // tie (solver/ties.h); its point with it.
+  for (const ModelInterface &mi : model.interfaces)
+  {
+    const InterfacePoints &ip = mi.paired.points;
+    for (unsigned int p = 0; p < mi.tie_eligible.size(); ++p)
+      if (mi.tie_eligible[p])
+        for (unsigned int b = 0; b < ip.master_per_point; ++b)
+          if (std::abs(ip.master_values[std::size_t(p) * ip.master_per_point + b]) > tie_weight_floor)
+          {
+            own.node_rank[ip.slave_nodes[p]] =
+                own.node_rank[ip.master_nodes[std::size_t(p) * ip.master_per_point + b]];
+            break;
+          }
+  }
   own.point_rank.resize(model.interfaces.size());
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
   {

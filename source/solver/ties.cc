@@ -1,3 +1,5 @@
+#include <plydem/scene/input_error.h>
+#include <plydem/scene/text.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/model.h>
 #include <plydem/solver/state.h>
@@ -5,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace plydem
 {
@@ -13,6 +16,19 @@ has_ties(const Model &model)
 {
   return std::any_of(model.interfaces.begin(), model.interfaces.end(),
                      [](const ModelInterface &mi) { return !mi.tie_eligible.empty(); });
+}
+
+std::string
+tie_caveat(const Model &model)
+{
+  const bool released = std::any_of(model.interfaces.begin(), model.interfaces.end(),
+                                    [](const ModelInterface &mi) { return mi.release_stiffness > 0; });
+  if (!released || model.scene.mesh.degree != 2)
+    return "";
+  return "'Interfaces / Intact points' = 'tie' on degree-2 plies: debonding points are released "
+         "by nodal tie forces, whose inertial part on quadratic faces follows the lumped masses, "
+         "not the area shares; the 6.2 coarse plate delaminates 1.7 times the area of the penalty "
+         "form that way (doc/performance.md): compare with 'penalty' before relying on it";
 }
 
 TieSet::TieSet(const Model &m) : model(m)
@@ -27,7 +43,7 @@ TieSet::TieSet(const Model &m) : model(m)
         continue;
       Tie t{k, p, ip.slave_nodes[p], 0, {}, {}};
       for (unsigned int b = 0; b < ip.master_per_point; ++b)
-        if (ip.master_values[p * ip.master_per_point + b] != 0)
+        if (std::abs(ip.master_values[p * ip.master_per_point + b]) > tie_weight_floor)
         {
           t.masters[t.n_masters] = ip.master_nodes[p * ip.master_per_point + b];
           t.values[t.n_masters++] = ip.master_values[p * ip.master_per_point + b];
@@ -60,12 +76,38 @@ TieSet::refresh(const State &state)
       tied_mass[t.masters[b]] += t.values[b] * model.mass[t.slave];
   }
   kept.resize(ties.size());
+  own.clear();
+  for (unsigned int i = 0; i < ties.size(); ++i)
+    if (node_rank.empty() || node_rank[ties[i].slave] == rank)
+      own.push_back(i);
+}
+
+void
+TieSet::set_rank(const std::vector<unsigned int> &ranks, const unsigned int r,
+                 const std::string &scene_file)
+{
+  node_rank = ranks;
+  rank = r;
+  for (const Tie &t : candidates)
+    for (unsigned int b = 0; b < t.n_masters; ++b)
+      if (node_rank[t.masters[b]] != node_rank[t.slave])
+      {
+        const double *x = &model.X[3 * std::size_t(t.slave)];
+        std::ostringstream at;
+        at << "(" << x[0] << ", " << x[1] << ", " << x[2] << ")";
+        throw InputError(
+            "bad input in " + printable(scene_file) + ": entry 'Interfaces / Intact points' = "
+            "'tie': a point of " + model.interface_name(t.interface) +
+            " at " + at.str() +
+            " is tied to nodes of two MPI ranks (non-matching plies across the partition); "
+            "allowed: fewer ranks, matching in-plane meshes, or 'penalty'");
+      }
 }
 
 void
 TieSet::carry_forces(double *f, const State &state)
 {
-  for (std::size_t i = 0; i < ties.size(); ++i)
+  for (const unsigned int i : own)
   {
     const Tie &t = ties[i];
     for (unsigned int d = 0; d < 3; ++d)
@@ -83,7 +125,7 @@ TieSet::carry_forces(double *f, const State &state)
 void
 TieSet::follow(State &state, const UpdateCoefficients &c, double &ke, double &dd) const
 {
-  for (std::size_t i = 0; i < ties.size(); ++i)
+  for (const unsigned int i : own)
   {
     const Tie &t = ties[i];
     const double m = model.mass[t.slave];
@@ -108,8 +150,8 @@ double
 TieSet::release_at_onset(State &state, const UpdateCoefficients &c)
 {
   double energy = 0;
-  bool any = false;
-  for (std::size_t i = 0; i < ties.size(); ++i)
+  released_points.clear();
+  for (const unsigned int i : own)
   {
     const Tie &t = ties[i];
     const ModelInterface &mi = model.interfaces[t.interface];
@@ -124,10 +166,15 @@ TieSet::release_at_onset(State &state, const UpdateCoefficients &c)
     InterfaceState &is = state.interfaces[t.interface];
     InterfacePoints &ip = is.pairing;
     const CohesiveParameters &law = mi.cohesive;
+    // The criterion is at most |t|^2 / min(sigma_N, sigma_T)^2: most points are far
+    // from it, and need no frame.
+    const double w = ip.weight[t.point];
+    const double bound = std::min(law.strength_normal, law.strength_shear) * w;
+    if (lambda[0] * lambda[0] + lambda[1] * lambda[1] + lambda[2] * lambda[2] < bound * bound)
+      continue;
     const InterfacePointState st =
         interface_point_state(ip, law, is.points[t.point], t.point, state.u.data());
     const double *axes[3] = {st.normal, st.tangent1, st.tangent2};
-    const double w = ip.weight[t.point];
     double tl[3];
     for (unsigned int a = 0; a < 3; ++a)
       tl[a] = (axes[a][0] * lambda[0] + axes[a][1] * lambda[1] + axes[a][2] * lambda[2]) / w;
@@ -153,9 +200,9 @@ TieSet::release_at_onset(State &state, const UpdateCoefficients &c)
     ip.separated = true;
     energy += w * stored;
     ++released;
-    any = true;
+    released_points.emplace_back(t.interface, t.point);
   }
-  if (any)
+  if (!released_points.empty() && node_rank.empty())
     refresh(state);
   return energy;
 }

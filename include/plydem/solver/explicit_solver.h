@@ -204,6 +204,9 @@ private:
   /// summed first).
   void
   carry_tie_forces(State &state);
+  /// The step's releases at onset (on several ranks shared with every rank).
+  void
+  release_ties(State &state, const UpdateCoefficients &coefficients);
   /// zones[t] between threads t and t + 1 (null: none; none on several ranks).
   std::vector<std::unique_ptr<Zone>> zones;
   std::vector<std::unique_ptr<UpdateZone>> update_zones; ///< the same for the update

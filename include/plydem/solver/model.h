@@ -22,6 +22,10 @@
 
 namespace plydem
 {
+/// Master shape values of a tie at or below this are round-off (a slave node on the edge
+/// of its partner face): the tie leaves those nodes out.
+constexpr double tie_weight_floor = 1e-12;
+
 /// One interface between adjacent plies with its law.
 struct ModelInterface
 {

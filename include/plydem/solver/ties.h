@@ -22,6 +22,8 @@
 #include <plydem/solver/update_kernel.h>
 
 #include <array>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace plydem
@@ -29,9 +31,17 @@ namespace plydem
 class Model;
 struct State;
 
-/// Interface @p k of @p model has points that may be tied.
+/// Some interface of @p model has points that may be tied.
 bool
 has_ties(const Model &model);
+
+/// What a user should know before trusting the ties of @p model (empty: nothing): on
+/// degree-2 plies a debonding interface is released by nodal tie forces whose inertial
+/// part follows the lumped masses of corner and mid-side nodes, not their area shares,
+/// and on the 6.2 coarse plate that delaminates 1.7 times the penalty form's area
+/// (doc/performance.md, "Ties against penalty springs").
+std::string
+tie_caveat(const Model &model);
 
 class TieSet
 {
@@ -87,9 +97,24 @@ public:
   /// Releases the tied points of debonding interfaces whose tie traction has reached
   /// the onset criterion: their law starts at that traction (scaled back onto the onset
   /// surface where the step overshot it). Returns the energy their springs hold at the
-  /// start (J); refreshes the ties when any was released.
+  /// start (J); on one process refreshes the ties when any was released (on several
+  /// ranks the solver shares the released points first, then refreshes).
   double
   release_at_onset(State &state, const UpdateCoefficients &c);
+
+  /// On several ranks: this rank integrates the ties whose slave @p node_rank gives it
+  /// (partition_model() puts a slave with its masters). Throws InputError where a tie's
+  /// master nodes lie on several ranks (a non-matching pair across the partition).
+  void
+  set_rank(const std::vector<unsigned int> &node_rank, unsigned int rank,
+           const std::string &scene_file);
+
+  /// The points release_at_onset() released in its last call (interface, point).
+  const std::vector<std::pair<unsigned int, unsigned int>> &
+  last_released() const
+  {
+    return released_points;
+  }
 
   /// Points released by release_at_onset() so far.
   unsigned long
@@ -116,5 +141,11 @@ private:
   std::vector<double> tied_mass;
   std::vector<unsigned char> slave_flag;
   unsigned long released = 0;
+  std::vector<std::pair<unsigned int, unsigned int>> released_points;
+  /// Per node, its rank, and this rank (empty: one process, every tie is this one's).
+  std::vector<unsigned int> node_rank;
+  unsigned int rank = 0;
+  /// The ties this rank integrates: indices into ties.
+  std::vector<unsigned int> own;
 };
 } // namespace plydem
