@@ -78,12 +78,22 @@ CASES = {
 }
 
 
+# Degree-2 scenes: their debonding interfaces take Gauss points with penalty springs
+# ('Quadrature = auto') and nodal points with ties, so they are also run with penalty
+# springs at nodal points, to tell the tie from the quadrature.
+DEGREE_2 = ("dcb_a", "dcb_b", "enf", "mmb", "plate_6_2_coarse", "plate_6_2_fine")
+FORMS = {"penalty": "set Intact points = penalty",
+         "penalty, nodal points": "set Intact points = penalty\n set Quadrature = nodal",
+         "tie": "set Intact points = tie"}
+
+
 def run(case, form):
     prm, extra, answer = CASES[case]
-    d = os.path.join(work, f"{case}_{form}")
+    name = f"{case}_{form.replace(', ', '_').replace(' ', '_')}"
+    d = os.path.join(work, name)
     os.makedirs(d, exist_ok=True)
     text = (f"include {os.path.join(source, prm)}\n" + extra +
-            f"subsection Interfaces\n set Intact points = {form}\nend\n"
+            f"subsection Interfaces\n {FORMS[form]}\nend\n"
             "subsection Time\n set Threads = 1\nend\n"
             f"subsection Output\n set Directory = {d}\n set Write VTU = false\nend\n")
     path = os.path.join(d, "scene.prm")
@@ -96,7 +106,7 @@ def run(case, form):
         p = subprocess.run([plydem, "--quiet", path], capture_output=True, text=True)
         if p.returncode != 0:
             return {"status": f"exit {p.returncode}: {p.stderr.strip()[:200]}"}
-    rows, summary = results(work, f"{case}_{form}")
+    rows, summary = results(work, name)
     out = {"steps": summary["steps"], "step (ns)": 1e9 * summary["time_step"],
            "wall (s)": summary["wall_seconds"],
            "balance (%)": 100 * summary["max_balance_error"]}
@@ -109,8 +119,9 @@ cases = [c for c in sys.argv[4:] if c != "--rerun"] or list(CASES)
 print("| scene | form | steps | step (ns) | wall (s) | balance (%) | answers |")
 print("|---|---|---|---|---|---|---|")
 for case in cases:
-    res = {form: run(case, form) for form in ("penalty", "tie")}
-    for form in ("penalty", "tie"):
+    forms = ["penalty"] + (["penalty, nodal points"] if case in DEGREE_2 else []) + ["tie"]
+    res = {form: run(case, form) for form in forms}
+    for form in forms:
         r = res[form]
         if "status" in r:
             print(f"| {case} | {form} | {r['status']} | | | | |")
@@ -120,9 +131,11 @@ for case in cases:
         print(f"| {case} | {form} | {r['steps']} | {r['step (ns)']:.3g} | {r['wall (s)']:.1f} | "
               f"{r['balance (%)']:.3g} | {answers} |")
     if all("status" not in res[f] for f in res):
-        p, t = res["penalty"], res["tie"]
-        diffs = ", ".join(f"{k} {100 * (t[k] / p[k] - 1):+.2f} %" for k in p
-                          if k not in ("steps", "step (ns)", "wall (s)", "balance (%)") and p[k])
-        print(f"| {case} | tie / penalty | {t['steps'] / p['steps']:.3f} | | "
-              f"{t['wall (s)'] / p['wall (s)']:.3f} | | {diffs} |")
+        t = res["tie"]
+        for form in forms[:-1]:
+            p = res[form]
+            diffs = ", ".join(f"{k} {100 * (t[k] / p[k] - 1):+.2f} %" for k in p
+                              if k not in ("steps", "step (ns)", "wall (s)", "balance (%)") and p[k])
+            print(f"| {case} | tie / {form} | {t['steps'] / p['steps']:.3f} | | "
+                  f"{t['wall (s)'] / p['wall (s)']:.3f} | | {diffs} |")
     sys.stdout.flush()

@@ -1,12 +1,13 @@
 // Kinematic ties of intact interface points (`Interfaces / Intact points = tie`).
 // 1. Pure ties in free flight, matching and non-matching, hexahedra and wedges, degree 1
 //    and 2: momentum is that of the start to round-off, the tie does no work (the energy
-//    balance stays at the level of the one-body mesh), and the stable step is the
-//    elements' own.
+//    balance stays at the central difference's own level for an elastic vibration), the
+//    plies do not separate, and the stable step is the elements' own.
 // 2. Release at onset: two plies pulled apart in mode I, mode II and a mixed mode. Every
 //    point is released at its strength and then dissipates exactly G_c per area (the
 //    law's record minus the energy its springs started with), the energy balance closes,
-//    and the mixed-mode energy is the penalty form's.
+//    and the release law, opened from onset along straight paths of any mode ratio, does
+//    the work G_c at that ratio.
 #include "test_tools.h"
 
 #include <plydem/solver/ties.h>

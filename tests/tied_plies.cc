@@ -74,6 +74,32 @@ main()
   check_relative("two tied plies, non-matching meshes (10 / 7 cells): midspan deflection (m)",
                  nonmatching, one, 0.01);
 
+  // Kinematic ties on matching meshes merge the two plies' interface nodes: the same
+  // discrete system as the one body (its nodes, masses and stiffness), so the same
+  // deflection to round-off (the order of the sums differs).
+  const double ties =
+      deflection("set Layup = 0/0\n set Ply thickness = 1e-3\nend\n"
+                 "subsection Mesh\n set Polynomial degree = 2\n set Cells in x = 10\n"
+                 " set Cells in y = 1\nend\nsubsection Interfaces\n set Intact points = tie\nend\n",
+                 "two plies held by kinematic ties, matching", ke);
+  check_relative("two plies held by kinematic ties, matching meshes: midspan deflection (m)", ties,
+                 one, 1e-9);
+  const double ties_nonmatching =
+      deflection("set Layup = 0/0\n set Ply thickness = 1e-3\nend\n"
+                 "subsection Mesh\n set Ply cells in x = 20, 14\n set Cells in y = 1\nend\n"
+                 "subsection Interfaces\n set Intact points = tie\nend\n",
+                 "two plies held by kinematic ties, non-matching, degree 1", ke);
+  const double one_linear = deflection(
+      "set Layup = 0\n set Ply thickness = 2e-3\nend\n"
+      "subsection Mesh\n set Cells in x = 20\n set Cells in y = 1\n"
+      " set Cells per ply thickness = 2\nend\n",
+      "one body, degree 1", ke);
+  // 2 %: the coarser ply's cells (14 against 20 along the span) bend less well
+  // (degree-1 cells lock in bending); the tie itself adds no compliance.
+  check_relative("two plies held by kinematic ties, non-matching meshes (20 / 14 cells, degree 1): "
+                 "midspan deflection against one body of 20 cells (m)",
+                 ties_nonmatching, one_linear, 0.02);
+
   const double gauss =
       deflection("set Layup = 0/0\n set Ply thickness = 1e-3\nend\n"
                  "subsection Mesh\n set Polynomial degree = 2\n set Ply cells in x = 10, 7\n"
