@@ -41,26 +41,19 @@ def mmb_onset(rows):
     return {"load at 1 mm of growth (N)": 400.0 * min(1.0, rows[i]["time"] / 6e-3)}
 
 
-def fracture(row):
-    """What the body gave the interfaces: the laws' record less what the springs of
-    points released at onset held when they started (doc/theory.md §4c)."""
-    return row["fracture_energy"] - row.get("tie_release", 0.0)
-
-
 def plate(probe):
     def answer(rows):
         out = {"largest deflection (um)": -1e6 * min(r[probe + "_uz"] for r in rows)}
         if "projected_delamination_area" in rows[-1]:
             out["delaminated area (mm^2)"] = 1e6 * rows[-1]["projected_delamination_area"]
-        out["fracture energy (mJ)"] = 1e3 * fracture(rows[-1])
         return out
     return answer
 
 
 def impact(rows):
     return {"peak force (kN)": 1e-3 * max(r["impactor_force"] for r in rows),
-            "delaminated area (mm^2)": 1e6 * rows[-1]["projected_delamination_area"],
-            "fracture energy (mJ)": 1e3 * fracture(rows[-1])}
+            "largest indentation (um)": 1e6 * max(r["indentation"] for r in rows),
+            "delaminated area (mm^2)": 1e6 * rows[-1]["projected_delamination_area"]}
 
 
 CASES = {

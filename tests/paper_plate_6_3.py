@@ -36,4 +36,19 @@ check(float(last_row["projected_delamination_area"]) > 0,
       f"the plies delaminate: {1e6 * float(last_row['projected_delamination_area']):.2f} mm^2")
 check(summary["max_balance_error"] < 0.005, f"energy balance {summary['max_balance_error']:.2e} < 0.5 %")
 
+
+# With intact points held by kinematic ties (doc/theory.md §4c): cracks are inserted
+# beside released interface points, whose springs keep their stiffness across every
+# rebuild of their plies (an insertion once changed it, and each lost some 0.3 mJ of the
+# released springs' energy: 1 % of the largest energy by 3.2 us).
+d, rows, tied = finish(check, start_included(
+    plydem, os.path.join(source, "prm", "paper", "plate_6_3.prm"), work, "plate_ties",
+    "subsection Interfaces\n set Intact points = tie\nend\n"
+    "subsection Time\n set End time = 3.2e-6\nend\nsubsection Output\n set Write VTU = false\nend\n",
+    threads=2))
+released = float(rows[-1]["tie_release"]) if rows else 0.0
+check(tied.get("rebuilds", 0) > 10 and released > 0,
+      f"ties: {tied.get('rebuilds', 0)} rebuilds with points released at onset ({released:.3g} J in their springs)")
+# 1e-4: ten times the penalty form's balance on this scene, a hundredth of the defect's.
+check(tied["max_balance_error"] < 1e-4, f"ties: energy balance {tied['max_balance_error']:.2e} < 1e-4")
 sys.exit(check.finish())

@@ -161,6 +161,15 @@ make_probes(const Model &model)
                       ps.point});
   return probes;
 }
+/// The law of points released at onset with springs of stiffness @p K.
+void
+start_at_onset(CohesiveParameters &c, const double K)
+{
+  c.stiffness_normal = c.stiffness_shear = c.contact_normal = c.contact_shear = K;
+  c.released_fraction = 1; // already resolved by the step
+  c.starts_at_onset = true;
+}
+
 /**
  * Ties (`Interfaces / Intact points = tie`): the law a point starts with when its tie
  * is released at onset (doc/theory.md §4c). Its springs are fitted to the elements'
@@ -173,9 +182,19 @@ make_probes(const Model &model)
  * initially rigid law.
  */
 void
-set_release_law(ModelInterface &mi, const double element_step, const std::vector<double> &mass)
+set_release_law(ModelInterface &mi, const double element_step, const std::vector<double> &mass,
+                const double mass_per_area)
 {
   const InterfacePoints &ip = mi.paired.points;
+  const double omega_e = 2 / element_step;
+  if (mass_per_area > 0)
+  {
+    // A nodal point's row is 8 K w (its slave and its partner point, four times K):
+    // omega^2 = 8 K / (m / w).
+    mi.release_stiffness = 0.25 * omega_e * omega_e * mass_per_area / 8;
+    start_at_onset(mi.cohesive, mi.release_stiffness);
+    return;
+  }
   std::vector<double> row(mass.size(), 0.0);
   const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
   for (unsigned int p = 0; p < ip.n_points; ++p)
@@ -196,13 +215,8 @@ set_release_law(ModelInterface &mi, const double element_step, const std::vector
       worst = std::max(worst, row[n] / mass[n]);
   if (!(worst > 0))
     return;
-  const double omega_e = 2 / element_step;
-  const double K = 0.25 * omega_e * omega_e / worst;
-  CohesiveParameters &c = mi.cohesive;
-  c.stiffness_normal = c.stiffness_shear = c.contact_normal = c.contact_shear = K;
-  c.released_fraction = 1; // already resolved by the step
-  c.starts_at_onset = true;
-  mi.release_stiffness = K;
+  mi.release_stiffness = 0.25 * omega_e * omega_e / worst;
+  start_at_onset(mi.cohesive, mi.release_stiffness);
 }
 } // namespace
 
@@ -346,7 +360,19 @@ Model::make_interface(const unsigned int p) const
   c.contact_shear = is.contact_stiffness;
   c.released_fraction = is.released_contact_fraction;
   if (is.tie_intact && is.nodal_quadrature)
-    set_release_law(mi, std::min(a.dt_element, b.dt_element), mass);
+  {
+    // Degree 1: every node of a ply's extruded cells has the mass rho h / 2 per unit of
+    // its face weight (h the cells' height), so the release springs follow from the ply
+    // data alone and are the same for every rebuild of the ply (a crack splits a node's
+    // mass and its faces alike): a released point keeps its springs across insertions.
+    double mass_per_area = 0;
+    if (scene.mesh.degree == 1)
+      mass_per_area = 0.5 * std::min(a.material.density * scene.plies[p].thickness /
+                                         scene.plies[p].cells_z,
+                                     b.material.density * scene.plies[p + 1].thickness /
+                                         scene.plies[p + 1].cells_z);
+    set_release_law(mi, std::min(a.dt_element, b.dt_element), mass, mass_per_area);
+  }
   try
   {
     c.finalise();

@@ -143,11 +143,15 @@ transfer_interface(const Model &before, const State &state, const Model &after,
     const bool moved = old.pairing.master_face[q] != old_ref.points.master_face[q] ||
                        old.pairing.master_unit[2 * q] != old_ref.points.master_unit[2 * q] ||
                        old.pairing.master_unit[2 * q + 1] != old_ref.points.master_unit[2 * q + 1] ||
-                       old.pairing.offset[3 * q] != old_ref.points.offset[3 * q];
+                       old.pairing.offset[3 * q] != old_ref.points.offset[3 * q] ||
+                       old.pairing.offset[3 * q + 1] != old_ref.points.offset[3 * q + 1] ||
+                       old.pairing.offset[3 * q + 2] != old_ref.points.offset[3 * q + 2];
     if (!moved)
       continue;
     // A point re-paired before the change keeps its partner face, now in new numbers,
-    // and its separation and offset (which the kernel reads only when separated).
+    // and its separation and offset (which the kernel reads only when separated); so
+    // does a point released at onset from its tie, whose offset started its law at the
+    // tie's traction (shear components too).
     copy_point(old.pairing, q, result.pairing, p);
     result.pairing.separated = true;
     const unsigned int f = new_face_of_cell.at(
