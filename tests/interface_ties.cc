@@ -89,14 +89,17 @@ struct Pull
 /// The two plies of debonding_block.cc pulled apart at 1 m/s along @p direction (x: mode
 /// II, z: mode I) until separated, with @p intact points.
 Pull
-pull(const std::string &law, const std::string &direction, const std::string &intact)
+pull(const std::string &law, const std::string &direction, const std::string &intact,
+     const std::string &cells = " set Cells in x = 2\n set Cells in y = 2\n")
 {
   const bool shear = direction.find('x') != std::string::npos,
              normal = direction.find('z') != std::string::npos;
   const std::string text =
       "subsection Laminate\n set Length x = 2e-3\n set Length y = 2e-3\n set Layup = 0/0\n"
       " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
-      "subsection Mesh\n set Cells in x = 2\n set Cells in y = 2\nend\n"
+      "subsection Mesh\n" +
+      cells +
+      "end\n"
       "subsection Interfaces\n set Law = " +
       law +
       "\n set Normal strength = 80e6\n set Shear strength = 100e6\n"
@@ -203,6 +206,24 @@ release_at_onset(const std::string &law)
     check_relative(what + ": fracture energy the body gave per area (J/m^2)",
                    (r.fracture - r.release) / r.area, direction == "z" ? 969 : 1719, 0.01);
     check_below(what + ": energy balance error / largest energy", r.largest_balance, 0.01);
+  }
+  // Non-matching faces (3 x 3 cells on 2 x 2): a release also loses the kinetic energy
+  // its lumped tie gave the masters (tie_release books it); without that the balance of a
+  // quick start on 20 / 15 cells was off by 0.5 %. The shear through the unevenly meshed
+  // block is not uniform: the penalty form on the same faces is the reference.
+  const std::string uneven = " set Ply cells in x = 3, 2\n set Ply cells in y = 3, 2\n";
+  for (const std::string direction : {"z", "x"})
+  {
+    const Pull r = pull(law, direction, "tie", uneven), p = pull(law, direction, "penalty", uneven);
+    const std::string what = law + ", released at onset on non-matching faces, pulled along " + direction;
+    check(r.debonded == r.points, what + ": every point debonded");
+    // 2 %: the goal against the penalty form; the shear's path through the uneven block
+    // differs between the forms (each lies within 2 % of G_IIc here).
+    check_relative(what + ": fracture energy per area against the penalty form on the same faces",
+                   (r.fracture - r.release) / r.area, p.fracture / p.area, 0.02);
+    // 2e-4: the matching block's balance is 4e-5; the kinetic loss is booked from the
+    // velocities at the half step, first order in the step.
+    check_below(what + ": energy balance error / largest energy", r.largest_balance, 2e-4);
   }
   // Mixed mode, dynamic (equal opening and sliding rates): the plies' compliance in
   // shear and tension makes the path not proportional, and the energy depends on it in

@@ -147,6 +147,27 @@ TieSet::follow(State &state, const UpdateCoefficients &c, double &ke, double &dd
 }
 
 double
+TieSet::kinetic_loss(const Tie &t, const State &state) const
+{
+  // The tie carried m_s N_b to master b, which then moves with v_b; released, the slave
+  // moves with sum_b N_b v_b: the same momentum, and the kinetic energy less by
+  // m_s / 2 (sum_b N_b v_b^2 - (sum_b N_b v_b)^2) (zero on matching faces).
+  double lost = 0;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    double mean = 0, square = 0;
+    for (unsigned int b = 0; b < t.n_masters; ++b)
+    {
+      const double v = state.v[3 * std::size_t(t.masters[b]) + d];
+      mean += t.values[b] * v;
+      square += t.values[b] * v * v;
+    }
+    lost += 0.5 * model.mass[t.slave] * (square - mean * mean);
+  }
+  return lost;
+}
+
+double
 TieSet::release_at_onset(State &state, const UpdateCoefficients &c)
 {
   double energy = 0;
@@ -198,7 +219,7 @@ TieSet::release_at_onset(State &state, const UpdateCoefficients &c)
     cs.last_shear_traction[0] = scale * tl[1];
     cs.last_shear_traction[1] = scale * tl[2];
     ip.separated = true;
-    energy += w * stored;
+    energy += w * stored - kinetic_loss(t, state);
     ++released;
     released_points.emplace_back(t.interface, t.point);
   }

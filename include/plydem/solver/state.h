@@ -42,8 +42,10 @@ struct Energies
   /// facet's traction; doc/theory.md §8d): the body has given the cracks
   /// crack_fracture - crack_insertion + what their springs hold now.
   double crack_fracture = 0, crack_insertion = 0;
-  /// Ties (`Interfaces / Intact points = tie`): the energy the springs of points released
-  /// at onset held when they started at their tie's traction (as crack_insertion).
+  /// Ties (`Interfaces / Intact points = tie`): what points released at onset brought in
+  /// as they were released: the energy their springs held when they started at their
+  /// tie's traction (as crack_insertion), less the kinetic energy the release of a tie on
+  /// non-matching faces loses (its slave's mass leaves the masters, whose velocities stay).
   double tie_release = 0;
   /// Of it, what the last step released: its springs count in the interface energy from
   /// the next evaluation of the forces, and so does this in tie_release.

@@ -97,7 +97,8 @@ public:
   /// Releases the tied points of debonding interfaces whose tie traction has reached
   /// the onset criterion: their law starts at that traction (scaled back onto the onset
   /// surface where the step overshot it). Returns the energy their springs hold at the
-  /// start (J); on one process refreshes the ties when any was released (on several
+  /// start less the kinetic energy the release of a non-matching tie loses (J); on one
+  /// process refreshes the ties when any was released (on several
   /// ranks the solver shares the released points first, then refreshes).
   double
   release_at_onset(State &state, const UpdateCoefficients &c);
@@ -131,6 +132,11 @@ private:
     std::array<unsigned int, 9> masters;
     std::array<double, 9> values;
   };
+  /// The kinetic energy the release of @p t loses, as its masters' velocities are kept
+  /// and its slave's mass leaves them (J).
+  double
+  kinetic_loss(const Tie &t, const State &state) const;
+
   const Model &model;
   /// Every point that may be tied, and the nodes they touch.
   std::vector<Tie> candidates;
