@@ -194,6 +194,9 @@ report_interface(const Scene &scene, const Model &model, const unsigned int k, c
   {
     report_cohesive_zone(scene, model, mi, out);
     report_zone_advice(scene, model, k, steps, out);
+    if (mi.release_stiffness > 0)
+      out << "      (these bands come from the convergence study with penalty springs; with ties "
+             "the peaks of the study's scenes moved by -3.7 to +6.0 %, doc/performance.md)\n";
   }
 }
 /// The crack-face laws of a ply where fracture is on: strengths, energies, penalty,
