@@ -85,6 +85,11 @@ BAD = {
 # internal error. (extra scene text, modes, strings the message must hold)
 PASSWD_FIRST_LINE = open("/etc/passwd").readline().strip()
 HOSTILE = {
+    "ties with Gauss interface points": ("subsection Interfaces\n  set Intact points = tie\n"
+                                         "  set Quadrature = gauss\nend\n", "both",
+                                         ["Intact points' = 'tie'", "Quadrature' = 'gauss'", "allowed"]),
+    "ties of another kind": ("subsection Interfaces\n  set Intact points = glue\nend\n", "both",
+                             ["Intact points", "glue"]),
     "tiny fixed time step": ("subsection Time\n  set Time step = 1e-25\nend\n", "both",
                              ["Time / Time step' = 1e-25", "steps", "allowed"]),
     "grading that makes the step tiny": ("subsection Mesh\n  set Cells in x = 100\n  set Cells in y = 100\n"
