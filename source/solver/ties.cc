@@ -25,10 +25,9 @@ tie_caveat(const Model &model)
                                     [](const ModelInterface &mi) { return mi.release_stiffness > 0; });
   if (!released || model.scene.mesh.degree != 2)
     return "";
-  return "'Interfaces / Intact points' = 'tie' on degree-2 plies: debonding points are released "
-         "by nodal tie forces, whose inertial part on quadratic faces follows the lumped masses, "
-         "not the area shares; the 6.2 coarse plate delaminates 1.7 times the area of the penalty "
-         "form that way (doc/performance.md): compare with 'penalty' before relying on it";
+  return "'Interfaces / Intact points' = 'tie' on degree-2 plies is less tried: the 6.2 coarse "
+         "plate (degree 2, FE/DE regions) delaminates 1.7 times the area of the penalty form with "
+         "ties, not yet explained (doc/performance.md): compare with 'penalty' before relying on it";
 }
 
 TieSet::TieSet(const Model &m) : model(m)

@@ -36,10 +36,9 @@ bool
 has_ties(const Model &model);
 
 /// What a user should know before trusting the ties of @p model (empty: nothing): on
-/// degree-2 plies a debonding interface is released by nodal tie forces whose inertial
-/// part follows the lumped masses of corner and mid-side nodes, not their area shares,
-/// and on the 6.2 coarse plate that delaminates 1.7 times the penalty form's area
-/// (doc/performance.md, "Ties against penalty springs").
+/// degree-2 plies the release is less tried, and the 6.2 coarse plate delaminates 1.7
+/// times the penalty form's area with ties, not yet explained (doc/performance.md,
+/// "Ties against penalty springs").
 std::string
 tie_caveat(const Model &model);
 
