@@ -187,6 +187,20 @@ small_mesh(const std::string &name, const double x3, const double y3, const bool
   return path;
 }
 
+/// The plan meshed as two halves whose nodes on the seam x = 0.0125 are written twice
+/// (two surfaces meshed separately).
+std::string
+two_halves()
+{
+  const std::string path = work + "/halves.msh";
+  std::ofstream f(path);
+  f << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n8\n1 0 0 0\n2 0.0125 0 0\n"
+    << "3 0.0125 0.025 0\n4 0 0.025 0\n5 0.0125 0 0\n6 0.025 0 0\n7 0.025 0.025 0\n"
+    << "8 0.0125 0.025 0\n$EndNodes\n$Elements\n4\n1 2 2 1 1 1 2 3\n2 2 2 1 1 1 3 4\n"
+    << "3 2 2 1 1 5 6 7\n4 2 2 1 1 5 7 8\n$EndElements\n";
+  return path;
+}
+
 void
 refused(const std::string &what, const std::string &cell, const std::string &file,
         const std::vector<std::string> &needles)
@@ -246,6 +260,8 @@ main(int argc, char **argv)
           {"Ply mesh files", "quadrilaterals", "allowed"});
   refused("non-convex quadrilateral", "hexahedron", small_mesh("inverted", 0.02, 0.002, true),
           {"Ply mesh files", "not convex"});
+  refused("two halves with their seam's nodes written twice", "wedge", two_halves(),
+          {"Ply mesh files", "coincident vertices", "(0.0125, 0)"});
   refused("a mesh of part of the plan", "wedge", small_mesh("part", 0, 0.02),
           {"Ply mesh files", "covers", "whole plan"});
   {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace plydem
 {
@@ -83,6 +84,44 @@ plane_cells(const dealii::Triangulation<2> &tria, const std::string &what, const
 }
 } // namespace
 
+namespace
+{
+/**
+ * Throws InputError when two of the vertices @p used (indices into @p X) coincide, to
+ * 1e-9 of the plan's size @p scale: two parts meshed separately, or a node written twice,
+ * would leave every ply slit along the seam (its cells do not share the vertices there).
+ */
+void
+refuse_coincident_vertices(const std::vector<dealii::Point<2>> &X,
+                           const std::vector<unsigned int> &used, const std::string &what,
+                           const double scale)
+{
+  const double tol = 1e-9 * scale;
+  std::vector<unsigned int> order = used;
+  std::sort(order.begin(), order.end(),
+            [&](const unsigned int a, const unsigned int b)
+            { return X[a][0] < X[b][0] || (X[a][0] == X[b][0] && X[a][1] < X[b][1]); });
+  unsigned int count = 0;
+  dealii::Point<2> first;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    for (std::size_t j = i + 1; j < order.size() && X[order[j]][0] - X[order[i]][0] <= tol; ++j)
+      if (std::abs(X[order[j]][1] - X[order[i]][1]) <= tol)
+      {
+        if (count++ == 0)
+          first = X[order[i]];
+      }
+  if (count == 0)
+    return;
+  std::ostringstream s;
+  s << what << " has " << count << " pair(s) of coincident vertices, the first at (" << first[0]
+    << ", " << first[1]
+    << "): cells that do not share their vertices there would leave the ply slit along the "
+       "seam; allowed: a conforming mesh (in Gmsh, 'Coherence Mesh;' or one surface mesh of "
+       "the whole plan)";
+  throw InputError(s.str());
+}
+} // namespace
+
 PlyMesh
 extrude_plane_mesh(const std::string &file, const std::string &scene_file,
                    const std::string &entry, const CellType cell_type, const double length_x,
@@ -148,6 +187,7 @@ extrude_plane_mesh(const std::string &file, const std::string &scene_file,
         number[a] = static_cast<unsigned int>(used.size());
         used.push_back(a);
       }
+  refuse_coincident_vertices(X, used, what, std::max(length_x, length_y));
   PlyMesh mesh;
   mesh.vertices_per_cell = triangles ? 6 : 8;
   const std::size_t nv = used.size();
