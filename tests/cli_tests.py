@@ -5,6 +5,7 @@ numerical failure exits 3 and writes the last good state, --check reports the mo
 import json
 import re
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -267,6 +268,22 @@ def hostile_case(tmp, name, extra, mode, needles):
 with tempfile.TemporaryDirectory() as tmp:
     for name, (extra, mode, needles) in HOSTILE.items():
         hostile_case(tmp, name, extra, mode, needles)
+
+    # A process limit on the address space (ulimit -v; a batch system's cgroup likewise) is
+    # a limit on the model: a model whose estimate exceeds what the process may still map
+    # is refused before anything is allocated or written.
+    d = os.path.join(tmp, "address_space")
+    os.makedirs(d)
+    with open(os.path.join(d, "scene.prm"), "w") as f:
+        f.write(SMALL + "subsection Mesh\n  set Cells in x = 400\n  set Cells in y = 400\nend\n")
+    limit = 800 * 1048576  # the estimate is about 1 GiB, more than the process may map
+    for args in (["scene.prm"], ["--check", "scene.prm"]):
+        p = subprocess.run([plydem] + args, cwd=d, capture_output=True, text=True,
+                           preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_AS, (limit, limit)))
+        check(p.returncode == 2 and "address space" in p.stderr and "ulimit -v" in p.stderr
+              and "bad_alloc" not in p.stderr and not os.path.exists(os.path.join(d, "output")),
+              f"an address-space limit below the model's estimate ({' '.join(args)}): exit {p.returncode}, "
+              f"{p.stderr.strip()[:300]!r}, nothing written")
 
     # A directory given as the scene file is refused, and nothing (./output) is written.
     d = os.path.join(tmp, "directory")

@@ -381,11 +381,14 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
     out << "  WARNING: more than " << many_steps
         << " steps; the run will take long (a longer step needs larger or fewer cells, or a "
            "shorter 'Time / End time')\n";
-  const double available = available_memory();
+  const MemoryLimit limit = memory_limit();
   out << "  memory estimate  " << std::fixed << std::setprecision(1) << size.bytes / 1048576.0
       << " MiB for a run on " << threads << " thread(s) (";
-  if (available > 0)
-    out << available / 1048576.0 << " MiB available; ";
+  if (std::isfinite(limit.bytes))
+    out << limit.bytes / 1048576.0 << " MiB available"
+        << (limit.source.rfind("of memory this machine", 0) == 0 ? ""
+                                                                  : " to this process")
+        << "; ";
   out << "the model alone " << model.memory_estimate(threads) / 1048576.0 << " MiB)\n"
       << std::defaultfloat;
   if (n_ranks > 1)

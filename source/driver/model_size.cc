@@ -1,6 +1,8 @@
 #include <plydem/driver/model_size.h>
 #include <plydem/scene/text.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -106,6 +108,104 @@ available_memory()
   return 0;
 }
 
+namespace
+{
+/// A field of /proc/self/status in bytes ("VmSize:"); 0 if absent.
+double
+status_bytes(const std::string &field)
+{
+  std::ifstream in("/proc/self/status");
+  for (std::string key; in >> key;)
+  {
+    if (key == field)
+    {
+      double kb = 0;
+      in >> kb;
+      return kb * 1024;
+    }
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+/// A number of bytes from a cgroup file ("max": none, infinite).
+double
+cgroup_value(const std::string &path)
+{
+  std::ifstream in(path);
+  std::string v;
+  if (!(in >> v) || v == "max")
+    return std::numeric_limits<double>::infinity();
+  try
+  {
+    return std::stod(v);
+  }
+  catch (const std::exception &)
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+/// What this process's cgroup (v2, else v1) still allows: its limit less its usage.
+double
+cgroup_headroom()
+{
+  std::ifstream in("/proc/self/cgroup");
+  for (std::string line; std::getline(in, line);)
+  {
+    const auto colon = line.rfind(':');
+    if (colon == std::string::npos)
+      continue;
+    const std::string path = line.substr(colon + 1);
+    if (line.rfind("0::", 0) == 0)
+    {
+      const std::string d = "/sys/fs/cgroup" + path;
+      const double max = cgroup_value(d + "/memory.max");
+      if (std::isfinite(max))
+        return max - cgroup_value(d + "/memory.current");
+    }
+    else if (line.find(":memory:") != std::string::npos)
+    {
+      const std::string d = "/sys/fs/cgroup/memory" + path;
+      const double max = cgroup_value(d + "/memory.limit_in_bytes");
+      // v1 reports "no limit" as a number near 2^63.
+      if (std::isfinite(max) && max < 1e18)
+        return max - cgroup_value(d + "/memory.usage_in_bytes");
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+} // namespace
+
+MemoryLimit
+memory_limit()
+{
+  MemoryLimit m;
+  const double available = available_memory();
+  m.bytes = available > 0 ? available : std::numeric_limits<double>::infinity();
+  m.source = "of memory this machine has available (MemAvailable in /proc/meminfo)";
+  rlimit r{};
+  if (getrlimit(RLIMIT_AS, &r) == 0 && r.rlim_cur != RLIM_INFINITY)
+  {
+    // The address space the process may still map: its limit less what it maps now.
+    const double room = double(r.rlim_cur) - status_bytes("VmSize:");
+    if (room < m.bytes)
+    {
+      m.bytes = std::max(0.0, room);
+      m.source = "of address space this process may still map (its limit, ulimit -v, less "
+                 "what it maps already)";
+    }
+  }
+  const double cgroup = cgroup_headroom();
+  if (cgroup < m.bytes)
+  {
+    m.bytes = std::max(0.0, cgroup);
+    m.source = "that this process's control group may still use (memory.max, e.g. a batch "
+               "system's limit, less its usage)";
+  }
+  return m;
+}
+
 ModelSize
 check_model_size(const Scene &scene, const unsigned int threads, const unsigned int processes)
 {
@@ -124,16 +224,17 @@ check_model_size(const Scene &scene, const unsigned int threads, const unsigned 
     throw InputError(s.str() + ", more than the " + std::to_string(index_limit / 1e9).substr(0, 4) +
                      " billion cells or degrees of freedom (3 per node) an index can number" +
                      what);
-  const double available = available_memory();
-  if (available > 0 && processes * m.bytes > available)
+  const MemoryLimit limit = memory_limit();
+  // A limit of the process (address space, control group) binds this rank alone.
+  const bool machine = limit.source.rfind("of memory this machine", 0) == 0;
+  if (std::isfinite(limit.bytes) && (machine ? processes : 1) * m.bytes > limit.bytes)
     throw InputError(s.str() + "; a run needs about " + mib(m.bytes) +
                      " (about 2.25 kB per cell)" +
-                     (processes > 1 ? " on each of the " + std::to_string(processes) +
-                                          " MPI ranks on this machine (each holds the whole model)"
-                                    : std::string()) +
-                     ", more than the " + mib(available) +
-                     " of memory this machine has available (MemAvailable in /proc/meminfo)" +
-                     what);
+                     (processes > 1 && machine
+                          ? " on each of the " + std::to_string(processes) +
+                                " MPI ranks on this machine (each holds the whole model)"
+                          : std::string()) +
+                     ", more than the " + mib(limit.bytes) + " " + limit.source + what);
   return m;
 }
 } // namespace plydem

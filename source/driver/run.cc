@@ -15,6 +15,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <new>
 #include <cstdio>
 #include <chrono>
 #include <csignal>
@@ -895,6 +896,21 @@ execute_scene(std::string scene_file, const bool check, const RunOptions &option
   catch (InputError &e)
   {
     std::cerr << "plydem: " << e.what() << std::endl;
+    return exit_bad_input;
+  }
+  catch (std::bad_alloc &)
+  {
+    // The estimate (driver/model_size.h) passed, but the model did not fit after all:
+    // said as such, with what the process may use.
+    std::cerr << "plydem: out of memory while building or running the model: it needs more "
+                 "than this process may use (the machine's memory, its address-space limit, "
+                 "ulimit -v, or its control group's); allowed: a smaller model (fewer cells or "
+                 "plies), fewer threads, or a higher limit"
+              << std::endl;
+    int mpi_on = 0;
+    MPI_Initialized(&mpi_on);
+    if (mpi_on != 0 && dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+      MPI_Abort(MPI_COMM_WORLD, exit_bad_input);
     return exit_bad_input;
   }
   catch (std::exception &e)

@@ -8,6 +8,7 @@
 #include <plydem/scene/scene.h>
 
 #include <cstddef>
+#include <string>
 
 namespace plydem
 {
@@ -37,6 +38,18 @@ estimate_model_size(const Scene &scene, unsigned int threads);
 /// MemAvailable of /proc/meminfo in bytes; 0 if it cannot be read.
 double
 available_memory();
+
+/// The memory a run may still take, the least of what the machine has available, the
+/// process's address-space limit (ulimit -v) and its control group's limit (a batch
+/// system's), and which of them it is.
+struct MemoryLimit
+{
+  double bytes = 0; ///< infinite: none known
+  std::string source;
+};
+
+MemoryLimit
+memory_limit();
 
 /// Refuses (InputError) a model that cannot fit: more nodes or cells than an index
 /// holds, or a run that needs more than the available memory (@p processes on this
