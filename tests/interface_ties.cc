@@ -86,27 +86,38 @@ struct Pull
   unsigned int points = 0, debonded = 0, tied = 0;
 };
 
+/// Two 1 mm AS4/PEEK plies of 2 x 2 mm joined by @p law (the interface data of
+/// debonding_block.cc) with @p intact points, on @p cells.
+std::string
+block_text(const std::string &law, const std::string &intact, const std::string &cells)
+{
+  return "subsection Laminate\n set Length x = 2e-3\n set Length y = 2e-3\n set Layup = 0/0\n"
+         " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
+         "subsection Mesh\n" +
+         cells +
+         "end\n"
+         "subsection Interfaces\n set Law = " +
+         law +
+         "\n set Normal strength = 80e6\n set Shear strength = 100e6\n"
+         " set Mode I fracture energy = 969\n set Mode II fracture energy = 1719\n"
+         " set BK exponent = 2.284\n set Intact points = " +
+         intact + "\nend\n";
+}
+
+const std::string block_cells = " set Cells in x = 2\n set Cells in y = 2\n";
+
 /// The two plies of debonding_block.cc pulled apart at 1 m/s along @p direction (x: mode
 /// II, z: mode I) until separated, with @p intact points.
 Pull
-pull(const std::string &law, const std::string &direction, const std::string &intact,
-     const std::string &cells = " set Cells in x = 2\n set Cells in y = 2\n")
+pull(const std::string &law,
+     const std::string &direction,
+     const std::string &intact,
+     const std::string &cells = block_cells)
 {
   const bool shear = direction.find('x') != std::string::npos,
              normal = direction.find('z') != std::string::npos;
   const std::string text =
-      "subsection Laminate\n set Length x = 2e-3\n set Length y = 2e-3\n set Layup = 0/0\n"
-      " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
-      "subsection Mesh\n" +
-      cells +
-      "end\n"
-      "subsection Interfaces\n set Law = " +
-      law +
-      "\n set Normal strength = 80e6\n set Shear strength = 100e6\n"
-      " set Mode I fracture energy = 969\n set Mode II fracture energy = 1719\n"
-      " set BK exponent = 2.284\n set Intact points = " +
-      intact +
-      "\nend\n"
+      block_text(law, intact, cells) +
       "subsection Boundary condition 1\n set Type = fixed\n set Region = z < 1e-9\nend\n"
       "subsection Boundary condition 2\n set Type = velocity\n set Region = z > 2e-3 - 1e-9\n"
       " set Value = " +
@@ -146,15 +157,7 @@ pull(const std::string &law, const std::string &direction, const std::string &in
 void
 proportional_openings(const std::string &law)
 {
-  const std::string text =
-      "subsection Laminate\n set Length x = 2e-3\n set Length y = 2e-3\n set Layup = 0/0\n"
-      " set Ply thickness = 1e-3\n set Material = AS4/PEEK\nend\n"
-      "subsection Interfaces\n set Law = " +
-      law +
-      "\n set Normal strength = 80e6\n set Shear strength = 100e6\n"
-      " set Mode I fracture energy = 969\n set Mode II fracture energy = 1719\n"
-      " set BK exponent = 2.284\n set Intact points = tie\nend\n";
-  const Scene scene = read_scene_from_string(text, "release law");
+  const Scene scene = read_scene_from_string(block_text(law, "tie", block_cells), "release law");
   const Model model(scene);
   const CohesiveParameters &c = model.interfaces[0].cohesive;
   const double K = model.interfaces[0].release_stiffness;
@@ -215,7 +218,8 @@ release_at_onset(const std::string &law)
   for (const std::string direction : {"z", "x"})
   {
     const Pull r = pull(law, direction, "tie", uneven), p = pull(law, direction, "penalty", uneven);
-    const std::string what = law + ", released at onset on non-matching faces, pulled along " + direction;
+    const std::string what =
+        law + ", released at onset on non-matching faces, pulled along " + direction;
     check(r.debonded == r.points, what + ": every point debonded");
     // 2 %: the goal against the penalty form; the shear's path through the uneven block
     // differs between the forms (each lies within 2 % of G_IIc here).

@@ -62,29 +62,15 @@ set_initial_velocity(const Model &model, State &s, const std::vector<double> &ve
   // A tied slave node moves with its partner point from the start, and its mass counts
   // at its masters, as the step integrates them (solver/ties.h).
   std::vector<double> mass = model.mass;
-  for (unsigned int k = 0; k < model.interfaces.size(); ++k)
+  if (has_ties(model))
   {
-    const ModelInterface &mi = model.interfaces[k];
-    const InterfacePoints &ip = mi.paired.points;
-    const unsigned int nm = ip.master_per_point;
-    for (unsigned int p = 0; p < mi.tie_eligible.size(); ++p)
-      if (mi.tie_eligible[p] && (!mi.debonding || s.interfaces[k].points[p].tied))
-      {
-        const unsigned int slave = ip.slave_nodes[p];
-        for (unsigned int d = 0; d < 3; ++d)
-          s.v[3 * slave + d] = 0;
-        for (unsigned int b = 0; b < nm; ++b)
-        {
-          const double N = ip.master_values[p * nm + b];
-          const unsigned int m = ip.master_nodes[p * nm + b];
-          if (std::abs(N) <= tie_weight_floor)
-            continue;
-          for (unsigned int d = 0; d < 3; ++d)
-            s.v[3 * slave + d] += N * velocity[3 * m + d];
-          mass[m] += N * model.mass[slave];
-        }
-        mass[slave] = 0;
-      }
+    TieSet ties(model);
+    ties.refresh(s);
+    ties.interpolate_slaves(s.v);
+    mass = ties.mass();
+    for (unsigned int n = 0; n < model.n_nodes; ++n)
+      if (ties.is_slave(n))
+        mass[n] = 0;
   }
   s.energies.initial_kinetic = 0;
   for (std::size_t i = 0; i < s.v.size(); ++i)
@@ -226,7 +212,6 @@ ExplicitSolver::release_ties(State &state, const UpdateCoefficients &coefficient
     {
       distribution->share_repaired(*model, state, ties->last_released());
       partition();
-      ties->set_rank(distribution->ownership.node_rank, distribution->rank, model->scene.file);
       ties->refresh(state);
     }
   }

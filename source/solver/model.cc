@@ -161,6 +161,27 @@ make_probes(const Model &model)
                       ps.point});
   return probes;
 }
+/// Adds to @p row, per node, the Gershgorin row of springs of stiffness @p k at every
+/// point of @p ip (k w spread by the shape values).
+void
+add_gershgorin_rows(const InterfacePoints &ip, const double k, std::vector<double> &row)
+{
+  const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
+  for (unsigned int p = 0; p < ip.n_points; ++p)
+  {
+    double sum = 0;
+    for (unsigned int a = 0; a < ns; ++a)
+      sum += std::abs(ip.slave_values[p * ns + a]);
+    for (unsigned int b = 0; b < nm; ++b)
+      sum += std::abs(ip.master_values[p * nm + b]);
+    for (unsigned int a = 0; a < ns; ++a)
+      row[ip.slave_nodes[p * ns + a]] += k * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
+    for (unsigned int b = 0; b < nm; ++b)
+      row[ip.master_nodes[p * nm + b]] +=
+          k * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
+  }
+}
+
 /// The law of points released at onset with springs of stiffness @p K.
 void
 start_at_onset(CohesiveParameters &c, const double K)
@@ -196,19 +217,7 @@ set_release_law(ModelInterface &mi, const double element_step, const std::vector
     return;
   }
   std::vector<double> row(mass.size(), 0.0);
-  const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
-  for (unsigned int p = 0; p < ip.n_points; ++p)
-  {
-    double sum = 0;
-    for (unsigned int a = 0; a < ns; ++a)
-      sum += std::abs(ip.slave_values[p * ns + a]);
-    for (unsigned int b = 0; b < nm; ++b)
-      sum += std::abs(ip.master_values[p * nm + b]);
-    for (unsigned int a = 0; a < ns; ++a)
-      row[ip.slave_nodes[p * ns + a]] += 4 * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
-    for (unsigned int b = 0; b < nm; ++b)
-      row[ip.master_nodes[p * nm + b]] += 4 * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
-  }
+  add_gershgorin_rows(ip, 4, row);
   double worst = 0;
   for (std::size_t n = 0; n < row.size(); ++n)
     if (row[n] > 0)
@@ -779,24 +788,9 @@ constexpr double contact_on_off = 4;
 void
 add_spring_rows(const ModelInterface &mi, std::vector<double> &row)
 {
-  const auto &ip = mi.paired.points;
   const double kmax = (mi.is_crack() ? 16.0 : mi.debonding ? 4.0 : 1.0) *
                       std::max(mi.law.normal_stiffness, mi.law.tangential_stiffness);
-  for (unsigned int p = 0; p < ip.n_points; ++p)
-  {
-    const unsigned int ns = ip.slave_per_point, nm = ip.master_per_point;
-    double sum = 0;
-    for (unsigned int a = 0; a < ns; ++a)
-      sum += std::abs(ip.slave_values[p * ns + a]);
-    for (unsigned int b = 0; b < nm; ++b)
-      sum += std::abs(ip.master_values[p * nm + b]);
-    for (unsigned int a = 0; a < ns; ++a)
-      row[ip.slave_nodes[p * ns + a]] +=
-          kmax * ip.weight[p] * std::abs(ip.slave_values[p * ns + a]) * sum;
-    for (unsigned int b = 0; b < nm; ++b)
-      row[ip.master_nodes[p * nm + b]] +=
-          kmax * ip.weight[p] * std::abs(ip.master_values[p * nm + b]) * sum;
-  }
+  add_gershgorin_rows(mi.paired.points, kmax, row);
 }
 } // namespace
 

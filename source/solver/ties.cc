@@ -21,13 +21,15 @@ has_ties(const Model &model)
 std::string
 tie_caveat(const Model &model)
 {
-  const bool released = std::any_of(model.interfaces.begin(), model.interfaces.end(),
-                                    [](const ModelInterface &mi) { return mi.release_stiffness > 0; });
+  const bool released =
+      std::any_of(model.interfaces.begin(), model.interfaces.end(),
+                  [](const ModelInterface &mi) { return mi.release_stiffness > 0; });
   if (!released || model.scene.mesh.degree != 2)
     return "";
   return "'Interfaces / Intact points' = 'tie' on degree-2 plies is less tried: the 6.2 coarse "
          "plate (degree 2, FE/DE regions) delaminates 1.7 times the area of the penalty form with "
-         "ties, not yet explained (doc/performance.md): compare with 'penalty' before relying on it";
+         "ties, not yet explained (doc/performance.md): compare with 'penalty' before relying on "
+         "it";
 }
 
 TieSet::TieSet(const Model &m) : model(m)
@@ -82,7 +84,8 @@ TieSet::refresh(const State &state)
 }
 
 void
-TieSet::set_rank(const std::vector<unsigned int> &ranks, const unsigned int r,
+TieSet::set_rank(const std::vector<unsigned int> &ranks,
+                 const unsigned int r,
                  const std::string &scene_file)
 {
   node_rank = ranks;
@@ -95,9 +98,10 @@ TieSet::set_rank(const std::vector<unsigned int> &ranks, const unsigned int r,
         std::ostringstream at;
         at << "(" << x[0] << ", " << x[1] << ", " << x[2] << ")";
         throw InputError(
-            "bad input in " + printable(scene_file) + ": entry 'Interfaces / Intact points' = "
-            "'tie': a point of " + model.interface_name(t.interface) +
-            " at " + at.str() +
+            "bad input in " + printable(scene_file) +
+            ": entry 'Interfaces / Intact points' = "
+            "'tie': a point of " +
+            model.interface_name(t.interface) + " at " + at.str() +
             " is tied to nodes of two MPI ranks (non-matching plies across the partition); "
             "allowed: fewer ranks, matching in-plane meshes, or 'penalty'");
       }
@@ -119,6 +123,19 @@ TieSet::carry_forces(double *f, const State &state)
       f[3 * t.slave + d] = 0;
     }
   }
+}
+
+void
+TieSet::interpolate_slaves(std::vector<double> &v) const
+{
+  for (const Tie &t : ties)
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      double v_s = 0;
+      for (unsigned int b = 0; b < t.n_masters; ++b)
+        v_s += t.values[b] * v[3 * std::size_t(t.masters[b]) + d];
+      v[3 * std::size_t(t.slave) + d] = v_s;
+    }
 }
 
 void
@@ -219,7 +236,6 @@ TieSet::release_at_onset(State &state, const UpdateCoefficients &c)
     cs.last_shear_traction[1] = scale * tl[2];
     ip.separated = true;
     energy += w * stored - kinetic_loss(t, state);
-    ++released;
     released_points.emplace_back(t.interface, t.point);
   }
   if (!released_points.empty() && node_rank.empty())

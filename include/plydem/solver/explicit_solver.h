@@ -129,13 +129,6 @@ public:
     return last_totals_;
   }
 
-  /// The kinematic ties of intact interface points (null: none in the model).
-  const TieSet *
-  tie_set() const
-  {
-    return ties.get();
-  }
-
   /// Steps between release_open_offsets() calls: an open point keeps its offset at most
   /// this long, a cost of a few flops per debonded point per interval.
   static constexpr unsigned int offset_release_interval = 16;

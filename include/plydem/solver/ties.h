@@ -87,6 +87,10 @@ public:
   void
   carry_forces(double *force, const State &state);
 
+  /// Sets the velocity of every tied slave in @p v to that of its partner point.
+  void
+  interpolate_slaves(std::vector<double> &v) const;
+
   /// After the update and the constraints: each tied slave takes the velocity of its
   /// partner point and its displacement step; the kinetic energy @p ke and damping sum
   /// @p dd lose the slave's coasting terms (UpdateSums).
@@ -106,7 +110,8 @@ public:
   /// (partition_model() puts a slave with its masters). Throws InputError where a tie's
   /// master nodes lie on several ranks (a non-matching pair across the partition).
   void
-  set_rank(const std::vector<unsigned int> &node_rank, unsigned int rank,
+  set_rank(const std::vector<unsigned int> &node_rank,
+           unsigned int rank,
            const std::string &scene_file);
 
   /// The points release_at_onset() released in its last call (interface, point).
@@ -114,13 +119,6 @@ public:
   last_released() const
   {
     return released_points;
-  }
-
-  /// Points released by release_at_onset() so far.
-  unsigned long
-  n_released() const
-  {
-    return released;
   }
 
 private:
@@ -145,7 +143,6 @@ private:
   std::vector<std::array<double, 6>> kept;
   std::vector<double> tied_mass;
   std::vector<unsigned char> slave_flag;
-  unsigned long released = 0;
   std::vector<std::pair<unsigned int, unsigned int>> released_points;
   /// Per node, its rank, and this rank (empty: one process, every tie is this one's).
   std::vector<unsigned int> node_rank;
