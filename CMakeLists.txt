@@ -22,7 +22,9 @@ target_include_directories(plydem_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 find_library(PLYDEM_HDF5_HL NAMES hdf5_hl
              HINTS /usr/lib/x86_64-linux-gnu/hdf5/openmpi/lib /usr/lib/x86_64-linux-gnu/hdf5/openmpi
              REQUIRED)
-target_link_libraries(plydem_lib Eigen3::Eigen ${PLYDEM_HDF5_HL})
+# Fibre-aligned ply meshes are made through the Gmsh API (the Gmsh deal.II is built with).
+find_library(PLYDEM_GMSH NAMES gmsh REQUIRED)
+target_link_libraries(plydem_lib Eigen3::Eigen ${PLYDEM_HDF5_HL} ${PLYDEM_GMSH})
 target_compile_options(plydem_lib PRIVATE ${PLYDEM_WARNINGS})
 # INCLUDE in a scene may reach the scenes shipped under prm/.
 target_compile_definitions(plydem_lib PRIVATE PLYDEM_PRM_DIR="${CMAKE_SOURCE_DIR}/prm")

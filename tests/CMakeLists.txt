@@ -83,6 +83,9 @@ set_tests_properties(fuzz_scene PROPERTIES PROCESSORS 2)
 # Intra-ply fracture: transverse tension on two meshes, in-plane shear, fragmentation,
 # fragments pushed back together (seconds).
 plydem_script_test(intra_ply_fracture)
+# Fibre-aligned meshes of off-axis plies: the meshes, and strips that crack along their
+# fibres at the strength (a minute).
+plydem_script_test(fibre_aligned_fracture)
 plydem_test(crack_insertion)
 plydem_test(crack_imminence)
 # The rigid impactor: contact geometry, momentum exchanged to round-off, crack faces as

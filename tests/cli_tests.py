@@ -91,6 +91,14 @@ HOSTILE = {
                                          ["Intact points' = 'tie'", "Quadrature' = 'gauss'", "allowed"]),
     "ties of another kind": ("subsection Interfaces\n  set Intact points = glue\nend\n", "both",
                              ["Intact points", "glue"]),
+    "an in-plane mesh of another kind": ("subsection Mesh\n  set In-plane mesh = rotated\nend\n", "both",
+                                         ["In-plane mesh", "rotated"]),
+    "fibre-aligned plies graded towards a line": (
+        "subsection Laminate\n  set Layup = 45/-45\nend\nsubsection Mesh\n  set In-plane mesh = fibre-aligned\n"
+        "  set Grading = line x\nend\n", "both", ["Mesh / Grading' = 'line x'", "ply 1 (45°)", "allowed"]),
+    "fibre-aligned plies distorted": (
+        "subsection Laminate\n  set Layup = 45/-45\nend\nsubsection Mesh\n  set In-plane mesh = fibre-aligned\n"
+        "  set Random distortion = 0.1\nend\n", "both", ["Random distortion' = 0.1", "fibre-aligned", "allowed"]),
     "tiny fixed time step": ("subsection Time\n  set Time step = 1e-25\nend\n", "both",
                              ["Time / Time step' = 1e-25", "steps", "allowed"]),
     "grading that makes the step tiny": ("subsection Mesh\n  set Cells in x = 100\n  set Cells in y = 100\n"

@@ -251,7 +251,7 @@ zone_geometry(const Scene &scene, const Model &model, const ModelInterface &mi)
   const auto &sp = scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
   const RegionSpec &r = scene.regions;
   double h = std::numeric_limits<double>::infinity();
-  if (sp.mesh_file.empty())
+  if (sp.on_grid())
   {
     // Mean cells along x and y; a direction of one cell is a strip (no front runs
     // along it).

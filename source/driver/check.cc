@@ -35,6 +35,13 @@ points_per_cell(const Scene &scene, const ModelInterface &mi)
 /// as sqrt(2 A) wide, half a square; a quadrilateral sqrt(A)); the count uses the
 /// smallest (so does the advice of driver/advisor.h), since an imported mesh is refined
 /// where damage is expected.
+/// The spec of the ply on an interface's slave side.
+const PlySpec &
+sp_of(const Scene &scene, const ModelInterface &mi)
+{
+  return scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
+}
+
 void
 report_imported_zone(const Scene &scene, const Model &model, const ModelInterface &mi,
                      const double E2, std::ostream &out)
@@ -66,7 +73,7 @@ report_imported_zone(const Scene &scene, const Model &model, const ModelInterfac
     out << "      mode " << (mode == 0 ? "I " : "II") << " cohesive zone length " << l << " m: "
         << l / h_min << " cells (" << l / h_min * points << " interface point spacings) of the smallest "
         << "in-plane size " << h_min << " m, " << l / h_max << " of the largest " << h_max
-        << " m (imported mesh)\n";
+        << " m (" << (sp_of(scene, mi).fibre_aligned ? "fibre-aligned" : "imported") << " mesh)\n";
   }
 }
 
@@ -84,7 +91,7 @@ report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterfac
   const double hx = (r.on ? r.x1 - r.x0 : scene.length_x) / sp.cells_x,
                hy = (r.on ? r.y1 - r.y0 : scene.length_y) / sp.cells_y;
   const auto &c = mi.cohesive;
-  if (!sp.mesh_file.empty())
+  if (!sp.on_grid())
   {
     report_imported_zone(scene, model, mi, E2, out);
     return;
@@ -332,7 +339,8 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
         << (ply->block.hourglass.empty() ? " points, " : " point with hourglass control, ") << ply->n_nodes
         << " nodes, " << ply->n_geometries() << " distinct cell geometries, element step "
         << ply->dt_element << " s"
-        << (scene.plies[ply->index].mesh_file.empty()
+        << (scene.plies[ply->index].fibre_aligned ? ", in-plane mesh along the fibres"
+            : scene.plies[ply->index].mesh_file.empty()
                 ? std::string()
                 : ", in-plane mesh " + scene.plies[ply->index].mesh_file)
         << "\n";

@@ -31,7 +31,9 @@ struct Facet
 {
   unsigned int cell_a, face_a, cell_b;
   CrackKind kind;
-  Vec3 normal; ///< unit, reference configuration, from cell a to cell b
+  /// Unit, reference configuration, from cell a to cell b: of the material plane the
+  /// facet stands for (material_plane_normal), which its criterion takes.
+  Vec3 normal;
   double area;
 };
 
@@ -78,6 +80,27 @@ face_geometry(const PlyMesh &m, const unsigned int c, const unsigned int f)
 }
 
 /**
+ * The normal of the material plane that a facet of @p kind with unit normal @p n stands
+ * for: @p n without its component along the fibres (a matrix crack lies in a plane of
+ * the fibres), or the fibre axis (a fibre break is normal to them). A facet a few
+ * degrees off that plane (an unstructured or distorted mesh) then cracks at the
+ * plane's strength, not at the higher normal traction its tilt would give it.
+ */
+Vec3
+material_plane_normal(const Vec3 &n, const Vec3 &fibre, const CrackKind kind)
+{
+  const double along = n[0] * fibre[0] + n[1] * fibre[1] + n[2] * fibre[2];
+  Vec3 m = kind == CrackKind::fibre
+               ? Vec3{{along < 0 ? -fibre[0] : fibre[0], along < 0 ? -fibre[1] : fibre[1],
+                       along < 0 ? -fibre[2] : fibre[2]}}
+               : Vec3{{n[0] - along * fibre[0], n[1] - along * fibre[1], n[2] - along * fibre[2]}};
+  const double length = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+  for (double &x : m)
+    x /= length;
+  return m;
+}
+
+/**
  * The facet between face @p fa of cell @p ca and cell @p cb of mesh @p m, of a ply with
  * fibres along @p fibre; false when it is neither parallel nor normal to the fibres.
  */
@@ -91,7 +114,8 @@ classify_facet(const PlyMesh &m, const Vec3 &fibre, const unsigned int ca, const
   const bool matrix = along <= facet_angle_tolerance;
   if (!matrix && along < std::cos(std::asin(facet_angle_tolerance)))
     return false;
-  facet = {ca, fa, cb, matrix ? CrackKind::matrix : CrackKind::fibre, n, g.area};
+  const CrackKind kind = matrix ? CrackKind::matrix : CrackKind::fibre;
+  facet = {ca, fa, cb, kind, material_plane_normal(n, fibre, kind), g.area};
   return true;
 }
 
@@ -290,7 +314,7 @@ uncrackable_ply(const Ply &ply, const std::array<std::size_t, 2> &counts)
        "and its mesh has "
     << (counts[0] + counts[1] == 0 ? "none" : "none of that kind")
     << " (the laminate grid has both for 0° and 90° plies only; mesh the ply along its fibres, "
-       "e.g. with 'Ply mesh files')";
+       "e.g. with 'Mesh / In-plane mesh = fibre-aligned')";
   return s.str();
 }
 
@@ -458,6 +482,7 @@ start_crack_points(const Model &model, State &state, const unsigned int ply, Cra
       continue;
     const CrackSet &set = model.topology.cracks[mi.crack_set];
     const FacetStrength strength = facet_strength(model.scene.fracture, p.material, set.kind);
+    const Vec3 fibre = {{std::cos(p.angle), std::sin(p.angle), 0}};
     InterfaceState &is = state.interfaces[k];
     InterfacePoints &ip = is.pairing;
     const CohesiveParameters &c = mi.cohesive;
@@ -471,7 +496,7 @@ start_crack_points(const Model &model, State &state, const unsigned int ply, Cra
       for (unsigned int i = 0; i < 6; ++i)
         sigma[i] = 0.5 * (sa[i] + sb[i]);
       const FaceGeometry face = face_geometry(p.mesh, fp.cell_a, fp.face_a);
-      const Vec3 &normal = face.normal;
+      const Vec3 normal = material_plane_normal(face.normal, fibre, set.kind);
       const Vec3 t = traction_of(sigma, normal);
       const double index = facet_index(strength, t.data(), normal.data());
       const double scale = index > 1 ? 1 / std::sqrt(index) : 1.0;

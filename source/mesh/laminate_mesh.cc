@@ -1,7 +1,10 @@
+#include <plydem/mesh/fibre_mesh.h>
 #include <plydem/mesh/laminate_mesh.h>
 #include <plydem/mesh/plane_mesh.h>
 
 #include <deal.II/grid/tria.h>
+
+#include <algorithm>
 
 #include <cmath>
 #include <functional>
@@ -151,6 +154,46 @@ compact_vertices(PlyMesh &mesh)
 }
 } // namespace
 
+namespace
+{
+/// The smallest interval of @p x.
+double
+smallest_interval(const std::vector<double> &x)
+{
+  double h = x.back() - x.front();
+  for (std::size_t i = 1; i < x.size(); ++i)
+    h = std::min(h, x[i] - x[i - 1]);
+  return h;
+}
+
+/// Ply @p p's fibre-aligned mesh: cells of the area of the smallest of the grid
+/// @p xs x @p ys would have, graded as it is.
+PlyMesh
+fibre_aligned_ply_mesh(const Scene &scene, const unsigned int p, const std::vector<double> &xs,
+                       const std::vector<double> &ys, const double z0)
+{
+  const PlySpec &ply = scene.plies[p];
+  const GradingSpec &g = scene.mesh.grading;
+  FibreMeshSpec f;
+  f.angle = ply.angle_degrees * M_PI / 180;
+  f.plan = PlanBox{xs.front(), ys.front(), xs.back() - xs.front(), ys.back() - ys.front()};
+  const bool graded = g.kind == GradingSpec::Kind::point && g.exponent != 1;
+  f.point = graded ? g.point
+                   : std::array<double, 2>{{f.plan.x0 + 0.5 * f.plan.lx, f.plan.y0 + 0.5 * f.plan.ly}};
+  f.point[0] = std::clamp(f.point[0], f.plan.x0, f.plan.x0 + f.plan.lx);
+  f.point[1] = std::clamp(f.point[1], f.plan.y0, f.plan.y0 + f.plan.ly);
+  f.exponent = graded ? g.exponent : 1;
+  f.cell_size = std::sqrt(smallest_interval(xs) * smallest_interval(ys));
+  f.cell_type = scene.mesh.cell_type;
+  const std::string what = "bad input in " + scene.file + ": ply " + std::to_string(p + 1) +
+                           "'s fibre-aligned mesh (" + ply.mesh_entry + ")";
+  dealii::Triangulation<2> plane;
+  make_fibre_aligned_plane_mesh(f, what, 1e7, plane);
+  return extrude_plane_triangulation(plane, what, scene.mesh.cell_type, f.plan, z0,
+                                     ply.thickness, ply.cells_z);
+}
+} // namespace
+
 PlyMesh
 make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
 {
@@ -173,6 +216,8 @@ make_ply_mesh(const Scene &scene, const unsigned int p, const double z0)
     x += ox;
   for (double &y : ys)
     y += oy;
+  if (ply.fibre_aligned)
+    return fibre_aligned_ply_mesh(scene, p, xs, ys, z0);
   std::vector<double> zs(ply.cells_z + 1);
   for (unsigned int k = 0; k <= ply.cells_z; ++k)
     zs[k] = z0 + ply.thickness * k / ply.cells_z;

@@ -93,7 +93,8 @@ namespace
  */
 void
 refuse_coincident_vertices(const std::vector<dealii::Point<2>> &X,
-                           const std::vector<unsigned int> &used, const std::string &what,
+                           const std::vector<unsigned int> &used,
+                           const std::string &what,
                            const double scale)
 {
   const double tol = 1e-9 * scale;
@@ -123,9 +124,14 @@ refuse_coincident_vertices(const std::vector<dealii::Point<2>> &X,
 } // namespace
 
 PlyMesh
-extrude_plane_mesh(const std::string &file, const std::string &scene_file,
-                   const std::string &entry, const CellType cell_type, const double length_x,
-                   const double length_y, const double z0, const double thickness,
+extrude_plane_mesh(const std::string &file,
+                   const std::string &scene_file,
+                   const std::string &entry,
+                   const CellType cell_type,
+                   const double length_x,
+                   const double length_y,
+                   const double z0,
+                   const double thickness,
                    const unsigned int layers)
 {
   const std::string what = where(scene_file, entry, file);
@@ -148,17 +154,33 @@ extrude_plane_mesh(const std::string &file, const std::string &scene_file,
                               "or quadrilaterals");
     }
   }
+  return extrude_plane_triangulation(tria, what, cell_type, PlanBox{0, 0, length_x, length_y}, z0,
+                                     thickness, layers);
+}
+
+PlyMesh
+extrude_plane_triangulation(const dealii::Triangulation<2> &tria,
+                            const std::string &what,
+                            const CellType cell_type,
+                            const PlanBox &plan,
+                            const double z0,
+                            const double thickness,
+                            const unsigned int layers)
+{
+  const double length_x = plan.lx, length_y = plan.ly;
   const auto &X = tria.get_vertices();
   for (const auto &cell : tria.active_cell_iterators())
     for (unsigned int i = 0; i < cell->n_vertices(); ++i)
     {
       const auto &p = cell->vertex(i);
       const double tol = 1e-9 * std::max(length_x, length_y);
-      if (p[0] < -tol || p[0] > length_x + tol || p[1] < -tol || p[1] > length_y + tol)
+      if (p[0] < plan.x0 - tol || p[0] > plan.x0 + length_x + tol || p[1] < plan.y0 - tol ||
+          p[1] > plan.y0 + length_y + tol)
       {
         std::ostringstream s;
         s << what << " has a vertex at (" << p[0] << ", " << p[1]
-          << ") outside the laminate's plan [0, " << length_x << "] x [0, " << length_y
+          << ") outside the laminate's plan [" << plan.x0 << ", " << plan.x0 + length_x << "] x ["
+          << plan.y0 << ", " << plan.y0 + length_y
           << "] (Laminate / Length x, Length y); allowed: a mesh inside it";
         throw InputError(s.str());
       }
@@ -172,8 +194,9 @@ extrude_plane_mesh(const std::string &file, const std::string &scene_file,
   if (std::abs(area - length_x * length_y) > 1e-6 * length_x * length_y)
   {
     std::ostringstream s;
-    s << what << " covers " << area << " m^2 of the laminate's plan [0, " << length_x << "] x [0, "
-      << length_y << "] (" << length_x * length_y
+    s << what << " covers " << area << " m^2 of the laminate's plan [" << plan.x0 << ", "
+      << plan.x0 + length_x << "] x [" << plan.y0 << ", " << plan.y0 + length_y << "] ("
+      << length_x * length_y
       << " m^2); allowed: a mesh of the whole plan (Laminate / Length x, Length y)";
     throw InputError(s.str());
   }

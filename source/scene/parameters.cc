@@ -67,7 +67,7 @@ struct SceneInput
   Scene scene;
   OrthotropicMaterial user;
   Entry<std::string> layup, thicknesses, material, materials, ply_cells_x, ply_cells_y;
-  Entry<std::string> mesh_file, ply_mesh_files;
+  Entry<std::string> mesh_file, ply_mesh_files, in_plane_mesh;
   double thickness = 0;
   unsigned int cells_x = 0, cells_y = 0, cells_z = 0;
   InterfaceLists lists;
@@ -367,9 +367,19 @@ declare_mesh(Declarations &d, SceneInput &in)
         "apply to it. Empty: the generated grid.",
         in.mesh_file);
   d.add("Ply mesh files", "", Patterns::List(anything, 0, 1000), "",
-        "Optional per-ply in-plane meshes, bottom first: a .msh file, or 'grid' for the generated "
-        "grid of that ply (plies may differ: non-matching meshes).",
+        "Optional per-ply in-plane meshes, bottom first: a .msh file, 'grid' for the generated "
+        "grid of that ply, or 'fibre-aligned' (see 'In-plane mesh'; plies may differ: "
+        "non-matching meshes).",
         in.ply_mesh_files);
+  d.add("In-plane mesh", "grid", Patterns::Selection("grid|fibre-aligned"), "",
+        "The generated mesh of every ply not given a file: 'grid', the laminate grid of 'Cells "
+        "in x' x 'Cells in y', or 'fibre-aligned': plies whose fibres run neither along x nor "
+        "along y get a mesh whose cell edges run along and across their fibres (so that matrix "
+        "cracks can follow the fibres and fibres can break, doc/theory.md §8f), made with Gmsh "
+        "from a lattice of the grid's smallest cell size graded as the grid is ('Grading = "
+        "point' or none), with a free band about a cell wide along the edges; 0° and 90° plies "
+        "keep the grid. Not with 'Random distortion'.",
+        in.in_plane_mesh);
   d.add("Grading", "none", Patterns::Selection("none|point|line x|line y"), "",
         "In-plane grading: towards the 'Grading point' in x and y, or in x only towards the line "
         "x = x0 ('line x'), or in y only ('line y').",
@@ -979,6 +989,35 @@ check_ignored_cells(const SceneInput &in, const Entry<std::string> &list)
                                 "the plies that take them"));
 }
 
+/// What a fibre-aligned mesh cannot be combined with is refused.
+void
+check_fibre_aligned(const SceneInput &in)
+{
+  const Scene &s = in.scene;
+  AssertThrow(in.in_plane_mesh.value != "fibre-aligned" || in.mesh_file.value.empty(),
+              ExcMessage("entry '" + in.mesh_file.name + "' = '" + printable(in.mesh_file.value) +
+                         "' and '" + in.in_plane_mesh.name +
+                         "' = 'fibre-aligned' both give the plies their in-plane mesh; allowed: "
+                         "one of them (or per ply, 'Mesh / Ply mesh files')"));
+  const auto ply = std::find_if(s.plies.begin(), s.plies.end(),
+                                [](const PlySpec &p) { return p.fibre_aligned; });
+  if (ply == s.plies.end())
+    return;
+  const std::string which = "ply " + std::to_string(ply - s.plies.begin() + 1) + " (" +
+                            format_number(ply->angle_degrees) + "°) has a fibre-aligned mesh ('" +
+                            ply->mesh_entry + "')";
+  const auto g = s.mesh.grading.kind;
+  AssertThrow(g == GradingSpec::Kind::none || g == GradingSpec::Kind::point,
+              ExcMessage("entry 'Mesh / Grading' = '" +
+                         std::string(g == GradingSpec::Kind::line_x ? "line x" : "line y") +
+                         "' grades towards a line, but " + which +
+                         ", which is graded towards a point only; allowed: 'none' or 'point'"));
+  AssertThrow(s.mesh.distortion == 0,
+              ExcMessage("entry 'Mesh / Random distortion' = " +
+                         format_number(s.mesh.distortion) + " distorts the grid, but " + which +
+                         ", which is not distorted; allowed: 0 with fibre-aligned meshes"));
+}
+
 /// The plies from the layup and the per-ply lists, with admissible materials.
 void
 build_plies(SceneInput &in)
@@ -1019,7 +1058,13 @@ build_plies(SceneInput &in)
     ply.cells_y = pny.empty() ? in.cells_y : std::stoul(pny[p]);
     ply.cells_z = in.cells_z;
     const std::string file = pmesh.empty() ? in.mesh_file.value : pmesh[p];
-    if (!file.empty() && file != "grid")
+    const bool off_axis = std::abs(std::remainder(ply.angle_degrees, 90.0)) > 1e-9;
+    if (file == "fibre-aligned" || (file.empty() && in.in_plane_mesh.value == "fibre-aligned"))
+    {
+      ply.mesh_entry = file.empty() ? in.in_plane_mesh.name : in.ply_mesh_files.name;
+      ply.fibre_aligned = off_axis;
+    }
+    else if (!file.empty() && file != "grid")
     {
       ply.mesh_entry = pmesh.empty() ? in.mesh_file.name : in.ply_mesh_files.name;
       namespace fs = std::filesystem;
@@ -1039,6 +1084,7 @@ build_plies(SceneInput &in)
   }
   check_ignored_cells(in, in.ply_cells_x);
   check_ignored_cells(in, in.ply_cells_y);
+  check_fibre_aligned(in);
   for (const auto &[name, m] : s.materials)
   {
     try

@@ -35,6 +35,16 @@ struct PlySpec
   /// An in-plane Gmsh mesh extruded through the ply (empty: the generated grid), and
   /// the entry that names it (for messages).
   std::string mesh_file, mesh_entry;
+  /// A generated mesh along the ply's fibres (an off-axis ply of 'Mesh / In-plane
+  /// mesh' = fibre-aligned), not the grid.
+  bool fibre_aligned = false;
+
+  /// The ply's mesh is the laminate grid (not a file, not along its fibres).
+  bool
+  on_grid() const
+  {
+    return mesh_file.empty() && !fibre_aligned;
+  }
 };
 
 /// In-plane grading of the ply meshes.
