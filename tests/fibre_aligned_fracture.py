@@ -15,6 +15,8 @@ doc/verification.md "Fibre-aligned meshes").
 3. The same 45 degree strip compressed along x cracks only when the shear on its matrix
    plane reaches the shear strength (compression adds nothing to the criterion).
 4. A [45/-45]s strip pulled along x cracks in its plies along each ply's own fibres.
+5. A [45/-45]s plate struck hard breaks fibres under the striker, across the fibres, in
+   the plies in tension.
 Every run keeps its energy balance within 0.5 %.
 usage: fibre_aligned_fracture.py PLYDEM SOURCE_DIR WORK_DIR"""
 import math
@@ -229,7 +231,62 @@ def laminate():
     check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
 
 
+def striker():
+    """A 20 x 20 mm [45/-45]s plate, clamped, struck at 30 m/s by a 50 g hemisphere of
+    5 mm: the bottom plies, in tension under the striker, break their fibres there (a
+    fibre tensile strength of 500 MPa brings the first breaks within 10 us on this
+    coarse mesh)."""
+    name = "striker_pm45"
+    text = (section("Laminate", Length_x=0.02, Length_y=0.02, Layup="[45/-45]s",
+                    Ply_thickness=t_ply, Material="T300/976")
+            + section("Mesh", Cells_in_x=16, Cells_in_y=16, Grading="point",
+                      Grading_point="0.01, 0.01", Grading_exponent=1.5,
+                      **{"In-plane_mesh": "fibre-aligned"})
+            + section("Interfaces", Law="tied", Intact_points="tie")
+            + section("Fracture", Plies="true", Matrix_mode_I_fracture_energy=G_Ic,
+                      Matrix_mode_II_fracture_energy=G_IIc, Fibre_fracture_energy=40000,
+                      Fibre_tensile_strength=500e6)
+            + section("Boundary condition 1", Type="fixed",
+                      Region="x < 1e-9 || x > 0.02 - 1e-9 || y < 1e-9 || y > 0.02 - 1e-9")
+            + section("Impactor", Shape="hemisphere", Radius=0.005, Position="0.01, 0.01",
+                      Mass=0.05, Velocity=30)
+            + section("Time", End_time=10e-6)
+            + section("Output", VTU_interval="1e-6", History_interval="1e-7"))
+    out, err, code = run(plydem, text, work, name)
+    check(code == 0, f"{name}: exit code {code} {err[-300:]}")
+    if code != 0:
+        return
+    angles = {1: 45, 2: -45, 3: -45, 4: 45}
+    breaks = []
+    for t, f in frames(work, name):
+        a, corners = faces(f)
+        for i, c in enumerate(corners):
+            if a["crack_kind"][i][0] == 1:
+                x = sum(p[0] for p in c) / len(c) - 0.01
+                y = sum(p[1] for p in c) / len(c) - 0.01
+                breaks.append((t, int(a["ply"][i][0]), math.hypot(x, y), c))
+        if breaks:
+            break
+    check(len(breaks) > 0, f"{name}: {len(breaks)} fibre breaks in the first frame that has any")
+    if not breaks:
+        return
+    plies = {b[1] for b in breaks}
+    far = max(b[2] for b in breaks)
+    check(plies <= {1, 2} and far < 1e-3,
+          f"{name}: the first fibre breaks ({breaks[0][0] * 1e6:.0f} us) in plies {sorted(plies)} "
+          f"(the bottom two, in tension), at most {far * 1e3:.2f} mm from the striker's axis (limit 1 mm)")
+    across = 0
+    for t, ply, r, c in breaks:
+        best = max(((p, q) for p in c for q in c), key=lambda e: math.hypot(e[1][0] - e[0][0], e[1][1] - e[0][1]))
+        d = math.degrees(math.atan2(best[1][1] - best[0][1], best[1][0] - best[0][0])) - angles[ply]
+        across += abs(d % 180 - 90) < 5
+    check(across == len(breaks), f"{name}: {across} of {len(breaks)} fibre-break faces across their ply's fibres")
+    s = summary(work, name)
+    check(s["max_balance_error"] < 0.005, f"{name}: energy balance within {100 * s['max_balance_error']:.3f} % (limit 0.5 %)")
+
+
 meshes()
+striker()
 for a in (45, -45, 30):
     tension(a)
 compression()
