@@ -347,6 +347,12 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
   }
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
     report_interface(scene, model, k, n_steps, out);
+  for (std::size_t k = 0; k < scene.interfaces.size(); ++k)
+    if (scene.interfaces[k].law == InterfaceSpec::Law::free)
+      out << "    interface " << k + 1 << " (plies " << k + 1 << "/" << k + 2
+          << "): free: nothing joins the plies and they pass through each other (no "
+             "contact); for unbonded plies that touch, a debonding law with 'Interfaces / "
+             "Initial crack' covering it\n";
   if (scene.fracture.any())
   {
     out << "  fracture         plies";

@@ -377,7 +377,8 @@ declare_mesh(Declarations &d, SceneInput &in)
         "along y get a mesh whose cell edges run along and across their fibres (so that matrix "
         "cracks can follow the fibres and fibres can break, doc/theory.md §8f), made with Gmsh "
         "from a lattice of the grid's smallest cell size graded as the grid is ('Grading = "
-        "point' or none), with a free band about a cell wide along the edges; 0° and 90° plies "
+        "point' or none), the fibre lines carried on to the edges and the pieces there meshed "
+        "freely; 0° and 90° plies "
         "keep the grid. Not with 'Random distortion'.",
         in.in_plane_mesh);
   d.add("Grading", "none", Patterns::Selection("none|point|line x|line y"), "",
@@ -425,7 +426,9 @@ declare_interfaces(Declarations &d, SceneInput &in)
         Patterns::List(Patterns::Selection("tied|free|mi-crisfield|benzeggagh-kenane"), 1, 1000),
         "",
         "How adjacent plies are joined: 'tied' bonds them with face-to-face penalty springs; "
-        "'free' leaves them unconnected; 'mi-crisfield' is the coupled mode I/II bilinear damage "
+        "'free' leaves them unconnected, a test switch with no contact either: the plies pass "
+        "through each other (unbonded plies that touch: a debonding law with 'Initial crack' "
+        "covering the interface); 'mi-crisfield' is the coupled mode I/II bilinear damage "
         "law of the paper (eqs. 7-19) and 'benzeggagh-kenane' the B-K mixed-mode bilinear law "
         "(Camanho & Davila 2002), both with penalty contact in compression and Coulomb friction "
         "once debonded. The penalty stiffnesses below are the undamaged stiffnesses of the laws." +
