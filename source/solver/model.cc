@@ -232,6 +232,7 @@ set_release_law(ModelInterface &mi, const double element_step, const std::vector
 Model::Model(const Scene &s, const Topology &t) : scene(s), topology(t)
 {
   topology.meshes.resize(scene.plies.size());
+  topology.generated.resize(scene.plies.size());
   build_plies();
   for (const auto &ply : plies)
     if (scene.fracture.on(ply->index))
@@ -264,8 +265,14 @@ Model::build_plies()
   for (unsigned int p = 0; p < scene.plies.size(); ++p)
   {
     const bool rebuilt = topology.meshes[p].n_cells() > 0;
-    plies.push_back(std::make_unique<Ply>(
-        scene, p, z, rebuilt ? topology.meshes[p] : make_ply_mesh(scene, p, z), n_nodes));
+    if (!rebuilt && scene.plies[p].fibre_aligned && topology.generated[p].n_cells() == 0)
+      topology.generated[p] = make_ply_mesh(scene, p, z);
+    plies.push_back(std::make_unique<Ply>(scene, p, z,
+                                          rebuilt ? topology.meshes[p]
+                                          : topology.generated[p].n_cells() > 0
+                                              ? topology.generated[p]
+                                              : make_ply_mesh(scene, p, z),
+                                          n_nodes));
     plies.back()->rebuilt = rebuilt;
     z += scene.plies[p].thickness;
     n_nodes += plies.back()->n_nodes;

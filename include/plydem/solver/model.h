@@ -92,6 +92,10 @@ struct Topology
 {
   /// Per ply: its mesh, or no cells for the scene's generated mesh.
   std::vector<PlyMesh> meshes;
+  /// Per ply: the scene's mesh where it is costly to make (fibre-aligned, through Gmsh),
+  /// kept so that a rebuild of another ply does not make it again; no cells otherwise.
+  /// Not in checkpoints: a restart makes it again, the same.
+  std::vector<PlyMesh> generated;
   std::vector<CrackTie> ties;
   /// Cracks inserted so far (fracture/).
   std::vector<CrackSet> cracks;
