@@ -174,6 +174,95 @@ outline_position(const PlanBox &q, const double x, const double y)
   return 2 * q.lx + q.ly + (q.y0 + q.ly - y);
 }
 
+/// The lattice of a fibre-aligned mesh: its points as Gmsh (OpenCASCADE) points, made
+/// when first asked for, and the lattice's spacing anywhere in the plan.
+struct Lattice
+{
+  Lattice(const FibreMeshSpec &spec, const std::vector<double> &a, const std::vector<double> &b)
+      : spec(spec), a(a), b(b), c(std::cos(spec.angle)), s(std::sin(spec.angle)),
+        tags(a.size() * b.size(), -1)
+  {
+  }
+
+  /// Point (i, j): its Gmsh tag, or 0 when it lies within half a local spacing of the
+  /// outline (left out: it would make slivers there).
+  int
+  point(const std::size_t i, const std::size_t j)
+  {
+    int &t = tags[i + a.size() * j];
+    if (t < 0)
+    {
+      const PlanBox &q = spec.plan;
+      const double x = spec.point[0] + a[i] * c - b[j] * s, y = spec.point[1] + a[i] * s + b[j] * c;
+      const double h = std::max(local_spacing(a, i), local_spacing(b, j));
+      const bool inside =
+          std::min({x - q.x0, q.x0 + q.lx - x, y - q.y0, q.y0 + q.ly - y}) >= 0.5 * h;
+      t = inside ? gmsh::model::occ::addPoint(x, y, 0) : 0;
+    }
+    return t;
+  }
+
+  /// The larger lattice spacing at (x, y).
+  double
+  size_at(const double x, const double y) const
+  {
+    const double dx = x - spec.point[0], dy = y - spec.point[1];
+    return std::max(spacing_at(a, dx * c + dy * s), spacing_at(b, -dx * s + dy * c));
+  }
+
+  const FibreMeshSpec &spec;
+  const std::vector<double> &a, &b; ///< along the fibres, across them
+  const double c, s;
+  std::vector<int> tags; ///< -1: not made yet
+};
+
+/// Where the fibre lines of @p lattice, carried on from their last points, meet the
+/// outline; one too close to a corner or to another is left out (no sliver cells there).
+std::vector<OutlinePoint>
+fibre_line_ends(Lattice &lattice)
+{
+  const PlanBox &q = lattice.spec.plan;
+  const std::size_t na = lattice.a.size(), nb = lattice.b.size();
+  const double c = lattice.c, s = lattice.s;
+  const double perimeter = 2 * (q.lx + q.ly);
+  const double corner_t[4] = {0, q.lx, q.lx + q.ly, 2 * q.lx + q.ly};
+  const double e1[2] = {c, s};
+  std::vector<OutlinePoint> ends;
+  for (std::size_t j = 0; j < nb; ++j)
+  {
+    std::size_t first = na, last = na;
+    for (std::size_t i = 0; i < na; ++i)
+      if (lattice.point(i, j) > 0)
+      {
+        first = first == na ? i : first;
+        last = i;
+      }
+    if (first == na)
+      continue;
+    const double base[2] = {lattice.spec.point[0] - lattice.b[j] * s,
+                            lattice.spec.point[1] + lattice.b[j] * c};
+    const auto t = crossing(q, base, e1);
+    for (const auto &[end, i] : {std::pair<double, std::size_t>{t[0], first}, {t[1], last}})
+    {
+      OutlinePoint o;
+      o.x = std::clamp(base[0] + end * c, q.x0, q.x0 + q.lx);
+      o.y = std::clamp(base[1] + end * s, q.y0, q.y0 + q.ly);
+      o.t = outline_position(q, o.x, o.y);
+      o.h = lattice.size_at(o.x, o.y);
+      o.from = lattice.point(i, j);
+      const auto near = [&](const double t2)
+      {
+        const double d = std::abs(o.t - t2);
+        return std::min(d, perimeter - d) < 0.3 * o.h;
+      };
+      if (std::none_of(std::begin(corner_t), std::end(corner_t), near) &&
+          std::none_of(ends.begin(), ends.end(), [&](const OutlinePoint &e) { return near(e.t); }))
+        ends.push_back(o);
+    }
+  }
+  return ends;
+}
+
 /**
  * The lattice of @p spec as Gmsh geometry (OpenCASCADE): the lattice edges whose ends
  * both lie at least half a local spacing inside the plan, and every fibre line carried
@@ -189,85 +278,28 @@ add_lattice_geometry(const FibreMeshSpec &spec,
                      const std::vector<double> &b)
 {
   namespace occ = gmsh::model::occ;
-  const double c = std::cos(spec.angle), s = std::sin(spec.angle);
-  const PlanBox &q = spec.plan;
-  const auto inside = [&](const double x, const double y, const double margin) {
-    return std::min({x - q.x0, q.x0 + q.lx - x, y - q.y0, q.y0 + q.ly - y}) >= margin;
-  };
-  const auto size_at = [&](const double x, const double y)
-  {
-    const double dx = x - spec.point[0], dy = y - spec.point[1];
-    return std::max(spacing_at(a, dx * c + dy * s), spacing_at(b, -dx * s + dy * c));
-  };
-  const std::size_t na = a.size(), nb = b.size();
-  std::vector<int> tag(na * nb, -1); // -1: not yet decided, 0: outside
-  const auto point = [&](const std::size_t i, const std::size_t j)
-  {
-    int &t = tag[i + na * j];
-    if (t < 0)
-    {
-      const double x = spec.point[0] + a[i] * c - b[j] * s, y = spec.point[1] + a[i] * s + b[j] * c;
-      const double h = std::max(local_spacing(a, i), local_spacing(b, j));
-      t = inside(x, y, 0.5 * h) ? occ::addPoint(x, y, 0) : 0;
-    }
-    return t;
-  };
+  Lattice lattice(spec, a, b);
   std::vector<std::pair<int, int>> lines;
-  for (std::size_t j = 0; j < nb; ++j)
-    for (std::size_t i = 0; i < na; ++i)
+  for (std::size_t j = 0; j < b.size(); ++j)
+    for (std::size_t i = 0; i < a.size(); ++i)
     {
-      if (point(i, j) == 0)
+      const int p = lattice.point(i, j);
+      if (p == 0)
         continue;
-      if (i + 1 < na && point(i + 1, j) > 0)
-        lines.emplace_back(1, occ::addLine(point(i, j), point(i + 1, j)));
-      if (j + 1 < nb && point(i, j + 1) > 0)
-        lines.emplace_back(1, occ::addLine(point(i, j), point(i, j + 1)));
+      if (i + 1 < a.size() && lattice.point(i + 1, j) > 0)
+        lines.emplace_back(1, occ::addLine(p, lattice.point(i + 1, j)));
+      if (j + 1 < b.size() && lattice.point(i, j + 1) > 0)
+        lines.emplace_back(1, occ::addLine(p, lattice.point(i, j + 1)));
     }
-  // Where the fibre lines meet the outline; one too close to a corner or to another
-  // is left out (no sliver cells there).
-  std::vector<OutlinePoint> ends;
-  const double perimeter = 2 * (q.lx + q.ly);
-  const double corner_t[4] = {0, q.lx, q.lx + q.ly, 2 * q.lx + q.ly};
-  const double e1[2] = {c, s};
-  for (std::size_t j = 0; j < nb; ++j)
-  {
-    std::size_t first = na, last = na;
-    for (std::size_t i = 0; i < na; ++i)
-      if (point(i, j) > 0)
-      {
-        first = first == na ? i : first;
-        last = i;
-      }
-    if (first == na)
-      continue;
-    const double base[2] = {spec.point[0] - b[j] * s, spec.point[1] + b[j] * c};
-    const auto t = crossing(q, base, e1);
-    for (const auto &[end, i] : {std::pair<double, std::size_t>{t[0], first}, {t[1], last}})
-    {
-      OutlinePoint o;
-      o.x = std::clamp(base[0] + end * c, q.x0, q.x0 + q.lx);
-      o.y = std::clamp(base[1] + end * s, q.y0, q.y0 + q.ly);
-      o.t = outline_position(q, o.x, o.y);
-      o.h = size_at(o.x, o.y);
-      o.from = point(i, j);
-      const auto near = [&](const double t2)
-      {
-        const double d = std::abs(o.t - t2);
-        return std::min(d, perimeter - d) < 0.3 * o.h;
-      };
-      if (std::none_of(std::begin(corner_t), std::end(corner_t), near) &&
-          std::none_of(ends.begin(), ends.end(), [&](const OutlinePoint &e) { return near(e.t); }))
-        ends.push_back(o);
-    }
-  }
-  for (const OutlinePoint &o : ends)
+  for (const OutlinePoint &o : fibre_line_ends(lattice))
     lines.emplace_back(1, occ::addLine(o.from, occ::addPoint(o.x, o.y, 0)));
+  const PlanBox &q = spec.plan;
   const int plan = occ::addRectangle(q.x0, q.y0, 0, q.lx, q.ly);
   std::vector<std::pair<int, int>> pieces;
   std::vector<std::vector<std::pair<int, int>>> map;
   occ::fragment({{2, plan}}, lines, pieces, map);
   occ::synchronize();
-  set_lattice_meshing(size_at);
+  set_lattice_meshing([&](const double x, const double y) { return lattice.size_at(x, y); });
 }
 
 /// The 2D elements of the current Gmsh model as deal.II cells.
