@@ -9,17 +9,13 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import vtu  # noqa: E402
-import matplotlib  # noqa: E402
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
 
 
 def bottom_edges(path):
     """Edges (p, q) of the faces at the bottom of every cell, once each."""
     a = vtu.arrays(path)
     pts, conn, offs = a["Points"], [int(x) for x in a["connectivity"]], [int(x) for x in a["offsets"]]
-    edges, start = {}, 0
+    edges, start = set(), 0
     for o in offs:
         c = conn[start:o]
         start = o
@@ -28,11 +24,16 @@ def bottom_edges(path):
         for k in range(len(bottom)):
             p = tuple(round(v, 9) for v in pts[3 * bottom[k]:3 * bottom[k] + 2])
             q = tuple(round(v, 9) for v in pts[3 * bottom[(k + 1) % len(bottom)]:3 * bottom[(k + 1) % len(bottom)] + 2])
-            edges[tuple(sorted((p, q)))] = True
+            edges.add(tuple(sorted((p, q))))
     return list(edges)
 
 
 def main():
+    # Drawing only here: the tests read the edges without matplotlib.
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
     path, angle, out = sys.argv[1], float(sys.argv[2]), sys.argv[3]
     title = sys.argv[4] if len(sys.argv) > 4 else os.path.basename(path)
     along, across, other = [], [], []

@@ -27,7 +27,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
 from fracture_scenes import section, run, history, summary, frames, faces  # noqa: E402
 from fracture_tools import Checks  # noqa: E402
-import vtu  # noqa: E402
+from plot_ply_mesh import bottom_edges as edges_of  # noqa: E402
 
 plydem, source, work = os.path.abspath(sys.argv[1]), sys.argv[2], os.path.abspath(sys.argv[3])
 os.makedirs(work, exist_ok=True)
@@ -53,22 +53,6 @@ def strip(layup, velocity, end, cell_type="hexahedron", plan=(Lx, Ly, 16, 8)):
                       Components="x", Value=f"{velocity}, 0, 0", Time_function="ramp(10e-6)")
             + section("Time", End_time=end)
             + section("Output", VTU_interval="2e-6", History_interval="2e-7"))
-
-
-def edges_of(path):
-    """In-plane edges of the bottom faces of a ply VTU's cells, once each."""
-    a = vtu.arrays(path)
-    pts, conn, offs = a["Points"], [int(x) for x in a["connectivity"]], [int(x) for x in a["offsets"]]
-    edges, start = set(), 0
-    for o in offs:
-        c = conn[start:o]
-        start = o
-        b = c[:4] if len(c) == 8 else c[:3]
-        for k in range(len(b)):
-            p = tuple(round(v, 10) for v in pts[3 * b[k]:3 * b[k] + 2])
-            q = tuple(round(v, 10) for v in pts[3 * b[(k + 1) % len(b)]:3 * b[(k + 1) % len(b)] + 2])
-            edges.add(tuple(sorted((p, q))))
-    return edges
 
 
 def meshes():

@@ -85,7 +85,7 @@ report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterfac
 {
   const Ply &a = *model.plies[mi.paired.below], &b = *model.plies[mi.paired.above];
   const double E2 = std::min(a.material.E2, b.material.E2);
-  const auto &sp = scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
+  const PlySpec &sp = sp_of(scene, mi);
   // Largest cells of the ply along x and y (the crack may run either way).
   const RegionSpec &r = scene.regions;
   const double hx = (r.on ? r.x1 - r.x0 : scene.length_x) / sp.cells_x,

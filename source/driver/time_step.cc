@@ -18,15 +18,6 @@ constexpr double fastest_real_wave = 2e4;
 /// A graded cell this many times smaller than a uniform one is named as a cause.
 constexpr double strong_grading = 10;
 
-double
-smallest_spacing(const std::vector<double> &x)
-{
-  double h = x.back() - x.front();
-  for (std::size_t i = 1; i < x.size(); ++i)
-    h = std::min(h, x[i] - x[i - 1]);
-  return h;
-}
-
 /// Materials whose waves are faster than any real one: a density far too low (or a
 /// modulus far too high) makes every step small.
 std::vector<std::string>
@@ -81,7 +72,7 @@ mesh_causes(const Model &model, const Ply &ply, std::vector<std::string> &causes
         (a == 0 ? g.kind == GradingSpec::Kind::line_x : g.kind == GradingSpec::Kind::line_y);
     const double uniform = length[a] / cells[a];
     const double h =
-        smallest_spacing(graded_coordinates(length[a], cells[a], g.point[a], g.exponent, graded));
+        smallest_interval(graded_coordinates(length[a], cells[a], g.point[a], g.exponent, graded));
     std::ostringstream s;
     s.precision(3);
     if (h * strong_grading < uniform)

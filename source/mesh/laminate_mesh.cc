@@ -1,11 +1,11 @@
 #include <plydem/mesh/fibre_mesh.h>
 #include <plydem/mesh/laminate_mesh.h>
 #include <plydem/mesh/plane_mesh.h>
+#include <plydem/scene/input_error.h>
 
 #include <deal.II/grid/tria.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -154,9 +154,6 @@ compact_vertices(PlyMesh &mesh)
 }
 } // namespace
 
-namespace
-{
-/// The smallest interval of @p x.
 double
 smallest_interval(const std::vector<double> &x)
 {
@@ -166,6 +163,8 @@ smallest_interval(const std::vector<double> &x)
   return h;
 }
 
+namespace
+{
 /// Ply @p p's fibre-aligned mesh: cells of the area of the smallest of the grid
 /// @p xs x @p ys would have, graded as it is.
 PlyMesh
@@ -189,8 +188,20 @@ fibre_aligned_ply_mesh(const Scene &scene, const unsigned int p, const std::vect
                            "'s fibre-aligned mesh (" + ply.mesh_entry + ")";
   dealii::Triangulation<2> plane;
   make_fibre_aligned_plane_mesh(f, what, 1e7, plane);
-  return extrude_plane_triangulation(plane, what, scene.mesh.cell_type, f.plan, z0,
-                                     ply.thickness, ply.cells_z);
+  try
+  {
+    return extrude_plane_triangulation(plane, what, scene.mesh.cell_type, f.plan, z0,
+                                       ply.thickness, ply.cells_z);
+  }
+  catch (const InputError &e)
+  {
+    // Gmsh made a mesh that fails the checks of an imported one (seen: a tangled mesh
+    // of 5° fibres graded towards a corner): what the user can change is the grading.
+    throw InputError(std::string(e.what()) +
+                     " — Gmsh's mesh along the fibres failed; allowed: a grading point "
+                     "inside the plan, a smaller 'Grading exponent', or the grid for this ply "
+                     "('Mesh / Ply mesh files' = grid)");
+  }
 }
 } // namespace
 

@@ -26,6 +26,10 @@ namespace plydem
 std::vector<double>
 graded_coordinates(double length, unsigned int n, double x0, double exponent, bool graded);
 
+/// The smallest interval between consecutive coordinates of @p x (at least two).
+double
+smallest_interval(const std::vector<double> &x);
+
 /**
  * A ply's mesh as plain data, what deal.II's Triangulation::create_triangulation takes:
  * vertex coordinates and each cell's vertices in deal.II's order. This is what a
