@@ -50,6 +50,25 @@ for name, extra in {"debonded": "", "spreading_mi_crisfield": spreading}.items()
     check("balance_growth" not in s and "growing" not in log,
           f"{name}: the balance watch stays quiet")
 
+# Ties with the kinematic contact of released points (doc/theory.md §4d): no penalty at
+# the released faces at all, the claps dissipate (measured: 0.003 % with friction 0.3,
+# and 1.1 J of the 13 J put in dissipated by the claps without friction); the same with
+# the released springs alone measures 0.11 %.
+ties = section("Interfaces", Intact_points="tie", Friction_coefficient=0.3)
+s, log = run("ties_kinematic", ties)
+check(s["status"] == "completed" and s["max_balance_error"] < limit,
+      f"ties, kinematic released contact: largest energy balance error "
+      f"{100 * s['max_balance_error']:.4f} % over 1 ms (limit {100 * limit} %)")
+check(s["energies"]["released_contact"] > 0.01 * s["energies"]["external_work"]
+      and s["energies"]["friction_work"] > 0,
+      f"ties, kinematic released contact: the claps dissipate {s['energies']['released_contact']:.3g} J "
+      f"and friction {s['energies']['friction_work']:.3g} J of {s['energies']['external_work']:.3g} J "
+      "put in (at least 1 % and more than zero)")
+s, log = run("ties_frictionless", section("Interfaces", Intact_points="tie", Friction_coefficient=0))
+check(s["status"] == "completed" and s["max_balance_error"] < limit and s["energies"]["friction_work"] == 0,
+      f"ties, kinematic released contact, no friction: largest energy balance error "
+      f"{100 * s['max_balance_error']:.4f} % over 1 ms, no frictional work")
+
 s, log = run("full_contact_penalty", section("Interfaces", Released_contact_fraction=1))
 growth = s.get("balance_growth", {}).get("report", "")
 check(s["max_balance_error"] > 0.005,

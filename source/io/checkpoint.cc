@@ -174,13 +174,15 @@ energies_of(const Energies &e)
           e.initial_kinetic, e.plastic, e.fracture,  e.friction,      e.largest,
           e.crack_fracture, e.crack_insertion, e.impactor_kinetic, e.contact,
           e.hourglass, e.max_hourglass_ratio, e.max_kinetic_ratio_damage, e.tie_release,
-          e.tie_release_pending};
+          e.tie_release_pending, e.released_contact, e.released_contact_pending,
+          e.released_friction_pending};
 }
 
 /// Energies of a checkpoint; one written before one-point cells existed has 15 (no
-/// hourglass energy, which is then zero), one before the kinetic ratio of damage 17.
-constexpr std::size_t n_energies = 20, n_energies_before_kinetic_ratio = 17,
-                      n_energies_before_hourglass = 15;
+/// hourglass energy, which is then zero), one before the kinetic ratio of damage 17, one
+/// before the kinematic contact of released points 20.
+constexpr std::size_t n_energies = 23, n_energies_before_released_contact = 20,
+                      n_energies_before_kinetic_ratio = 17, n_energies_before_hourglass = 15;
 
 Energies
 energies_from(const std::vector<double> &v)
@@ -190,7 +192,8 @@ energies_from(const std::vector<double> &v)
                  &e.damping, &e.initial_kinetic, &e.plastic,   &e.fracture,      &e.friction,
                  &e.largest, &e.crack_fracture, &e.crack_insertion, &e.impactor_kinetic,
                  &e.contact, &e.hourglass, &e.max_hourglass_ratio, &e.max_kinetic_ratio_damage,
-                 &e.tie_release, &e.tie_release_pending};
+                 &e.tie_release, &e.tie_release_pending, &e.released_contact,
+                 &e.released_contact_pending, &e.released_friction_pending};
   for (std::size_t i = 0; i < n_energies && i < v.size(); ++i)
     *f[i] = v[i];
   return e;
@@ -559,7 +562,8 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   s.u = file.get<double>("/state/u");
   s.v = file.get<double>("/state/v");
   const auto e = file.get<double>("/state/energies");
-  if (e.size() != n_energies && e.size() != n_energies_before_kinetic_ratio &&
+  if (e.size() != n_energies && e.size() != n_energies_before_released_contact &&
+      e.size() != n_energies_before_kinetic_ratio &&
       e.size() != n_energies_before_hourglass)
     file.fail("bad energies in");
   s.energies = energies_from(e);

@@ -5,6 +5,7 @@
 #include <plydem/scene/input_error.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/partition.h>
+#include <plydem/solver/released_contact.h>
 #include <plydem/solver/ties.h>
 
 #include <deal.II/dofs/dof_handler.h>
@@ -916,6 +917,8 @@ HistoryWriter::HistoryWriter(const Model &model, const std::string &f, State &st
     out << ",hourglass";
   if (has_ties(model))
     out << ",tie_release";
+  if (has_kinematic_contact(model))
+    out << ",released_contact";
   if (model.mass_scaling.step > 0)
     out << ",added_mass_kinetic";
   if (has_delamination(model))
@@ -1000,6 +1003,8 @@ HistoryWriter::write_row(const Model &model, State &s, const RowTotals &totals)
     out << ',' << e.hourglass;
   if (has_ties(model))
     out << ',' << e.tie_release;
+  if (has_kinematic_contact(model))
+    out << ',' << e.released_contact;
   if (model.mass_scaling.step > 0)
     out << ',' << *sum++;
   if (has_delamination(model))
@@ -1117,6 +1122,7 @@ write_summary(const std::string &path,
       << ", \"crack_release\": " << num(e.crack_fracture)
       << ", \"crack_insertion\": " << num(e.crack_insertion)
       << ", \"tie_release\": " << num(e.tie_release)
+      << ", \"released_contact\": " << num(e.released_contact)
       << ", \"impactor_kinetic\": " << num(e.impactor_kinetic)
       << ", \"contact\": " << num(e.contact) << "},\n"
       << "  \"interface_points_repaired\": " << s.n_repaired << ",\n"

@@ -76,6 +76,8 @@ struct SceneInput
   std::string quadrature = "auto";
   /// 'Interfaces / Intact points': penalty or tie.
   std::string intact = "penalty";
+  /// 'Interfaces / Released contact': kinematic or penalty.
+  std::string released_contact = "kinematic";
   std::array<SlotInput, n_bc_slots> bcs;
   std::array<SlotInput, n_load_slots> loads;
   std::array<SlotInput, n_velocity_slots> velocities;
@@ -503,6 +505,15 @@ declare_interfaces(Declarations &d, SceneInput &in)
         "step (doc/theory.md §4c). Needs nodal interface points; on degree-2 plies the "
         "release is less tried (--check warns).",
         [&in](const std::string &v) { in.intact = v; });
+  d.add("Released contact", "kinematic", Patterns::Selection("kinematic|penalty"), "",
+        "With 'Intact points' = 'tie': how released points whose faces touch are kept from "
+        "interpenetrating. 'kinematic': an impulse along the normal closes the gap at the end "
+        "of each step (Carpenter, Taylor & Katona 1991), shared by the nodes by their masses, "
+        "with Coulomb friction once debonded; no penetration, nothing in the stable step, and "
+        "claps dissipate rather than rattle (history column released_contact). 'penalty': "
+        "the released points' springs alone, soft enough for the elements' step (p / K of "
+        "penetration under a pressure p, doc/theory.md §4c).",
+        [&in](const std::string &v) { in.released_contact = v; });
   d.leave();
 }
 
@@ -1143,6 +1154,7 @@ interface_spec(const SceneInput &in, const std::size_t k, const std::size_t n_in
   is.initial_crack = in.crack.value;
   is.nodal_quadrature = in.quadrature != "gauss";
   is.tie_intact = in.intact == "tie";
+  is.kinematic_contact = is.tie_intact && in.released_contact == "kinematic";
   if (is.debonding())
     AssertThrow(is.normal_strength > 0 && is.shear_strength > 0 && is.G_Ic > 0 && is.G_IIc > 0,
                 ExcMessage("entry '" + l.law.name + "' = '" + law + "' (interface " +

@@ -2,6 +2,7 @@
 #include <plydem/solver/distribution.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/partition.h>
+#include <plydem/solver/released_contact.h>
 #include <plydem/solver/ties.h>
 #include <plydem/solver/update_kernel.h>
 
@@ -184,6 +185,7 @@ ExplicitSolver::prepare(const Model &m)
   v_old_constrained.assign(m.constraints.size(), 0.0);
   ties = has_ties(m) ? std::make_unique<TieSet>(m) : nullptr;
   tie_state = nullptr;
+  released_contact = has_kinematic_contact(m) ? std::make_unique<ReleasedContact>(m) : nullptr;
   partition();
   if (ties && distribution)
     ties->set_rank(distribution->ownership.node_rank, distribution->rank, m.scene.file);
@@ -1314,19 +1316,24 @@ ExplicitSolver::apply_constraints(State &state,
 
 void
 ExplicitSolver::finish_distributed_step(State &state, double &ke, double &dd,
-                                        const double reaction_work_before)
+                                        const double reaction_work_before,
+                                        std::array<double, 4> &contact_work)
 {
-  // One reduction: kinetic energy, damping power, reaction work of the step and the
+  // One reduction: kinetic energy, damping power, reaction work of the step, what the
+  // kinematic contact of released points dissipated (its claps and friction) and the
   // reactions (each rank's owned dofs and constraints).
-  std::vector<double> t = {ke, dd, state.energies.reaction_work - reaction_work_before};
+  Energies &e = state.energies;
+  std::vector<double> t = {ke, dd, e.reaction_work - reaction_work_before};
+  t.insert(t.end(), contact_work.begin(), contact_work.end());
   for (const double r : state.reaction_force)
     t.push_back(r);
   for (const auto &c : state.condition_reaction)
     t.insert(t.end(), c.begin(), c.end());
   distribution->sum(t);
   ke = t[0], dd = t[1];
-  state.energies.reaction_work = reaction_work_before + t[2];
-  std::size_t i = 3;
+  e.reaction_work = reaction_work_before + t[2];
+  std::copy(t.begin() + 3, t.begin() + 7, contact_work.begin());
+  std::size_t i = 7;
   for (double &r : state.reaction_force)
     r = t[i++];
   for (auto &c : state.condition_reaction)
@@ -1465,12 +1472,23 @@ ExplicitSolver::step(State &state)
   const double reaction_work_before = state.energies.reaction_work;
   if (ties)
     carry_tie_forces(state);
+  if (released_contact)
+    released_contact->keep_velocities(state);
   auto [ke, dd] = integrate(state, coefficients);
   apply_constraints(state, h, first, ke, dd);
+  // Before the ties follow: an impulse on a master moves its tied slaves too.
+  std::array<double, 4> contact_work = {{0, 0, 0, 0}};
+  if (released_contact)
+    contact_work = released_contact->apply(state, update_mass(), coefficients, ke,
+                                           distribution ? distribution->ownership.node_rank
+                                                        : std::vector<unsigned int>(),
+                                           distribution ? distribution->rank : 0, ties.get());
   if (ties)
     ties->follow(state, coefficients, ke, dd);
   if (distribution)
-    finish_distributed_step(state, ke, dd, reaction_work_before);
+    finish_distributed_step(state, ke, dd, reaction_work_before, contact_work);
+  if (released_contact)
+    book_released_contact(state.energies, contact_work);
   if (ties)
     release_ties(state, coefficients);
   if (model->impactor)

@@ -388,6 +388,7 @@ Model::make_interface(const unsigned int p) const
                                      b.material.density * scene.plies[p + 1].thickness /
                                          scene.plies[p + 1].cells_z);
     set_release_law(mi, std::min(a.dt_element, b.dt_element), mass, mass_per_area);
+    mi.kinematic_contact = is.kinematic_contact && mi.release_stiffness > 0;
   }
   try
   {

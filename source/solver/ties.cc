@@ -227,7 +227,10 @@ TieSet::release_at_onset(State &state, const UpdateCoefficients &c)
     double stored = 0;
     for (unsigned int a = 0; a < 3; ++a)
     {
-      const double ta = scale * tl[a], g = ta / K;
+      // With kinematic contact the faces' pressure is the contact's from the start: the
+      // springs take the normal traction only where it pulls.
+      const double ta = a == 0 && mi.kinematic_contact ? scale * std::max(tl[0], 0.0) : scale * tl[a];
+      const double g = ta / K;
       ip.offset[3 * t.point + a] = st.gap[a] - g;
       cs.last_gap[a] = g;
       stored += 0.5 * ta * g;

@@ -146,6 +146,9 @@ struct InterfaceSpec
   /// Intact points held by kinematic ties (`Interfaces / Intact points = tie`): a tied
   /// interface is a pure tie, a debonding one releases its points at onset (solver/ties.h).
   bool tie_intact = false;
+  /// With ties: released points in contact held by impulses (`Interfaces / Released
+  /// contact = kinematic`, solver/released_contact.h) rather than by their springs alone.
+  bool kinematic_contact = false;
 
   /// A law that damages and debonds (Mi-Crisfield or Benzeggagh-Kenane).
   bool

@@ -26,6 +26,7 @@ namespace plydem
 {
 class Distribution;
 class TieSet;
+class ReleasedContact;
 
 /// The state of @p model at t = 0 (initial velocities, pre-cracks) with time step @p dt.
 State
@@ -190,6 +191,8 @@ private:
   std::unique_ptr<TieSet> ties;
   const State *tie_state = nullptr;
   unsigned long tie_step = 0;
+  /// Kinematic contact of released points (solver/released_contact.h), or null.
+  std::unique_ptr<ReleasedContact> released_contact;
   /// The masses the update integrates with: the model's, or the tied masses.
   const double *
   update_mass() const;
@@ -314,7 +317,11 @@ private:
   /// Sums the step's kinetic energy, damping power and reactions over ranks, and brings
   /// the ghosts up to date.
   void
-  finish_distributed_step(State &state, double &kinetic, double &damping, double reaction_work_before);
+  finish_distributed_step(State &state,
+                          double &kinetic,
+                          double &damping,
+                          double reaction_work_before,
+                          std::array<double, 4> &contact_work);
   /// Zeroes what thread @p t's items load (of f @p out0, or its @p buffer) before they
   /// do.
   void

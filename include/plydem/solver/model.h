@@ -55,6 +55,8 @@ struct ModelInterface
   /// Debonding with ties: the stiffness of the springs a released point starts with
   /// (normal and tangential), fitted to the elements' step; 0 otherwise (N/m^3).
   double release_stiffness = 0;
+  /// Released points in contact are held by impulses (solver/released_contact.h).
+  bool kinematic_contact = false;
 
   bool
   is_crack() const

@@ -50,6 +50,12 @@ struct Energies
   /// Of it, what the last step released: its springs count in the interface energy from
   /// the next evaluation of the forces, and so does this in tie_release.
   double tie_release_pending = 0;
+  /// What the kinematic contact of released points dissipates in its claps (its normal
+  /// impulses' work, negated; solver/released_contact.h). Its friction is in friction.
+  double released_contact = 0;
+  /// The work of the last step's impulses that the next step books (their force
+  /// over [t^n, t^{n+1}]), for the claps and the friction.
+  double released_contact_pending = 0, released_friction_pending = 0;
   /// The rigid impactor's kinetic energy and the energy of its contact springs.
   double impactor_kinetic = 0, contact = 0;
   /// Largest of kinetic, strain + interface and input energy so far.
@@ -66,7 +72,8 @@ struct Energies
   double
   balance() const
   {
-    return kinetic + impactor_kinetic + strain + interface + contact + damping + plastic + fracture + friction + crack_fracture -
+    return kinetic + impactor_kinetic + strain + interface + contact + damping + plastic + fracture + friction + crack_fracture +
+           released_contact -
            crack_insertion - tie_release - initial_kinetic - external_work - reaction_work;
   }
   /// Everything put in so far: initial kinetic energy and the work of loads and
