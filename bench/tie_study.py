@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Intact interface points held by penalty springs (the paper's form) against kinematic
-ties released at onset (`Interfaces / Intact points = tie`): steps, wall time, energy
+ties released at onset (`Interfaces / Intact points = tie`), whose released faces touch
+through their springs ('tie, penalty contact') or the kinematic contact (`tie`): steps, wall time, energy
 balance and each scene's answers, one run of each form after the other on one thread.
 Prints a Markdown table (doc/performance.md, "Ties against penalty springs").
 
@@ -77,7 +78,8 @@ CASES = {
 DEGREE_2 = ("dcb_a", "dcb_b", "enf", "mmb", "plate_6_2_coarse", "plate_6_2_fine")
 FORMS = {"penalty": "set Intact points = penalty",
          "penalty, nodal points": "set Intact points = penalty\n set Quadrature = nodal",
-         "tie": "set Intact points = tie"}
+         "tie, penalty contact": "set Intact points = tie\n set Released contact = penalty",
+         "tie": "set Intact points = tie\n set Released contact = kinematic"}
 
 
 def run(case, form):
@@ -112,7 +114,8 @@ cases = [c for c in sys.argv[4:] if c != "--rerun"] or list(CASES)
 print("| scene | form | steps | step (ns) | wall (s) | balance (%) | answers |")
 print("|---|---|---|---|---|---|---|")
 for case in cases:
-    forms = ["penalty"] + (["penalty, nodal points"] if case in DEGREE_2 else []) + ["tie"]
+    forms = ["penalty"] + (["penalty, nodal points"] if case in DEGREE_2 else []) + \
+        ["tie, penalty contact", "tie"]
     res = {form: run(case, form) for form in forms}
     for form in forms:
         r = res[form]

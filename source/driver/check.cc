@@ -6,6 +6,7 @@
 #include <plydem/solver/state.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/scene/parameters.h>
+#include <plydem/scene/laminate_bending.h>
 #include <plydem/scene/symmetry.h>
 #include <plydem/solver/model.h>
 #include <plydem/solver/ties.h>
@@ -234,6 +235,29 @@ report_fracture(const Scene &scene, const Model &model, std::ostream &out)
       out << "  WARNING: " << w << "\n";
   }
 }
+/// The laminate's bending stiffness and, for each mode II fracture energy of its
+/// debonding interfaces, Davies & Zhang's threshold load for delamination (scaled by
+/// the @p part of the striker the model holds).
+void
+report_delamination_threshold(const Scene &scene, const double part, std::ostream &out)
+{
+  const BendingStiffness D = bending_stiffness(scene);
+  out << "    laminate bending stiffness D11 " << D.D11 << ", D22 " << D.D22 << ", D12 " << D.D12
+      << ", D66 " << D.D66 << ", D16 " << D.D16 << ", D26 " << D.D26 << " N m; effective D* "
+      << D.effective() << " N m (Olsson 2000)\n";
+  std::vector<double> seen;
+  for (unsigned int k = 0; k < scene.interfaces.size(); ++k)
+  {
+    const InterfaceSpec &is = scene.interfaces[k];
+    if (!is.debonding() || std::find(seen.begin(), seen.end(), is.G_IIc) != seen.end())
+      continue;
+    seen.push_back(is.G_IIc);
+    out << "    Davies & Zhang delamination threshold " << part * delamination_threshold(D, is.G_IIc)
+        << " N (G_IIc " << is.G_IIc << " J/m^2 of interface " << k + 1
+        << "; quasi-isotropic plates: the load at which a delamination grows, doc/theory.md §8g)\n";
+  }
+}
+
 /// The impactor: its shape, energy and contact, and for a hemisphere what Hertz's
 /// elastic half-space predicts (an isotropic estimate from the top ply's E3 and nu23).
 void
@@ -273,6 +297,7 @@ report_impactor(const Model &model, std::ostream &out)
       << a_m / smallest_cell_size(top) << " of the top ply's smallest cell), contact time "
       << 2.9432 * d_m / s.velocity << " s (a plate's bending lowers the force and lengthens the "
          "contact)\n";
+  report_delamination_threshold(model.scene, part, out);
 }
 } // namespace
 

@@ -3,6 +3,7 @@
 #include <plydem/io/impactor_vtu.h>
 #include <plydem/io/output.h>
 #include <plydem/scene/input_error.h>
+#include <plydem/scene/laminate_bending.h>
 #include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/partition.h>
 #include <plydem/solver/released_contact.h>
@@ -1048,7 +1049,17 @@ write_impactor_summary(std::ostream &out, const Model &model, const State &s, co
       << ", \"largest_travel\": " << num(-im.lowest) << ", \"velocity\": " << num(im.velocity)
       << ", \"absorbed_energy\": " << num(e0 - e_now)
       << ", \"largest_indentation\": " << num(im.largest_indentation)
-      << ", \"indentation\": " << num(indentation(model, s)) << "},\n";
+      << ", \"indentation\": " << num(indentation(model, s));
+  // Davies & Zhang's threshold for the weakest debonding interface in mode II
+  // (doc/theory.md §8g), for the whole plate.
+  double G_IIc = 0;
+  for (const InterfaceSpec &is : model.scene.interfaces)
+    if (is.debonding() && (G_IIc == 0 || is.G_IIc < G_IIc))
+      G_IIc = is.G_IIc;
+  if (G_IIc > 0)
+    out << ", \"delamination_threshold\": "
+        << num(delamination_threshold(bending_stiffness(model.scene), G_IIc));
+  out << "},\n";
 }
 } // namespace
 
