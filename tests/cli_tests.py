@@ -91,6 +91,9 @@ HOSTILE = {
                                          ["Intact points' = 'tie'", "Quadrature' = 'gauss'", "allowed"]),
     "ties of another kind": ("subsection Interfaces\n  set Intact points = glue\nend\n", "both",
                              ["Intact points", "glue"]),
+    "a released contact of another kind": ("subsection Interfaces\n  set Intact points = tie\n"
+                                           "  set Released contact = glued\nend\n", "both",
+                                           ["Released contact", "glued"]),
     "an in-plane mesh of another kind": ("subsection Mesh\n  set In-plane mesh = rotated\nend\n", "both",
                                          ["In-plane mesh", "rotated"]),
     "fibre-aligned plies graded towards a line": (
