@@ -1,9 +1,9 @@
 #include <plydem/driver/advisor.h>
 #include <plydem/driver/run.h>
 #include <plydem/fracture/crack_law.h>
-#include <plydem/solver/explicit_solver.h>
 #include <plydem/scene/scene.h>
 #include <plydem/scene/time_function.h>
+#include <plydem/solver/explicit_solver.h>
 #include <plydem/solver/lowest_mode.h>
 #include <plydem/solver/model.h>
 
@@ -19,7 +19,10 @@
 namespace plydem
 {
 double
-quasi_static_lag(const TimeFunction &g, const bool velocity, const double end_time, const double frequency)
+quasi_static_lag(const TimeFunction &g,
+                 const bool velocity,
+                 const double end_time,
+                 const double frequency)
 {
   // Samples of the motion; for a velocity, its integral by the trapezoidal rule.
   constexpr unsigned int n = 100000;
@@ -93,7 +96,8 @@ report_loading_rate(const Scene &scene, const Model &model, std::ostream &out)
   // Lanczos needs about sqrt(lambda_max / lambda_1) iterations; a cap that keeps the
   // estimate within seconds on large models (an unconverged estimate is an upper bound
   // of the frequency: a warning it gives stands, its absence is weaker).
-  const unsigned int cap = static_cast<unsigned int>(std::clamp(4e8 / (3.0 * model.n_nodes), 300.0, 6000.0));
+  const unsigned int cap =
+      static_cast<unsigned int>(std::clamp(4e8 / (3.0 * model.n_nodes), 300.0, 6000.0));
   const LowestMode mode = lowest_mode(model, cap);
   out << "  loading rate     ";
   if (mode.rigid)
@@ -219,15 +223,17 @@ band_text(const PeakErrorBand &b)
     return "beyond the convergence study (fewer points in the zone than it ran): above " +
            percent(b.low) + " %";
   return "[" + percent(b.low) + ", " + percent(b.high) + "] %" +
-         (b.extrapolated_from > 0 ? " (more cells in the zone than the study ran: its band at R = " +
-                                        format_number(b.extrapolated_from) + ", extrapolated)"
-                                  : std::string());
+         (b.extrapolated_from > 0
+              ? " (more cells in the zone than the study ran: its band at R = " +
+                    format_number(b.extrapolated_from) + ", extrapolated)"
+              : std::string());
 }
 
 bool
 acceptable(const PeakErrorBand &b)
 {
-  return b.evidence && !b.below_range && std::max(std::abs(b.low), std::abs(b.high)) <= peak_error_warning;
+  return b.evidence && !b.below_range &&
+         std::max(std::abs(b.low), std::abs(b.high)) <= peak_error_warning;
 }
 
 /// The cohesive zone lengths (Turon et al. 2007, M = 1) of both modes and the cell
@@ -276,13 +282,10 @@ struct Cost
   double steps = 0, cells = 0;
 };
 
-/// Steps and cells of @p scene as a run would take them; zero where the model would
-/// have more than 10^6 cells (not built for an estimate).
+/// Steps and cells of the model of @p scene (zero where it cannot be built).
 Cost
-cost_of(const Scene &scene, const double cells)
+cost_of_model(const Scene &scene)
 {
-  if (cells > 1e6)
-    return {};
   // A variant the scene's own entries do not fit (a region that selects a line of
   // nodes the refined grid lacks, a fixed step the finer cells make unstable) has no
   // cost to quote; the advice still stands.
@@ -297,8 +300,25 @@ cost_of(const Scene &scene, const double cells)
   }
 }
 
+/// Steps and cells of @p scene as a run would take them; zero where the model would
+/// have more than 10^6 cells (not built for an estimate).
+Cost
+cost_of(const Scene &scene, const double cells, const std::string &variant, AdviceCosts &costs)
+{
+  if (cells > 1e6)
+    return {};
+  if (const auto it = costs.built.find(variant); it != costs.built.end())
+    return {it->second[0], it->second[1]};
+  Cost c = cost_of_model(scene);
+  costs.built[variant] = {{c.steps, c.cells}};
+  return c;
+}
+
 void
-print_fix(const std::string &what, const PeakErrorBand &band, const Cost &cost, const Cost &now,
+print_fix(const std::string &what,
+          const PeakErrorBand &band,
+          const Cost &cost,
+          const Cost &now,
           std::ostream &out)
 {
   out << "        " << what << ": " << band_text(band);
@@ -314,8 +334,13 @@ print_fix(const std::string &what, const PeakErrorBand &band, const Cost &cost, 
 /// the strength that gives the first acceptable R of the study, two and four times
 /// the cells along the crack.
 void
-report_fixes(const Scene &scene, const unsigned int k, const ZoneGeometry &z, const int mode,
-             const Cost &now, std::ostream &out)
+report_fixes(const Scene &scene,
+             const unsigned int k,
+             const ZoneGeometry &z,
+             const int mode,
+             const Cost &now,
+             AdviceCosts &costs,
+             std::ostream &out)
 {
   const unsigned int slot = k;
   const double R = z.length[mode] / z.cell;
@@ -325,8 +350,9 @@ report_fixes(const Scene &scene, const unsigned int k, const ZoneGeometry &z, co
     gauss.interfaces[slot].nodal_quadrature = false;
     ZoneScheme s = z.scheme;
     s.nodal = false;
-    print_fix("Gauss interface points ('Interfaces / Quadrature = gauss')", peak_error_band(R, s, mode == 1),
-              cost_of(gauss, now.cells), now, out);
+    print_fix("Gauss interface points ('Interfaces / Quadrature = gauss')",
+              peak_error_band(R, s, mode == 1),
+              cost_of(gauss, now.cells, "gauss " + std::to_string(slot), costs), now, out);
   }
   // The smallest R of the study from which every larger one is acceptable.
   for (const Evidence &e : evidence())
@@ -348,7 +374,8 @@ report_fixes(const Scene &scene, const unsigned int k, const ZoneGeometry &z, co
         const double lowered = tau * std::sqrt(R / target);
         print_fix("strength " + format_number(lowered) + " Pa ('" +
                       std::string(mode == 0 ? "Normal" : "Shear") +
-                      " strength', Turon et al. 2007: a zone of " + format_number(target) + " cells)",
+                      " strength', Turon et al. 2007: a zone of " + format_number(target) +
+                      " cells)",
                   peak_error_band(target, z.scheme, mode == 1), now, now, out);
       }
     }
@@ -367,17 +394,23 @@ report_fixes(const Scene &scene, const unsigned int k, const ZoneGeometry &z, co
     if (!any)
       break;
     const PeakErrorBand b = peak_error_band(f * R, z.scheme, mode == 1);
-    print_fix(std::to_string(f) + " x the cells along the crack", b, cost_of(fine, now.cells * f * f), now, out);
+    print_fix(std::to_string(f) + " x the cells along the crack", b,
+              cost_of(fine, now.cells * f * f, "cells x " + std::to_string(f), costs), now, out);
     any_within = any_within || acceptable(b);
   }
   if (!any_within)
-    out << "        (where refinement does not bring it within, the study's converged runs lie there "
+    out << "        (where refinement does not bring it within, the study's converged runs lie "
+           "there "
            "too: beam theory is the limit, e.g. the long mode II process zone of a slender beam)\n";
 }
 } // namespace
 
 void
-report_zone_advice(const Scene &scene, const Model &model, const unsigned int k, const double steps,
+report_zone_advice(const Scene &scene,
+                   const Model &model,
+                   const unsigned int k,
+                   const double steps,
+                   AdviceCosts &costs,
                    std::ostream &out)
 {
   const ModelInterface &mi = model.interfaces[k];
@@ -390,8 +423,9 @@ report_zone_advice(const Scene &scene, const Model &model, const unsigned int k,
     const double R = z.length[mode] / z.cell;
     const PeakErrorBand band = peak_error_band(R, z.scheme, mode == 1);
     out << "      mode " << (mode == 0 ? "I " : "II") << " peak load of "
-        << (mode == 0 ? "a DCB" : "an ENF") << "-like test against corrected beam theory, for a zone of "
-        << R << " cells: " << band_text(band);
+        << (mode == 0 ? "a DCB" : "an ENF")
+        << "-like test against corrected beam theory, for a zone of " << R
+        << " cells: " << band_text(band);
     if (band.evidence)
       out << " (" << band.source << ")";
     if (acceptable(band) || !band.evidence)
@@ -400,7 +434,7 @@ report_zone_advice(const Scene &scene, const Model &model, const unsigned int k,
       continue;
     }
     out << "  WARNING: beyond " << 100 * peak_error_warning << " %; what would bring it within:\n";
-    report_fixes(scene, mi.paired.below, z, mode, now, out);
+    report_fixes(scene, mi.paired.below, z, mode, now, costs, out);
   }
 }
 } // namespace plydem

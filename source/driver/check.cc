@@ -174,7 +174,7 @@ report_untied(const Model &model, const unsigned int k, std::ostream &out)
 /// debonding one.
 void
 report_interface(const Scene &scene, const Model &model, const unsigned int k, const double steps,
-                 std::ostream &out)
+                 AdviceCosts &costs, std::ostream &out)
 {
   const ModelInterface &mi = model.interfaces[k];
   if (mi.transition)
@@ -201,7 +201,7 @@ report_interface(const Scene &scene, const Model &model, const unsigned int k, c
   if (mi.debonding)
   {
     report_cohesive_zone(scene, model, mi, out);
-    report_zone_advice(scene, model, k, steps, out);
+    report_zone_advice(scene, model, k, steps, costs, out);
     if (mi.release_stiffness > 0)
       out << "      (these bands come from the convergence study with penalty springs; with ties "
              "the peaks of the study's scenes moved by -3.7 to +6.0 %, doc/performance.md)\n";
@@ -370,8 +370,9 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
                 : ", in-plane mesh " + scene.plies[ply->index].mesh_file)
         << "\n";
   }
+  AdviceCosts costs;
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-    report_interface(scene, model, k, n_steps, out);
+    report_interface(scene, model, k, n_steps, costs, out);
   for (std::size_t k = 0; k < scene.interfaces.size(); ++k)
     if (scene.interfaces[k].law == InterfaceSpec::Law::free)
       out << "    interface " << k + 1 << " (plies " << k + 1 << "/" << k + 2

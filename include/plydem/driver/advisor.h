@@ -7,7 +7,10 @@
  * the interface quadrature bring, and whether a driven loading is slow enough against
  * the structure's lowest mode to be quasi-static.
  */
+#include <array>
 #include <iosfwd>
+#include <map>
+#include <string>
 
 namespace plydem
 {
@@ -36,7 +39,7 @@ report_loading_rate(const Scene &scene, const Model &model, std::ostream &out);
 struct ZoneScheme
 {
   unsigned int degree = 2;
-  bool nodal = true;   ///< nodal (Newton-Cotes) interface points, else Gauss points
+  bool nodal = true;    ///< nodal (Newton-Cotes) interface points, else Gauss points
   bool reduced = false; ///< one-point cells
   bool wedge = false;
 };
@@ -68,13 +71,27 @@ peak_error_band(double zone_per_cell, const ZoneScheme &scheme, bool mode_two);
 /// would bring it within.
 constexpr double peak_error_warning = 0.05;
 
+/// The costs (steps, cells) of the variants of a scene that report_zone_advice() has
+/// built models for, by variant: one `--check` builds each once for all interfaces (the
+/// refined meshes are the same for every interface; a 4 x refinement of the drop-weight
+/// coupon is a model of 393 216 cells).
+struct AdviceCosts
+{
+  std::map<std::string, std::array<double, 2>> built;
+};
+
 /// `--check`'s advice for debonding interface @p k (a Model interface between plies) of
 /// a run of @p steps steps:
 /// the band of each mode's zone, and, where it is warned about, the bands and costs
 /// (steps, cells) of Gauss points, a lower strength (Turon et al. 2007) and refined
 /// cells.
 void
-report_zone_advice(const Scene &scene, const Model &model, unsigned int k, double steps, std::ostream &out);
+report_zone_advice(const Scene &scene,
+                   const Model &model,
+                   unsigned int k,
+                   double steps,
+                   AdviceCosts &costs,
+                   std::ostream &out);
 
 /// A lag of the lowest mode above this is warned about: the peak and growth of the
 /// convergence study's DCB move by more than about 1 % beyond it (doc/performance.md).
