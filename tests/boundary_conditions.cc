@@ -40,7 +40,7 @@ main()
     check_relative("patch load on the end face: total force (N)", model.loads[2].total[0], 0.5,
                    1e-10);
     ExplicitSolver solver(model, 1);
-  State state = initial_state(model, 0.9 * model.stable_step.combined);
+    State state = initial_state(model, 0.9 * model.stable_step.combined);
     while (state.time < 1.5e-3)
       solver.step(state);
     const double applied = -2 - 0.08;
@@ -49,8 +49,8 @@ main()
     // Equilibrium within 0.1 %: the remaining motion of the damped relaxation.
     check_relative("quasi-static cantilever: reaction z = -applied (N)", state.reaction_force[2],
                    -applied, 1e-3);
-    check_relative("quasi-static cantilever: reaction x = -patch load (N)",
-                   state.reaction_force[0], -0.5, 1e-3);
+    check_relative("quasi-static cantilever: reaction x = -patch load (N)", state.reaction_force[0],
+                   -0.5, 1e-3);
     bool symmetry_ok = true;
     for (const auto &c : model.constraints)
       if (c.kind == Constraint::Kind::zero && model.X[3 * (c.dof / 3)] > 1e-9)
@@ -70,7 +70,7 @@ main()
     const Scene scene = read_scene_from_string(text, "displacement");
     const Model model(scene);
     ExplicitSolver solver(model, 1);
-  State state = initial_state(model, 0.9 * model.stable_step.combined);
+    State state = initial_state(model, 0.9 * model.stable_step.combined);
     double err = 0;
     while (state.time < 1.5e-4)
     {
@@ -82,6 +82,47 @@ main()
     check_below("prescribed displacement: largest deviation from d(t) (m)", err, 1e-18);
     check_below("prescribed displacement: energy balance error (fraction)",
                 state.energies.balance_fraction(), 0.01);
+  }
+  {
+    // A support (unilateral): a [0/90] strip falls at 2 m/s onto a support under its
+    // bottom face, is stopped there, and lifts off again as its compression wave comes
+    // back; the bottom never goes below the support, the support only pushes, and the
+    // energy balance holds (the stopping is an inelastic impact booked as reaction work).
+    const std::string text =
+        "subsection Laminate\n set Length x = 0.02\n set Length y = 0.004\n set Layup = 0/90\n"
+        " set Ply thickness = 1e-3\nend\n"
+        "subsection Mesh\n set Cells in x = 10\n set Cells in y = 2\n set Cells per ply thickness "
+        "= 2\nend\n"
+        "subsection Boundary condition 1\n set Type = support\n set Region = z < 1e-9\n"
+        " set Components = z\nend\n"
+        "subsection Initial velocity 1\n set Region = 1\n set Velocity z = -2\nend\n";
+    const Scene scene = read_scene_from_string(text, "support");
+    const Model model(scene);
+    ExplicitSolver solver(model, 1);
+    State state = initial_state(model, 0.9 * model.stable_step.combined);
+    double lowest = 0, least_reaction = 0, top_velocity = -2;
+    const double c3 = std::sqrt(model.plies[0]->material.E3 / model.plies[0]->material.density);
+    // Three crossings of the 2 mm thickness by the through-thickness wave.
+    while (state.time < 3 * 2e-3 / c3)
+    {
+      solver.step(state);
+      for (const auto &c : model.constraints)
+        lowest = std::min(lowest, state.u[c.dof]);
+      least_reaction = std::min(least_reaction, state.reaction_force[2]);
+    }
+    double vz = 0, m = 0;
+    for (unsigned int n = 0; n < model.n_nodes; ++n)
+    {
+      vz += model.mass[n] * state.v[3 * n + 2];
+      m += model.mass[n];
+    }
+    top_velocity = vz / m;
+    check_below("support: the bottom never below it (m)", -lowest, 1e-18);
+    check_below("support: it only pushes (smallest z reaction, N)", -least_reaction, 1e-12);
+    check(top_velocity > 0, "support: the strip lifts off again (mean z velocity " +
+                                std::to_string(top_velocity) + " m/s)");
+    check_below("support: energy balance error (fraction)", state.energies.balance_fraction(),
+                1e-4);
   }
   return finish();
 }

@@ -91,6 +91,9 @@ HOSTILE = {
                                          ["Intact points' = 'tie'", "Quadrature' = 'gauss'", "allowed"]),
     "ties of another kind": ("subsection Interfaces\n  set Intact points = glue\nend\n", "both",
                              ["Intact points", "glue"]),
+    "a support of two components": ("subsection Boundary condition 4\n  set Type = support\n"
+                                    "  set Region = z < 1e-9\n  set Components = y, z\nend\n", "both",
+                                    ["Components", "y, z", "exactly one component"]),
     "a released contact of another kind": ("subsection Interfaces\n  set Intact points = tie\n"
                                            "  set Released contact = glued\nend\n", "both",
                                            ["Released contact", "glued"]),

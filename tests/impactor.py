@@ -103,17 +103,17 @@ check(p.returncode == 0, f"restart: exit {p.returncode} {p.stderr.strip()[:300]}
 same = open(os.path.join(d, "history.csv"), "rb").read() == open(os.path.join(d2, "history.csv"), "rb").read()
 check(same, "the restarted run's history.csv is the uninterrupted one byte for byte")
 # The drop-weight scene (prm/impact/astm_d7136.prm, the whole coupon, ties and the
-# kinematic contact) through its first delamination, 0.43 ms: the striker presses into
-# the top ply, the laminate takes the momentum it loses, the balance holds, and the
-# delaminations start near Davies & Zhang's threshold (doc/verification.md, "The
-# drop-weight coupon against Olsson and Davies & Zhang": 20 mm^2 at 0.95 P_c).
+# kinematic contact, resting on its fixture) through its first delamination, 0.55 ms:
+# the striker presses into the top ply, the laminate takes the momentum it loses, the
+# balance holds, and the delaminations start near Davies & Zhang's threshold (doc/verification.md, "The
+# drop-weight coupon against Olsson and Davies & Zhang": 20 mm^2 at 0.94 P_c).
 d3 = os.path.join(work, "astm")
 os.makedirs(d3)
 text = open(os.path.join(source, "prm/impact/astm_d7136.prm")).read() + \
-    f"subsection Time\n set End time = 0.43e-3\nend\nsubsection Output\n set Directory = {d3}\n set Write VTU = false\nend\n"
+    f"subsection Time\n set End time = 0.55e-3\nend\nsubsection Output\n set Directory = {d3}\n set Write VTU = false\nend\n"
 open(os.path.join(d3, "scene.prm"), "w").write(text)
 p = subprocess.run([plydem, "--quiet", "--threads", "1", os.path.join(d3, "scene.prm")], capture_output=True, text=True)
-check(p.returncode == 0, f"drop-weight scene, 0.43 ms: exit {p.returncode} {p.stderr.strip()[:300]}")
+check(p.returncode == 0, f"drop-weight scene, 0.55 ms: exit {p.returncode} {p.stderr.strip()[:300]}")
 s = json.load(open(os.path.join(d3, "summary.json")))
 rows = list(csv.DictReader(open(os.path.join(d3, "history.csv"))))
 last = rows[-1]
@@ -125,7 +125,7 @@ times = [float(r["time"]) for r in rows]
 forces = [float(r["impactor_force"]) for r in rows]
 impulse = sum(0.5 * (forces[i] + forces[i + 1]) * (times[i + 1] - times[i]) for i in range(len(rows) - 1))
 check(float(last["impactor_force"]) > 0 and int(float(last["contact_nodes"])) > 0 and lost > 0,
-      f"drop weight: at 0.43 ms the striker presses on {int(float(last['contact_nodes']))} nodes with "
+      f"drop weight: at 0.55 ms the striker presses on {int(float(last['contact_nodes']))} nodes with "
       f"{float(last['impactor_force']):.4g} N and has given {lost:.4g} N s")
 check(abs(impulse - lost) < 0.01 * lost,
       f"drop weight: the contact force's impulse {impulse:.5g} N s is the momentum the striker lost "

@@ -2,13 +2,13 @@
 #include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
 #include <plydem/fracture/crack_insertion.h>
+#include <plydem/scene/laminate_bending.h>
+#include <plydem/scene/parameters.h>
+#include <plydem/scene/symmetry.h>
+#include <plydem/solver/explicit_solver.h>
+#include <plydem/solver/model.h>
 #include <plydem/solver/partition.h>
 #include <plydem/solver/state.h>
-#include <plydem/solver/explicit_solver.h>
-#include <plydem/scene/parameters.h>
-#include <plydem/scene/laminate_bending.h>
-#include <plydem/scene/symmetry.h>
-#include <plydem/solver/model.h>
 #include <plydem/solver/ties.h>
 
 #include <algorithm>
@@ -44,8 +44,11 @@ sp_of(const Scene &scene, const ModelInterface &mi)
 }
 
 void
-report_imported_zone(const Scene &scene, const Model &model, const ModelInterface &mi,
-                     const double E2, std::ostream &out)
+report_imported_zone(const Scene &scene,
+                     const Model &model,
+                     const ModelInterface &mi,
+                     const double E2,
+                     std::ostream &out)
 {
   const auto &pi = mi.paired;
   const unsigned int nc = pi.corners_per_face;
@@ -71,17 +74,20 @@ report_imported_zone(const Scene &scene, const Model &model, const ModelInterfac
     const double G = mode == 0 ? c.G_Ic : c.G_IIc,
                  tau = mode == 0 ? c.strength_normal : c.strength_shear;
     const double l = E2 * G / (tau * tau);
-    out << "      mode " << (mode == 0 ? "I " : "II") << " cohesive zone length " << l << " m: "
-        << l / h_min << " cells (" << l / h_min * points << " interface point spacings) of the smallest "
-        << "in-plane size " << h_min << " m, " << l / h_max << " of the largest " << h_max
-        << " m (" << (sp_of(scene, mi).fibre_aligned ? "fibre-aligned" : "imported") << " mesh)\n";
+    out << "      mode " << (mode == 0 ? "I " : "II") << " cohesive zone length " << l
+        << " m: " << l / h_min << " cells (" << l / h_min * points
+        << " interface point spacings) of the smallest "
+        << "in-plane size " << h_min << " m, " << l / h_max << " of the largest " << h_max << " m ("
+        << (sp_of(scene, mi).fibre_aligned ? "fibre-aligned" : "imported") << " mesh)\n";
   }
 }
 
 /// The cohesive zone length (Turon et al. 2007), l_cz = M E2 G_c / tau0^2 with M = 1, of
 /// both modes of a debonding interface against the cells of its finer ply along x and y.
 void
-report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterface &mi,
+report_cohesive_zone(const Scene &scene,
+                     const Model &model,
+                     const ModelInterface &mi,
                      std::ostream &out)
 {
   const Ply &a = *model.plies[mi.paired.below], &b = *model.plies[mi.paired.above];
@@ -112,8 +118,8 @@ report_cohesive_zone(const Scene &scene, const Model &model, const ModelInterfac
       if (std::isinf(n))
         out << "one cell along " << axis << " (a strip, not checked)";
       else
-        out << n << " cells (" << n * points_per_cell(scene, mi) << " interface point spacings) along "
-            << axis;
+        out << n << " cells (" << n * points_per_cell(scene, mi)
+            << " interface point spacings) along " << axis;
     };
     along(nx, "x");
     out << ", ";
@@ -136,7 +142,9 @@ report_mass_scaling(const Model &model, std::ostream &out)
       << " cells and " << ms.nodes << " nodes\n";
   for (unsigned int p = 0; p < ms.added_per_ply.size(); ++p)
     if (ms.added_per_ply[p] > 0)
-      out << "    " << (model.plies[p]->continuum() ? std::string("continuum") : "ply " + std::to_string(p + 1))
+      out << "    "
+          << (model.plies[p]->continuum() ? std::string("continuum")
+                                          : "ply " + std::to_string(p + 1))
           << ": " << ms.added_per_ply[p] << " kg\n";
   if (ms.added > mass_scaling_warning * ms.model_mass)
     out << "  WARNING: mass scaling adds more than " << 100 * mass_scaling_warning
@@ -153,8 +161,8 @@ report_untied(const Model &model, const unsigned int k, std::ostream &out)
   const ModelInterface &mi = model.interfaces[k];
   if (mi.tie_eligible.empty())
     return;
-  const auto n = static_cast<unsigned int>(
-      std::count(mi.tie_eligible.begin(), mi.tie_eligible.end(), 0));
+  const auto n =
+      static_cast<unsigned int>(std::count(mi.tie_eligible.begin(), mi.tie_eligible.end(), 0));
   if (n == 0)
     return;
   out << "  WARNING: " << n << " of the " << mi.paired.points.n_points << " points of "
@@ -173,8 +181,12 @@ report_untied(const Model &model, const unsigned int k, std::ostream &out)
 /// One interface: its plies, law, points and stiffnesses; the cohesive zone of a
 /// debonding one.
 void
-report_interface(const Scene &scene, const Model &model, const unsigned int k, const double steps,
-                 AdviceCosts &costs, std::ostream &out)
+report_interface(const Scene &scene,
+                 const Model &model,
+                 const unsigned int k,
+                 const double steps,
+                 AdviceCosts &costs,
+                 std::ostream &out)
 {
   const ModelInterface &mi = model.interfaces[k];
   if (mi.transition)
@@ -219,22 +231,59 @@ report_fracture(const Scene &scene, const Model &model, std::ostream &out)
     for (const CrackKind kind : {CrackKind::matrix, CrackKind::fibre})
     {
       const CohesiveParameters c = crack_law(scene.fracture, *ply, kind);
-      const double G = kind == CrackKind::matrix ? scene.fracture.matrix_G_Ic : scene.fracture.fibre_G;
+      const double G =
+          kind == CrackKind::matrix ? scene.fracture.matrix_G_Ic : scene.fracture.fibre_G;
       out << "    ply " << ply->index + 1 << " " << crack_kind_name(kind) << " cracks: strength "
           << c.strength_normal << " Pa (shear " << c.strength_shear << " Pa), G " << G
           << " J/m^2 (mode II "
           << (kind == CrackKind::matrix ? scene.fracture.matrix_G_IIc : scene.fracture.fibre_G)
           << "), penalty " << c.stiffness_normal << " N/m^3, opening at zero traction "
-          << 2 * G / c.strength_normal << " m (" << 2 * G / c.strength_normal / smallest_cell_size(*ply)
-          << " of the smallest cell)\n";
+          << 2 * G / c.strength_normal << " m ("
+          << 2 * G / c.strength_normal / smallest_cell_size(*ply) << " of the smallest cell)\n";
     }
     const auto n = CrackInsertion::facet_counts(model, *ply);
-    out << "    ply " << ply->index + 1 << " facets that may crack: " << n[0] << " along the fibres, "
-        << n[1] << " across them\n";
+    out << "    ply " << ply->index + 1 << " facets that may crack: " << n[0]
+        << " along the fibres, " << n[1] << " across them\n";
     if (const std::string w = uncrackable_ply(*ply, n); !w.empty())
       out << "  WARNING: " << w << "\n";
   }
 }
+/// Cell steps a second per thread of degree-1 runs on the machine of doc/performance.md
+/// ("Time to solution"): the range of the scenes measured there.
+constexpr double cell_steps_per_thread_low = 3e6, cell_steps_per_thread_high = 5e6;
+
+/// How long the run will take, from its cell steps and the measured range of rates
+/// (degree-1 cells; crack rebuilds and output not counted).
+void
+report_run_time(const Model &model,
+                const double n_steps,
+                const unsigned int threads,
+                std::ostream &out)
+{
+  out << "  run time         ";
+  if (model.scene.mesh.degree != 1)
+  {
+    out << "not estimated for degree-2 cells\n";
+    return;
+  }
+  const double cell_steps = n_steps * model.n_cells();
+  const double slow = cell_steps / (cell_steps_per_thread_low * threads),
+               fast = cell_steps / (cell_steps_per_thread_high * threads);
+  if (slow < 1)
+  {
+    out << "under a second (" << cell_steps << " cell steps)\n";
+    return;
+  }
+  const bool minutes = slow >= 120;
+  const auto time = [&](const double t)
+  { return format_number(std::round(minutes ? t / 60 : t * 10) / (minutes ? 1 : 10)); };
+  out << "about " << time(fast) << " to " << time(slow) << (minutes ? " min" : " s") << " on "
+      << threads << " thread(s) (" << cell_steps << " cell steps at " << cell_steps_per_thread_low
+      << " to " << cell_steps_per_thread_high
+      << " a second per thread, the range measured in doc/performance.md; crack rebuilds not "
+         "counted)\n";
+}
+
 /// The laminate's bending stiffness and, for each mode II fracture energy of its
 /// debonding interfaces, Davies & Zhang's threshold load for delamination (scaled by
 /// the @p part of the striker the model holds).
@@ -252,8 +301,9 @@ report_delamination_threshold(const Scene &scene, const double part, std::ostrea
     if (!is.debonding() || std::find(seen.begin(), seen.end(), is.G_IIc) != seen.end())
       continue;
     seen.push_back(is.G_IIc);
-    out << "    Davies & Zhang delamination threshold " << part * delamination_threshold(D, is.G_IIc)
-        << " N (G_IIc " << is.G_IIc << " J/m^2 of interface " << k + 1
+    out << "    Davies & Zhang delamination threshold "
+        << part * delamination_threshold(D, is.G_IIc) << " N (G_IIc " << is.G_IIc
+        << " J/m^2 of interface " << k + 1
         << "; quasi-isotropic plates: the load at which a delamination grows, doc/theory.md §8g)\n";
   }
 }
@@ -270,9 +320,9 @@ report_impactor(const Model &model, std::ostream &out)
   for (const double k : c.stiffness)
     k_min = std::min(k_min, k), k_max = std::max(k_max, k);
   out << "  impactor         " << names[static_cast<int>(s.shape)] << ", radius " << s.radius
-      << " m, mass " << s.mass << " kg at " << s.velocity << " m/s: " << 0.5 * s.mass * s.velocity * s.velocity
-      << " J; " << c.nodes.size() << " nodes on outer faces it may touch (k A " << k_min << " to "
-      << k_max << " N/m)\n";
+      << " m, mass " << s.mass << " kg at " << s.velocity
+      << " m/s: " << 0.5 * s.mass * s.velocity * s.velocity << " J; " << c.nodes.size()
+      << " nodes on outer faces it may touch (k A " << k_min << " to " << k_max << " N/m)\n";
   if (s.shape != ImpactorSpec::Shape::hemisphere || s.velocity <= 0)
     return;
   const Ply &top = *model.plies.back();
@@ -280,9 +330,8 @@ report_impactor(const Model &model, std::ostream &out)
   const double E_star = E / (1 - nu * nu), sqrt_R = std::sqrt(s.radius);
   // The part of the striker the model holds: an axis on an edge of the plan is on a
   // symmetry plane (a half or a quarter model).
-  const auto on_edge = [](const double x, const double L) {
-    return std::abs(x) < 1e-9 * L || std::abs(x - L) < 1e-9 * L;
-  };
+  const auto on_edge = [](const double x, const double L)
+  { return std::abs(x) < 1e-9 * L || std::abs(x - L) < 1e-9 * L; };
   const double part = (on_edge(s.axis[0], model.scene.length_x) ? 0.5 : 1.0) *
                       (on_edge(s.axis[1], model.scene.length_y) ? 0.5 : 1.0);
   // Hertz: F = 4/3 E* sqrt(R) d^3/2; the energy M v^2 / 2 = 8/15 E* sqrt(R) d_m^5/2.
@@ -291,11 +340,11 @@ report_impactor(const Model &model, std::ostream &out)
   const double F_m = part * 4.0 / 3 * E_star * sqrt_R * std::pow(d_m, 1.5);
   const double a_m = std::sqrt(s.radius * d_m);
   out << "    Hertz estimate for an elastic half-space (isotropic, E3 " << E << " Pa, nu23 " << nu
-      << (part < 1 ? part < 0.5 ? ", a quarter model" : ", a half model" : "")
-      << "): peak force " << F_m
-      << " N, approach " << d_m << " m, contact radius " << a_m << " m ("
+      << (part < 1 ? part < 0.5 ? ", a quarter model" : ", a half model" : "") << "): peak force "
+      << F_m << " N, approach " << d_m << " m, contact radius " << a_m << " m ("
       << a_m / smallest_cell_size(top) << " of the top ply's smallest cell), contact time "
-      << 2.9432 * d_m / s.velocity << " s (a plate's bending lowers the force and lengthens the "
+      << 2.9432 * d_m / s.velocity
+      << " s (a plate's bending lowers the force and lengthens the "
          "contact)\n";
   report_delamination_threshold(model.scene, part, out);
 }
@@ -305,7 +354,9 @@ namespace
 {
 /// The split of the work among @p n_ranks MPI ranks (solver/partition.h).
 void
-report_partition(const Model &model, const unsigned int n_ranks, const double bytes_per_rank,
+report_partition(const Model &model,
+                 const unsigned int n_ranks,
+                 const double bytes_per_rank,
                  std::ostream &out)
 {
   const Ownership own = partition_model(model, n_ranks);
@@ -316,9 +367,9 @@ report_partition(const Model &model, const unsigned int n_ranks, const double by
   for (unsigned int r = 0; r < n_ranks; ++r)
   {
     const RankWork w = rank_work(model, state, own, r);
-    out << "    rank " << r << ": cells " << w.owned_cells << " + " << w.halo_cells << " halo, nodes "
-        << w.owned_nodes << " + " << w.ghost_nodes.size() << " ghosts, interface points "
-        << w.owned_points << " + " << w.halo_points << " halo\n";
+    out << "    rank " << r << ": cells " << w.owned_cells << " + " << w.halo_cells
+        << " halo, nodes " << w.owned_nodes << " + " << w.ghost_nodes.size()
+        << " ghosts, interface points " << w.owned_points << " + " << w.halo_points << " halo\n";
   }
 }
 } // namespace
@@ -341,7 +392,8 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
   for (const auto &o : scene.overridden)
     out << "  overridden: '" << o.entry << "' = " << o.value << " (" << o.place << ") by "
         << o.new_value << " (" << o.new_place << ")\n";
-  out << "  plies            " << scene.plies.size() << (model.continuum() ? " and a continuum body" : "") << "\n"
+  out << "  plies            " << scene.plies.size()
+      << (model.continuum() ? " and a continuum body" : "") << "\n"
       << "  cells            " << model.n_cells() << "\n"
       << "  nodes            " << model.n_nodes << " (" << 3 * model.n_nodes
       << " degrees of freedom)\n"
@@ -361,9 +413,9 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
     out << "    ply " << ply->index + 1 << ": " << scene.plies[ply->index].angle_degrees << " deg, "
         << ply->material.name << ", " << ply->block.n_cells << " cells of "
         << ply->block.nodes_per_cell << " nodes and " << ply->block.n_qp
-        << (ply->block.hourglass.empty() ? " points, " : " point with hourglass control, ") << ply->n_nodes
-        << " nodes, " << ply->n_geometries() << " distinct cell geometries, element step "
-        << ply->dt_element << " s"
+        << (ply->block.hourglass.empty() ? " points, " : " point with hourglass control, ")
+        << ply->n_nodes << " nodes, " << ply->n_geometries()
+        << " distinct cell geometries, element step " << ply->dt_element << " s"
         << (scene.plies[ply->index].fibre_aligned ? ", in-plane mesh along the fibres"
             : scene.plies[ply->index].mesh_file.empty()
                 ? std::string()
@@ -403,6 +455,7 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
       << "  time step        " << dt << " s ("
       << (scene.time.automatic_step ? "automatic" : "fixed") << ")\n"
       << "  steps            " << n_steps << " to " << scene.time.end_time << " s\n";
+  report_run_time(model, n_steps, threads, out);
   report_mass_scaling(model, out);
   report_loading_rate(scene, model, out);
   for (const std::string &m : false_symmetries(scene))
@@ -426,9 +479,7 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
       << " MiB for a run on " << threads << " thread(s) (";
   if (std::isfinite(limit.bytes))
     out << limit.bytes / 1048576.0 << " MiB available"
-        << (limit.source.rfind("of memory this machine", 0) == 0 ? ""
-                                                                  : " to this process")
-        << "; ";
+        << (limit.source.rfind("of memory this machine", 0) == 0 ? "" : " to this process") << "; ";
   out << "the model alone " << model.memory_estimate(threads) / 1048576.0 << " MiB)\n"
       << std::defaultfloat;
   if (n_ranks > 1)

@@ -525,10 +525,13 @@ void
 declare_boundary_condition(Declarations &d, SlotInput &bc)
 {
   d.enter(bc.section);
-  d.add("Type", "none", Patterns::Selection("none|fixed|symmetry|displacement|velocity"), "",
+  d.add("Type", "none", Patterns::Selection("none|fixed|symmetry|displacement|velocity|support"), "",
         "none; fixed (selected components zero); symmetry (the component normal to the "
         "plane named in Components is zero); displacement or velocity (selected components "
-        "follow Value x Time function).",
+        "follow Value x Time function); support (unilateral: the one component in "
+        "Components may not go below zero, as a plate resting on a fixture that it may lift "
+        "off; the node stops where a step would take it below, momentum to the support, "
+        "doc/theory.md §7).",
         bc.type);
   d.add("Region", "", anything, "",
         "Expression in x, y, z (reference coordinates, m); the condition applies to every "
@@ -1209,6 +1212,7 @@ build_boundary_conditions(SceneInput &in, const Corners &box)
     bc.type = slot.type == "fixed"          ? BoundaryConditionSpec::Type::fixed
               : slot.type == "symmetry"     ? BoundaryConditionSpec::Type::symmetry
               : slot.type == "displacement" ? BoundaryConditionSpec::Type::displacement
+              : slot.type == "support"      ? BoundaryConditionSpec::Type::support
                                             : BoundaryConditionSpec::Type::velocity;
     bc.region = slot.region.value;
     check_expression(bc.region, slot.region.name, box);
@@ -1218,6 +1222,10 @@ build_boundary_conditions(SceneInput &in, const Corners &box)
     const unsigned int n_comp = bc.components[0] + bc.components[1] + bc.components[2];
     AssertThrow(n_comp > 0, ExcMessage("entry '" + slot.components.name +
                                        "' is empty; allowed: a selection of x, y, z"));
+    AssertThrow(bc.type != BoundaryConditionSpec::Type::support || n_comp == 1,
+                ExcMessage("entry '" + slot.components.name + "' = '" + comps +
+                           "': a support holds exactly one component, the one that may not go "
+                           "below zero (x, y or z)"));
     AssertThrow(bc.type != BoundaryConditionSpec::Type::symmetry || n_comp == 1,
                 ExcMessage("entry '" + slot.components.name + "' = '" + comps +
                            "': a symmetry condition needs exactly one component, the plane "

@@ -1283,6 +1283,19 @@ ExplicitSolver::apply_constraints(State &state,
       case Constraint::Kind::velocity:
         v_c = con.value * model->time_functions[con.time_function](t_mid);
         break;
+      case Constraint::Kind::support:
+        // Unilateral, u >= 0: free while the step keeps it there; else it stops at
+        // min(u^n, 0) (a penetration left over is held, not pushed out).
+        if (state.u[i] >= 0)
+        {
+          if (!first)
+            state.energies.reaction_work +=
+                0.5 * state.reaction_previous[k] * state.dt_previous * v_old_c[k];
+          state.reaction_previous[k] = 0;
+          continue;
+        }
+        v_c = (std::min(u_old, 0.0) - u_old) / dt;
+        break;
     }
     // Replace the free update by the prescribed one in u, v and the energies.
     // (kinetic energy as in integrate())

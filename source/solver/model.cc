@@ -562,6 +562,10 @@ Model::build_constraints()
             case BoundaryConditionSpec::Type::velocity:
               k.kind = Constraint::Kind::velocity;
               break;
+            case BoundaryConditionSpec::Type::support:
+              k.kind = Constraint::Kind::support;
+              k.value = 0;
+              break;
           }
           if (slot[k.dof] >= 0)
             constraints[slot[k.dof]] = k;

@@ -32,7 +32,7 @@ ReleasedContact::ReleasedContact(const Model &m) : model(m)
     return;
   fixed.assign(3 * std::size_t(model.n_nodes), 0);
   for (const Constraint &c : model.constraints)
-    fixed[c.dof] = 1;
+    fixed[c.dof] = c.kind != Constraint::Kind::support;
   v_old.assign(3 * std::size_t(model.n_nodes), 0.0);
   u_old = v_old;
 }

@@ -83,7 +83,10 @@ struct BoundaryConditionSpec
     fixed,
     symmetry,
     displacement,
-    velocity
+    velocity,
+    /// Unilateral: the selected component may not go below zero (a support the plate
+    /// rests on and may lift off).
+    support
   };
   Type type;
   std::string section;            ///< e.g. "Boundary condition 2", for messages

@@ -110,7 +110,9 @@ struct Constraint
   {
     zero,
     displacement,
-    velocity
+    velocity,
+    /// Unilateral: u >= 0, a support the dof may leave (Type = support).
+    support
   };
   unsigned int dof;
   Kind kind;
