@@ -172,7 +172,6 @@ ReleasedContact::apply(State &state,
                        const TieSet *ties)
 {
   applied.clear();
-  active = 0;
   for (const Point &pt : points)
   {
     const CohesiveState &cs = state.interfaces[pt.interface].points[pt.point];
@@ -185,9 +184,9 @@ ReleasedContact::apply(State &state,
       continue;
     // The normal gap at t^{n+1}: the separation less the pair's reference one, along
     // the point's normal, that of its frame at t^n (on several ranks the ghosts are
-    // still at t^n: the same normal whatever the partition).
-    const InterfacePointState st =
-        interface_point_state(ip, mi.cohesive, cs, pt.point, u_old.data());
+    // still at t^n: the same normal whatever the partition). The frame is the pairing's
+    // whatever the law: the tied law gives it without evaluating the point's history.
+    const InterfacePointState st = interface_point_state(ip, mi.law, pt.point, u_old.data());
     const double gap =
         normal_gap(state, ip.g0.data() + 3 * std::size_t(pt.point), in.pair, st.normal);
     std::copy(st.normal, st.normal + 3, in.axis);
@@ -204,7 +203,6 @@ ReleasedContact::apply(State &state,
       continue;
     ke += push(state, in.pair, in.axis, in.impulse, mass, c);
     applied.push_back(in);
-    ++active;
     if (!cs.debonded || mi.cohesive.friction <= 0)
       continue;
     // Coulomb: the relative tangential velocity stopped, by at most mu P (an impulse

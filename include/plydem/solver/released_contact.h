@@ -71,13 +71,6 @@ public:
         unsigned int rank,
         const TieSet *ties);
 
-  /// Impulses applied in the last call (points in contact).
-  unsigned int
-  n_active() const
-  {
-    return active;
-  }
-
 private:
   struct Point
   {
@@ -163,6 +156,5 @@ private:
   /// u^n of the nodes the frames of those points read.
   std::vector<double> u_old;
   std::vector<Impulse> applied;
-  unsigned int active = 0;
 };
 } // namespace plydem
