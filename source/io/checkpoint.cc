@@ -24,7 +24,7 @@ namespace plydem
 namespace
 {
 constexpr unsigned int user_block = 512;
-constexpr const char *magic = "plydem checkpoint, format 4";
+constexpr const char *magic = "plydem checkpoint, format 5";
 
 // The point history is written field by field; a new field must be added here too.
 static_assert(sizeof(CohesiveState) == 88,
@@ -341,6 +341,9 @@ write_topology(File &file, const Model &model)
       rebuilt.push_back(p);
     }
   file.put("/topology/rebuilt_plies", rebuilt);
+  file.put("/topology/mass_scaling_targets",
+           std::vector<double>{model.topology.mass_scaling_cell_target,
+                               model.topology.mass_scaling_spring_target});
   file.put("/topology/n_ties", std::vector<unsigned int>{unsigned(model.topology.ties.size())});
   for (unsigned int k = 0; k < model.topology.ties.size(); ++k)
   {
@@ -390,6 +393,11 @@ read_topology(File &file, const unsigned int n_plies)
       if (v >= m.n_vertices())
         file.fail("a bad mesh of ply " + std::to_string(p + 1) + " in");
   }
+  t.mass_scaling_cell_target = file.get_scalar("/topology/mass_scaling_targets", 0, 2);
+  t.mass_scaling_spring_target = file.get_scalar("/topology/mass_scaling_targets", 1, 2);
+  if (!(t.mass_scaling_cell_target >= 0) || !(t.mass_scaling_spring_target >= 0) ||
+      !std::isfinite(t.mass_scaling_cell_target) || !std::isfinite(t.mass_scaling_spring_target))
+    file.fail("bad mass scaling targets in");
   const auto n_ties = file.get<unsigned int>("/topology/n_ties");
   if (n_ties.size() != 1)
     file.fail("bad tie count in");

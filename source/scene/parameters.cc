@@ -774,7 +774,10 @@ declare_time(Declarations &d, TimeSpec &t)
         "and interface nodes whose stable step is below it, and nowhere else (quasi-static "
         "runs; check the kinetic energy of the added mass in history.csv). 0: off. Needs the "
         "automatic 'Time step' (0) and a step below the end time; a step that added mass "
-        "cannot reach (the impactor's own mass on its contact springs limits it) is refused.",
+        "cannot reach (the impactor's own mass on its contact springs limits it) is refused. "
+        "With fracture the mass goes by cells (the elements' bound and the impactor's "
+        "contact springs), the same after every crack; the springs of interfaces and cracks "
+        "keep their share of the step (doc/theory.md §3b).",
         t.mass_scaling_step);
   d.add("Maximum added mass", "0.1", Patterns::Double(0, 1e6), "",
         "With mass scaling: the most mass it may add, as a fraction of the model's; a scene that "
@@ -1513,8 +1516,7 @@ check_integration(const Scene &s)
                          std::to_string(s.mesh.degree) + "; allowed with 'reduced': degree 1"));
 }
 
-/// Mass scaling is fixed when the model is built; a rebuild (crack insertion) would
-/// re-lump the mass and change it.
+/// Mass scaling: a step the run takes.
 void
 check_mass_scaling(const Scene &s)
 {
@@ -1522,10 +1524,6 @@ check_mass_scaling(const Scene &s)
     return;
   std::ostringstream v;
   v << s.time.mass_scaling_step;
-  AssertThrow(!s.fracture.any(),
-              ExcMessage("entry 'Time / Mass scaling step' = " + v.str() +
-                         " s with 'Fracture / Plies' on: crack insertion rebuilds the model and "
-                         "would change the added mass; allowed with fracture: 0 (off)"));
   // Mass added for a step the run does not take buys nothing: the run takes the scaled
   // step (the automatic one), and more than one of them.
   AssertThrow(s.time.automatic_step,

@@ -18,6 +18,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -802,6 +803,35 @@ Model::build_initial_velocity()
   }
 }
 
+namespace
+{
+/// The impactor's contact springs switch on and off like a debonding interface's and
+/// count with omega dt <= 1: four times their stiffness in the bound
+/// (Model::impactor_stable_step).
+constexpr double contact_on_off = 4;
+} // namespace
+
+std::set<std::pair<unsigned int, unsigned int>>
+Model::opened_faces(const unsigned int ply) const
+{
+  std::set<std::pair<unsigned int, unsigned int>> opened;
+  const auto add = [&](const std::vector<FacePair> &faces)
+  {
+    for (const FacePair &f : faces)
+    {
+      opened.insert({f.cell_a, f.face_a});
+      opened.insert({f.cell_b, f.face_b});
+    }
+  };
+  for (const CrackSet &c : topology.cracks)
+    if (c.ply == ply)
+      add(c.faces);
+  for (const CrackTie &t : topology.ties)
+    if (t.ply == ply)
+      add(t.faces);
+  return opened;
+}
+
 void
 Model::build_impactor()
 {
@@ -820,8 +850,12 @@ Model::build_impactor()
   for (const Constraint &c : constraints)
     held[c.dof] = true;
   std::vector<double> stiffness(n_nodes, 0.0);
+  impactor->cell_omega2.resize(plies.size());
   for (const auto &ply : plies)
   {
+    std::vector<double> &cell_omega2 = impactor->cell_omega2[ply->index];
+    cell_omega2.assign(ply->block.n_cells, 0.0);
+    const std::set<std::pair<unsigned int, unsigned int>> opened = opened_faces(ply->index);
     const FiniteElement<3> &fe = ply->scalar_element();
     hp::QCollection<2> q;
     for (unsigned int f = 0; f < fe.reference_cell().n_faces(); ++f)
@@ -833,7 +867,10 @@ Model::build_impactor()
     const double thickness = ply->z1 - ply->z0;
     const unsigned int npc = ply->block.nodes_per_cell;
     std::vector<double> share(fe.n_dofs_per_cell());
+    std::vector<double> cell_row(fe.n_dofs_per_cell());
     for (const auto &cell : ply->triangulation().active_cell_iterators())
+    {
+      std::fill(cell_row.begin(), cell_row.end(), 0.0);
       for (const unsigned int f : cell->face_indices())
       {
         if (!cell->face(f)->at_boundary())
@@ -874,9 +911,21 @@ Model::build_impactor()
         const double k = spec.contact_stiffness > 0 ? spec.contact_stiffness
                                                     : spec.penalty_factor * ply->material.E3 *
                                                           cell->face(f)->measure() / cell->measure();
+        // A face a crack opened is left out of the cell's bound: a cell's added mass stays
+        // what it was before the crack (the step then takes what its springs allow).
+        const bool outer = opened.count({ci, f}) == 0;
         for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+        {
           stiffness[ply->block.cell_nodes[ci * npc + a]] += k * share[a];
+          cell_row[a] += outer ? k * share[a] : 0.0;
+        }
       }
+      const std::vector<double> &me = ply->cell_masses(cell->active_cell_index());
+      for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+        if (me[a] > 0)
+          cell_omega2[cell->active_cell_index()] =
+              std::max(cell_omega2[cell->active_cell_index()], contact_on_off * cell_row[a] / me[a]);
+    }
   }
   // A node's share of its faces: the consistent integral of its shape function (zero
   // at the corners of quadratic triangles, whose mid-side nodes carry the face).
@@ -893,10 +942,6 @@ Model::build_impactor()
 
 namespace
 {
-/// The impactor's contact springs switch on and off like a debonding interface's and
-/// count with omega dt <= 1: four times their stiffness in the bound
-/// (Model::impactor_stable_step).
-constexpr double contact_on_off = 4;
 
 /// Adds to @p row, per node, the Gershgorin row of interface @p mi's springs: a
 /// debonding interface switches its contact penalty on and off, and central differences
@@ -957,8 +1002,19 @@ Model::compute_stable_step()
         interface_limit = interface_name(k) + " at node " + format_point(&X[3 * n]);
       }
   }
+  stable_step.spring_omega2 = omega2_i;
   if (impactor)
-    impactor_stable_step(omega2_i, interface_limit);
+  {
+    double omega2_k = 0;
+    std::string impactor_limit;
+    impactor_stable_step(omega2_k, impactor_limit);
+    stable_step.impactor_omega2 = omega2_k;
+    if (omega2_k > omega2_i)
+    {
+      omega2_i = omega2_k;
+      interface_limit = impactor_limit;
+    }
+  }
   const double omega_e = 2 / stable_step.element;
   stable_step.interface =
       omega2_i > 0 ? 2 / std::sqrt(omega2_i) : std::numeric_limits<double>::infinity();
@@ -1106,31 +1162,37 @@ Model::apply_mass_scaling()
   ms.model_mass = std::accumulate(mass.begin(), mass.end(), 0.0);
   ms.added_mass.assign(n_nodes, 0.0);
   ms.added_per_ply.assign(plies.size(), 0.0);
-  // The stable step the run's step needs, and the share of omega^2 each kind of bound
-  // keeps: both are lowered by the same factor, so that omega_e^2 + omega_i^2 meets it.
-  const double w2 = 4 / std::pow(t.mass_scaling_step / t.safety_factor, 2);
-  const double we2 = 4 / std::pow(stable_step.element, 2);
-  const double wi2 = std::isfinite(stable_step.interface) ? 4 / std::pow(stable_step.interface, 2) : 0;
-  if (we2 + wi2 <= w2)
-    return;
-  const double scale = w2 / (we2 + wi2), e_target = we2 * scale, i_target = wi2 * scale;
+  // A rebuild (crack insertion, a restart of a cracked run) keeps the first model's
+  // targets: the mass each cell gets is then the same, whatever cracked since.
+  const bool rebuild = topology.mass_scaling_cell_target > 0;
+  const double unscaled_step = stable_step.combined;
+  if (!rebuild)
+    choose_mass_scaling_targets();
+  const double e_target = topology.mass_scaling_cell_target,
+               i_target = topology.mass_scaling_spring_target;
   // Cells above the target: their density times lambda / target, which scales their own
-  // eigenvalue to the target exactly (Irons' bound per cell).
+  // eigenvalue to the target exactly (Irons' bound per cell). With fracture the
+  // impactor's contact springs are lowered by cells too (a crack splits a node's mass by
+  // its cells, which mass of the node alone would not follow).
+  const bool by_cells = scene.fracture.any();
   for (const auto &ply : plies)
     for (unsigned int c = 0; c < ply->block.n_cells; ++c)
     {
-      const double lambda = ply->geometry_lambda[ply->block.cell_geometry[c]];
-      if (lambda <= e_target)
+      double factor = ply->geometry_lambda[ply->block.cell_geometry[c]] / e_target;
+      if (by_cells && impactor && i_target > 0)
+        factor = std::max(factor, impactor->cell_omega2[ply->index][c] / i_target);
+      if (factor <= 1)
         continue;
       ++ms.cells;
       const std::vector<double> &me = ply->cell_masses(c);
       const unsigned int npc = ply->block.nodes_per_cell;
       for (unsigned int a = 0; a < npc; ++a)
-        ms.added_mass[ply->block.cell_nodes[c * npc + a]] += (lambda / e_target - 1) * me[a];
+        ms.added_mass[ply->block.cell_nodes[c * npc + a]] += (factor - 1) * me[a];
     }
-  // Nodes whose springs are still too fast for their (heavier) mass.
+  // Nodes whose springs are still too fast for their (heavier) mass. Not with fracture:
+  // there the step takes what the interface springs allow.
   const std::vector<double> rows = spring_rows();
-  for (unsigned int n = 0; n < n_nodes; ++n)
+  for (unsigned int n = 0; n < n_nodes && !by_cells; ++n)
   {
     const double m = mass[n] + ms.added_mass[n];
     if (i_target > 0 && rows[n] / m > i_target)
@@ -1144,10 +1206,15 @@ Model::apply_mass_scaling()
       ms.added += ms.added_mass[n];
       ms.added_per_ply[ply_of_node(n)] += ms.added_mass[n];
     }
+  if (ms.cells > 0)
+    scaled_element_step = 2 / std::sqrt(e_target);
+  if (ms.added > 0)
+    compute_stable_step();
+  // A rebuild takes the step its springs allow, as an unscaled one does.
+  if (rebuild)
+    return;
   if (ms.added <= t.max_added_mass * ms.model_mass)
   {
-    scaled_element_step = 2 / std::sqrt(e_target);
-    compute_stable_step();
     check_mass_scaling_reached();
     return;
   }
@@ -1156,8 +1223,37 @@ Model::apply_mass_scaling()
        << ms.added << " kg of added mass, " << 100 * ms.added / ms.model_mass
        << " % of the model's " << ms.model_mass << " kg, more than 'Time / Maximum added mass' = "
        << t.max_added_mass << "; allowed: a smaller step (the stable step without scaling is "
-       << stable_step.combined << " s) or a larger fraction";
+       << unscaled_step << " s) or a larger fraction";
   throw InputError(need.str());
+}
+
+void
+Model::choose_mass_scaling_targets()
+{
+  // The stable step the run's step needs, and the share of omega^2 each kind of bound
+  // keeps: both are lowered by the same factor, so that omega_e^2 + omega_i^2 meets it.
+  const TimeSpec &t = scene.time;
+  const double w2 = 4 / std::pow(t.mass_scaling_step / t.safety_factor, 2);
+  const double we2 = 4 / std::pow(stable_step.element, 2);
+  const double wi2 = std::isfinite(stable_step.interface) ? 4 / std::pow(stable_step.interface, 2) : 0;
+  double scale = std::min(1.0, w2 / (we2 + wi2));
+  if (scene.fracture.any())
+  {
+    // Mass goes by cells: they lower the elements' bound and the impactor's springs, not
+    // the interfaces' and cracks' springs, which keep their omega^2 (ws2). Where those
+    // set the springs' share, the cells take all of the lowering.
+    const double ws2 = stable_step.spring_omega2, wk2 = stable_step.impactor_omega2;
+    scale = std::min(1.0, w2 / (we2 + wk2));
+    if (wk2 * scale < ws2)
+      scale = std::clamp((w2 - ws2) / we2, 0.0, 1.0);
+    topology.mass_scaling_cell_target = we2 * scale;
+    topology.mass_scaling_spring_target = std::max(ws2, wk2 * scale);
+    if (!(scale > 0))
+      topology.mass_scaling_cell_target = we2;
+    return;
+  }
+  topology.mass_scaling_cell_target = we2 * scale;
+  topology.mass_scaling_spring_target = wi2 * scale;
 }
 
 void

@@ -25,6 +25,11 @@ struct ImpactorContact
   /// Nodes on outer faces of the plies (global numbers), and their k A, N/m.
   std::vector<unsigned int> nodes;
   std::vector<double> stiffness;
+  /// Per model ply and cell: the largest over the cell's nodes of 4 k A / m of its own
+  /// outer faces' springs against its own share of the node's mass, 1/s^2. It bounds
+  /// the contact's omega^2 (counted as in the stable step) at every node of the cell,
+  /// whichever way a crack splits the node: what mass scaling by cells must lower.
+  std::vector<std::vector<double>> cell_omega2;
   /// The nodes nearest the axis on the laminate's top and bottom (the indentation).
   unsigned int top_node = 0, bottom_node = 0;
 };

@@ -17,6 +17,7 @@
 #include <plydem/solver/ply.h>
 
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,10 @@ struct Topology
   std::vector<CrackTie> ties;
   /// Cracks inserted so far (fracture/).
   std::vector<CrackSet> cracks;
+  /// With mass scaling: the eigenvalue targets (1/s^2) of the cells and of the springs
+  /// that the first model chose, kept so that every rebuild adds the same mass to each
+  /// cell and twins split it as they split the cell's own (0: not chosen yet).
+  double mass_scaling_cell_target = 0, mass_scaling_spring_target = 0;
 };
 
 /// A constrained degree of freedom (global dof = 3 node + component).
@@ -151,6 +156,9 @@ struct StableStep
 {
   double element = 0;   ///< 2 / omega_max of the elements alone
   double interface = 0; ///< of the interface springs alone (inf if none)
+  /// omega^2 of the ply interfaces' and cracks' springs alone, and of the impactor's
+  /// contact springs alone, 1/s^2 (the larger sets `interface`).
+  double spring_omega2 = 0, impactor_omega2 = 0;
   double combined = 0;  ///< 2 / sqrt(omega_e^2 + omega_i^2)
   std::string limited_by;
 };
@@ -264,6 +272,9 @@ private:
   build_initial_velocity();
   void
   build_impactor();
+  /// The (cell, face) pairs of ply @p ply that cracks and crack ties separated.
+  std::set<std::pair<unsigned int, unsigned int>>
+  opened_faces(unsigned int ply) const;
   void
   compute_stable_step();
   /// Per node, the largest Gershgorin row of the interface springs (counted as in the
@@ -273,6 +284,10 @@ private:
   /// Adds mass where the stable step is below `Time / Mass scaling step` / safety.
   void
   apply_mass_scaling();
+  /// The eigenvalue targets of the cells and the springs for the scaling step, into
+  /// topology (kept by every rebuild).
+  void
+  choose_mass_scaling_targets();
   /// Throws InputError when the scaled stable step falls short of the one asked for
   /// (a limit the added mass does not raise).
   void
