@@ -122,6 +122,9 @@ plydem_script_test(paper_plate_6_3 PROCESSORS 2)
 plydem_script_test(sweep_tool PROCESSORS 2)
 # Selective mass scaling on a graded beam: the step, where the mass goes, the frequency.
 plydem_script_test(mass_scaling)
+# The quick start punched into fragments at 8 and 16 x its pulse (ties, fitted crack
+# faces): the energy balance within 0.5 % (two runs of about 8 s side by side).
+plydem_script_test(fragmenting_plate PROCESSORS 2)
 # The quick start at the edges of the settings: completes within 0.5 % or stops with exit 3.
 plydem_script_test(stability_extremes PROCESSORS 2)
 plydem_test(advisor)

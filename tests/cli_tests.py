@@ -558,7 +558,9 @@ with tempfile.TemporaryDirectory() as tmp:
                 "subsection Output\n  set Directory = out\nend\n")
     code, out, err = run(["--threads", "1", "fast.prm"], tmp)
     m = re.search(r"at step (\d+)", out)
-    check(code == 3 and "energy blow-up" in out and m and int(m.group(1)) <= 20 and "e+" in out,
+    # Caught as an energy blow-up or as cells stretched beyond any laminate's strain.
+    check(code == 3 and ("energy blow-up" in out or "cells stretched" in out) and m and
+          int(m.group(1)) <= 20 and "e+" in out,
           f"1e6 m/s initial velocity: exit {code}, caught at step {m.group(1) if m else '?'} "
           "(engineering notation)")
     check(os.path.exists(os.path.join(tmp, "out", "ply1_last_good.vtu")), "1e6 m/s: last good state written")

@@ -397,6 +397,8 @@ Run::build()
     check_step_count(*model, dt);
     check_damping(*model, dt);
     state = initial_state(*model, dt);
+    if (scene.time.automatic_step)
+      state.dt_stable = dt;
     state.output.next_vtu = out.vtu_interval;
     state.output.next_checkpoint = out.checkpoint_interval;
   }
@@ -604,7 +606,7 @@ Run::insert_cracks()
     {
       try
       {
-        return std::min(state.dt, choose_time_step(m));
+        return std::min(state.dt_stable > 0 ? state.dt_stable : state.dt, choose_time_step(m));
       }
       catch (InputError &e)
       {
@@ -623,6 +625,12 @@ Run::insert_cracks()
       distribution->prepare(*rebuilt, state);
     solver->prepare(*rebuilt);
     model = std::move(rebuilt);
+    // The step the new model allows at rest, less what stretched cells still need.
+    if (state.dt_stable > 0)
+    {
+      state.dt_stable = state.dt;
+      state.dt = stretched_step(state.dt_stable, solver->last_totals().stretch_strain);
+    }
     remember_good();
     if (!options.quiet)
       log << "plydem: step " << state.n_steps << ", t = " << format_number(state.time) << " s: "

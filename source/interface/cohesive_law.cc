@@ -214,6 +214,7 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
   CohesiveResponse r{};
   const double gn = gap[0], gt = std::hypot(gap[1], gap[2]);
   const double g_old = s.last_gap[0];
+  const bool was_debonded = s.debonded;
   const bool crossing = gn * g_old < 0;
   const double damage_old = crossing ? damage_of(p, s) : 0.0;
   const double energy_n = p.stiffness_normal * positive(gn) * positive(gn);
@@ -255,6 +256,15 @@ cohesive_traction(const CohesiveParameters &p, const double gap[3], CohesiveStat
     s.slip[1] = gap[2];
   }
   r.damage = 1;
+  if (p.contact_by_impulses)
+  {
+    // The contact penalty goes at debonding, its share released as the damage's is
+    // (the product of the old and new penetrations): the impulses take over.
+    if (!was_debonded)
+      s.dissipated += 0.5 * p.released_normal * positive(-gn) * positive(-g_old);
+    s.last_shear_traction[0] = s.last_shear_traction[1] = 0;
+    return r;
+  }
   if (crossing)
     r.contact_error = kink_error(p, g_old, damage_old, gn, 1);
   r.traction[0] = press(1);

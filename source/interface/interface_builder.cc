@@ -502,15 +502,19 @@ repair_point(const PairedInterface &pairing,
   }
   share_row(ip, p);
   // The gap is continuous: the new pair's separation in its frame, less the old gap.
-  // A point coming back (fresh) starts at zero tangential gap, and at its physical normal
-  // gap when open; one that comes back inside the other body starts at zero normal gap,
-  // so its penetration is no contact energy out of nothing (the offset is released once
-  // it is open, ExplicitSolver::release_open_offsets).
+  // A point coming back (fresh) starts at zero tangential gap. Where nothing pressed
+  // before (a fresh point, or one that was open), the normal gap is the physical one
+  // when open: an offset kept from the old partner would let faces pass through each
+  // other, or press faces apart that are not touching (a fragment that flew off and
+  // slid past its partner by millimetres). One that comes inside the other body starts
+  // at zero normal gap, so its penetration is no contact energy out of nothing (the
+  // offset is released once it is open, ExplicitSolver::release_open_offsets).
   const InterfacePointState after = interface_point_state(ip, no_law, p, u);
+  const bool pressed = !fresh && before.gap[0] < 0;
   for (unsigned int d = 0; d < 3; ++d)
-    ip.offset[3 * p + d] = !fresh                  ? after.gap[d] - before.gap[d]
-                           : d == 0 ? std::min(0.0, after.gap[0])
-                                    : after.gap[d];
+    ip.offset[3 * p + d] = d == 0 ? (pressed ? after.gap[0] - before.gap[0] : std::min(0.0, after.gap[0]))
+                           : fresh ? after.gap[d]
+                                   : after.gap[d] - before.gap[d];
   return true;
 }
 } // namespace plydem

@@ -455,7 +455,7 @@ write_state(File &file, const State &s)
 {
   file.group("/state");
   file.put("/state/times", std::vector<double>{s.time, s.dt, s.dt_previous, s.energy_time,
-                                               s.max_balance_abs});
+                                               s.max_balance_abs, s.dt_stable});
   file.put("/state/counts", std::vector<unsigned long long>{s.n_steps, s.n_repaired, s.n_rebuilds});
   std::vector<double> cracks;
   for (const CrackRecord &c : s.cracks)
@@ -522,13 +522,14 @@ read_state(File &file, const unsigned int n_plies, const unsigned int n_interfac
   State s;
   const auto times = file.get<double>("/state/times");
   const auto counts = file.get<unsigned long long>("/state/counts");
-  if (times.size() != 5 || counts.size() != 3)
+  if (times.size() != 6 || counts.size() != 3 || !(times[5] >= 0))
     file.fail("bad state in");
   s.time = times[0];
   s.dt = times[1];
   s.dt_previous = times[2];
   s.energy_time = times[3];
   s.max_balance_abs = times[4];
+  s.dt_stable = times[5];
   s.n_steps = counts[0];
   s.n_repaired = counts[1];
   s.n_rebuilds = counts[2];

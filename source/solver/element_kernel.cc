@@ -158,6 +158,49 @@ green_lagrange(const double (&H)[9][NQ], double (&e)[6][NQ])
   }
 }
 
+/// The largest eigenvalue of the symmetric 3 x 3 matrix [[a, f, e], [f, b, d], [e, d, c]]
+/// (the trigonometric form of the cubic's roots, Smith 1961).
+inline double
+largest_eigenvalue(const double a, const double b, const double c, const double d, const double e,
+                   const double f)
+{
+  const double off = d * d + e * e + f * f;
+  const double q = (a + b + c) / 3;
+  const double p2 = (a - q) * (a - q) + (b - q) * (b - q) + (c - q) * (c - q) + 2 * off;
+  if (!(p2 > 0))
+    return q;
+  const double p = std::sqrt(p2 / 6);
+  // det((A - q I) / p) / 2, clamped against round-off.
+  const double A = (a - q) / p, B = (b - q) / p, C = (c - q) / p, D = d / p, E = e / p, F = f / p;
+  const double r = std::clamp(0.5 * (A * (B * C - D * D) - F * (F * C - D * E) + E * (F * D - B * E)), -1.0, 1.0);
+  return q + 2 * p * std::cos(std::acos(r) / 3);
+}
+
+/**
+ * The largest over the points of the Green-Lagrange strain's largest eigenvalue, at
+ * least 0, where it may exceed stretch_strain_within_safety (a Gershgorin bound below):
+ * what a stretched cell's tangent stiffness grows with (stretched_step()).
+ */
+template <int NQ>
+PLYDEM_INLINE double
+largest_stretch_strain(const double (&e)[6][NQ])
+{
+  double largest = 0;
+  for (int q = 0; q < NQ; ++q)
+  {
+    const double s3 = 0.5 * std::abs(e[3][q]), s4 = 0.5 * std::abs(e[4][q]),
+                 s5 = 0.5 * std::abs(e[5][q]);
+    const double bound = std::max({e[0][q] + s5 + s4, e[1][q] + s5 + s3, e[2][q] + s4 + s3});
+    // The bound overstates a compressed point with shear: where it would cost a step,
+    // the eigenvalue itself.
+    largest = std::max(largest, bound > stretch_strain_within_safety
+                                    ? largest_eigenvalue(e[0][q], e[1][q], e[2][q], 0.5 * e[3][q],
+                                                         0.5 * e[4][q], 0.5 * e[5][q])
+                                    : bound);
+  }
+  return largest;
+}
+
 /// S = C (E - E_p) at every point. A ply's stiffness rotated about z is monoclinic: the
 /// components 11 22 33 12 do not couple with 23 13 (checked when the ply is built),
 /// which saves 16 of the 36 products.
@@ -324,6 +367,7 @@ forces_fixed(const ElementBlock &b,
     alignas(64) double H[9][NQ], e[6][NQ], sv[6][NQ], P[9][NQ];
     cell_gradient<NPC, NQ>(u, nodes, G, H);
     green_lagrange<NQ>(H, e);
+    totals.stretch_strain = std::max(totals.stretch_strain, largest_stretch_strain<NQ>(e));
     if constexpr (PLASTIC)
       if (ps->yielded[c])
       {
@@ -385,6 +429,7 @@ forces_one_point(const ElementBlock &b,
       for (int j = 0; j < 3; ++j)
         H[3 * i + j][0] = sum_lanes(U[i] * Gj[j]);
     green_lagrange<1>(H, e);
+    totals.stretch_strain = std::max(totals.stretch_strain, largest_stretch_strain<1>(e));
     if constexpr (PLASTIC)
       if (ps->yielded[c])
         for (int I = 0; I < 6; ++I)
@@ -472,6 +517,10 @@ forces_generic(const ElementBlock &b,
         for (unsigned int j = 0; j < 3; ++j)
           E[i][j] = 0.5 * (F[0][i] * F[0][j] + F[1][i] * F[1][j] + F[2][i] * F[2][j] - (i == j));
       double e[6] = {E[0][0], E[1][1], E[2][2], 2 * E[1][2], 2 * E[0][2], 2 * E[0][1]};
+      double e_points[6][1];
+      for (int I = 0; I < 6; ++I)
+        e_points[I][0] = e[I];
+      totals.stretch_strain = std::max(totals.stretch_strain, largest_stretch_strain<1>(e_points));
       double s[6];
       totals.strain_energy += (ps ? point_stress<true>(b, ps, c, q, e, s, totals, W[q])
                                    : point_stress<false>(b, ps, c, q, e, s, totals, W[q])) *

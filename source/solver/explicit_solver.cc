@@ -880,6 +880,7 @@ ExplicitSolver::add_item_forces(State &state,
     tt.forces.hourglass += kt.hourglass_energy;
     tt.forces.plastic += kt.plastic_dissipation;
   }
+  tt.forces.stretch_strain = std::max(tt.forces.stretch_strain, kt.stretch_strain);
   if (kt.failed_cell != static_cast<unsigned int>(-1) && !tt.failed)
   {
     tt.failed = true;
@@ -944,6 +945,7 @@ ExplicitSolver::sum_thread_totals(const State &state)
     sum.crack_fracture += tt.forces.crack_fracture;
     sum.friction += tt.forces.friction;
     sum.leaving += tt.forces.leaving;
+    sum.stretch_strain = std::max(sum.stretch_strain, tt.forces.stretch_strain);
     sum.contact_error += tt.forces.contact_error;
     sum.worst_kink.merge(tt.forces.worst_kink);
     if (tt.failed)
@@ -1061,6 +1063,13 @@ ExplicitSolver::evaluate_forces(State &state,
   return sum;
 }
 
+double
+stretched_step(const double dt_stable, const double stretch_strain)
+{
+  return stretch_strain > stretch_strain_within_safety ? dt_stable / std::sqrt(1 + 3 * stretch_strain)
+                                                       : dt_stable;
+}
+
 ForceTotals
 ExplicitSolver::compute_forces(State &state, std::vector<double> &f)
 {
@@ -1082,6 +1091,7 @@ ExplicitSolver::sum_over_ranks(ForceTotals &f, const std::string &failure) const
   f.fracture = t[4], f.crack_fracture = t[5], f.friction = t[6];
   f.leaving = static_cast<unsigned int>(t[7]);
   f.contact_error = t[9];
+  f.stretch_strain = distribution->max(f.stretch_strain);
 }
 
 ContactTotals
@@ -1507,9 +1517,19 @@ ExplicitSolver::step(State &state)
   if (model->impactor)
     state.energies.impactor_kinetic = integrate_impactor(state, f, h, first);
   state.dt_previous = dt;
+  if (state.dt_stable > 0)
+    state.dt = stretched_step(state.dt_stable, f.stretch_strain);
   record_energies(state, f, ke, dd, first);
   last_totals_ = f;
   check_finite(state);
+  if (state.dt_stable > 0 && f.stretch_strain > stretch_strain_limit)
+    throw NumericalFailure(
+        "cells stretched to a Green-Lagrange strain of " + format_number(f.stretch_strain) +
+        " at step " + std::to_string(state.n_steps) + ", t = " + format_number(state.time) +
+        " s (more than " + format_number(stretch_strain_limit) +
+        ": the step they allow is below a tenth of the model's at rest); " + locate_fastest(state) +
+        " (a load or velocity far beyond what the laminate carries, or a piece of the model set "
+        "loose there: look at the last good frame there)");
   state.energy_time = state.time;
   state.time += dt;
   ++state.n_steps;

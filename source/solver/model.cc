@@ -498,6 +498,7 @@ Model::make_interface(const unsigned int p) const
     set_release_law(mi, std::min(a.dt_element, b.dt_element), mass, mass_per_area,
                     mi.paired.slave_is_below ? b : a, X);
     mi.kinematic_contact = is.kinematic_contact && mi.release_stiffness > 0;
+    c.contact_by_impulses = mi.kinematic_contact;
   }
   try
   {
@@ -621,6 +622,7 @@ Model::build_cracks()
     mi.law.normal_stiffness = mi.cohesive.contact_normal;
     mi.law.tangential_stiffness = mi.cohesive.contact_shear;
     mi.kinematic_contact = scene.fracture.fitted_faces;
+    mi.cohesive.contact_by_impulses = mi.kinematic_contact;
     interfaces.push_back(std::move(mi));
   }
 }

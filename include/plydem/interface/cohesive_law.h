@@ -43,6 +43,12 @@ struct CohesiveParameters
   /// (mixed-mode B-K: 2 G_c(B) / (K dm0) + dm0), so that the body gives G_c per area in
   /// every mode for a proportional opening (doc/theory.md §4c).
   bool starts_at_onset = false;
+  /// Contact and friction of debonded points by the impulses of the kinematic contact
+  /// (solver/released_contact.h): the law then carries nothing once a point is
+  /// debonded. Its own penalty would act on the law's gap, which re-pairing offsets
+  /// from the faces' separation the impulses see, and push faces apart that are not
+  /// touching.
+  bool contact_by_impulses = false;
 
   // Derived (finalise()).
   double g0_normal = 0, g0_shear = 0;     ///< onset gaps

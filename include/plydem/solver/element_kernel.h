@@ -32,11 +32,23 @@ struct PlasticState
 };
 
 /// What one call of the force kernel adds up.
+/// Below this largest Green-Lagrange strain the stretched cells' stiffening (at most
+/// 1 + 3 e in omega^2) stays within the safety factor's margin: the step is kept
+/// (stretched_step() in explicit_solver.h).
+constexpr double stretch_strain_within_safety = 0.02;
+/// Cells stretched beyond this Green-Lagrange strain (the stretched step a tenth of the
+/// step at rest) end the run as a numerical failure: no laminate is torn that far
+/// unbroken (the cells between the fragments of a punched plate reach about 3).
+constexpr double stretch_strain_limit = 33;
+
 struct KernelTotals
 {
   double strain_energy = 0;     ///< including the hourglass energy
   double hourglass_energy = 0;  ///< of one-point cells' hourglass control
   double plastic_dissipation = 0; ///< sigma . d eps_p JxW of this call
+  /// The largest over the points of a bound of the Green-Lagrange strain's largest
+  /// eigenvalue, at least 0 (how far a cell is stretched).
+  double stretch_strain = 0;
   unsigned int failed_cell = static_cast<unsigned int>(-1);
   unsigned int failed_point = 0;
 };

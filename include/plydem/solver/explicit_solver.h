@@ -12,6 +12,7 @@
  * model; everything a step changes is in the State it is given.
  */
 #include <plydem/scene/text.h>
+#include <plydem/solver/element_kernel.h>
 #include <plydem/solver/model.h>
 #include <plydem/solver/state.h>
 #include <plydem/solver/thread_pool.h>
@@ -71,11 +72,24 @@ struct ForceTotals
   ContactTotals contact;
   /// Interface points that slid off their partner face (to be re-paired).
   unsigned int leaving = 0;
+  /// The cells' largest stretch: a bound of the Green-Lagrange strain's largest
+  /// eigenvalue over every point (over the ranks too).
+  double stretch_strain = 0;
   /// The energy the contact kinks created (not booked: part of the balance error), J,
   /// summed over the ranks, and this rank's largest at one point.
   double contact_error = 0;
   ContactKinkMark worst_kink;
 };
+
+/**
+ * The step for cells stretched to @p stretch_strain (ForceTotals::stretch_strain): a St
+ * Venant-Kirchhoff cell's tangent stiffness grows with the stretch, by 1 + 3 e along a
+ * uniaxial stretch of Green-Lagrange strain e (material and geometric parts), so the
+ * step the reference configuration allows, @p dt_stable, is divided by sqrt(1 + 3 e)
+ * beyond stretch_strain_within_safety (doc/theory.md §3).
+ */
+double
+stretched_step(double dt_stable, double stretch_strain);
 
 class ExplicitSolver
 {

@@ -168,6 +168,9 @@ struct State
   double time = 0;        ///< t^n
   double dt = 0;          ///< the step the next step() takes
   double dt_previous = 0; ///< the step the last step() took (0 before the first)
+  /// With the automatic step: the model's stable step at rest (times the safety factor);
+  /// dt falls below it while cells are stretched (ExplicitSolver::step). 0: a fixed step.
+  double dt_stable = 0;
   unsigned long n_steps = 0;
   /// Time of the energies, forces and reactions (the last step's start).
   double energy_time = 0;

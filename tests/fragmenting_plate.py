@@ -1,0 +1,55 @@
+"""The quick-start plate in T300/976 cracking in every ply (the energies of
+prm/verification/transverse_crack.prm), intact interface points tied and crack faces
+fitted to the step, under 8 and 16 times its pulse: the loaded corner is punched out
+and breaks into tens of fragments that fly off at kilometres a second, sliding past
+the faces they were paired with (doc/verification.md, "A plate punched into fragments").
+
+Before two fixes both runs gained energy from nothing: 15 % and a blow-up. A debonded
+point kept the law's contact penalty beside the impulses of the kinematic contact, and
+acted on the law's gap, which re-pairing had offset from the faces' separation by
+millimetres: it pushed apart faces that were not touching (42 kN on one node of
+2e-8 kg). Now the impulses alone hold debonded points whose contact is kinematic, and a
+point re-paired while open takes its physical normal gap.
+
+Also non-matching ply meshes cracking at 4 x the pulse (hostile-user case: exit 3
+before). Checks, each run of the punched plate: it completes, with more than 10 fragments and 200 cracked facets;
+the energy balance within 0.5 % of the largest energy (measured 0.011 % and 0.0077 %; the
+unbroken quick start holds 1e-4 %, so 0.5 % is the bound of the tests of damage,
+energy_under_damage); the kinetic energy of the fragments is most of the work put in.
+"""
+import os
+import sys
+
+from fracture_tools import Checks, finish, start_included
+
+plydem, source, work = sys.argv[1], sys.argv[2], sys.argv[3]
+os.makedirs(work, exist_ok=True)
+check = Checks()
+scene = os.path.join(source, "prm", "quickstart.prm")
+cracking = ("subsection Laminate\n set Material = T300/976\nend\nsubsection Interfaces\n set Intact points = tie\nend\n"
+            "subsection Fracture\n set Plies = true\n set Matrix mode I fracture energy = 80\n"
+            " set Matrix mode II fracture energy = 250\n set Fibre fracture energy = 40000\n set Crack faces = fitted\nend\n"
+            "subsection Time\n set End time = 15e-6\nend\nsubsection Output\n set Write VTU = false\nend\n")
+pulse = "subsection Load 1\n set Force = 0, 0, {}\nend\n"
+non_matching = "subsection Mesh\n set Ply cells in x = 20, 13, 13, 20\n set Ply cells in y = 20, 17, 17, 20\nend\n"
+runs = {"8 x the pulse": start_included(plydem, scene, work, "pulse_8x", cracking + pulse.format(-10000)),
+        "16 x the pulse": start_included(plydem, scene, work, "pulse_16x", cracking + pulse.format(-20000))}
+for name, run in runs.items():
+    _, rows, s = finish(check, run)
+    facets = sum(c["cracked_facets"] for c in s["cracks"])
+    fragments = int(rows[-1]["fragments"])
+    check(fragments > 10 and facets > 200, f"{name}: {fragments} fragments, {facets} cracked facets")
+    check(s["max_balance_error"] < 5e-3, f"{name}: energy balance {100 * s['max_balance_error']:.3g} %")
+    e = s["energies"]
+    check(e["kinetic"] > 0.5 * e["external_work"],
+          f"{name}: kinetic energy {e['kinetic']:.3g} J of the {e['external_work']:.3g} J put in")
+
+# Non-matching ply meshes (20, 13, 13, 20 by 20, 17, 17, 20 cells) cracking at 4 x the
+# pulse, the crack faces' points paired across plies whose nodes do not meet: with ties
+# and fitted faces, the balance within 0.5 % (measured 0.011 %).
+_, rows, s = finish(check, start_included(plydem, scene, work, "non_matching_4x",
+                                          cracking + non_matching + pulse.format(-5000)))
+facets = sum(c["cracked_facets"] for c in s["cracks"])
+check(facets > 0 and s["max_balance_error"] < 5e-3,
+      f"non-matching plies at 4 x the pulse: {facets} cracked facets, energy balance {100 * s['max_balance_error']:.3g} %")
+sys.exit(check.finish())
