@@ -11,8 +11,8 @@ millimetres: it pushed apart faces that were not touching (42 kN on one node of
 2e-8 kg). Now the impulses alone hold debonded points whose contact is kinematic, and a
 point re-paired while open takes its physical normal gap.
 
-Also non-matching ply meshes cracking at 4 x the pulse (hostile-user case: exit 3
-before). Checks, each run of the punched plate: it completes, with more than 10 fragments and 200 cracked facets;
+Also non-matching ply meshes cracking at 4 x the pulse (exit 3 before), and FE/DE
+regions with fracture and plasticity at 4 x (1.3 % before). Checks, each run of the punched plate: it completes, with more than 10 fragments and 200 cracked facets;
 the energy balance within 0.5 % of the largest energy (measured 0.011 % and 0.0077 %; the
 unbroken quick start holds 1e-4 %, so 0.5 % is the bound of the tests of damage,
 energy_under_damage); the kinetic energy of the fragments is most of the work put in.
@@ -52,4 +52,23 @@ _, rows, s = finish(check, start_included(plydem, scene, work, "non_matching_4x"
 facets = sum(c["cracked_facets"] for c in s["cracks"])
 check(facets > 0 and s["max_balance_error"] < 5e-3,
       f"non-matching plies at 4 x the pulse: {facets} cracked facets, energy balance {100 * s['max_balance_error']:.3g} %")
+# FE/DE regions, fracture and Hoffman plasticity together at 4 x the pulse (the fracture
+# case of fe_de_regions, wedges in a discrete box, with plasticity and four times its
+# load; penalty interfaces and crack faces): the balance within 0.5 % (measured 0.23 %;
+# 1.33 % in the hostile-user round, before the changes of fragmenting_plate).
+regions = os.path.join(source, "prm", "verification", "fe_de_plate.prm")
+together = ("subsection Laminate\n set Material = T300/976\nend\n"
+            "subsection Mesh\n set Cell type = wedge\n set Polynomial degree = 1\nend\n"
+            "subsection Interfaces\n set Normal strength = 40e6\n set Shear strength = 56e6\n"
+            " set Mode I fracture energy = 280\n set Mode II fracture energy = 560\nend\n"
+            "subsection Fracture\n set Plies = true\n set Matrix mode I fracture energy = 280\n"
+            " set Matrix mode II fracture energy = 560\n set Fibre fracture energy = 40000\nend\n"
+            "subsection Regions\n set Discrete region = 0, 0.01, 0, 0.012\n set Continuum cell size = 1e-3\nend\n"
+            "subsection Plasticity\n set Model = hoffman\nend\n" + pulse.format(-5000) +
+            "subsection Time\n set End time = 15e-6\nend\nsubsection Output\n set Write VTU = false\nend\n")
+_, rows, s = finish(check, start_included(plydem, regions, work, "regions_plasticity_4x", together))
+facets = sum(c["cracked_facets"] for c in s["cracks"])
+check(facets > 0 and s["energies"]["plastic_dissipation"] > 0 and s["max_balance_error"] < 5e-3,
+      f"regions, fracture and plasticity at 4 x the pulse: {facets} cracked facets, plastic dissipation "
+      f"{s['energies']['plastic_dissipation']:.3g} J, energy balance {100 * s['max_balance_error']:.3g} %")
 sys.exit(check.finish())

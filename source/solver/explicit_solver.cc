@@ -1083,7 +1083,8 @@ ExplicitSolver::sum_over_ranks(ForceTotals &f, const std::string &failure) const
 {
   std::vector<double> t = {f.strain,   f.hourglass,      f.interface,       f.plastic,
                            f.fracture, f.crack_fracture, f.friction,        double(f.leaving),
-                           failure.empty() ? 0.0 : 1.0, f.contact_error};
+                           failure.empty() ? 0.0 : 1.0, f.contact_error,
+                           f.stretch_strain > stretch_strain_within_safety ? 1.0 : 0.0};
   distribution->sum(t);
   if (t[8] > 0)
     throw NumericalFailure(distribution->first_message(!failure.empty(), failure));
@@ -1091,7 +1092,9 @@ ExplicitSolver::sum_over_ranks(ForceTotals &f, const std::string &failure) const
   f.fracture = t[4], f.crack_fracture = t[5], f.friction = t[6];
   f.leaving = static_cast<unsigned int>(t[7]);
   f.contact_error = t[9];
-  f.stretch_strain = distribution->max(f.stretch_strain);
+  // The largest stretch over the ranks only where some rank's costs a step (one more
+  // reduction there): below, every rank keeps the step alike.
+  f.stretch_strain = t[10] > 0 ? distribution->max(f.stretch_strain) : 0.0;
 }
 
 ContactTotals
@@ -1526,8 +1529,9 @@ ExplicitSolver::step(State &state)
     throw NumericalFailure(
         "cells stretched to a Green-Lagrange strain of " + format_number(f.stretch_strain) +
         " at step " + std::to_string(state.n_steps) + ", t = " + format_number(state.time) +
-        " s (more than " + format_number(stretch_strain_limit) +
-        ": the step they allow is below a tenth of the model's at rest); " + locate_fastest(state) +
+        " s (more than " + format_number(stretch_strain_limit) + ": the step they allow is below " +
+        format_number(1 / std::sqrt(1 + 3 * stretch_strain_limit)) + " of the model's at rest); " +
+        locate_fastest(state) +
         " (a load or velocity far beyond what the laminate carries, or a piece of the model set "
         "loose there: look at the last good frame there)");
   state.energy_time = state.time;

@@ -38,7 +38,8 @@ struct PlasticState
 constexpr double stretch_strain_within_safety = 0.02;
 /// Cells stretched beyond this Green-Lagrange strain (the stretched step a tenth of the
 /// step at rest) end the run as a numerical failure: no laminate is torn that far
-/// unbroken (the cells between the fragments of a punched plate reach about 3).
+/// unbroken (the cells between the fragments of a punched plate reach about 3, cells
+/// flowing under Hoffman plasticity beyond 5).
 constexpr double stretch_strain_limit = 33;
 
 struct KernelTotals
