@@ -178,27 +178,38 @@ largest_eigenvalue(const double a, const double b, const double c, const double 
 
 /**
  * The largest over the points of the Green-Lagrange strain's largest eigenvalue, at
- * least 0, where it may exceed stretch_strain_within_safety (a Gershgorin bound below):
- * what a stretched cell's tangent stiffness grows with (stretched_step()).
+ * least 0, where some point's strain may exceed stretch_strain_within_safety (0 where
+ * none does): what a stretched cell's tangent stiffness grows with (stretched_step()).
  */
+/// The largest eigenvalue of the Green-Lagrange strain over @p nq points of @p e (rows
+/// of @p stride), at least 0: out of line, since few cells ever need it.
+[[gnu::noinline, gnu::cold]] double
+largest_strain_eigenvalue(const double *e, const int nq, const int stride)
+{
+  double largest = 0;
+  for (int q = 0; q < nq; ++q)
+    largest = std::max(largest, largest_eigenvalue(e[q], e[stride + q], e[2 * stride + q],
+                                                   0.5 * e[3 * stride + q], 0.5 * e[4 * stride + q],
+                                                   0.5 * e[5 * stride + q]));
+  return largest;
+}
+
 template <int NQ>
 PLYDEM_INLINE double
 largest_stretch_strain(const double (&e)[6][NQ])
 {
-  double largest = 0;
+  // The Frobenius norm bounds every eigenvalue: squares and sums alone, which cost next
+  // to nothing per point; the eigenvalues themselves only where it passes the margin.
+  double norm2 = 0;
   for (int q = 0; q < NQ; ++q)
   {
-    const double s3 = 0.5 * std::abs(e[3][q]), s4 = 0.5 * std::abs(e[4][q]),
-                 s5 = 0.5 * std::abs(e[5][q]);
-    const double bound = std::max({e[0][q] + s5 + s4, e[1][q] + s5 + s3, e[2][q] + s4 + s3});
-    // The bound overstates a compressed point with shear: where it would cost a step,
-    // the eigenvalue itself.
-    largest = std::max(largest, bound > stretch_strain_within_safety
-                                    ? largest_eigenvalue(e[0][q], e[1][q], e[2][q], 0.5 * e[3][q],
-                                                         0.5 * e[4][q], 0.5 * e[5][q])
-                                    : bound);
+    const double n2 = e[0][q] * e[0][q] + e[1][q] * e[1][q] + e[2][q] * e[2][q] +
+                      0.5 * (e[3][q] * e[3][q] + e[4][q] * e[4][q] + e[5][q] * e[5][q]);
+    norm2 = norm2 > n2 ? norm2 : n2;
   }
-  return largest;
+  if (__builtin_expect(norm2 <= stretch_strain_within_safety * stretch_strain_within_safety, 1))
+    return 0;
+  return largest_strain_eigenvalue(&e[0][0], NQ, NQ);
 }
 
 /// S = C (E - E_p) at every point. A ply's stiffness rotated about z is monoclinic: the
@@ -357,6 +368,7 @@ forces_fixed(const ElementBlock &b,
              double *__restrict force)
 {
   KernelTotals totals;
+  double stretch = 0;
   const bool node_major = !b.gradients_by_node.empty();
   for (unsigned int c = begin; c < end; ++c)
   {
@@ -367,7 +379,7 @@ forces_fixed(const ElementBlock &b,
     alignas(64) double H[9][NQ], e[6][NQ], sv[6][NQ], P[9][NQ];
     cell_gradient<NPC, NQ>(u, nodes, G, H);
     green_lagrange<NQ>(H, e);
-    totals.stretch_strain = std::max(totals.stretch_strain, largest_stretch_strain<NQ>(e));
+    stretch = std::max(stretch, largest_stretch_strain<NQ>(e));
     if constexpr (PLASTIC)
       if (ps->yielded[c])
       {
@@ -388,6 +400,7 @@ forces_fixed(const ElementBlock &b,
       }
     scatter_forces<NPC, NQ>(P, G, nodes, force);
   }
+  totals.stretch_strain = stretch;
   return totals;
 }
 

@@ -31,7 +31,6 @@ struct PlasticState
   std::vector<unsigned char> yielded; ///< [cell]
 };
 
-/// What one call of the force kernel adds up.
 /// Below this largest Green-Lagrange strain the stretched cells' stiffening (at most
 /// 1 + 3 e in omega^2) stays within the safety factor's margin: the step is kept
 /// (stretched_step() in explicit_solver.h).
@@ -42,6 +41,7 @@ constexpr double stretch_strain_within_safety = 0.02;
 /// flowing under Hoffman plasticity beyond 5).
 constexpr double stretch_strain_limit = 33;
 
+/// What one call of the force kernel adds up.
 struct KernelTotals
 {
   double strain_energy = 0;     ///< including the hourglass energy
