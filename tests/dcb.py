@@ -85,7 +85,8 @@ for name, p in runs.items():
     err_cbt = peak / P_peak_cbt - 1
     print(f"{name}: peak {peak:.1f} N at {delta[at_peak]:.2f} mm (published FE {P_published} N, "
           f"corrected beam theory {P_peak_cbt:.1f} N; the largest 0.5 mm bin {peak_bin:.1f} N)")
-    # 5 %: the advisor's promise (doc/theory.md §13); the scenes follow its advice.
+    # 5 %: what the scene is held to. The band --check predicts (its discretisation
+    # within 5 % of the converged answer, and beam theory's own gap) must hold it too.
     check(abs(err_cbt) < 0.05, f"{name}: peak {peak:.1f} N within 5 % of corrected beam theory "
           f"{P_peak_cbt:.1f} N ({100 * err_cbt:+.1f} %)")
     check(band is not None and band[0] <= err_cbt <= band[1],

@@ -173,20 +173,20 @@ def williams_chi(E11, E22, G13):
     return math.sqrt(E11 / (11 * G13) * (3 - 2 * (gamma / (1 + gamma)) ** 2))
 
 
-def advisor_band(plydem, scene, mode="I"):
+def advisor_band(plydem, scene, mode="I", reference="corrected beam theory"):
     """The peak-error band `plydem --check` predicts for @p scene's first debonding
-    interface in @p mode ("I" or "II"), as fractions (low, high); None where it claims
-    nothing (no evidence) and (low, inf) beyond the study's range."""
+    interface in @p mode ("I" or "II") against @p reference ("corrected beam theory" or
+    "the converged answer"), as fractions (low, high); None where it claims nothing (no
+    evidence) and (low, inf) beyond the study's range."""
     import re
     out = subprocess.run([plydem, "--check", scene], capture_output=True, text=True).stdout
     for line in out.splitlines():
-        m = re.match(rf"\s*mode {mode}\s+peak load .*?: (.*)", line)
-        if not m:
+        if not re.match(rf"\s*mode {mode}\s+peak load ", line):
             continue
-        band = re.match(r"\[([-+0-9.]+), ([-+0-9.inf]+)\] %", m.group(1))
+        band = re.search(rf"\[([-+0-9.]+), ([-+0-9.inf]+)\] % from {reference}", line)
         if band:
             return float(band.group(1)) / 100, float(band.group(2)) / 100
-        above = re.search(r"above ([-+0-9.]+) %", m.group(1))
+        above = re.search(rf"above ([-+0-9.]+) % from {reference}", line)
         if above:
             return float(above.group(1)) / 100, math.inf
         return None

@@ -115,7 +115,9 @@ report_loading_rate(const Scene &scene, const Model &model, std::ostream &out)
     const double lag = quasi_static_lag(*d.function, d.velocity, T, mode.frequency);
     out << "    " << d.what << ": " << T * mode.frequency << " periods to the end time; the "
         << "lowest mode lags the prescribed history by " << 100 * lag << " % of its range";
-    if (lag > quasi_static_lag_warning)
+    if (scene.time.dynamic)
+      out << " (a dynamic scene, 'Time / Response = dynamic')";
+    else if (lag > quasi_static_lag_warning)
       out << "  WARNING: too fast to be quasi-static (above " << 100 * quasi_static_lag_warning
           << " %): inertia adds to the response; a slower or smoother start (e.g. "
              "expr(t < t0 ? t * t / (2 t0) : t - t0 / 2) with t0 of a few periods) lowers it";
@@ -146,19 +148,36 @@ struct Evidence
   const char *source;
 };
 
+
+// The tables of bench/results/convergence.csv (doc/performance.md, "Convergence of the
+// delamination benchmarks"): per R, the smallest and largest error of the peak against
+// each case's converged answer (DCB materials A, B and C in mode I, the ENF in mode II),
+// widened by a margin of 1 % for what lies between the runs; and where the converged
+// answers lie against corrected beam theory.
+#include "advisor_evidence.inc"
+
 const std::vector<Evidence> &
 evidence()
 {
-  // Filled from bench/results/convergence.csv (doc/performance.md, "Convergence of
-  // the delamination benchmarks"): per R, the smallest and largest peak error of the
-  // DCB materials A, B and C (mode I) or the ENF (mode II), each widened by a margin
-  // of 1 % for what lies between the runs.
-  static const std::vector<Evidence> table = {
-#include "advisor_evidence.inc"
-  };
-  return table;
+  return evidence_table;
 }
 } // namespace
+
+BeamTheoryGap
+beam_theory_gap(const bool mode_two)
+{
+  return beam_theory_gap_table[mode_two ? 1 : 0];
+}
+
+PeakErrorBand
+against_beam_theory(const PeakErrorBand &band, const BeamTheoryGap &gap)
+{
+  PeakErrorBand b = band;
+  b.low = (1 + band.low) * (1 + gap.low) - 1;
+  b.high = std::isinf(band.high) ? band.high : (1 + band.high) * (1 + gap.high) - 1;
+  b.extrapolated_from = 0; // said once, on the discretisation band
+  return b;
+}
 
 PeakErrorBand
 peak_error_band(const double R, const ZoneScheme &scheme, const bool mode_two)
@@ -214,15 +233,16 @@ percent(const double x)
   return buf;
 }
 
+/// @p b as text, against @p reference ("the converged answer", "corrected beam theory").
 std::string
-band_text(const PeakErrorBand &b)
+band_text(const PeakErrorBand &b, const std::string &reference = "the converged answer")
 {
   if (!b.evidence)
     return "no evidence for this discretisation in the convergence study";
   if (b.below_range)
     return "beyond the convergence study (fewer points in the zone than it ran): above " +
-           percent(b.low) + " %";
-  return "[" + percent(b.low) + ", " + percent(b.high) + "] %" +
+           percent(b.low) + " % from " + reference;
+  return "[" + percent(b.low) + ", " + percent(b.high) + "] % from " + reference +
          (b.extrapolated_from > 0
               ? " (more cells in the zone than the study ran: its band at R = " +
                     format_number(b.extrapolated_from) + ", extrapolated)"
@@ -241,10 +261,41 @@ acceptable(const PeakErrorBand &b)
 struct ZoneGeometry
 {
   double length[2] = {0, 0};
+  /// The smallest cell along the crack (the mean on a uniform grid): the advice is for
+  /// it, since a mesh that is not uniform is refined where damage is expected.
+  double finest = 0;
+  /// The largest (the same on a uniform grid), said beside it.
   double cell = 0;
   ZoneScheme scheme;
 };
 
+} // namespace
+
+std::array<double, 2>
+interface_cell_sizes(const Model &model, const ModelInterface &mi)
+{
+  const auto &pi = mi.paired;
+  const unsigned int nc = pi.corners_per_face;
+  double h_min = std::numeric_limits<double>::infinity(), h_max = 0;
+  for (std::size_t f = 0; nc > 0 && f < pi.face_corners.size() / nc; ++f)
+  {
+    const double *p0 = &model.X[3 * pi.face_corners[f * nc]];
+    double area = 0;
+    for (unsigned int k = 1; k + 1 < nc; ++k)
+    {
+      const double *p1 = &model.X[3 * pi.face_corners[f * nc + k]],
+                   *p2 = &model.X[3 * pi.face_corners[f * nc + k + 1]];
+      area += 0.5 * std::abs((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p2[0] - p0[0]) * (p1[1] - p0[1]));
+    }
+    const double h = std::sqrt(nc == 3 ? 2 * area : area);
+    h_min = std::min(h_min, h);
+    h_max = std::max(h_max, h);
+  }
+  return {{h_min, h_max}};
+}
+
+namespace
+{
 ZoneGeometry
 zone_geometry(const Scene &scene, const Model &model, const ModelInterface &mi)
 {
@@ -257,7 +308,8 @@ zone_geometry(const Scene &scene, const Model &model, const ModelInterface &mi)
   const auto &sp = scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
   const RegionSpec &r = scene.regions;
   double h = std::numeric_limits<double>::infinity();
-  if (sp.on_grid())
+  // Imported, fibre-aligned and graded meshes: their faces' smallest and largest sizes.
+  if (sp.on_grid() && scene.mesh.grading.kind == GradingSpec::Kind::none)
   {
     // Mean cells along x and y; a direction of one cell is a strip (no front runs
     // along it).
@@ -266,9 +318,13 @@ zone_geometry(const Scene &scene, const Model &model, const ModelInterface &mi)
     if (sp.cells_y > 1)
       h = std::min(h, (r.on ? r.y1 - r.y0 : scene.length_y) / sp.cells_y);
   }
-  else
-    h = smallest_cell_size(mi.paired.slave_is_below ? a : b);
-  z.cell = h;
+  z.cell = z.finest = h;
+  if (!std::isfinite(h))
+  {
+    const auto [h_min, h_max] = interface_cell_sizes(model, mi);
+    z.cell = h_max;
+    z.finest = h_min;
+  }
   z.scheme.degree = scene.mesh.degree;
   z.scheme.nodal = scene.interfaces[mi.paired.below].nodal_quadrature;
   z.scheme.reduced = scene.mesh.reduced_integration;
@@ -319,6 +375,28 @@ cost_of(const Scene &scene, const double cells, const std::string &variant, Advi
   return c;
 }
 
+/// The smallest R of the study from which every larger one it ran is acceptable for
+/// @p scheme and the mode; 0 where none is.
+double
+acceptable_zone(const ZoneScheme &scheme, const bool mode_two)
+{
+  for (const Evidence &e : evidence())
+    if (e.degree == scheme.degree && e.nodal == scheme.nodal && e.reduced == scheme.reduced &&
+        e.mode_two == mode_two)
+    {
+      double target = 0;
+      for (std::size_t i = e.rows.size(); i-- > 0;)
+      {
+        const PeakErrorBand b{e.rows[i].low, e.rows[i].high, true, false, 0, e.source};
+        if (!acceptable(b))
+          break;
+        target = e.rows[i].R;
+      }
+      return target;
+    }
+  return 0;
+}
+
 void
 print_fix(const std::string &what,
           const PeakErrorBand &band,
@@ -348,7 +426,7 @@ report_fixes(const Scene &scene,
              std::ostream &out)
 {
   const unsigned int slot = k;
-  const double R = z.length[mode] / z.cell;
+  const double R = z.length[mode] / z.finest;
   if (z.scheme.nodal)
   {
     Scene gauss = scene;
@@ -359,31 +437,17 @@ report_fixes(const Scene &scene,
               peak_error_band(R, s, mode == 1),
               cost_of(gauss, now.cells, "gauss " + std::to_string(slot), costs), now, out);
   }
-  // The smallest R of the study from which every larger one is acceptable.
-  for (const Evidence &e : evidence())
-    if (e.degree == z.scheme.degree && e.nodal == z.scheme.nodal && e.reduced == z.scheme.reduced &&
-        e.mode_two == (mode == 1))
-    {
-      double target = 0;
-      for (std::size_t i = e.rows.size(); i-- > 0;)
-      {
-        const PeakErrorBand b{e.rows[i].low, e.rows[i].high, true, false, 0, e.source};
-        if (!acceptable(b))
-          break;
-        target = e.rows[i].R;
-      }
-      if (target > R)
-      {
-        const InterfaceSpec &is = scene.interfaces[slot];
-        const double tau = mode == 0 ? is.normal_strength : is.shear_strength;
-        const double lowered = tau * std::sqrt(R / target);
-        print_fix("strength " + format_number(lowered) + " Pa ('" +
-                      std::string(mode == 0 ? "Normal" : "Shear") +
-                      " strength', Turon et al. 2007: a zone of " + format_number(target) +
-                      " cells)",
-                  peak_error_band(target, z.scheme, mode == 1), now, now, out);
-      }
-    }
+  if (const double target = acceptable_zone(z.scheme, mode == 1); target > R)
+  {
+    const InterfaceSpec &is = scene.interfaces[slot];
+    const double tau = mode == 0 ? is.normal_strength : is.shear_strength;
+    const double lowered = tau * std::sqrt(R / target);
+    print_fix("strength " + format_number(lowered) + " Pa ('" +
+                  std::string(mode == 0 ? "Normal" : "Shear") +
+                  " strength', Turon et al. 2007: a zone of " + format_number(target) +
+                  " cells)",
+              peak_error_band(target, z.scheme, mode == 1), now, now, out);
+  }
   bool any_within = false;
   for (const unsigned int f : {2u, 4u})
   {
@@ -404,9 +468,8 @@ report_fixes(const Scene &scene,
     any_within = any_within || acceptable(b);
   }
   if (!any_within)
-    out << "        (where refinement does not bring it within, the study's converged runs lie "
-           "there "
-           "too: beam theory is the limit, e.g. the long mode II process zone of a slender beam)\n";
+    out << "        (refinement alone does not bring it within the study's evidence: take "
+           "one of the other fixes, or both)\n";
 }
 } // namespace
 
@@ -419,26 +482,56 @@ report_zone_advice(const Scene &scene,
                    std::ostream &out)
 {
   const ModelInterface &mi = model.interfaces[k];
+  if (!mi.initially_debonded.empty() &&
+      std::all_of(mi.initially_debonded.begin(), mi.initially_debonded.end(),
+                  [](const bool d) { return d; }))
+  {
+    out << "      every point starts debonded ('Initial crack'): no onset for the cohesive "
+           "zone to resolve\n";
+    return;
+  }
   const ZoneGeometry z = zone_geometry(scene, model, mi);
   if (!std::isfinite(z.cell))
     return;
   const Cost now{steps, static_cast<double>(model.n_cells())};
+  const bool graded = z.cell > 1.05 * z.finest;
   for (int mode = 0; mode < 2; ++mode)
   {
-    const double R = z.length[mode] / z.cell;
+    // Judged in the smallest cells, where a mesh that is not uniform is refined for the
+    // damage it expects; the largest cells are said beside it.
+    const double R = z.length[mode] / z.finest;
     const PeakErrorBand band = peak_error_band(R, z.scheme, mode == 1);
+    const BeamTheoryGap gap = beam_theory_gap(mode == 1);
     out << "      mode " << (mode == 0 ? "I " : "II") << " peak load of "
-        << (mode == 0 ? "a DCB" : "an ENF")
-        << "-like test against corrected beam theory, for a zone of " << R
-        << " cells: " << band_text(band);
+        << (mode == 0 ? "a DCB" : "an ENF") << "-like test, for a zone of " << R << " cells"
+        << (graded ? " (the smallest along the interface)" : "") << ": " << band_text(band);
     if (band.evidence)
-      out << " (" << band.source << ")";
-    if (acceptable(band) || !band.evidence)
+      out << " (" << band.source << "); "
+          << band_text(against_beam_theory(band, gap), "corrected beam theory")
+          << " (beam theory's own gap, " << gap.source << ": [" << percent(gap.low) << ", "
+          << percent(gap.high) << "] %)";
+    const PeakErrorBand coarse = peak_error_band(z.length[mode] / z.cell, z.scheme, mode == 1);
+    if (graded && band.evidence)
+      out << "; in the largest cells, a zone of " << z.length[mode] / z.cell
+          << " cells: " << band_text(coarse);
+    if (!band.evidence)
     {
       out << "\n";
       continue;
     }
-    out << "  WARNING: beyond " << 100 * peak_error_warning << " %; what would bring it within:\n";
+    if (acceptable(band))
+    {
+      const double R_ok = acceptable_zone(z.scheme, mode == 1);
+      if (graded && !acceptable(coarse) && R_ok > 0)
+        out << "  (note: beyond " << 100 * peak_error_warning
+            << " % where a crack runs into cells larger than " << z.length[mode] / R_ok
+            << " m, a zone of fewer than " << R_ok << " cells; the largest here are " << z.cell
+            << " m: see how far the damage spreads)";
+      out << "\n";
+      continue;
+    }
+    out << "  WARNING: beyond " << 100 * peak_error_warning
+        << " % from the converged answer; what would bring it within:\n";
     report_fixes(scene, mi.paired.below, z, mode, now, costs, out);
   }
 }

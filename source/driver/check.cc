@@ -16,6 +16,10 @@
 #include <iomanip>
 #include <limits>
 #include <ostream>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace plydem
 {
@@ -31,11 +35,6 @@ points_per_cell(const Scene &scene, const ModelInterface &mi)
   return scene.mesh.degree + (gauss ? 1 : 0);
 }
 
-/// The same for a ply on an imported (unstructured) mesh: the zone against the smallest
-/// and the largest in-plane cell of the interface's faces (a triangle of area A counts
-/// as sqrt(2 A) wide, half a square; a quadrilateral sqrt(A)); the count uses the
-/// smallest (so does the advice of driver/advisor.h), since an imported mesh is refined
-/// where damage is expected.
 /// The spec of the ply on an interface's slave side.
 const PlySpec &
 sp_of(const Scene &scene, const ModelInterface &mi)
@@ -43,6 +42,10 @@ sp_of(const Scene &scene, const ModelInterface &mi)
   return scene.plies[mi.paired.slave_is_below ? mi.paired.below : mi.paired.above];
 }
 
+/// The zone of a ply whose cells are not uniform (imported, fibre-aligned or graded)
+/// against the smallest and the largest in-plane cell of the interface's faces
+/// (interface_cell_sizes, driver/advisor.h); the count uses the smallest (so does the
+/// advice), since such a mesh is refined where damage is expected.
 void
 report_imported_zone(const Scene &scene,
                      const Model &model,
@@ -50,23 +53,7 @@ report_imported_zone(const Scene &scene,
                      const double E2,
                      std::ostream &out)
 {
-  const auto &pi = mi.paired;
-  const unsigned int nc = pi.corners_per_face;
-  double h_min = std::numeric_limits<double>::max(), h_max = 0;
-  for (std::size_t f = 0; nc > 0 && f < pi.face_corners.size() / nc; ++f)
-  {
-    const double *p0 = &model.X[3 * pi.face_corners[f * nc]];
-    double area = 0;
-    for (unsigned int k = 1; k + 1 < nc; ++k)
-    {
-      const double *p1 = &model.X[3 * pi.face_corners[f * nc + k]],
-                   *p2 = &model.X[3 * pi.face_corners[f * nc + k + 1]];
-      area += 0.5 * std::abs((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p2[0] - p0[0]) * (p1[1] - p0[1]));
-    }
-    const double h = std::sqrt(nc == 3 ? 2 * area : area);
-    h_min = std::min(h_min, h);
-    h_max = std::max(h_max, h);
-  }
+  const auto [h_min, h_max] = interface_cell_sizes(model, mi);
   const auto &c = mi.cohesive;
   const double points = points_per_cell(scene, mi);
   for (int mode = 0; mode < 2; ++mode)
@@ -78,7 +65,10 @@ report_imported_zone(const Scene &scene,
         << " m: " << l / h_min << " cells (" << l / h_min * points
         << " interface point spacings) of the smallest "
         << "in-plane size " << h_min << " m, " << l / h_max << " of the largest " << h_max << " m ("
-        << (sp_of(scene, mi).fibre_aligned ? "fibre-aligned" : "imported") << " mesh)\n";
+        << (sp_of(scene, mi).fibre_aligned            ? "fibre-aligned"
+            : sp_of(scene, mi).mesh_file.empty() ? "graded"
+                                                 : "imported")
+        << " mesh)\n";
   }
 }
 
@@ -98,7 +88,7 @@ report_cohesive_zone(const Scene &scene,
   const double hx = (r.on ? r.x1 - r.x0 : scene.length_x) / sp.cells_x,
                hy = (r.on ? r.y1 - r.y0 : scene.length_y) / sp.cells_y;
   const auto &c = mi.cohesive;
-  if (!sp.on_grid())
+  if (!sp.on_grid() || scene.mesh.grading.kind != GradingSpec::Kind::none)
   {
     report_imported_zone(scene, model, mi, E2, out);
     return;
@@ -179,13 +169,15 @@ report_untied(const Model &model, const unsigned int k, std::ostream &out)
 }
 
 /// One interface: its plies, law, points and stiffnesses; the cohesive zone of a
-/// debonding one.
+/// debonding one and its advice, or a pointer to the interface in @p said that had the
+/// same words.
 void
 report_interface(const Scene &scene,
                  const Model &model,
                  const unsigned int k,
                  const double steps,
                  AdviceCosts &costs,
+                 std::vector<std::pair<std::string, std::string>> &said,
                  std::ostream &out)
 {
   const ModelInterface &mi = model.interfaces[k];
@@ -210,13 +202,24 @@ report_interface(const Scene &scene,
     out << ", " << mi.paired.n_unpaired << " points without a partner face";
   out << "\n";
   report_untied(model, k, out);
-  if (mi.debonding)
+  if (!mi.debonding)
+    return;
+  // The zone and its advice, said once for interfaces that would repeat them word for
+  // word (the same material, strengths and cells: every interface of a laminate).
+  std::ostringstream zone;
+  report_cohesive_zone(scene, model, mi, zone);
+  report_zone_advice(scene, model, k, steps, costs, zone);
+  if (mi.release_stiffness > 0)
+    zone << "      (these bands come from the convergence study with penalty springs; with ties "
+            "the peaks of the study's scenes moved by -3.7 to +6.0 %, doc/performance.md)\n";
+  const auto same = std::find_if(said.begin(), said.end(),
+                                 [&](const auto &s) { return s.second == zone.str(); });
+  if (same != said.end())
+    out << "      cohesive zone and its advice: as " << same->first << "\n";
+  else
   {
-    report_cohesive_zone(scene, model, mi, out);
-    report_zone_advice(scene, model, k, steps, costs, out);
-    if (mi.release_stiffness > 0)
-      out << "      (these bands come from the convergence study with penalty springs; with ties "
-             "the peaks of the study's scenes moved by -3.7 to +6.0 %, doc/performance.md)\n";
+    out << zone.str();
+    said.emplace_back(model.interface_name(k), zone.str());
   }
 }
 /// The crack-face laws of a ply where fracture is on: strengths, energies, penalty,
@@ -244,9 +247,16 @@ report_fracture(const Scene &scene, const Model &model, std::ostream &out)
           << 2 * G / c.strength_normal / smallest_cell_size(*ply) << " of the smallest cell)\n";
     }
     const auto n = CrackInsertion::facet_counts(model, *ply);
+    const std::array<bool, 2> strip = one_cell_directions(scene.plies[ply->index]);
     out << "    ply " << ply->index + 1 << " facets that may crack: " << n[0]
-        << " along the fibres, " << n[1] << " across them\n";
-    if (const std::string w = uncrackable_ply(*ply, n); !w.empty())
+        << " along the fibres, " << n[1] << " across them";
+    for (const CrackKind kind : {CrackKind::matrix, CrackKind::fibre})
+      if (n[kind == CrackKind::matrix ? 0 : 1] == 0 && strip_leaves_out(*ply, kind, strip))
+        out << " (" << crack_kind_name(kind)
+            << " cracks would lie across the strip's single cell, which plane strain leaves "
+               "out)";
+    out << "\n";
+    if (const std::string w = uncrackable_ply(*ply, n, strip); !w.empty())
       out << "  WARNING: " << w << "\n";
   }
 }
@@ -425,8 +435,9 @@ check_scene(const Scene &scene, std::ostream &out, const unsigned int n_ranks)
         << "\n";
   }
   AdviceCosts costs;
+  std::vector<std::pair<std::string, std::string>> said;
   for (unsigned int k = 0; k < model.interfaces.size(); ++k)
-    report_interface(scene, model, k, n_steps, costs, out);
+    report_interface(scene, model, k, n_steps, costs, said, out);
   for (std::size_t k = 0; k < scene.interfaces.size(); ++k)
     if (scene.interfaces[k].law == InterfaceSpec::Law::free)
       out << "    interface " << k + 1 << " (plies " << k + 1 << "/" << k + 2

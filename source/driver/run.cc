@@ -481,7 +481,9 @@ Run::prepare_run()
       log << "plydem: WARNING: " << w << std::endl;
     for (const auto &ply : model->plies)
       if (scene.fracture.on(ply->index))
-        if (const std::string w = uncrackable_ply(*ply, CrackInsertion::facet_counts(*model, *ply));
+        if (const std::string w =
+              uncrackable_ply(*ply, CrackInsertion::facet_counts(*model, *ply),
+                              one_cell_directions(scene.plies[ply->index]));
             !w.empty())
           log << "plydem: WARNING: " << w << std::endl;
     if (const std::string why = nothing_loads(*model); !why.empty())

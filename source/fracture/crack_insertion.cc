@@ -292,10 +292,25 @@ CrackInsertion::facet_counts(const Model &model, const Ply &ply)
   return n;
 }
 
-std::string
-uncrackable_ply(const Ply &ply, const std::array<std::size_t, 2> &counts)
+bool
+strip_leaves_out(const Ply &ply, const CrackKind kind, const std::array<bool, 2> &one_cell)
 {
-  if (counts[0] > 0 && counts[1] > 0)
+  // The crack's in-plane normal: across the fibres for a matrix crack, along them for a
+  // fibre break.
+  const double c = std::cos(ply.angle), s = std::sin(ply.angle);
+  const double nx = kind == CrackKind::matrix ? -s : c, ny = kind == CrackKind::matrix ? c : s;
+  const double within = std::cos(5 * M_PI / 180);
+  return (one_cell[0] && std::abs(nx) > within) || (one_cell[1] && std::abs(ny) > within);
+}
+
+std::string
+uncrackable_ply(const Ply &ply,
+                const std::array<std::size_t, 2> &counts,
+                const std::array<bool, 2> &one_cell)
+{
+  const bool no_matrix = counts[0] == 0 && !strip_leaves_out(ply, CrackKind::matrix, one_cell),
+             no_fibre = counts[1] == 0 && !strip_leaves_out(ply, CrackKind::fibre, one_cell);
+  if (!no_matrix && !no_fibre)
     return "";
   std::ostringstream s;
   s << "ply " << ply.index + 1 << " (" << ply.angle * 180 / M_PI << "°) has fracture on but "

@@ -779,6 +779,13 @@ declare_time(Declarations &d, TimeSpec &t)
         "contact springs), the same after every crack; the springs of interfaces and cracks "
         "keep their share of the step (doc/theory.md §3b).",
         t.mass_scaling_step);
+  d.add("Response", "quasi-static", Patterns::Selection("quasi-static|dynamic"), "",
+        "What the scene's displacement and velocity conditions drive: 'quasi-static', a test "
+        "read as if slow (DCB, ENF, a beam pressed down), whose loading --check compares with "
+        "the structure's lowest mode and warns when inertia would add more than 1 % to the "
+        "response; 'dynamic', a scene where inertia is the point (a wave, a driven impact): "
+        "the comparison is reported, not warned about.",
+        [&t](const std::string &v) { t.dynamic = v == "dynamic"; });
   d.add("Maximum added mass", "0.1", Patterns::Double(0, 1e6), "",
         "With mass scaling: the most mass it may add, as a fraction of the model's; a scene that "
         "needs more is refused (a larger fraction, or a smaller step).",

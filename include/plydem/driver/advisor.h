@@ -15,6 +15,7 @@
 namespace plydem
 {
 class Model;
+struct ModelInterface;
 struct Scene;
 class TimeFunction;
 
@@ -34,6 +35,12 @@ quasi_static_lag(const TimeFunction &g, bool velocity, double end_time, double f
 void
 report_loading_rate(const Scene &scene, const Model &model, std::ostream &out);
 
+/// The smallest and the largest in-plane size of interface @p mi's faces (a triangle of
+/// area A counts as sqrt(2 A) wide, half a square; a quadrilateral sqrt(A)): the cells
+/// along a crack on a mesh that is not uniform.
+std::array<double, 2>
+interface_cell_sizes(const Model &model, const ModelInterface &mi);
+
 /// How a debonding interface is discretised along the crack, for the evidence of the
 /// convergence study (bench/convergence_study.py).
 struct ZoneScheme
@@ -44,8 +51,10 @@ struct ZoneScheme
   bool wedge = false;
 };
 
-/// A predicted range of a delamination test's peak load against corrected beam
-/// theory, as fractions (+0.1: 10 % above).
+/// A predicted range of a delamination test's peak load, as fractions (+0.1: 10 %
+/// above): its discretisation error against the converged answer of the same test
+/// (same material and strength, cells fine enough that the peak no longer moves), the
+/// error a user can act on.
 struct PeakErrorBand
 {
   double low = 0, high = 0;
@@ -59,16 +68,39 @@ struct PeakErrorBand
   const char *source = "";
 };
 
-/// The band for cohesive zone length / cell length @p zone_per_cell along the crack,
-/// for @p scheme, in mode I (DCB) or mode II (ENF): the envelope of the convergence
-/// study's errors at the two nearest R it ran (interpolated in log R), widened by the
-/// scatter between its materials. doc/performance.md "Convergence of the delamination
-/// benchmarks" has the table it is read from.
+/// Where the converged answers of the study's tests of one mode lie against corrected
+/// beam theory, as fractions: beam theory's own gap, which no discretisation removes
+/// (in mode II the long process zone of a slender beam: the ENF's converged peaks lie
+/// below it).
+struct BeamTheoryGap
+{
+  double low = 0, high = 0;
+  const char *source = "";
+};
+
+/// The discretisation band for cohesive zone length / cell length @p zone_per_cell
+/// along the crack, for @p scheme, in mode I (DCB) or mode II (ENF): the envelope of the
+/// convergence study's errors against each case's converged answer at the two nearest R
+/// it ran (interpolated in log R), widened by the scatter between its materials.
+/// doc/performance.md "Convergence of the delamination benchmarks" has the table it is
+/// read from.
 PeakErrorBand
 peak_error_band(double zone_per_cell, const ZoneScheme &scheme, bool mode_two);
 
-/// A band whose larger magnitude exceeds this is warned about in `--check`, with what
-/// would bring it within.
+/// Beam theory's own gap in mode I (DCB) or mode II (ENF).
+BeamTheoryGap
+beam_theory_gap(bool mode_two);
+
+/// @p band carried over to corrected beam theory: (1 + e)(1 + g) - 1 over the
+/// discretisation band and @p gap, what a run of a DCB or ENF is expected to give
+/// against the formula.
+PeakErrorBand
+against_beam_theory(const PeakErrorBand &band, const BeamTheoryGap &gap);
+
+/// A discretisation band whose larger magnitude exceeds this is warned about in
+/// `--check`, with what would bring it within: the peak would then be off the same
+/// test's converged answer by more than the scatter of measured toughness (doc/theory.md
+/// §13).
 constexpr double peak_error_warning = 0.05;
 
 /// The costs (steps, cells) of the variants of a scene that report_zone_advice() has

@@ -95,11 +95,20 @@ private:
   ply_facets(const Model &model, const Ply &ply);
 };
 
+/// Whether a strip (@p one_cell: a single cell along x, along y) leaves out cracks of
+/// @p kind in @p ply by its idealisation: their normal lies within 5° of the axis along
+/// which nothing varies (plane strain), e.g. matrix cracks of a 0° ply in a beam along x.
+bool
+strip_leaves_out(const Ply &ply, CrackKind kind, const std::array<bool, 2> &one_cell);
+
 /// A warning for ply @p ply, where fracture is on, that has no facet of one kind or of
 /// either kind that can crack (@p counts from CrackInsertion::facet_counts), e.g. a ±45°
-/// ply on the laminate grid; empty when it has both.
+/// ply on the laminate grid; empty when it has both, or where the missing kind is one
+/// that a strip (@p one_cell) leaves out anyway (strip_leaves_out).
 std::string
-uncrackable_ply(const Ply &ply, const std::array<std::size_t, 2> &counts);
+uncrackable_ply(const Ply &ply,
+                const std::array<std::size_t, 2> &counts,
+                const std::array<bool, 2> &one_cell = {{false, false}});
 
 /// The fragments of @p model at @p state.
 Fragments

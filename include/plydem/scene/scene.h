@@ -47,6 +47,14 @@ struct PlySpec
   }
 };
 
+/// Whether ply @p p is a strip of a single cell along x, along y (plane strain or a
+/// beam: nothing varies along that direction).
+inline std::array<bool, 2>
+one_cell_directions(const PlySpec &p)
+{
+  return {{p.on_grid() && p.cells_x == 1, p.on_grid() && p.cells_y == 1}};
+}
+
 /// In-plane grading of the ply meshes.
 struct GradingSpec
 {
@@ -276,6 +284,9 @@ struct TimeSpec
   /// Selective mass scaling (doc/theory.md §3b): the time step the run should take
   /// (0: off), and the most mass it may add, as a fraction of the model's.
   double mass_scaling_step = 0, max_added_mass = 0.1;
+  /// Inertia is what the scene is about (`Time / Response = dynamic`): its driven
+  /// loadings are not held to the quasi-static lag.
+  bool dynamic = false;
 
   /// The threads a run asks for: @p option (the command line) if set, else this
   /// scene's setting, where 0 means all cores.
