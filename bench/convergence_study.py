@@ -412,7 +412,8 @@ def report(rows, out):
     except ImportError:
         print("matplotlib not installed: no convergence.png")
         return
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ref = converged_answers(rows)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharex=True)
     marks = {"DCB-A": "o", "DCB-B": "s", "DCB-C": "^", "ENF": "D"}
     schemes = {}
     for r in filter(main_series, rows):
@@ -421,18 +422,24 @@ def report(rows, out):
     for i, (name, rs) in enumerate(sorted(schemes.items())):
         colour = f"C{i}"
         for r in rs:
-            ax.plot(float(r["R"]), 100 * float(r["peak_err"]), marks.get(r["case"], "x"), color=colour)
-        ax.plot([], [], "-", color=colour, label=name)
+            e = float(r["peak_err"])
+            axes[0].plot(float(r["R"]), 100 * e, marks.get(r["case"], "x"), color=colour)
+            if r["label"] in ref:
+                axes[1].plot(float(r["R"]), 100 * ((1 + e) / (1 + ref[r["label"]]) - 1), marks.get(r["case"], "x"),
+                             color=colour)
+        axes[0].plot([], [], "-", color=colour, label=name)
     for c, m in marks.items():
-        ax.plot([], [], m, color="grey", label=c)
-    ax.axhspan(-5, 5, color="0.92", zorder=0)
-    ax.set_xscale("log")
-    ax.set_xlabel("cohesive zone length / cell length, R = E22 G_c / (tau0^2 h)")
-    ax.set_ylabel("peak load against corrected beam theory (%)")
-    ax.legend(fontsize=7, ncol=2)
-    ax.grid(True, which="both", alpha=0.3)
+        axes[0].plot([], [], m, color="grey", label=c)
+    for ax, what in zip(axes, ["against corrected beam theory", "against the converged answer of the same test"]):
+        ax.axhspan(-5, 5, color="0.92", zorder=0)
+        ax.set_xscale("log")
+        ax.set_xlabel("cohesive zone length / cell length, R = E22 G_c / (tau0^2 h)")
+        ax.set_ylabel(f"peak load {what} (%)")
+        ax.set_ylim(-15, 75)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "convergence.png"), dpi=120)
+    fig.savefig(os.path.join(out, "convergence.png"), dpi=110)
 
 
 def main():

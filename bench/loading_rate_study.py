@@ -7,13 +7,16 @@ Cases, each run at several loading rates, every other entry as shipped:
 - ENF (prm/verification/enf.prm): its smooth ramp t/T - sin(2 pi t/T)/(2 pi) over
   T = 2, 4, 8 (the scene) and 16 ms;
 - DCB-A (prm/verification/dcb_a.prm): its opening at 0.645 m/s per arm, started at once
-  (t0 = 0) or by a quadratic start over t0 = 0.1 and 0.5 ms (the scene).
+  (t0 = 0) or by a quadratic start over t0 = 0.1, 0.2, 0.5 (the scene) and 1 ms;
+- the first 6.1 beam (prm/paper/beam_6_1_a.prm), undamped, pressed by the scene's ramp
+  over T = 2, 4, 8 (the scene) and 16 ms: the stiffness from 10 to 30 % of its largest
+  load (a case outside those the warning was set on).
 For each run: the lag `--check` reports for its loading, the peak load
 (tests/fracture_tools.py onset_peak) and the stiffness of the elastic branch (a least-
 squares line through the samples between 30 and 60 % of the peak), each against the
 slowest run of its case.
 usage: bench/loading_rate_study.py [--plydem build/plydem] [--jobs 2] [--out DIR]
-Writes DIR/loading_rate.csv and prints the table (about 20 minutes on two cores)."""
+Writes DIR/loading_rate.csv and prints the table (about 30 minutes on two cores)."""
 import argparse
 import csv
 import os
@@ -48,8 +51,21 @@ def dcb_scene(t0):
     return f"DCB-A t0={1e3 * t0:g}ms", text, "dcb", t0
 
 
+def beam_scene(T):
+    """The first 6.1 beam (prm/paper/beam_6_1_a.prm) pressed over @p T seconds to
+    10 mm, undamped (the scene damps its first mode critically, which would hide what
+    the lag predicts): a case outside the range the warning was set on."""
+    text = open(os.path.join(top, "prm", "paper", "beam_6_1_a.prm")).read()
+    old = "expr(t < 8e-3 ? t / 8e-3 - sin(2 * pi * t / 8e-3) / (2 * pi) : 1)"
+    assert old in text
+    text = text.replace(old, f"expr(t < {T:g} ? t / {T:g} - sin(2 * pi * t / {T:g}) / (2 * pi) : 1)")
+    text = text.replace("set End time = 8e-3", f"set End time = {T:g}").replace("set Damping = 4000", "set Damping = 0")
+    return f"beam 6.1a T={1e3 * T:g}ms", text, "beam", T
+
+
 def runs():
-    return [enf_scene(T) for T in (16e-3, 8e-3, 4e-3, 2e-3)] + [dcb_scene(t0) for t0 in (1e-3, 5e-4, 2e-4, 1e-4, 0)]
+    return ([enf_scene(T) for T in (16e-3, 8e-3, 4e-3, 2e-3)] + [dcb_scene(t0) for t0 in (1e-3, 5e-4, 2e-4, 1e-4, 0)]
+            + [beam_scene(T) for T in (16e-3, 8e-3, 4e-3, 2e-3)])
 
 
 def lag_of(plydem, scene):
@@ -66,18 +82,30 @@ def measures(d, kind):
         load = [-r["bc3_reaction_z"] for r in rows]
         disp = [-r["load_uz"] for r in rows]
         crack = [1e3 * r["interface1_debonded_area"] / 0.0254 for r in rows]
-    else:
+    elif kind == "dcb":
         load = [r["bc3_reaction_z"] for r in rows]
         disp = [r["top_uz"] - r["bottom_uz"] for r in rows]
         crack = [1e3 * r["interface1_debonded_area"] / 0.02 for r in rows]
+    else:
+        # The beam: its stiffness up to the first damage; "peak" is the largest load.
+        load = [-r["bc4_reaction_z"] for r in rows]
+        disp = [-r["load_line_uz"] for r in rows]
+        at = len(rows) - 1
+        peak = max(load)
+        pts = [(disp[i], load[i]) for i in range(at) if 0.1 * peak < load[i] < 0.3 * peak]
+        return peak, slope_of(pts)
     peak, at = onset_peak(t, load, crack, 0.5)
     pts = [(disp[i], load[i]) for i in range(at) if 0.3 * peak < load[i] < 0.6 * peak]
+    return peak, slope_of(pts)
+
+
+def slope_of(pts):
+    """The least-squares slope through @p pts (NaN for fewer than two)."""
     n = len(pts)
     if n < 2:
-        return peak, float("nan")
+        return float("nan")
     mx, my = sum(p[0] for p in pts) / n, sum(p[1] for p in pts) / n
-    slope = sum((p[0] - mx) * (p[1] - my) for p in pts) / sum((p[0] - mx) ** 2 for p in pts)
-    return peak, slope
+    return sum((p[0] - mx) * (p[1] - my) for p in pts) / sum((p[0] - mx) ** 2 for p in pts)
 
 
 def main():
@@ -123,7 +151,7 @@ def main():
             print(table[-1], flush=True)
     order = [r[0] for r in runs()]
     table.sort(key=lambda r: order.index(r["label"]))
-    for kind in ("enf", "dcb"):
+    for kind in ("enf", "dcb", "beam"):
         rows = [r for r in table if r["case"] == kind]
         ref = rows[0]
         for r in rows:

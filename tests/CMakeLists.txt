@@ -57,10 +57,11 @@ plydem_test(face_shape)
 # Fracture mechanics benchmarks (minutes each; one core per run).
 add_test(NAME dcb_a COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dcb.py A
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dcb_a)
-# DCB-B runs its two meshes side by side.
-add_test(NAME dcb_b COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dcb.py B
+# DCB-B on its two meshes, a test each (the finer one takes about 1.8 x as long).
+add_test(NAME dcb_b COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dcb.py B:1mm
          $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dcb_b)
-set_tests_properties(dcb_b PROPERTIES PROCESSORS 2)
+add_test(NAME dcb_b_fine COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dcb.py B:0.75mm
+         $<TARGET_FILE:plydem> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dcb_b_fine)
 plydem_script_test(enf)
 plydem_script_test(mmb)
 plydem_test(sliding_interface)
@@ -132,7 +133,7 @@ plydem_script_test(advisor_dcb)
 plydem_script_test(mpi_runs PROCESSORS 2)
 # The longest tests first, as measured (seconds, `ctest -j2` on two cores): on a fresh
 # build ctest has no timings of its own, and a long test started last runs alone.
-foreach(entry dcb_b:183 mpi_runs:110 enf:110 mmb:105 dcb_a:103 stability_extremes:92 impactor:82
+foreach(entry enf:140 dcb_b_fine:120 mpi_runs:110 mmb:105 dcb_a:103 stability_extremes:92 impactor:82 dcb_b:70
               command_line:76 fe_de_regions:39 paper_plate_6_3:37 advisor_dcb:36 paper_beam_6_1:35
               fuzz_scene:31 energy_under_damage:28 slapping_plies:20 restart:28 sliding_interface:25 beam_plasticity:20)
   string(REPLACE ":" ";" pair ${entry})

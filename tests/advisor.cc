@@ -42,5 +42,23 @@ main()
             lag_smooth, lag10));
   // A motion that never moves has no lag.
   check(quasi_static_lag(TimeFunction("constant", "test"), false, T, f) == 0, "no motion: no lag");
+  // Full speed: at once for a ramp of displacement and for a constant velocity; at
+  // 0.9 t0 for a constant acceleration over t0 (5 periods of f: 4.5), to a sample.
+  check(full_speed_periods(ramp, false, T, f) == 0 && full_speed_periods(velocity, true, T, f) == 0,
+        "a ramp and a constant velocity reach full speed at once");
+  const double t4 = T / 4, f5 = 5 / t4;
+  const TimeFunction quadratic("expr(t < " + std::to_string(t4) + " ? t * t / " + std::to_string(2 * t4) +
+                                   " : t - " + std::to_string(t4 / 2) + ")",
+                               "test");
+  check_relative("quadratic start over 5 periods: full speed after 4.5",
+                 full_speed_periods(quadratic, false, T, f5), 4.5, 1e-3);
+  check(full_speed_periods(quadratic, false, T, f5) > full_speed_warning &&
+            full_speed_periods(quadratic, false, T, f5 / 2) < full_speed_warning,
+        "a start over 5 periods is not warned about, one over 2.5 is");
+  // The smooth ramp of the ENF and the 6.1 beams, t/T - sin(2 pi t/T) / (2 pi): speed
+  // (1 - cos(2 pi t/T)) / T, 90 % of its top at 2 pi t/T = acos(-0.8).
+  const TimeFunction sine("expr(t < 8e-3 ? t / 8e-3 - sin(2 * pi * t / 8e-3) / (2 * pi) : 1)", "test");
+  check_relative("sine ramp: full speed at acos(-0.8) / (2 pi) of its length",
+                 full_speed_periods(sine, false, T, f), std::acos(-0.8) / (2 * M_PI) * T * f, 1e-3);
   return finish();
 }

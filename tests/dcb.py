@@ -19,7 +19,7 @@ on the reference mesh of 1 mm cells and on one of 0.75 mm), against beam theory
   grows;
 - mesh objectivity: the energy released per unit of new crack area is G_Ic within 5 % on
   every mesh; the energy balance closes within 1 %.
-usage: dcb.py A|B PLYDEM SOURCE_DIR WORK_DIR [CSV_OUT]"""
+usage: dcb.py A|B|B:1mm|B:0.75mm PLYDEM SOURCE_DIR WORK_DIR [CSV_OUT]"""
 import math
 import os
 import sys
@@ -27,7 +27,9 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fracture_tools import Checks, advisor_band, bins, onset_peak, results, start, williams_chi  # noqa: E402
 
-case = sys.argv[1]
+# "B" runs both meshes; "B:1mm" or "B:0.75mm" one (ctest runs them as two tests, so
+# that the shorter one's core goes to the next test when it ends).
+case, _, only = sys.argv[1].partition(":")
 plydem, source, work = os.path.abspath(sys.argv[2]), sys.argv[3], sys.argv[4]
 prm = os.path.join(source, "prm", "verification", f"dcb_{case.lower()}.prm")
 # Beam data (mm, N, MPa) and the published FE peak.
@@ -44,6 +46,8 @@ else:
     # The peak at 4.5 mm of opening; both to 5.5 ms (6.9 mm, a branch of 1.4 mm: enough
     # for its least squares, a 2 mm bin and the energy per area, at 70 % of the cost).
     end = {"1mm": 5.5e-3, "0.75mm": 5.5e-3}
+if only:
+    meshes = {only: meshes[only]}
 runs = {name: start(plydem, prm, work, name, f"subsection Mesh\n set Cells in x = {n}\nend\n"
                     f"subsection Time\n set Threads = 1\n set End time = {end[name]:g}\nend\n")
         for name, n in meshes.items()}

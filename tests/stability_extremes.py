@@ -9,7 +9,7 @@ Cases: safety factor 0.1 and 1.0; penalty stiffness 1e12 and 1e16 N/m^3 (strengt
 lowered for 1e12 so that the law is admissible); 10 and 100 times the pulse; wedges;
 one-point hexahedra (and 100 times the pulse on them); cells 100 times wider than the
 plies are thick (0.05 mm plies under 5 mm cells); plies of 0.02 mm (these two to 10 us,
-past the pulse); two threads; degree 2 (and 100 times the pulse on it), to 10 us.
+past the pulse); two threads; degree 2 to 10 us (and 100 times the pulse on it, to 5 us).
 DCB-A (prm/verification/dcb_a.prm on 2 mm cells, so that each run takes seconds): 100
 times the opening rate (10 mm in 80 us), penalty 1e16 N/m^3 (to 0.25 ms), safety factor
 1.0, degree 1 (two cells through each arm), one-point cells; to 2.5 ms (past the peak)
@@ -18,6 +18,7 @@ where the step allows, to 0.25 ms under the stiffest penalty.
 import json
 import os
 import sys
+import time
 
 from fracture_tools import Checks, start_included
 
@@ -53,8 +54,10 @@ cases = {
     "plies of 0.02 mm": thin(0.02e-3),
     "two threads": "subsection Time\n set Threads = 2\nend\n",
     "degree 2": "subsection Mesh\n set Polynomial degree = 2\nend\nsubsection Time\n set End time = 10e-6\nend\n",
+    # To the pulse's end: the balance error peaks at 3 us and falls after (each of its
+    # steps re-pairs some 190 crushed interface points, the slowest case by far).
     "degree 2, 100 x pulse": ("subsection Mesh\n set Polynomial degree = 2\nend\nsubsection Time\n"
-                              " set End time = 10e-6\nend\n" + pulse.format(-125000)),
+                              " set End time = 5e-6\nend\n" + pulse.format(-125000)),
 }
 dcb = os.path.join(source, "prm", "verification", "dcb_a.prm")
 coarse = "subsection Mesh\n set Cells in x = 50\nend\n"
@@ -103,23 +106,23 @@ def judge(name, d, p):
     rows.append((name, p.returncode, s.get("steps"), what))
 
 
-# Two runs at a time on the two cores (the two-thread case alone).
-names = list(cases)
-pending = []
+# Two runs at a time on the two cores, the next started as one ends (the two-thread case
+# alone); the longest first, so that no long run is left alone at the end.
+longest = ["degree 2, 100 x pulse", "100 x pulse", "DCB, penalty 1e16", "DCB, safety 1.0"]
+names = longest + [n for n in cases if n not in longest and n != "two threads"]
+active = []
 for name in names:
-    if name == "two threads":
-        for n, dp in pending:
-            judge(n, *dp)
-        pending = []
-        judge(name, *launch(name, *cases[name]))
-        continue
-    pending.append((name, launch(name, *cases[name])))
-    if len(pending) == 2:
-        for n, dp in pending:
-            judge(n, *dp)
-        pending = []
-for n, dp in pending:
+    if len(active) == 2:
+        # Whichever ends first frees its core.
+        while all(dp[1].poll() is None for _, dp in active):
+            time.sleep(0.05)
+        done = next(a for a in active if a[1][1].poll() is not None)
+        active.remove(done)
+        judge(done[0], *done[1])
+    active.append((name, launch(name, *cases[name])))
+for n, dp in active:
     judge(n, *dp)
+judge("two threads", *launch("two threads", *cases["two threads"]))
 print("| case | exit | steps | outcome |\n|---|---|---|---|")
 for r in rows:
     print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} |")

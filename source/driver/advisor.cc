@@ -59,6 +59,27 @@ quasi_static_lag(const TimeFunction &g,
   return largest;
 }
 
+double
+full_speed_periods(const TimeFunction &g,
+                   const bool velocity,
+                   const double end_time,
+                   const double frequency)
+{
+  constexpr unsigned int n = 100000;
+  const double h = end_time / n;
+  // The prescribed speed at the middle of each sample interval.
+  std::vector<double> v(n);
+  for (unsigned int k = 0; k < n; ++k)
+    v[k] = std::abs(velocity ? g((k + 0.5) * h) : (g((k + 1) * h) - g(k * h)) / h);
+  const double top = *std::max_element(v.begin(), v.end());
+  if (!(top > 0))
+    return std::numeric_limits<double>::infinity();
+  unsigned int k = 0;
+  while (v[k] < 0.9 * top)
+    ++k;
+  return k * h * frequency;
+}
+
 namespace
 {
 /// One driven loading: where it comes from and its time function. Loads are left out:
@@ -113,14 +134,22 @@ report_loading_rate(const Scene &scene, const Model &model, std::ostream &out)
   {
     const double T = scene.time.end_time;
     const double lag = quasi_static_lag(*d.function, d.velocity, T, mode.frequency);
-    out << "    " << d.what << ": " << T * mode.frequency << " periods to the end time; the "
-        << "lowest mode lags the prescribed history by " << 100 * lag << " % of its range";
+    const double start = full_speed_periods(*d.function, d.velocity, T, mode.frequency);
+    out << "    " << d.what << ": " << T * mode.frequency << " periods to the end time, "
+        << start << " to 90 % of its full speed; the lowest mode lags the prescribed history by "
+        << 100 * lag << " % of its range";
     if (scene.time.dynamic)
       out << " (a dynamic scene, 'Time / Response = dynamic')";
     else if (lag > quasi_static_lag_warning)
-      out << "  WARNING: too fast to be quasi-static (above " << 100 * quasi_static_lag_warning
-          << " %): inertia adds to the response; a slower or smoother start (e.g. "
-             "expr(t < t0 ? t * t / (2 t0) : t - t0 / 2) with t0 of a few periods) lowers it";
+      out << "  WARNING: too fast to be quasi-static (a lag above " << 100 * quasi_static_lag_warning
+          << " %): inertia moves what the test reads by a quarter to a half of the lag; a slower "
+             "loading lowers it";
+    else if (start < full_speed_warning)
+      out << "  WARNING: too abrupt a start to be quasi-static (full speed within "
+          << full_speed_warning
+          << " periods of the lowest mode): the start rings the structure, which moves the "
+             "load read before the peak by 1 % or more; a start over a few periods (e.g. "
+             "expr(t < t0 ? t * t / (2 t0) : t - t0 / 2)) lowers it";
     else
       out << " (quasi-static)";
     out << "\n";

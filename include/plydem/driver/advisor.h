@@ -28,6 +28,12 @@ class TimeFunction;
 double
 quasi_static_lag(const TimeFunction &g, bool velocity, double end_time, double frequency);
 
+/// How many periods of a mode of @p frequency Hz a motion @p g(t) prescribed from rest
+/// over [0, @p end_time] (a velocity where @p velocity) takes to reach 90 % of its
+/// largest speed: 0 for a velocity that jumps at t = 0; infinity for no motion.
+double
+full_speed_periods(const TimeFunction &g, bool velocity, double end_time, double frequency);
+
 /// `--check`'s section on the driven loadings (displacement and velocity boundary
 /// conditions, loads) of @p model: the lowest frequency (solver/lowest_mode.h), and each
 /// loading's duration in periods and its lag, with a warning where the loading is too
@@ -125,7 +131,15 @@ report_zone_advice(const Scene &scene,
                    AdviceCosts &costs,
                    std::ostream &out);
 
-/// A lag of the lowest mode above this is warned about: the peak and growth of the
-/// convergence study's DCB move by more than about 1 % beyond it (doc/performance.md).
-constexpr double quasi_static_lag_warning = 0.01;
+/// A lag of the lowest mode above this is warned about: in bench/loading_rate_study.py
+/// what a driven test reads moves by 0.23-0.5 x the lag (the ENF's stiffness: 0.4 % at a
+/// lag of 1.9 %, 3.1 % at 7.7 %), so by about 1 % from here (doc/performance.md, "The
+/// loading rate").
+constexpr double quasi_static_lag_warning = 0.03;
+
+/// A driven motion that reaches its full speed within this many periods of the lowest
+/// mode is warned about: the start rings modes the lag does not follow (the study's
+/// DCB-A: 1.6 periods move its peak by 1.7 %, 4 periods by 0.6 %, a velocity from t = 0
+/// makes the read peak the inertial spike, 4.9 x the true one).
+constexpr double full_speed_warning = 3;
 } // namespace plydem
