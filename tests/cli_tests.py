@@ -470,6 +470,21 @@ with tempfile.TemporaryDirectory() as tmp:
           s["interfaces"][0]["interface"] == 1 and all(n in vtu for n in ["damage", "kappa", "debonded", "mode_mixity"]),
           "a debonding run reports debonded area and energies per interface and writes damage, kappa, debonded, "
           "mode mixity")
+    # Where the damage went: the quick start at 4 x its load delaminates into its graded
+    # mesh's coarse cells, where its zone spans fewer than the 3.4 cells that --check's
+    # bands accept for degree-1 nodal points (from 1.25 mm): the run measures the largest
+    # damaged cell (at most the mesh's largest, 1.85 mm) and warns; as shipped its damage
+    # stays in finer cells.
+    with open(os.path.join(d, "qs4.prm"), "w") as f:
+        f.write(f"include {os.path.join(source, 'prm', 'quickstart.prm')}\nsubsection Load 1\n"
+                " set Force = 0, 0, -5000\nend\nsubsection Output\n set Directory = qs4_out\n"
+                " set Write VTU = false\nend\n")
+    code, out, err = run(["--quiet", "qs4.prm"], d)
+    cells = [i["largest_damaged_cell"] for i in json.load(open(os.path.join(d, "qs4_out", "summary.json")))["interfaces"]]
+    said = (out + err).count("damage reached cells")
+    check(code == 0 and all(1.25e-3 < c <= 1.86e-3 for c in cells) and said == 3,
+          f"a run whose damage reaches cells too coarse for its zone says so: exit {code}, largest damaged cells "
+          f"{cells}, {said} warnings")
     # Laws per interface: in a three-ply scene the lower interface debonds, the upper
     # stays tied, and only the lower appears in the history as a debonding interface.
     with open(os.path.join(d, "mixed.prm"), "w") as f:

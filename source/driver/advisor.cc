@@ -502,6 +502,35 @@ report_fixes(const Scene &scene,
 }
 } // namespace
 
+std::string
+damage_resolution_warning(const Scene &scene,
+                          const Model &model,
+                          const unsigned int k,
+                          const double cell)
+{
+  const ModelInterface &mi = model.interfaces[k];
+  if (!(cell > 0) || !mi.debonding || mi.is_crack())
+    return "";
+  const ZoneGeometry z = zone_geometry(scene, model, mi);
+  std::string text;
+  for (int mode = 0; mode < 2; ++mode)
+  {
+    const double R = z.length[mode] / cell;
+    const PeakErrorBand band = peak_error_band(R, z.scheme, mode == 1);
+    if (!band.evidence || acceptable(band))
+      continue;
+    text += std::string(text.empty() ? "" : "; ") + "mode " + (mode == 0 ? "I" : "II") +
+            ": a zone of " + format_number(R) + " cells, " + band_text(band) + " for the peak of " +
+            (mode == 0 ? "a DCB" : "an ENF") + "-like test";
+  }
+  if (text.empty())
+    return "";
+  return model.interface_name(k) + ": damage reached cells of " + format_number(cell) +
+         " m, too coarse for its cohesive zone there (" + text +
+         "): where the delamination runs through them its front is less accurate than --check "
+         "judged for the finest cells (summary.json: interfaces / largest_damaged_cell)";
+}
+
 void
 report_zone_advice(const Scene &scene,
                    const Model &model,

@@ -1,3 +1,4 @@
+#include <plydem/driver/advisor.h>
 #include <plydem/driver/balance_watch.h>
 #include <plydem/driver/model_size.h>
 #include <plydem/driver/run.h>
@@ -831,6 +832,13 @@ Run::finish(const int code, const std::string &status, const std::string &messag
         << std::endl;
   if (root && model->scene.fracture.any())
     warn_crack_faces_without_partner();
+  if (root)
+    for (unsigned int k = 0; k < model->interfaces.size(); ++k)
+      if (model->interfaces[k].debonding && !model->interfaces[k].is_crack())
+        if (const std::string w = damage_resolution_warning(
+              model->scene, *model, k, largest_damaged_cell(*model, state, k));
+            !w.empty())
+          log << "plydem: WARNING: " << w << std::endl;
   if (state.n_collapsed > 0)
     log << "plydem: note: interface points were released " << state.n_collapsed
         << " time(s) where the faces that make their frame were crushed flat or turned over "

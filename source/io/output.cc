@@ -68,6 +68,25 @@ interface_totals(const Model &model, const State &s, const unsigned int k, const
   return t;
 }
 
+double
+largest_damaged_cell(const Model &model, const State &state, const unsigned int k)
+{
+  const ModelInterface &mi = model.interfaces[k];
+  if (model.scene.mesh.cell_type == CellType::wedge || k >= state.interfaces.size() ||
+      mi.paired.below >= model.scene.interfaces.size())
+    return 0;
+  // Points of a face: nodal points, degree^2 of them (shared); Gauss points (degree + 1)^2.
+  const unsigned int d = model.scene.mesh.degree;
+  const unsigned int along = model.scene.interfaces[mi.paired.below].nodal_quadrature ? d : d + 1;
+  const auto &w = mi.paired.points.weight;
+  const auto &points = state.interfaces[k].points;
+  double largest = 0;
+  for (std::size_t p = 0; p < points.size() && p < w.size(); ++p)
+    if (points[p].dissipated > 0)
+      largest = std::max(largest, std::sqrt(w[p] * along * along));
+  return largest;
+}
+
 bool
 has_delamination(const Model &model)
 {
@@ -1180,7 +1199,8 @@ write_summary(const std::string &path,
       const auto t = interface_totals(model, s, k);
       out << (first ? "" : ", ") << "{\"interface\": " << model.interfaces[k].paired.below + 1
           << ", \"debonded_area\": " << num(t[0]) << ", \"fracture_energy\": " << num(t[1])
-          << ", \"friction_work\": " << num(t[2]) << "}";
+          << ", \"friction_work\": " << num(t[2])
+          << ", \"largest_damaged_cell\": " << num(largest_damaged_cell(model, s, k)) << "}";
       first = false;
     }
   out << "],\n";

@@ -131,6 +131,12 @@ report_zone_advice(const Scene &scene,
                    AdviceCosts &costs,
                    std::ostream &out);
 
+/// After a run: where the damage of debonding interface @p k reached cells of @p cell m
+/// (io/output.h largest_damaged_cell) in which a mode's zone spans fewer cells than the
+/// study's smallest acceptable R, the log's warning, with the band there (empty: none).
+std::string
+damage_resolution_warning(const Scene &scene, const Model &model, unsigned int k, double cell);
+
 /// A lag of the lowest mode above this is warned about: in bench/loading_rate_study.py
 /// what a driven test reads moves by 0.23-0.5 x the lag (the ENF's stiffness: 0.4 % at a
 /// lag of 1.9 %, 3.1 % at 7.7 %), so by about 1 % from here (doc/performance.md, "The

@@ -160,6 +160,13 @@ interface_totals(const Model &model,
                  unsigned int k,
                  const OutputShare &share = OutputShare());
 
+/// The largest in-plane cell (m) at the points of debonding interface @p k whose damage
+/// has started in @p state (some fracture energy released), estimated from each point's
+/// area as sqrt(area x the points of a face): 0 where none has; the same on every rank
+/// once the state is gathered. Quadrilateral faces only (0 on wedges).
+double
+largest_damaged_cell(const Model &model, const State &state, unsigned int k);
+
 /// The model has a debonding ply interface (crack faces inside plies aside).
 bool
 has_delamination(const Model &model);
