@@ -502,8 +502,8 @@ declare_interfaces(Declarations &d, SceneInput &in)
         "interface is then a pure tie; a debonding interface releases a point when its tie "
         "traction reaches the onset criterion, and its law starts there on the softening "
         "branch (an extrinsic law, Camacho & Ortiz 1996) with springs that fit the elements' "
-        "step (doc/theory.md §4c). Needs nodal interface points; on degree-2 plies the "
-        "release is less tried (--check warns).",
+        "step (doc/theory.md §4c). Needs nodal interface points: on degree-2 plies, where "
+        "Gauss points are the default, those delaminate more (--check warns).",
         [&in](const std::string &v) { in.intact = v; });
   d.add("Released contact", "kinematic", Patterns::Selection("kinematic|penalty"), "",
         "With 'Intact points' = 'tie': how released points whose faces touch are kept from "

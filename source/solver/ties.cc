@@ -26,10 +26,11 @@ tie_caveat(const Model &model)
                   [](const ModelInterface &mi) { return mi.release_stiffness > 0; });
   if (!released || model.scene.mesh.degree != 2)
     return "";
-  return "'Interfaces / Intact points' = 'tie' on degree-2 plies is less tried: the 6.2 coarse "
-         "plate (degree 2, FE/DE regions) delaminates 1.7 times the area of the penalty form with "
-         "ties, not yet explained (doc/performance.md): compare with 'penalty' before relying on "
-         "it";
+  return "'Interfaces / Intact points' = 'tie' on degree-2 plies takes nodal interface points, "
+         "which delaminate more than the Gauss points the penalty form takes there by default "
+         "(the 6.2 plates: 1.27-1.36 x the area; ties and penalty springs at the same nodal "
+         "points agree within 6 %, doc/performance.md): compare with 'penalty' where the "
+         "delaminated area matters";
 }
 
 TieSet::TieSet(const Model &m) : model(m)

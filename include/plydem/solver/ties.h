@@ -36,9 +36,10 @@ bool
 has_ties(const Model &model);
 
 /// What a user should know before trusting the ties of @p model (empty: nothing): on
-/// degree-2 plies the release is less tried, and the 6.2 coarse plate delaminates 1.7
-/// times the penalty form's area with ties, not yet explained (doc/performance.md,
-/// "Ties against penalty springs").
+/// degree-2 plies ties take nodal interface points, which delaminate more than the Gauss
+/// points of the penalty form's default (the 6.2 plates: 1.27-1.36 x the area; ties and
+/// springs at the same nodal points within 6 %; doc/performance.md, "Ties against
+/// penalty springs").
 std::string
 tie_caveat(const Model &model);
 
