@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <tuple>
 
@@ -72,18 +73,41 @@ double
 largest_damaged_cell(const Model &model, const State &state, const unsigned int k)
 {
   const ModelInterface &mi = model.interfaces[k];
-  if (model.scene.mesh.cell_type == CellType::wedge || k >= state.interfaces.size() ||
-      mi.paired.below >= model.scene.interfaces.size())
+  if (k >= state.interfaces.size())
     return 0;
-  // Points of a face: nodal points, degree^2 of them (shared); Gauss points (degree + 1)^2.
-  const unsigned int d = model.scene.mesh.degree;
-  const unsigned int along = model.scene.interfaces[mi.paired.below].nodal_quadrature ? d : d + 1;
-  const auto &w = mi.paired.points.weight;
+  const InterfacePoints &ip = mi.paired.points;
+  // The face through each point: its slave face where the interface keeps one (the finer
+  // side), else its master face (corners first, a quadrilateral's in deal.II's order).
+  // Its size: sqrt(A) (sqrt(2 A) for a triangle, as interface_cell_sizes), or the
+  // shorter side of its in-plane extent where that is less (a strip's face spans the
+  // strip's width, along which no front runs).
+  const bool slave = ip.slave_face_per_point > 0;
+  const unsigned int n = slave ? ip.slave_face_per_point : ip.master_per_point;
+  const bool triangle = n == 3 || n == 6;
+  const auto &nodes = slave ? ip.slave_face_nodes : ip.master_nodes;
   const auto &points = state.interfaces[k].points;
   double largest = 0;
-  for (std::size_t p = 0; p < points.size() && p < w.size(); ++p)
-    if (points[p].dissipated > 0)
-      largest = std::max(largest, std::sqrt(w[p] * along * along));
+  for (std::size_t p = 0; p < points.size() && p < ip.n_points; ++p)
+  {
+    if (!(points[p].dissipated > 0))
+      continue;
+    const auto X = [&](const unsigned int c, const unsigned int d)
+    { return model.X[3 * std::size_t(nodes[p * n + c]) + d]; };
+    double lo[2] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()},
+           hi[2] = {-lo[0], -lo[1]};
+    for (unsigned int c = 0; c < n; ++c)
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        lo[d] = std::min(lo[d], X(c, d));
+        hi[d] = std::max(hi[d], X(c, d));
+      }
+    // Half the cross product of the diagonals (of two sides for a triangle).
+    const unsigned int a0 = 0, a1 = triangle ? 1 : 3, b0 = triangle ? 0 : 1, b1 = 2;
+    const double area = 0.5 * std::abs((X(a1, 0) - X(a0, 0)) * (X(b1, 1) - X(b0, 1)) -
+                                       (X(a1, 1) - X(a0, 1)) * (X(b1, 0) - X(b0, 0)));
+    const double h = std::sqrt(triangle ? 2 * area : area);
+    largest = std::max(largest, std::min({h, hi[0] - lo[0], hi[1] - lo[1]}));
+  }
   return largest;
 }
 

@@ -161,9 +161,9 @@ interface_totals(const Model &model,
                  const OutputShare &share = OutputShare());
 
 /// The largest in-plane cell (m) at the points of debonding interface @p k whose damage
-/// has started in @p state (some fracture energy released), estimated from each point's
-/// area as sqrt(area x the points of a face): 0 where none has; the same on every rank
-/// once the state is gathered. Quadrilateral faces only (0 on wedges).
+/// has started in @p state (some fracture energy released): the shorter side of the
+/// in-plane extent of the face through each such point; 0 where none has. The same on
+/// every rank once the state is gathered.
 double
 largest_damaged_cell(const Model &model, const State &state, unsigned int k);
 
