@@ -584,7 +584,7 @@ report_zone_advice(const Scene &scene,
         out << "  (note: beyond " << 100 * peak_error_warning
             << " % where a crack runs into cells larger than " << z.length[mode] / R_ok
             << " m, a zone of fewer than " << R_ok << " cells; the largest here are " << z.cell
-            << " m: see how far the damage spreads)";
+            << " m: the run says whether its damage reached them)";
       out << "\n";
       continue;
     }
