@@ -6,6 +6,9 @@
 #include <plydem/driver/advisor.h>
 #include <plydem/scene/time_function.h>
 
+#include <algorithm>
+#include <cmath>
+
 using namespace plydem;
 using namespace plydem::test;
 
@@ -60,5 +63,29 @@ main()
   const TimeFunction sine("expr(t < 8e-3 ? t / 8e-3 - sin(2 * pi * t / 8e-3) / (2 * pi) : 1)", "test");
   check_relative("sine ramp: full speed at acos(-0.8) / (2 pi) of its length",
                  full_speed_periods(sine, false, T, f), std::acos(-0.8) / (2 * M_PI) * T * f, 1e-3);
+  // The peak bands (the convergence study's tables): against the converged answer, a
+  // degree-2 zone of 1.7 cells is within the warning with Gauss points and beyond it
+  // with nodal points (their overshoot); one of 0.5 cells is beyond with either. Beam
+  // theory's own gap: mode I about it, mode II below it. Carried over to beam theory,
+  // a band is (1 + e)(1 + g) - 1 at both ends.
+  ZoneScheme gauss{2, false, false, false}, nodal{2, true, false, false};
+  const PeakErrorBand g17 = peak_error_band(1.7, gauss, false), n17 = peak_error_band(1.7, nodal, false),
+                      g05 = peak_error_band(0.5, gauss, false);
+  check(g17.evidence && std::max(std::abs(g17.low), std::abs(g17.high)) <= peak_error_warning &&
+            n17.high > peak_error_warning && g05.low > 0 && g05.high > peak_error_warning,
+        fmt("bands at R 1.7: Gauss [%.3f, %.3f], nodal [%.3f, %.3f]; Gauss at R 0.5 [%.3f, %.3f]", g17.low,
+            g17.high, n17.low, n17.high, g05.low, g05.high));
+  const BeamTheoryGap gap1 = beam_theory_gap(false), gap2 = beam_theory_gap(true);
+  check(gap1.low < 0 && gap1.high > 0 && gap2.high < 0,
+        fmt("beam theory's gap: mode I [%.3f, %.3f] about it, mode II [%.3f, %.3f] below", gap1.low, gap1.high,
+            gap2.low, gap2.high));
+  const PeakErrorBand carried = against_beam_theory(g17, gap1);
+  check_relative("band carried to beam theory, low end", carried.low, (1 + g17.low) * (1 + gap1.low) - 1, 1e-12);
+  check_relative("band carried to beam theory, high end", carried.high, (1 + g17.high) * (1 + gap1.high) - 1,
+                 1e-12);
+  // Beyond the study's smallest R no upper bound is claimed, before or after carrying.
+  const PeakErrorBand below = peak_error_band(0.2, gauss, false);
+  check(below.below_range && std::isinf(against_beam_theory(below, gap1).high),
+        "below the study's range: no upper bound");
   return finish();
 }
