@@ -1,6 +1,7 @@
 // The advisor of `plydem --check` (driver/advisor.h): the lag of the lowest mode behind
-// a prescribed motion against its closed form, and the quasi-static verdict on known
-// histories.
+// a prescribed motion against its closed form, the quasi-static verdict on known
+// histories and the periods to full speed, and the peak bands read from the
+// convergence study's tables.
 #include "test_tools.h"
 
 #include <plydem/driver/advisor.h>
