@@ -18,19 +18,34 @@
 
 namespace plydem
 {
+namespace
+{
+/// Samples of a motion @p g prescribed over [0, @p end_time] on n + 1 equal steps (for a
+/// velocity, its integral by the trapezoidal rule), shared by the lag and the start.
+constexpr unsigned int motion_samples = 100000;
+
+std::vector<double>
+sampled_motion(const TimeFunction &g, const bool velocity, const double end_time)
+{
+  const unsigned int n = motion_samples;
+  const double h = end_time / n;
+  std::vector<double> x(n + 1);
+  x[0] = velocity ? 0 : g(0);
+  for (unsigned int k = 1; k <= n; ++k)
+    x[k] = velocity ? x[k - 1] + 0.5 * h * (g((k - 1) * h) + g(k * h)) : g(k * h);
+  return x;
+}
+} // namespace
+
 double
 quasi_static_lag(const TimeFunction &g,
                  const bool velocity,
                  const double end_time,
                  const double frequency)
 {
-  // Samples of the motion; for a velocity, its integral by the trapezoidal rule.
-  constexpr unsigned int n = 100000;
+  const unsigned int n = motion_samples;
   const double h = end_time / n, omega = 2 * M_PI * frequency;
-  std::vector<double> x(n + 1);
-  x[0] = velocity ? 0 : g(0);
-  for (unsigned int k = 1; k <= n; ++k)
-    x[k] = velocity ? x[k - 1] + 0.5 * h * (g((k - 1) * h) + g(k * h)) : g(k * h);
+  const std::vector<double> x = sampled_motion(g, velocity, end_time);
   double range = 0;
   for (const double v : x)
     range = std::max(range, std::abs(v - x[0]));
@@ -65,12 +80,13 @@ full_speed_periods(const TimeFunction &g,
                    const double end_time,
                    const double frequency)
 {
-  constexpr unsigned int n = 100000;
+  const unsigned int n = motion_samples;
   const double h = end_time / n;
-  // The prescribed speed at the middle of each sample interval.
+  const std::vector<double> x = sampled_motion(g, velocity, end_time);
+  // The speed over each sample interval.
   std::vector<double> v(n);
   for (unsigned int k = 0; k < n; ++k)
-    v[k] = std::abs(velocity ? g((k + 0.5) * h) : (g((k + 1) * h) - g(k * h)) / h);
+    v[k] = std::abs(x[k + 1] - x[k]) / h;
   const double top = *std::max_element(v.begin(), v.end());
   if (!(top > 0))
     return std::numeric_limits<double>::infinity();

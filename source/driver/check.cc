@@ -212,14 +212,15 @@ report_interface(const Scene &scene,
   if (mi.release_stiffness > 0)
     zone << "      (these bands come from the convergence study with penalty springs; with ties "
             "the peaks of the study's scenes moved by -3.7 to +6.0 %, doc/performance.md)\n";
-  const auto same = std::find_if(said.begin(), said.end(),
-                                 [&](const auto &s) { return s.second == zone.str(); });
+  const std::string text = zone.str();
+  const auto same =
+      std::find_if(said.begin(), said.end(), [&](const auto &s) { return s.second == text; });
   if (same != said.end())
     out << "      cohesive zone and its advice: as " << same->first << "\n";
   else
   {
-    out << zone.str();
-    said.emplace_back(model.interface_name(k), zone.str());
+    out << text;
+    said.emplace_back(model.interface_name(k), text);
   }
 }
 /// The crack-face laws of a ply where fracture is on: strengths, energies, penalty,
